@@ -1,0 +1,255 @@
+//! `goma`: batch experiments, reports and tools for the GOMA domains.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use goma_envs::eval::{summarize, EpisodeRecord, MethodSummary};
+use goma_envs::household::agents::AgentConfig;
+use goma_envs::household::script::{parse_script, run_script};
+use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+#[derive(Parser)]
+#[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run methods on scenarios and report success, steps, speedup, cost and utterances.
+    Eval(EvalArgs),
+    /// Household tools: run VirtualHome scripts, export the built-in scenarios.
+    Household {
+        #[command(subcommand)]
+        command: HouseholdCommand,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Domain {
+    /// The VirtualHome-style household.
+    Household,
+}
+
+#[derive(clap::Args)]
+struct EvalArgs {
+    /// Domain to evaluate (all domains when omitted).
+    domain: Option<Domain>,
+    /// Comma-separated methods.
+    #[arg(long, value_delimiter = ',', default_value = "single,no-comm")]
+    methods: Vec<String>,
+    /// Runs per scenario.
+    #[arg(long, default_value_t = 3)]
+    runs: u32,
+    /// A WAH episode file or a folder of them (default: the 25 built-in scenarios).
+    #[arg(long)]
+    episodes: Option<PathBuf>,
+    /// Base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Write episodes.jsonl and summary.json here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Subcommand)]
+enum HouseholdCommand {
+    /// Run a VirtualHome script (one `[verb] <class> (id)` a line) as character 1 and print one
+    /// JSON record per line: action, success, error, char1_out_edges, obj_out_edges, states.
+    Script {
+        /// The WAH episode whose initial graph to use.
+        #[arg(long)]
+        episode: PathBuf,
+        /// The script file.
+        #[arg(long)]
+        script: PathBuf,
+    },
+    /// Run one episode and print its step log (one JSON object a step) and its record.
+    Run {
+        /// A WAH episode file (default: the built-in scenario given by --scenario).
+        #[arg(long)]
+        episode: Option<PathBuf>,
+        /// Index of the built-in scenario (0-24) when no --episode is given.
+        #[arg(long, default_value_t = 0)]
+        scenario: usize,
+        /// Method.
+        #[arg(long, default_value = "no-comm")]
+        method: String,
+        /// Run index.
+        #[arg(long, default_value_t = 0)]
+        run: u32,
+        /// Base seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Write the built-in scenarios as WAH episode files into a folder.
+    Export {
+        /// Destination folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Eval(args) => eval(&args),
+        Command::Household { command } => household(command),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn household(cmd: HouseholdCommand) -> Result<()> {
+    match cmd {
+        HouseholdCommand::Script { episode, script } => {
+            let ep = load_episode(&episode)?;
+            let text = fs::read_to_string(&script).with_context(|| format!("{}: cannot read", script.display()))?;
+            let lines = parse_script(&text, &script)?;
+            let mut graph = ep.graph.clone();
+            let stdout = std::io::stdout();
+            let mut out = stdout.lock();
+            for rec in run_script(&mut graph, &lines) {
+                writeln!(out, "{}", serde_json::to_string(&rec)?)?;
+            }
+            Ok(())
+        }
+        HouseholdCommand::Run { episode, scenario, method, run, seed } => {
+            let method: HouseholdMethod = method.parse().map_err(anyhow::Error::msg)?;
+            let (ep, index) = match episode {
+                Some(p) => (load_episode(&p)?, 0),
+                None => {
+                    let all = builtin_episodes()?;
+                    let n = all.len();
+                    let ep = all.into_iter().nth(scenario).with_context(|| format!("--scenario: {scenario} is out of range (0-{})", n - 1))?;
+                    (ep, scenario)
+                }
+            };
+            let (record, log) = run_episode(&ep, index, method, run, seed, &AgentConfig::default());
+            let stdout = std::io::stdout();
+            let mut out = stdout.lock();
+            for step in &log {
+                writeln!(out, "{}", serde_json::to_string(step)?)?;
+            }
+            writeln!(out, "{}", serde_json::to_string(&record)?)?;
+            Ok(())
+        }
+        HouseholdCommand::Export { out } => {
+            fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
+            for (name, value) in goma_envs::household::builtin::builtin_episode_json()? {
+                let path = out.join(format!("{name}.json"));
+                fs::write(&path, serde_json::to_string(&value)?).with_context(|| format!("{}: cannot write", path.display()))?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn eval(args: &EvalArgs) -> Result<()> {
+    let domains: Vec<Domain> = args.domain.map_or_else(|| vec![Domain::Household], |d| vec![d]);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.jobs.unwrap_or(0)).build().context("cannot start worker threads")?;
+    let mut all_records = Vec::new();
+    let mut summary = serde_json::Map::new();
+    for domain in domains {
+        match domain {
+            Domain::Household => {
+                let (records, table) = pool.install(|| eval_household(args))?;
+                print_table("household", &table, &args.methods);
+                summary.insert("household".into(), serde_json::json!({ "methods": table }));
+                all_records.extend(records);
+            }
+        }
+    }
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &all_records, &summary)?;
+    }
+    Ok(())
+}
+
+fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>)> {
+    let methods: Vec<HouseholdMethod> = args.methods.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
+    if methods.is_empty() {
+        bail!("--methods: give at least one method");
+    }
+    let episodes: Vec<Episode> = match &args.episodes {
+        Some(p) => load_episodes(p)?,
+        None => builtin_episodes()?,
+    };
+    let mut all_methods = methods.clone();
+    if !all_methods.contains(&HouseholdMethod::Single) {
+        all_methods.insert(0, HouseholdMethod::Single); // speedup needs the single-agent baseline
+    }
+    let jobs: Vec<(usize, HouseholdMethod, u32)> =
+        (0..episodes.len()).flat_map(|s| all_methods.iter().flat_map(move |&m| (0..args.runs).map(move |r| (s, m, r)))).collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"));
+    bar.set_prefix("household");
+    let config = AgentConfig::default();
+    let start = Instant::now();
+    let mut records: Vec<EpisodeRecord> = jobs
+        .par_iter()
+        .map(|&(s, m, r)| {
+            let (rec, _) = run_episode(&episodes[s], s, m, r, args.seed, &config);
+            bar.inc(1);
+            rec
+        })
+        .collect();
+    bar.finish_and_clear();
+    eprintln!("household: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
+    let names: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
+    let table = summarize(&records, &names);
+    records.retain(|r| names.contains(&r.method));
+    Ok((records, table))
+}
+
+fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
+    println!("{domain}");
+    println!("{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7}", "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter.");
+    for m in order {
+        if let Some(s) = table.get(m) {
+            println!(
+                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2}",
+                m,
+                s.episodes,
+                100.0 * s.success_rate,
+                s.steps_mean,
+                s.speedup_mean,
+                s.speedup_ci95[0],
+                s.speedup_ci95[1],
+                s.cost_mean,
+                s.utterances_mean
+            );
+        }
+    }
+}
+
+fn write_outputs(dir: &Path, records: &[EpisodeRecord], summary: &serde_json::Map<String, serde_json::Value>) -> Result<()> {
+    fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let mut lines = String::new();
+    for r in records {
+        lines.push_str(&serde_json::to_string(r)?);
+        lines.push('\n');
+    }
+    let p = dir.join("episodes.jsonl");
+    fs::write(&p, lines).with_context(|| format!("{}: cannot write", p.display()))?;
+    let p = dir.join("summary.json");
+    let doc = serde_json::json!({ "domains": summary });
+    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n").with_context(|| format!("{}: cannot write", p.display()))?;
+    Ok(())
+}

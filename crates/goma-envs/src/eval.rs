@@ -1,0 +1,85 @@
+//! Batch evaluation: episode records, per-method summaries (success, steps, speedup over
+//! `single` with a 95% CI, cost, utterances) and their JSON forms.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::stats::{ci95, mean};
+
+/// One episode's outcome (one line of `episodes.jsonl`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// `household` or `overcooked`.
+    pub domain: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// Method name.
+    pub method: String,
+    /// Run index.
+    pub run: u32,
+    /// The episode's derived seed.
+    pub seed: u64,
+    /// Steps until the goal held (the limit when it never did).
+    pub steps: u32,
+    /// Utterances of the assistant.
+    pub utterances: u32,
+    /// Total cost: steps plus communication cost.
+    pub cost: f64,
+    /// Whether the goal held within the step limit.
+    pub success: bool,
+}
+
+/// A method's row of the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodSummary {
+    /// Number of episodes.
+    pub episodes: usize,
+    /// Fraction that succeeded.
+    pub success_rate: f64,
+    /// Mean steps.
+    pub steps_mean: f64,
+    /// Mean speedup over `single`, per matched scenario and run: `L_single / L_team − 1`.
+    pub speedup_mean: f64,
+    /// 95% CI of the mean speedup (Student t).
+    pub speedup_ci95: [f64; 2],
+    /// Mean total cost.
+    pub cost_mean: f64,
+    /// Mean utterances.
+    pub utterances_mean: f64,
+}
+
+/// Speedups of `method` over `single`, matched by (scenario, run).
+pub fn speedups(records: &[EpisodeRecord], method: &str) -> Vec<f64> {
+    let single: BTreeMap<(&str, u32), u32> =
+        records.iter().filter(|r| r.method == "single").map(|r| ((r.scenario.as_str(), r.run), r.steps)).collect();
+    records
+        .iter()
+        .filter(|r| r.method == method)
+        .filter_map(|r| single.get(&(r.scenario.as_str(), r.run)).map(|&s| f64::from(s) / f64::from(r.steps.max(1)) - 1.0))
+        .collect()
+}
+
+/// Summaries per method, in the order given.
+pub fn summarize(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<String, MethodSummary> {
+    let mut out = BTreeMap::new();
+    for m in methods {
+        let rs: Vec<&EpisodeRecord> = records.iter().filter(|r| &r.method == m).collect();
+        let col = |f: &dyn Fn(&EpisodeRecord) -> f64| -> Vec<f64> { rs.iter().map(|r| f(r)).collect() };
+        let sp = speedups(records, m);
+        let (lo, hi) = ci95(&sp);
+        out.insert(
+            m.clone(),
+            MethodSummary {
+                episodes: rs.len(),
+                success_rate: mean(&col(&|r| if r.success { 1.0 } else { 0.0 })),
+                steps_mean: mean(&col(&|r| f64::from(r.steps))),
+                speedup_mean: mean(&sp),
+                speedup_ci95: [lo, hi],
+                cost_mean: mean(&col(&|r| r.cost)),
+                utterances_mean: mean(&col(&|r| f64::from(r.utterances))),
+            },
+        );
+    }
+    out
+}

@@ -1,0 +1,370 @@
+//! The household agents: the simulated human and the assistant's shared machinery (belief,
+//! determinisation, planning toward tasks, goal inference from observed actions).
+
+use goma_core::{derive_seed, seeded_rng, GoalPosterior, Rng};
+use rand::RngExt;
+
+use super::belief::LocationBelief;
+use super::executor::{ScriptLine, Verb};
+use super::goal::{Goal, Predicate};
+use super::goals::GoalSpace;
+use super::graph::{NodeId, SceneGraph};
+use super::message::Message;
+use super::planner::{plan, Plan, PlanInput, Task};
+use super::world::{observe, Layout, Observation, PlaceKind, CHARACTERS};
+
+/// Settings of the household agents, with the paper's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentConfig {
+    /// Probability the human knows an object's location at the start (0.15).
+    pub human_p_known: f64,
+    /// Probability the assistant knows an object's location at the start (0.85).
+    pub assistant_p_known: f64,
+    /// Entropy below which a location counts as known (nats).
+    pub h_max: f64,
+    /// A* expansion budget per plan.
+    pub max_expansions: usize,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        Self { human_p_known: 0.15, assistant_p_known: 0.85, h_max: 0.1, max_expansions: 4000 }
+    }
+}
+
+/// What every household agent carries: its seat, belief, position and committed determinisation.
+#[derive(Debug)]
+pub struct Body {
+    /// 0 human, 1 assistant.
+    pub seat: usize,
+    /// Level-0 belief over object locations.
+    pub belief: LocationBelief,
+    /// The node it last walked to.
+    pub at: Option<NodeId>,
+    /// One committed sampled location per object, redrawn only when the belief rules it out.
+    pub sample: Vec<usize>,
+    rng: Rng,
+}
+
+impl Body {
+    /// A body with an initial belief drawn with `p_known`.
+    pub fn new(seat: usize, layout: &Layout, graph: &SceneGraph, p_known: f64, seed: u64) -> Self {
+        let mut rng = seeded_rng(seed);
+        let belief = LocationBelief::initial(layout, graph, p_known, &mut rng);
+        let sample = belief.belief.sample(&mut rng);
+        Self { seat, belief, at: None, sample, rng }
+    }
+
+    /// Observe and keep the determinisation consistent with the belief.
+    pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph) -> Observation {
+        let obs = observe(layout, graph, self.seat);
+        self.belief.observe(layout, &obs, self.seat);
+        self.refresh_samples();
+        obs
+    }
+
+    /// Redraw the samples that the belief now rules out (or that a message settled).
+    pub fn refresh_samples(&mut self) {
+        for i in 0..self.sample.len() {
+            let f = self.belief.belief.factor(i);
+            if f.prob(self.sample[i]) <= 1e-9 || f.prob(f.argmax()) > 0.999 {
+                self.sample[i] = f.sample(&mut self.rng);
+            }
+        }
+    }
+
+    /// How many objects this agent believes already satisfy `p` (seen there).
+    pub fn believed_satisfied(&self, layout: &Layout, p: &Predicate) -> u32 {
+        let Some(place) = layout.place_of_node(p.target) else { return 0 };
+        (0..layout.objects.len()).filter(|&i| layout.object_class[i] == p.class && self.belief.prob(i, place) > 0.5).count() as u32
+    }
+
+    /// Tasks for predicates, with the need this agent believes remains. Objects of a predicate's
+    /// class already in hand are always delivered: an extra one on the table costs nothing, one
+    /// kept in hand can block the team.
+    pub fn tasks(&self, layout: &Layout, graph: &SceneGraph, preds: &[Predicate]) -> Vec<Task> {
+        let held = graph.held_by(CHARACTERS[self.seat]);
+        preds
+            .iter()
+            .map(|p| {
+                let in_hand = held.iter().filter(|&&o| graph.node(o).is_some_and(|n| n.class_name == p.class)).count() as u32;
+                Task { predicate: p.clone(), need: p.count.saturating_sub(self.believed_satisfied(layout, p)).max(in_hand) }
+            })
+            .collect()
+    }
+
+    /// Plan toward `tasks` on the committed determinisation.
+    pub fn plan(&self, layout: &Layout, graph: &SceneGraph, tasks: &[Task], max_expansions: usize, h_max: f64) -> Plan {
+        let me = CHARACTERS[self.seat];
+        let hands = graph.held_by(me);
+        let other_seat = 1 - self.seat;
+        let known: Vec<bool> = (0..layout.objects.len()).map(|i| self.belief.knows(i, h_max)).collect();
+        let excluded: Vec<bool> = (0..layout.objects.len()).map(|i| layout.holder_seat(self.sample[i]) == Some(other_seat)).collect();
+        let mut locations = self.sample.clone();
+        // Never plan to fetch from a target an object only sampled there.
+        for (i, loc) in locations.iter_mut().enumerate() {
+            let at_target = tasks.iter().any(|t| Some(*loc) == layout.place_of_node(t.predicate.target) && t.predicate.class == layout.object_class[i]);
+            if at_target && !known[i] {
+                *loc = self.belief.belief.factor(i).argmax();
+            }
+        }
+        for (i, &o) in layout.objects.iter().enumerate() {
+            if hands.contains(&o) {
+                locations[i] = layout.held_value(self.seat);
+            }
+        }
+        plan(&PlanInput { graph, layout, at: self.at, hands, locations: &locations, known: &known, excluded: &excluded, tasks, max_expansions })
+    }
+
+    /// Walk somewhere not yet searched: a random room other than the current one.
+    pub fn explore(&mut self, layout: &Layout, graph: &SceneGraph) -> ScriptLine {
+        let here = graph.room_of(CHARACTERS[self.seat]);
+        let rooms: Vec<_> = layout.places.iter().filter(|p| p.kind == PlaceKind::Room && Some(p.id) != here).collect();
+        let pick = if rooms.is_empty() { &layout.places[0] } else { rooms[self.rng.random_range(0..rooms.len())] };
+        ScriptLine::new(Verb::Walk, &pick.class, pick.id)
+    }
+
+    /// Draw from the agent's own random stream.
+    pub fn rng(&mut self) -> &mut Rng {
+        &mut self.rng
+    }
+
+    /// Record that a walk succeeded.
+    pub fn moved(&mut self, line: &ScriptLine) {
+        if line.verb == Verb::Walk {
+            self.at = Some(line.args[0].id);
+        }
+    }
+
+    /// The message answering a location question from this agent's knowledge.
+    pub fn answer(&self, layout: &Layout, graph: &SceneGraph, object: NodeId, h_max: f64) -> Message {
+        let class = graph.node(object).map(|n| n.class_name.clone()).unwrap_or_default();
+        if let Some(i) = layout.object_of_node(object) {
+            if self.belief.knows(i, h_max) {
+                if let Some(m) = share_message(layout, graph, object, self.belief.belief.factor(i).argmax()) {
+                    return m;
+                }
+            }
+        }
+        Message::DontKnow { class, object }
+    }
+}
+
+/// `share_info` for an object at location value `value` (None for "in someone's hands").
+pub fn share_message(layout: &Layout, graph: &SceneGraph, object: NodeId, value: usize) -> Option<Message> {
+    let place = layout.places.get(value)?;
+    let relation = match place.kind {
+        PlaceKind::Surface => super::goal::PlaceRelation::On,
+        _ => super::goal::PlaceRelation::Inside,
+    };
+    Some(Message::ShareInfo {
+        class: graph.node(object).map(|n| n.class_name.clone()).unwrap_or_default(),
+        object,
+        relation,
+        place_class: place.class.clone(),
+        place: place.id,
+    })
+}
+
+/// Take in a message's location content.
+pub fn hear_location(body: &mut Body, layout: &Layout, msg: &Message) {
+    if let Message::ShareInfo { object, place, .. } = msg {
+        if let (Some(i), Some(p)) = (layout.object_of_node(*object), layout.place_of_node(*place)) {
+            body.belief.tell(i, p);
+            body.refresh_samples();
+        }
+    }
+}
+
+/// The simulated human: plans on its belief, searches when it does not know, asks for help at
+/// step 0 with a subset of its goal, answers location questions and takes in shared locations.
+#[derive(Debug)]
+pub struct SimHuman {
+    /// Belief, position, determinisation.
+    pub body: Body,
+    /// The full goal.
+    pub goal: Goal,
+    /// What it asked the assistant to do (empty when alone).
+    pub delegated: Vec<Predicate>,
+    pending_answers: Vec<NodeId>,
+    config: AgentConfig,
+}
+
+impl SimHuman {
+    /// A human with goal `goal`, seeded.
+    pub fn new(layout: &Layout, graph: &SceneGraph, goal: Goal, config: AgentConfig, seed: u64) -> Self {
+        let body = Body::new(0, layout, graph, config.human_p_known, derive_seed(seed, &[0]));
+        Self { body, goal, delegated: Vec::new(), pending_answers: Vec::new(), config }
+    }
+
+    /// The step-0 request: a random non-empty subset of the goal (the whole goal never).
+    pub fn request_help(&mut self) -> Message {
+        let n = self.goal.len();
+        let mut chosen: Vec<Predicate> = Vec::new();
+        let rng = self.body.rng();
+        for p in &self.goal {
+            if rng.random_bool(0.5) {
+                chosen.push(p.clone());
+            }
+        }
+        if chosen.is_empty() || (chosen.len() == n && n > 1) {
+            let k = self.body.rng().random_range(0..n);
+            chosen = vec![self.goal[k].clone()];
+        }
+        self.delegated.clone_from(&chosen);
+        Message::RequestHelp(chosen)
+    }
+
+    /// Take in a message from the assistant.
+    pub fn hear(&mut self, layout: &Layout, msg: &Message) {
+        match msg {
+            Message::ShareInfo { .. } => hear_location(&mut self.body, layout, msg),
+            Message::AskInfo { object, .. } => self.pending_answers.push(*object),
+            Message::RequestHelp(_) | Message::DontKnow { .. } => {}
+        }
+    }
+
+    /// Answers owed from the last step's questions.
+    pub fn answers(&mut self, layout: &Layout, graph: &SceneGraph) -> Vec<Message> {
+        let owed = std::mem::take(&mut self.pending_answers);
+        owed.into_iter().map(|o| self.body.answer(layout, graph, o, self.config.h_max)).collect()
+    }
+
+    /// Its tasks in priority order: its own part first, then what it delegated.
+    pub fn task_groups(&self) -> Vec<Vec<Predicate>> {
+        if self.delegated.is_empty() {
+            return vec![self.goal.clone()];
+        }
+        let own: Vec<Predicate> = self.goal.iter().filter(|p| !self.delegated.contains(p)).cloned().collect();
+        vec![own, self.delegated.clone()]
+    }
+
+    /// Choose this step's action.
+    pub fn act(&mut self, layout: &Layout, graph: &SceneGraph) -> Option<ScriptLine> {
+        for group in self.task_groups() {
+            let tasks = self.body.tasks(layout, graph, &group);
+            if tasks.iter().all(|t| t.need == 0) {
+                continue;
+            }
+            let p = self.body.plan(layout, graph, &tasks, self.config.max_expansions, self.config.h_max);
+            return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
+        }
+        None
+    }
+}
+
+/// Likelihood of an observed human action under a goal (a Boltzmann-style rule: goal-consistent
+/// actions are likely, others rare).
+pub fn action_likelihood(graph: &SceneGraph, goal: &Goal, action: &ScriptLine) -> f64 {
+    let class = graph.node(action.args[0].id).map(|n| n.class_name.as_str()).unwrap_or("");
+    match action.verb {
+        Verb::Grab => {
+            if goal.iter().any(|p| p.class == class) {
+                1.0
+            } else {
+                0.05
+            }
+        }
+        Verb::PutBack | Verb::PutIn => {
+            let target = action.args[1].id;
+            if goal.iter().any(|p| p.class == class && p.target == target) {
+                1.0
+            } else {
+                0.01
+            }
+        }
+        _ => 1.0,
+    }
+}
+
+/// The assistant's mind shared by every team method: belief, goal inference and its work list.
+#[derive(Debug)]
+pub struct AssistantCore {
+    /// Belief, position, determinisation.
+    pub body: Body,
+    /// Hypotheses about the human's goal (empty until the human asks for help).
+    pub goal_space: GoalSpace,
+    /// Posterior over `goal_space`.
+    pub posterior: Option<GoalPosterior>,
+    /// What the human asked for.
+    pub request: Vec<Predicate>,
+    /// Settings.
+    pub config: AgentConfig,
+}
+
+impl AssistantCore {
+    /// An assistant, seeded.
+    pub fn new(layout: &Layout, graph: &SceneGraph, config: AgentConfig, seed: u64) -> Self {
+        let body = Body::new(1, layout, graph, config.assistant_p_known, derive_seed(seed, &[1]));
+        Self { body, goal_space: GoalSpace { goals: Vec::new() }, posterior: None, request: Vec::new(), config }
+    }
+
+    /// Take in a human message: a request sets up goal inference; shared locations enter the belief.
+    pub fn hear(&mut self, layout: &Layout, graph: &SceneGraph, msg: &Message) {
+        match msg {
+            Message::RequestHelp(preds) => {
+                self.request.clone_from(preds);
+                self.goal_space = GoalSpace::from_request(graph, preds);
+                self.posterior = Some(GoalPosterior::uniform(self.goal_space.len()));
+            }
+            Message::ShareInfo { .. } => hear_location(&mut self.body, layout, msg),
+            Message::AskInfo { .. } | Message::DontKnow { .. } => {}
+        }
+    }
+
+    /// Update the goal posterior with a human action the assistant saw.
+    pub fn see_human_act(&mut self, graph: &SceneGraph, action: &ScriptLine) {
+        if let Some(post) = &mut self.posterior {
+            let goals = &self.goal_space.goals;
+            post.update(|g| action_likelihood(graph, &goals[g], action));
+        }
+    }
+
+    /// The predicates it believes the human's goal has beyond the request (marginal > 0.5, count
+    /// the posterior mean given the class is wanted, rounded up).
+    pub fn inferred_extra(&self) -> Vec<Predicate> {
+        let Some(post) = &self.posterior else { return Vec::new() };
+        let mut keys: Vec<(super::goal::PlaceRelation, String, NodeId)> = Vec::new();
+        for g in &self.goal_space.goals {
+            for p in g {
+                let k = (p.relation, p.class.clone(), p.target);
+                if !keys.contains(&k) && !self.request.iter().any(|r| r.class == p.class && r.target == p.target) {
+                    keys.push(k);
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for (relation, class, target) in keys {
+            let count_in = |g: usize| {
+                self.goal_space.goals[g].iter().find(|p| p.class == class && p.target == target).map_or(0.0, |p| f64::from(p.count))
+            };
+            let p_in = post.expect(|g| if count_in(g) > 0.0 { 1.0 } else { 0.0 });
+            if p_in > 0.5 {
+                let mean = post.expect(count_in) / p_in;
+                out.push(Predicate { relation, class, target, count: mean.ceil() as u32 });
+            }
+        }
+        out
+    }
+
+    /// Its work list in priority order: the request, then the inferred rest of the goal.
+    pub fn task_groups(&self) -> Vec<Vec<Predicate>> {
+        vec![self.request.clone(), self.inferred_extra()]
+    }
+
+    /// The action toward its work list (None when idle).
+    pub fn act(&mut self, layout: &Layout, graph: &SceneGraph) -> Option<ScriptLine> {
+        if self.request.is_empty() {
+            return None;
+        }
+        for group in self.task_groups() {
+            let tasks = self.body.tasks(layout, graph, &group);
+            if tasks.iter().all(|t| t.need == 0) {
+                continue;
+            }
+            let p = self.body.plan(layout, graph, &tasks, self.config.max_expansions, self.config.h_max);
+            return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
+        }
+        None
+    }
+}

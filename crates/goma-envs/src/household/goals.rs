@@ -1,0 +1,133 @@
+//! The household goal space: the paper's four goal types (Table II) as templates, instantiated
+//! over the apartment's target furniture and object counts, and conditioned on what the human
+//! asked for.
+
+use serde::Serialize;
+
+use super::goal::{Goal, PlaceRelation, Predicate};
+use super::graph::SceneGraph;
+
+/// A goal type: relation, possible target classes and class slots (alternatives per slot).
+#[derive(Debug, Clone, Serialize)]
+pub struct GoalTemplate {
+    /// WAH task name.
+    pub task_name: &'static str,
+    /// ON or INSIDE.
+    pub relation: PlaceRelation,
+    /// Classes of furniture the objects go to.
+    pub targets: &'static [&'static str],
+    /// Object slots; each slot is one of its alternative classes.
+    pub slots: &'static [&'static [&'static str]],
+}
+
+/// The four goal types of the paper.
+pub const TEMPLATES: [GoalTemplate; 4] = [
+    GoalTemplate {
+        task_name: "setup_table",
+        relation: PlaceRelation::On,
+        targets: &["kitchentable", "coffeetable"],
+        slots: &[&["plate"], &["cutleryfork"], &["waterglass", "wineglass"]],
+    },
+    GoalTemplate {
+        task_name: "put_fridge",
+        relation: PlaceRelation::Inside,
+        targets: &["fridge", "cabinet"],
+        slots: &[&["apple"], &["salmon"], &["pudding"], &["cupcake"]],
+    },
+    GoalTemplate {
+        task_name: "prepare_food",
+        relation: PlaceRelation::On,
+        targets: &["kitchentable", "coffeetable"],
+        slots: &[&["apple"], &["salmon"], &["pudding"], &["cupcake"]],
+    },
+    GoalTemplate {
+        task_name: "put_dishwasher",
+        relation: PlaceRelation::Inside,
+        targets: &["dishwasher"],
+        slots: &[&["plate"], &["cutleryfork"], &["waterglass", "wineglass"]],
+    },
+];
+
+/// Every object class any goal type mentions.
+pub fn goal_classes() -> Vec<String> {
+    let mut v: Vec<String> = TEMPLATES.iter().flat_map(|t| t.slots.iter().flat_map(|s| s.iter().map(|c| (*c).to_string()))).collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
+/// Largest count a hypothesis gives one class.
+pub const MAX_COUNT: u32 = 6;
+
+/// A finite goal space: the hypotheses the assistant weighs.
+#[derive(Debug, Clone, Serialize)]
+pub struct GoalSpace {
+    /// The hypotheses.
+    pub goals: Vec<Goal>,
+}
+
+impl GoalSpace {
+    /// The goals consistent with a help request: every goal type whose template contains the
+    /// requested predicates (same relation, a target of its classes, requested counts exactly),
+    /// with every other slot given any count from 0 to what the apartment can supply.
+    pub fn from_request(graph: &SceneGraph, request: &[Predicate]) -> Self {
+        let mut goals = Vec::new();
+        let Some(first) = request.first() else { return Self { goals } };
+        let target = first.target;
+        let target_class = graph.node(target).map(|n| n.class_name.clone()).unwrap_or_default();
+        let available = |class: &str| graph.nodes().iter().filter(|n| n.is_grabbable() && n.class_name == class).count() as u32;
+        // Templates for this kind of target; any template with the relation when none names it.
+        let strict = TEMPLATES.iter().any(|t| t.relation == first.relation && t.targets.contains(&target_class.as_str()));
+        for tpl in &TEMPLATES {
+            if tpl.relation != first.relation || (strict && !tpl.targets.contains(&target_class.as_str())) {
+                continue;
+            }
+            if request.iter().any(|p| p.target != target || p.relation != tpl.relation || !tpl.slots.iter().any(|s| s.contains(&p.class.as_str()))) {
+                continue;
+            }
+            // Expand slot by slot: each slot picks a class alternative and a count.
+            let mut partial: Vec<Goal> = vec![Vec::new()];
+            for slot in tpl.slots {
+                let requested: Vec<&Predicate> = request.iter().filter(|p| slot.contains(&p.class.as_str())).collect();
+                let mut next = Vec::new();
+                for g in &partial {
+                    if let Some(p) = requested.first() {
+                        let mut g2 = g.clone();
+                        g2.push((*p).clone());
+                        next.push(g2);
+                        continue;
+                    }
+                    next.push(g.clone()); // slot unused
+                    for class in *slot {
+                        for count in 1..=available(class).min(MAX_COUNT) {
+                            let mut g2 = g.clone();
+                            g2.push(Predicate { relation: tpl.relation, class: (*class).to_string(), target, count });
+                            next.push(g2);
+                        }
+                    }
+                }
+                partial = next;
+            }
+            for mut g in partial {
+                g.sort();
+                if !goals.contains(&g) {
+                    goals.push(g);
+                }
+            }
+        }
+        if goals.is_empty() {
+            goals.push(request.to_vec());
+        }
+        Self { goals }
+    }
+
+    /// Number of hypotheses.
+    pub fn len(&self) -> usize {
+        self.goals.len()
+    }
+
+    /// True when there are no hypotheses.
+    pub fn is_empty(&self) -> bool {
+        self.goals.is_empty()
+    }
+}

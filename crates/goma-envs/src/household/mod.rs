@@ -1,0 +1,24 @@
+//! The VirtualHome-style household: real WAH scene graphs, the reference executor, partial
+//! observation, the simulated human, the assistant's shared machinery and the episode runner.
+
+pub mod agents;
+pub mod belief;
+pub mod builtin;
+pub mod episode;
+pub mod executor;
+pub mod goal;
+pub mod goals;
+pub mod graph;
+pub mod message;
+pub mod planner;
+pub mod runner;
+pub mod script;
+pub mod world;
+
+pub use builtin::builtin_episodes;
+pub use episode::{load_episode, load_episodes, Episode};
+pub use executor::{execute, ScriptLine, Verb};
+pub use goal::{Goal, Predicate};
+pub use graph::{NodeId, Relation, SceneGraph};
+pub use message::Message;
+pub use runner::{run_episode, HouseholdMethod};

@@ -1,0 +1,297 @@
+//! The household action planner: A* over macro actions on a *determinised* belief (one sampled
+//! location per object), shared by the simulated human and by every assistant.
+//!
+//! The plan state is the agent's position (the node it walked to), what it holds, which candidate
+//! objects it has delivered and which containers it has opened. Every macro action costs one step.
+
+use goma_core::{astar_limited, SearchLimit};
+
+use super::executor::{ScriptLine, Verb};
+use super::goal::Predicate;
+use super::graph::{NodeId, SceneGraph};
+use super::world::{Layout, PlaceKind};
+
+/// A unit of work: a predicate and how many more objects it needs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Task {
+    /// The predicate.
+    pub predicate: Predicate,
+    /// Objects still to deliver.
+    pub need: u32,
+}
+
+/// The first action of a plan and the plan's cost (steps to finish the tasks).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// What to do now; `None` when there is nothing to do (or nothing reachable).
+    pub first: Option<ScriptLine>,
+    /// Steps the plan takes.
+    pub cost: f64,
+    /// Whether the search finished (false: `first` comes from the best partial plan).
+    pub complete: bool,
+}
+
+/// What the planner needs to know about the agent and its beliefs.
+#[derive(Debug, Clone)]
+pub struct PlanInput<'a> {
+    /// The apartment (only its static structure and container states are read).
+    pub graph: &'a SceneGraph,
+    /// Places and tracked objects.
+    pub layout: &'a Layout,
+    /// The node the agent last walked to.
+    pub at: Option<NodeId>,
+    /// Objects in the agent's hands.
+    pub hands: Vec<NodeId>,
+    /// Sampled location value per tracked object.
+    pub locations: &'a [usize],
+    /// Which objects' locations the agent actually knows.
+    pub known: &'a [bool],
+    /// Objects the agent must not use (e.g. held by the other agent).
+    pub excluded: &'a [bool],
+    /// The tasks to plan for.
+    pub tasks: &'a [Task],
+    /// Search budget.
+    pub max_expansions: usize,
+}
+
+#[derive(Debug, Clone)]
+struct Cand {
+    obj: NodeId,
+    task: usize,
+    /// Nodes to walk to, in order, before the object can be grabbed.
+    chain: Vec<NodeId>,
+    /// Index into `containers` of a closed container to open first.
+    blocker: Option<usize>,
+    place: Option<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct State {
+    at: NodeId,
+    hands: [u8; 2],
+    delivered: u32,
+    opened: u32,
+}
+
+const MAX_CANDS: usize = 30;
+
+/// Plan toward `tasks` and return the first action.
+pub fn plan(input: &PlanInput<'_>) -> Plan {
+    let layout = input.layout;
+    let mut containers: Vec<NodeId> = Vec::new();
+    let container_of = |id: NodeId, containers: &mut Vec<NodeId>| -> usize {
+        if let Some(i) = containers.iter().position(|&c| c == id) {
+            i
+        } else {
+            containers.push(id);
+            containers.len() - 1
+        }
+    };
+    let is_closed = |id: NodeId| input.graph.node(id).is_some_and(|n| n.can_open() && !n.is("OPEN"));
+
+    let mut cands: Vec<Cand> = Vec::new();
+    for (t, task) in input.tasks.iter().enumerate() {
+        if task.need == 0 {
+            continue;
+        }
+        let target_place = layout.place_of_node(task.predicate.target);
+        let mut mine: Vec<(u32, Cand)> = Vec::new();
+        for (i, &obj) in layout.objects.iter().enumerate() {
+            if layout.object_class[i] != task.predicate.class || input.excluded[i] {
+                continue;
+            }
+            if cands.iter().any(|c| c.obj == obj) {
+                continue;
+            }
+            let v = input.locations[i];
+            if input.hands.contains(&obj) {
+                mine.push((0, Cand { obj, task: t, chain: vec![], blocker: None, place: None }));
+                continue;
+            }
+            if layout.holder_seat(v).is_some() || Some(v) == target_place {
+                continue;
+            }
+            let place = &layout.places[v];
+            let chain = match (place.kind, input.known[i]) {
+                (PlaceKind::Room | PlaceKind::Container, false) => vec![place.id, obj],
+                _ => vec![layout.approach(v, obj)],
+            };
+            let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id)).then(|| container_of(place.id, &mut containers));
+            let est = u32::from(Some(chain[0]) != input.at) + u32::from(blocker.is_some()) + chain.len() as u32;
+            mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v) }));
+        }
+        mine.sort_by_key(|(e, c)| (*e, c.obj));
+        mine.truncate(task.need as usize + 2);
+        cands.extend(mine.into_iter().map(|(_, c)| c));
+    }
+    cands.truncate(MAX_CANDS);
+    let target_blocker: Vec<Option<usize>> = input
+        .tasks
+        .iter()
+        .map(|t| {
+            let id = t.predicate.target;
+            (t.predicate.relation == super::goal::PlaceRelation::Inside && is_closed(id)).then(|| container_of(id, &mut containers))
+        })
+        .collect();
+
+    let mut hands = [0u8; 2];
+    for (k, h) in input.hands.iter().take(2).enumerate() {
+        hands[k] = cands.iter().position(|c| c.obj == *h).map_or(u8::MAX, |i| i as u8 + 1);
+    }
+    hands.sort_unstable();
+    let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened: 0 };
+    // Plan for what the candidates can achieve: a goal that needs objects nobody can see yet
+    // still lets the agent deliver what it can.
+    let capped: Vec<Task> = input
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(t, task)| Task { predicate: task.predicate.clone(), need: task.need.min(cands.iter().filter(|c| c.task == t).count() as u32) })
+        .collect();
+    if capped.iter().all(|t| t.need == 0) {
+        return Plan { first: None, cost: f64::INFINITY, complete: true };
+    }
+    let tasks = &capped[..];
+
+    let delivered_for = |s: &State, t: usize| (0..cands.len()).filter(|&i| s.delivered >> i & 1 == 1 && cands[i].task == t).count() as u32;
+    let held_for = |s: &State, t: usize| s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && cands[h as usize - 1].task == t).count() as u32;
+    let is_goal = |s: &State| tasks.iter().enumerate().all(|(t, task)| delivered_for(s, t) >= task.need);
+
+    let heuristic = |s: &State| -> u32 {
+        let mut h = 0;
+        let mut need_grab = false;
+        let mut targets: Vec<NodeId> = Vec::new();
+        for (t, task) in tasks.iter().enumerate() {
+            let rem = task.need.saturating_sub(delivered_for(s, t));
+            if rem == 0 {
+                continue;
+            }
+            let held = held_for(s, t).min(rem);
+            h += rem + (rem - held);
+            need_grab |= rem > held;
+            if task.predicate.target != s.at && !targets.contains(&task.predicate.target) {
+                targets.push(task.predicate.target);
+            }
+        }
+        let at_source = cands.iter().any(|c| c.chain.last() == Some(&s.at));
+        h + targets.len() as u32 + u32::from(need_grab && !at_source)
+    };
+
+    let successors = |s: &State| -> Vec<(State, u32)> {
+        let mut out = Vec::new();
+        let free = s.hands.iter().filter(|&&h| h == 0).count();
+        let in_hand = |i: usize| s.hands.contains(&(i as u8 + 1));
+        let mut walks: Vec<NodeId> = Vec::new();
+        // Deliver held objects.
+        for &h in &s.hands {
+            if h == 0 || h == u8::MAX {
+                continue;
+            }
+            let i = h as usize - 1;
+            let task = &tasks[cands[i].task];
+            let target = task.predicate.target;
+            if delivered_for(s, cands[i].task) >= task.need {
+                continue;
+            }
+            if s.at == target {
+                match target_blocker[cands[i].task] {
+                    Some(b) if s.opened >> b & 1 == 0 => {
+                        if free > 0 {
+                            out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
+                        }
+                    }
+                    _ => {
+                        let mut hands = s.hands;
+                        let k = hands.iter().position(|&x| x == h).expect("held");
+                        hands[k] = 0;
+                        hands.sort_unstable();
+                        out.push((State { hands, delivered: s.delivered | 1 << i, ..s.clone() }, 1));
+                    }
+                }
+            } else {
+                walks.push(target);
+            }
+        }
+        // Fetch more objects.
+        if free > 0 {
+            for (i, c) in cands.iter().enumerate() {
+                if in_hand(i) || s.delivered >> i & 1 == 1 || c.place.is_none() {
+                    continue;
+                }
+                let t = c.task;
+                if delivered_for(s, t) + held_for(s, t) >= tasks[t].need {
+                    continue;
+                }
+                // Symmetry: same task and place are fetched in index order.
+                let earlier_free = cands[..i].iter().enumerate().any(|(j, d)| {
+                    d.task == t && d.place == c.place && d.chain == c.chain && !in_hand(j) && s.delivered >> j & 1 == 0
+                });
+                if earlier_free {
+                    continue;
+                }
+                let last = *c.chain.last().expect("non-empty chain");
+                if s.at == last {
+                    match c.blocker {
+                        Some(b) if s.opened >> b & 1 == 0 => out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1)),
+                        _ => {
+                            let mut hands = s.hands;
+                            let k = hands.iter().position(|&x| x == 0).expect("free hand");
+                            hands[k] = i as u8 + 1;
+                            hands.sort_unstable();
+                            out.push((State { hands, ..s.clone() }, 1));
+                        }
+                    }
+                } else if c.chain.len() == 2 && s.at == c.chain[0] {
+                    walks.push(c.chain[1]);
+                } else {
+                    walks.push(c.chain[0]);
+                }
+            }
+        }
+        walks.sort_unstable();
+        walks.dedup();
+        for w in walks {
+            out.push((State { at: w, ..s.clone() }, 1));
+        }
+        out
+    };
+
+    let result = astar_limited(&start, successors, heuristic, is_goal, SearchLimit { max_expansions: input.max_expansions });
+    let (path, cost, complete) = match result {
+        Ok(Some((p, c))) => (p, c, true),
+        Ok(None) => return Plan { first: None, cost: f64::INFINITY, complete: true },
+        Err((p, c)) => {
+            let h = heuristic(p.last().expect("non-empty"));
+            (p, c + h, false)
+        }
+    };
+    let first = path.get(1).map(|next| action_between(input.graph, &cands, &containers, tasks, &path[0], next));
+    Plan { first, cost: f64::from(cost), complete }
+}
+
+fn class(graph: &SceneGraph, id: NodeId) -> &str {
+    graph.node(id).map_or("unknown", |n| n.class_name.as_str())
+}
+
+fn action_between(graph: &SceneGraph, cands: &[Cand], containers: &[NodeId], tasks: &[Task], a: &State, b: &State) -> ScriptLine {
+    if a.at != b.at {
+        return ScriptLine::new(Verb::Walk, class(graph, b.at), b.at);
+    }
+    if a.opened != b.opened {
+        let k = (a.opened ^ b.opened).trailing_zeros() as usize;
+        return ScriptLine::new(Verb::Open, class(graph, containers[k]), containers[k]);
+    }
+    if a.delivered != b.delivered {
+        let i = (a.delivered ^ b.delivered).trailing_zeros() as usize;
+        let p = &tasks[cands[i].task].predicate;
+        let verb = match p.relation {
+            super::goal::PlaceRelation::On => Verb::PutBack,
+            super::goal::PlaceRelation::Inside => Verb::PutIn,
+        };
+        let obj = cands[i].obj;
+        return ScriptLine::new2(verb, (class(graph, obj), obj), (class(graph, p.target), p.target));
+    }
+    let new = b.hands.iter().find(|h| **h != 0 && !a.hands.contains(h)).copied().unwrap_or(1);
+    let obj = cands[new as usize - 1].obj;
+    ScriptLine::new(Verb::Grab, class(graph, obj), obj)
+}

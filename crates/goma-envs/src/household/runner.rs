@@ -1,0 +1,196 @@
+//! The household episode loop: both agents observe, speak and act once per step; messages arrive
+//! at the next step; the episode ends when the goal holds or after 100 steps.
+
+use std::fmt;
+use std::str::FromStr;
+
+use goma_core::derive_seed;
+use serde::Serialize;
+
+use super::agents::{AgentConfig, AssistantCore, SimHuman};
+use super::episode::Episode;
+use super::executor::{execute, ScriptLine};
+use super::goal::goal_satisfied;
+use super::goals::goal_classes;
+use super::graph::{ASSISTANT_ID, HUMAN_ID};
+use super::message::Message;
+use super::world::Layout;
+use crate::eval::EpisodeRecord;
+
+/// Step limit of a household episode.
+pub const MAX_STEPS: u32 = 100;
+
+/// Cost of one utterance, in steps.
+pub const UTTERANCE_COST: f64 = 1.0;
+
+/// The methods of the household domain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub enum HouseholdMethod {
+    /// The human alone does the whole goal.
+    Single,
+    /// The assistant joins after the initial request, infers the goal and helps; no messages.
+    NoComm,
+}
+
+impl HouseholdMethod {
+    /// Every method, in report order.
+    pub const ALL: [Self; 2] = [Self::Single, Self::NoComm];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Single => "single",
+            Self::NoComm => "no-comm",
+        }
+    }
+
+    /// Whether an assistant takes part.
+    pub fn is_team(self) -> bool {
+        !matches!(self, Self::Single)
+    }
+}
+
+impl fmt::Display for HouseholdMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for HouseholdMethod {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown household method `{s}` (expected one of: {})", names.join(", "))
+        })
+    }
+}
+
+/// One step of an episode, for inspection.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepLog {
+    /// Step index.
+    pub t: u32,
+    /// The human's action and its error, if any.
+    pub human: Option<(String, Option<String>)>,
+    /// The assistant's action and its error, if any.
+    pub assistant: Option<(String, Option<String>)>,
+    /// Messages sent this step as `(speaker, symbolic)`.
+    pub messages: Vec<(String, String)>,
+}
+
+/// Run one household episode. The episode's seed is derived from `seed`, the episode's name and
+/// `run`, so every method sees the same human for the same scenario and run, wherever the
+/// scenario stands in a list. (`scenario` is kept for callers that number their scenarios.)
+pub fn run_episode(
+    episode: &Episode,
+    scenario: usize,
+    method: HouseholdMethod,
+    run: u32,
+    seed: u64,
+    config: &AgentConfig,
+) -> (EpisodeRecord, Vec<StepLog>) {
+    let _ = scenario;
+    let ep_seed = derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)]);
+    let mut graph = episode.graph.clone();
+    let mut classes = goal_classes();
+    classes.extend(episode.goal.iter().map(|p| p.class.clone()));
+    classes.sort();
+    classes.dedup();
+    let layout = Layout::new(&graph, &classes);
+    let mut human = SimHuman::new(&layout, &graph, episode.goal.clone(), config.clone(), ep_seed);
+    let mut assistant = method.is_team().then(|| AssistantCore::new(&layout, &graph, config.clone(), ep_seed));
+
+    let mut to_human: Vec<Message> = Vec::new();
+    let mut to_assistant: Vec<Message> = Vec::new();
+    let mut utterances = 0u32;
+    let mut log = Vec::new();
+    let mut steps = MAX_STEPS;
+    for t in 0..MAX_STEPS {
+        if goal_satisfied(&episode.goal, &graph) {
+            steps = t;
+            break;
+        }
+        let mut messages = Vec::new();
+        // The human perceives, hears, speaks and picks an action.
+        human.body.perceive(&layout, &graph);
+        for m in std::mem::take(&mut to_human) {
+            human.hear(&layout, &m);
+        }
+        let mut human_says = Vec::new();
+        if t == 0 && assistant.is_some() {
+            human_says.push(human.request_help());
+        }
+        human_says.extend(human.answers(&layout, &graph));
+        let human_action = human.act(&layout, &graph);
+
+        // The assistant does the same.
+        let mut assistant_says: Vec<Message> = Vec::new();
+        let assistant_action = if let Some(a) = assistant.as_mut() {
+            a.body.perceive(&layout, &graph);
+            for m in std::mem::take(&mut to_assistant) {
+                a.hear(&layout, &graph, &m);
+            }
+            a.act(&layout, &graph)
+        } else {
+            None
+        };
+        assistant_says.retain(|_| true);
+
+        // Execute, human first.
+        let human_result = human_action.as_ref().map(|line| run_line(&mut graph, HUMAN_ID, line));
+        if let (Some(line), Some(Ok(()))) = (&human_action, &human_result) {
+            human.body.moved(line);
+            if let Some(a) = assistant.as_mut() {
+                if graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
+                    a.see_human_act(&graph, line);
+                }
+            }
+        }
+        let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
+        if let (Some(line), Some(Ok(())), Some(a)) = (&assistant_action, &assistant_result, assistant.as_mut()) {
+            a.body.moved(line);
+        }
+
+        for m in &human_says {
+            messages.push(("human".to_string(), m.symbolic()));
+        }
+        for m in &assistant_says {
+            messages.push(("assistant".to_string(), m.symbolic()));
+        }
+        utterances += assistant_says.len() as u32;
+        to_assistant = human_says;
+        to_human = assistant_says;
+        log.push(StepLog {
+            t,
+            human: human_action.map(|l| (l.to_string(), human_result.and_then(Result::err))),
+            assistant: assistant_action.map(|l| (l.to_string(), assistant_result.and_then(Result::err))),
+            messages,
+        });
+    }
+    let success = goal_satisfied(&episode.goal, &graph);
+    if success && steps == MAX_STEPS {
+        steps = MAX_STEPS;
+    }
+    let record = EpisodeRecord {
+        domain: "household".into(),
+        scenario: episode.name.clone(),
+        method: method.name().into(),
+        run,
+        seed: ep_seed,
+        steps,
+        utterances,
+        cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances),
+        success,
+    };
+    (record, log)
+}
+
+/// FNV-1a of a name: seeds follow the scenario, not its position in a list.
+pub fn stable_hash(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+fn run_line(graph: &mut super::graph::SceneGraph, who: u32, line: &ScriptLine) -> Result<(), String> {
+    execute(graph, who, line).map_err(|e| e.0)
+}

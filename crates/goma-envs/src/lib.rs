@@ -1,0 +1,13 @@
+//! # goma-envs
+//!
+//! The two domains of the GOMA paper on top of `goma-core`: a VirtualHome-style household that
+//! loads real Watch-And-Help episodes (and ships its own apartments), with simulated humans, the
+//! paper's baselines, the episode runner and the paper's metrics.
+
+pub mod error;
+pub mod eval;
+pub mod household;
+pub mod stats;
+
+pub use error::HouseholdError;
+pub use eval::{EpisodeRecord, MethodSummary};
