@@ -116,6 +116,7 @@ fn main() -> ExitCode {
     }
 }
 
+#[allow(clippy::single_match_else)]
 fn household(cmd: HouseholdCommand) -> Result<()> {
     match cmd {
         HouseholdCommand::Script { episode, script } => {
@@ -137,7 +138,10 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
                 None => {
                     let all = builtin_episodes()?;
                     let n = all.len();
-                    let ep = all.into_iter().nth(scenario).with_context(|| format!("--scenario: {scenario} is out of range (0-{})", n - 1))?;
+                    let ep = all
+                        .into_iter()
+                        .nth(scenario)
+                        .with_context(|| format!("--scenario: {scenario} is out of range (0-{})", n - 1))?;
                     (ep, scenario)
                 }
             };
@@ -154,7 +158,8 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
             for (name, value) in goma_envs::household::builtin::builtin_episode_json()? {
                 let path = out.join(format!("{name}.json"));
-                fs::write(&path, serde_json::to_string(&value)?).with_context(|| format!("{}: cannot write", path.display()))?;
+                fs::write(&path, serde_json::to_string(&value)?)
+                    .with_context(|| format!("{}: cannot write", path.display()))?;
             }
             Ok(())
         }
@@ -163,7 +168,10 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 
 fn eval(args: &EvalArgs) -> Result<()> {
     let domains: Vec<Domain> = args.domain.map_or_else(|| vec![Domain::Household], |d| vec![d]);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.jobs.unwrap_or(0)).build().context("cannot start worker threads")?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start worker threads")?;
     let mut all_records = Vec::new();
     let mut summary = serde_json::Map::new();
     for domain in domains {
@@ -183,7 +191,8 @@ fn eval(args: &EvalArgs) -> Result<()> {
 }
 
 fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>)> {
-    let methods: Vec<HouseholdMethod> = args.methods.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
+    let methods: Vec<HouseholdMethod> =
+        args.methods.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
     if methods.is_empty() {
         bail!("--methods: give at least one method");
     }
@@ -195,10 +204,13 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
     if !all_methods.contains(&HouseholdMethod::Single) {
         all_methods.insert(0, HouseholdMethod::Single); // speedup needs the single-agent baseline
     }
-    let jobs: Vec<(usize, HouseholdMethod, u32)> =
-        (0..episodes.len()).flat_map(|s| all_methods.iter().flat_map(move |&m| (0..args.runs).map(move |r| (s, m, r)))).collect();
+    let jobs: Vec<(usize, HouseholdMethod, u32)> = (0..episodes.len())
+        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..args.runs).map(move |r| (s, m, r))))
+        .collect();
     let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
+    );
     bar.set_prefix("household");
     let config = AgentConfig::default();
     let start = Instant::now();
@@ -220,7 +232,10 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
 
 fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
     println!("{domain}");
-    println!("{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7}", "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter.");
+    println!(
+        "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7}",
+        "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter."
+    );
     for m in order {
         if let Some(s) = table.get(m) {
             println!(
@@ -239,7 +254,11 @@ fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSu
     }
 }
 
-fn write_outputs(dir: &Path, records: &[EpisodeRecord], summary: &serde_json::Map<String, serde_json::Value>) -> Result<()> {
+fn write_outputs(
+    dir: &Path,
+    records: &[EpisodeRecord],
+    summary: &serde_json::Map<String, serde_json::Value>,
+) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let mut lines = String::new();
     for r in records {
@@ -250,6 +269,7 @@ fn write_outputs(dir: &Path, records: &[EpisodeRecord], summary: &serde_json::Ma
     fs::write(&p, lines).with_context(|| format!("{}: cannot write", p.display()))?;
     let p = dir.join("summary.json");
     let doc = serde_json::json!({ "domains": summary });
-    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n").with_context(|| format!("{}: cannot write", p.display()))?;
+    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
+        .with_context(|| format!("{}: cannot write", p.display()))?;
     Ok(())
 }

@@ -179,7 +179,8 @@ mod tests {
             }
             v
         };
-        let (path, cost) = astar(&(0, 0), succ, |&(x, y)| f64::from((4 - x).abs().max((0 - y).abs())), |&p| p == (4, 0)).unwrap();
+        let (path, cost) =
+            astar(&(0, 0), succ, |&(x, y)| f64::from((4 - x).abs().max((0 - y).abs())), |&p| p == (4, 0)).unwrap();
         assert_eq!(path.first(), Some(&(0, 0)));
         assert_eq!(path.last(), Some(&(4, 0)));
         assert!(path.iter().all(|&(x, y)| !wall(x, y)));
@@ -197,7 +198,13 @@ mod tests {
 
     #[test]
     fn limit_returns_best_partial_path() {
-        let r = astar_limited(&0i64, |&n| vec![(n + 1, 1i64)], |&n| 1000 - n, |&n| n == 1000, SearchLimit { max_expansions: 10 });
+        let r = astar_limited(
+            &0i64,
+            |&n| vec![(n + 1, 1i64)],
+            |&n| 1000 - n,
+            |&n| n == 1000,
+            SearchLimit { max_expansions: 10 },
+        );
         let (partial, _) = r.unwrap_err();
         assert_eq!(partial[0], 0);
         assert!(partial.len() > 5);
@@ -205,7 +212,9 @@ mod tests {
 
     #[test]
     fn deterministic_tie_breaking() {
-        let run = || astar(&(0u8, 0u8), |&(x, y)| vec![((x + 1, y), 1u32), ((x, y + 1), 1u32)], |_| 0, |&p| p == (3, 3)).unwrap();
+        let run = || {
+            astar(&(0u8, 0u8), |&(x, y)| vec![((x + 1, y), 1u32), ((x, y + 1), 1u32)], |_| 0, |&p| p == (3, 3)).unwrap()
+        };
         assert_eq!(run(), run());
     }
 }

@@ -33,7 +33,11 @@ impl Categorical {
     /// From non-negative weights, normalised. `None` when they are empty, negative, not finite or sum to 0.
     pub fn from_weights(weights: Vec<f64>) -> Option<Self> {
         let total: f64 = weights.iter().sum();
-        if weights.is_empty() || !total.is_finite() || total <= 0.0 || weights.iter().any(|w| *w < 0.0 || !w.is_finite()) {
+        if weights.is_empty()
+            || !total.is_finite()
+            || total <= 0.0
+            || weights.iter().any(|w| *w < 0.0 || !w.is_finite())
+        {
             return None;
         }
         Some(Self { probs: weights.into_iter().map(|w| w / total).collect() })
@@ -170,6 +174,7 @@ impl Belief {
     }
 
     /// `Merge(b_i, b_j(s_n))`: a copy of `self` whose factor `n` is replaced by `other`'s.
+    #[must_use]
     pub fn merge(&self, n: usize, other: &Belief) -> Belief {
         let mut merged = self.clone();
         merged.factors[n] = other.factors[n].clone();
@@ -195,7 +200,7 @@ mod tests {
     #[test]
     fn entropy_of_uniform_and_delta() {
         assert!((Categorical::uniform(4).entropy() - 4f64.ln()).abs() < 1e-12);
-        assert_eq!(Categorical::delta(4, 2).entropy(), 0.0);
+        assert!(Categorical::delta(4, 2).entropy().abs() < 1e-15);
     }
 
     #[test]

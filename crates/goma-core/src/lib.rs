@@ -34,5 +34,5 @@ pub mod seed;
 
 pub use astar::{astar, astar_limited, Cost, SearchLimit};
 pub use belief::{Belief, Categorical};
-pub use goal::{GoalPosterior, GoalId};
+pub use goal::{GoalId, GoalPosterior};
 pub use seed::{derive_seed, seeded_rng, Rng};

@@ -56,7 +56,9 @@ pub fn speedups(records: &[EpisodeRecord], method: &str) -> Vec<f64> {
     records
         .iter()
         .filter(|r| r.method == method)
-        .filter_map(|r| single.get(&(r.scenario.as_str(), r.run)).map(|&s| f64::from(s) / f64::from(r.steps.max(1)) - 1.0))
+        .filter_map(|r| {
+            single.get(&(r.scenario.as_str(), r.run)).map(|&s| f64::from(s) / f64::from(r.steps.max(1)) - 1.0)
+        })
         .collect()
 }
 

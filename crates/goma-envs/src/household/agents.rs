@@ -75,8 +75,12 @@ impl Body {
 
     /// How many objects this agent believes already satisfy `p` (seen there).
     pub fn believed_satisfied(&self, layout: &Layout, p: &Predicate) -> u32 {
-        let Some(place) = layout.place_of_node(p.target) else { return 0 };
-        (0..layout.objects.len()).filter(|&i| layout.object_class[i] == p.class && self.belief.prob(i, place) > 0.5).count() as u32
+        let Some(place) = layout.place_of_node(p.target) else {
+            return 0;
+        };
+        (0..layout.objects.len())
+            .filter(|&i| layout.object_class[i] == p.class && self.belief.prob(i, place) > 0.5)
+            .count() as u32
     }
 
     /// Tasks for predicates, with the need this agent believes remains. Objects of a predicate's
@@ -87,8 +91,12 @@ impl Body {
         preds
             .iter()
             .map(|p| {
-                let in_hand = held.iter().filter(|&&o| graph.node(o).is_some_and(|n| n.class_name == p.class)).count() as u32;
-                Task { predicate: p.clone(), need: p.count.saturating_sub(self.believed_satisfied(layout, p)).max(in_hand) }
+                let in_hand =
+                    held.iter().filter(|&&o| graph.node(o).is_some_and(|n| n.class_name == p.class)).count() as u32;
+                Task {
+                    predicate: p.clone(),
+                    need: p.count.saturating_sub(self.believed_satisfied(layout, p)).max(in_hand),
+                }
             })
             .collect()
     }
@@ -99,11 +107,14 @@ impl Body {
         let hands = graph.held_by(me);
         let other_seat = 1 - self.seat;
         let known: Vec<bool> = (0..layout.objects.len()).map(|i| self.belief.knows(i, h_max)).collect();
-        let excluded: Vec<bool> = (0..layout.objects.len()).map(|i| layout.holder_seat(self.sample[i]) == Some(other_seat)).collect();
+        let excluded: Vec<bool> =
+            (0..layout.objects.len()).map(|i| layout.holder_seat(self.sample[i]) == Some(other_seat)).collect();
         let mut locations = self.sample.clone();
         // Never plan to fetch from a target an object only sampled there.
         for (i, loc) in locations.iter_mut().enumerate() {
-            let at_target = tasks.iter().any(|t| Some(*loc) == layout.place_of_node(t.predicate.target) && t.predicate.class == layout.object_class[i]);
+            let at_target = tasks.iter().any(|t| {
+                Some(*loc) == layout.place_of_node(t.predicate.target) && t.predicate.class == layout.object_class[i]
+            });
             if at_target && !known[i] {
                 *loc = self.belief.belief.factor(i).argmax();
             }
@@ -113,7 +124,17 @@ impl Body {
                 locations[i] = layout.held_value(self.seat);
             }
         }
-        plan(&PlanInput { graph, layout, at: self.at, hands, locations: &locations, known: &known, excluded: &excluded, tasks, max_expansions })
+        plan(&PlanInput {
+            graph,
+            layout,
+            at: self.at,
+            hands,
+            locations: &locations,
+            known: &known,
+            excluded: &excluded,
+            tasks,
+            max_expansions,
+        })
     }
 
     /// Walk somewhere not yet searched: a random room other than the current one.
@@ -256,7 +277,7 @@ impl SimHuman {
 /// Likelihood of an observed human action under a goal (a Boltzmann-style rule: goal-consistent
 /// actions are likely, others rare).
 pub fn action_likelihood(graph: &SceneGraph, goal: &Goal, action: &ScriptLine) -> f64 {
-    let class = graph.node(action.args[0].id).map(|n| n.class_name.as_str()).unwrap_or("");
+    let class = graph.node(action.args[0].id).map_or("", |n| n.class_name.as_str());
     match action.verb {
         Verb::Grab => {
             if goal.iter().any(|p| p.class == class) {
@@ -323,7 +344,9 @@ impl AssistantCore {
     /// The predicates it believes the human's goal has beyond the request (marginal > 0.5, count
     /// the posterior mean given the class is wanted, rounded up).
     pub fn inferred_extra(&self) -> Vec<Predicate> {
-        let Some(post) = &self.posterior else { return Vec::new() };
+        let Some(post) = &self.posterior else {
+            return Vec::new();
+        };
         let mut keys: Vec<(super::goal::PlaceRelation, String, NodeId)> = Vec::new();
         for g in &self.goal_space.goals {
             for p in g {
@@ -336,7 +359,10 @@ impl AssistantCore {
         let mut out = Vec::new();
         for (relation, class, target) in keys {
             let count_in = |g: usize| {
-                self.goal_space.goals[g].iter().find(|p| p.class == class && p.target == target).map_or(0.0, |p| f64::from(p.count))
+                self.goal_space.goals[g]
+                    .iter()
+                    .find(|p| p.class == class && p.target == target)
+                    .map_or(0.0, |p| f64::from(p.count))
             };
             let p_in = post.expect(|g| if count_in(g) > 0.0 { 1.0 } else { 0.0 });
             if p_in > 0.5 {

@@ -7,8 +7,17 @@ use super::graph::SceneGraph;
 use super::world::{Layout, Observation, Place, PlaceKind};
 
 /// Openable furniture where household items (dishes, food) are usually stored.
-pub const STORAGE_CLASSES: [&str; 9] =
-    ["fridge", "kitchencabinet", "cabinet", "dishwasher", "microwave", "stove", "oven", "kitchencounterdrawer", "kitchencabinets"];
+pub const STORAGE_CLASSES: [&str; 9] = [
+    "fridge",
+    "kitchencabinet",
+    "cabinet",
+    "dishwasher",
+    "microwave",
+    "stove",
+    "oven",
+    "kitchencounterdrawer",
+    "kitchencabinets",
+];
 
 /// Prior weight of a place before anything is seen: every surface and floor alike, kitchen-style
 /// storage far above other closed furniture (closets, washing machines), which keep a small

@@ -37,22 +37,29 @@ struct ScenarioSpec {
 /// The 25 built-in scenarios, in a fixed order.
 pub fn builtin_episodes() -> Result<Vec<Episode>, HouseholdError> {
     let spath = Path::new("<builtin>/scenarios.json");
-    let specs: Vec<ScenarioSpec> =
-        serde_json::from_str(SCENARIOS).map_err(|e| HouseholdError::Field { path: spath.into(), field: "(top level)".into(), msg: e.to_string() })?;
+    let specs: Vec<ScenarioSpec> = serde_json::from_str(SCENARIOS).map_err(|e| HouseholdError::Field {
+        path: spath.into(),
+        field: "(top level)".into(),
+        msg: e.to_string(),
+    })?;
     let mut apartments = Vec::new();
     for (name, text) in APARTMENTS {
         let path = Path::new("<builtin>").join(name);
-        let apt: Apartment =
-            serde_json::from_str(text).map_err(|e| HouseholdError::Field { path: path.clone(), field: "(top level)".into(), msg: e.to_string() })?;
+        let apt: Apartment = serde_json::from_str(text).map_err(|e| HouseholdError::Field {
+            path: path.clone(),
+            field: "(top level)".into(),
+            msg: e.to_string(),
+        })?;
         apartments.push((apt.env_id, apt.init_graph.to_string(), path));
     }
     let mut out = Vec::new();
     for (i, s) in specs.into_iter().enumerate() {
-        let (_, graph_text, path) = apartments.iter().find(|(id, _, _)| *id == s.env_id).ok_or_else(|| HouseholdError::Field {
-            path: spath.into(),
-            field: format!("[{i}].env_id"),
-            msg: format!("no built-in apartment {}", s.env_id),
-        })?;
+        let (_, graph_text, path) =
+            apartments.iter().find(|(id, _, _)| *id == s.env_id).ok_or_else(|| HouseholdError::Field {
+                path: spath.into(),
+                field: format!("[{i}].env_id"),
+                msg: format!("no built-in apartment {}", s.env_id),
+            })?;
         let graph = parse_graph_json(graph_text, path)?;
         let name = format!("builtin{i:02}_{}_apt{}", s.task_name, s.env_id);
         out.push(episode_from_parts(graph, path, name, s.task_id, s.task_name, s.env_id, s.init_rooms, s.task_goal)?);
@@ -66,7 +73,8 @@ pub fn builtin_episode_json() -> Result<Vec<(String, serde_json::Value)>, Househ
     let eps = builtin_episodes()?;
     let mut out = Vec::new();
     for (spec, ep) in specs.into_iter().zip(eps) {
-        let apt_text = APARTMENTS[APARTMENTS.iter().position(|(n, _)| *n == format!("apt_{}.json", ep.env_id)).unwrap_or(0)].1;
+        let apt_text =
+            APARTMENTS[APARTMENTS.iter().position(|(n, _)| *n == format!("apt_{}.json", ep.env_id)).unwrap_or(0)].1;
         let apt: serde_json::Value = serde_json::from_str(apt_text).unwrap_or_default();
         let mut v = spec;
         v["init_graph"] = apt["init_graph"].clone();

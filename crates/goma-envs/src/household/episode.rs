@@ -87,7 +87,7 @@ fn field(path: &Path, field: impl Into<String>, msg: impl Into<String>) -> House
 fn read_text(path: &Path) -> Result<String, HouseholdError> {
     let io = |source| HouseholdError::Io { path: path.to_path_buf(), source };
     let bytes = fs::read(path).map_err(io)?;
-    if path.extension().is_some_and(|e| e == "gz") {
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
         let mut s = String::new();
         flate2::read::GzDecoder::new(&bytes[..]).read_to_string(&mut s).map_err(io)?;
         Ok(s)
@@ -98,7 +98,9 @@ fn read_text(path: &Path) -> Result<String, HouseholdError> {
 
 fn is_episode_file(p: &Path) -> bool {
     let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    name.ends_with(".json") || name.ends_with(".json.gz")
+    let lower = name.to_ascii_lowercase();
+    let stem = lower.strip_suffix(".gz").unwrap_or(&lower);
+    Path::new(stem).extension().is_some_and(|e| e == "json")
 }
 
 /// The episode files under `path`: the file itself, or a folder's `.json`/`.json.gz` files sorted by name.
@@ -108,7 +110,8 @@ pub fn episode_files(path: &Path) -> Result<Vec<PathBuf>, HouseholdError> {
         return Ok(vec![path.to_path_buf()]);
     }
     let entries = fs::read_dir(path).map_err(|source| HouseholdError::Io { path: path.to_path_buf(), source })?;
-    let mut files: Vec<PathBuf> = entries.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.is_file() && is_episode_file(p)).collect();
+    let mut files: Vec<PathBuf> =
+        entries.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.is_file() && is_episode_file(p)).collect();
     files.sort();
     if files.is_empty() {
         return Err(HouseholdError::Empty { path: path.to_path_buf() });
@@ -151,6 +154,7 @@ pub(crate) fn parse_graph_json(text: &str, path: &Path) -> Result<RawGraph, Hous
 }
 
 /// Build an episode from a graph and the episode fields (used by the built-in scenarios).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn episode_from_parts(
     graph: RawGraph,
     path: &Path,
@@ -161,7 +165,11 @@ pub(crate) fn episode_from_parts(
     init_rooms: Vec<String>,
     task_goal: BTreeMap<String, BTreeMap<String, u32>>,
 ) -> Result<Episode, HouseholdError> {
-    build_episode(RawEpisode { task_id: Some(task_id), task_name, env_id, init_rooms, task_goal, init_graph: graph }, path, name)
+    build_episode(
+        RawEpisode { task_id: Some(task_id), task_name, env_id, init_rooms, task_goal, init_graph: graph },
+        path,
+        name,
+    )
 }
 
 fn build_episode(raw: RawEpisode, path: &Path, name: String) -> Result<Episode, HouseholdError> {
@@ -169,7 +177,8 @@ fn build_episode(raw: RawEpisode, path: &Path, name: String) -> Result<Episode, 
         return Err(field(path, "init_rooms", format!("expected 2 room names, found {}", raw.init_rooms.len())));
     }
     let graph = preprocess(raw.init_graph, path, &raw.init_rooms)?;
-    let goal_map = raw.task_goal.get("0").ok_or_else(|| field(path, "task_goal", "missing the human's goal under key \"0\""))?;
+    let goal_map =
+        raw.task_goal.get("0").ok_or_else(|| field(path, "task_goal", "missing the human's goal under key \"0\""))?;
     if goal_map.is_empty() {
         return Err(field(path, "task_goal.0", "the goal has no predicates"));
     }
@@ -226,7 +235,11 @@ fn preprocess(raw: RawGraph, path: &Path, init_rooms: &[String]) -> Result<Scene
             continue;
         }
         if n.id == HUMAN_ID || n.id == ASSISTANT_ID {
-            return Err(field(path, format!("init_graph.nodes[{i}].id"), format!("id {} is reserved for a character", n.id)));
+            return Err(field(
+                path,
+                format!("init_graph.nodes[{i}].id"),
+                format!("id {} is reserved for a character", n.id),
+            ));
         }
         nodes.push(Node {
             id: n.id,
@@ -240,8 +253,13 @@ fn preprocess(raw: RawGraph, path: &Path, init_rooms: &[String]) -> Result<Scene
     }
     let mut edges = Vec::new();
     for (i, e) in raw.edges.iter().enumerate() {
-        let rel = Relation::parse(&e.relation_type)
-            .ok_or_else(|| field(path, format!("init_graph.edges[{i}].relation_type"), format!("unknown relation `{}`", e.relation_type)))?;
+        let rel = Relation::parse(&e.relation_type).ok_or_else(|| {
+            field(
+                path,
+                format!("init_graph.edges[{i}].relation_type"),
+                format!("unknown relation `{}`", e.relation_type),
+            )
+        })?;
         for (end, id) in [("from_id", e.from_id), ("to_id", e.to_id)] {
             if !seen.contains(&id) {
                 return Err(field(path, format!("init_graph.edges[{i}].{end}"), format!("unknown node id {id}")));

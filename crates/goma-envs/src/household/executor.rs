@@ -6,6 +6,7 @@
 //! simulator, like goma, keeps rooms correct).
 
 use std::fmt;
+use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
@@ -103,7 +104,10 @@ impl ScriptLine {
     pub fn new2(verb: Verb, obj: (&str, NodeId), dest: (&str, NodeId)) -> Self {
         Self {
             verb,
-            args: vec![ScriptObject { class: obj.0.to_string(), id: obj.1 }, ScriptObject { class: dest.0.to_string(), id: dest.1 }],
+            args: vec![
+                ScriptObject { class: obj.0.to_string(), id: obj.1 },
+                ScriptObject { class: dest.0.to_string(), id: dest.1 },
+            ],
         }
     }
 
@@ -121,7 +125,8 @@ impl ScriptLine {
             }
             let r = rest.strip_prefix('<').ok_or_else(|| format!("`{s}`: expected `<class> (id)` at `{rest}`"))?;
             let (class, r) = r.split_once('>').ok_or_else(|| format!("`{s}`: missing `>`"))?;
-            let r = r.trim_start().strip_prefix('(').ok_or_else(|| format!("`{s}`: expected `(id)` after <{class}>"))?;
+            let r =
+                r.trim_start().strip_prefix('(').ok_or_else(|| format!("`{s}`: expected `(id)` after <{class}>"))?;
             let (id, r) = r.split_once(')').ok_or_else(|| format!("`{s}`: missing `)`"))?;
             let id = id.trim().parse().map_err(|_| format!("`{s}`: `{}` is not a node id", id.trim()))?;
             args.push(ScriptObject { class: class.trim().to_string(), id });
@@ -161,7 +166,7 @@ pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> 
     let context = {
         let mut c = format!("[{}]", line.verb.name().to_uppercase());
         for a in &line.args {
-            c.push_str(&format!(" {a}"));
+            let _ = write!(c, " {a}");
         }
         // The reference prints the script line index; goma executes each step as a one-line script.
         c.push_str(" [1]");
@@ -175,7 +180,8 @@ pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> 
             _ => return Err(fail(format!("{a} cannot be found"))),
         }
     }
-    let ch = graph.node(character).cloned().ok_or_else(|| fail(format!("<character> ({character}) cannot be found")))?;
+    let ch =
+        graph.node(character).cloned().ok_or_else(|| fail(format!("<character> ({character}) cannot be found")))?;
     let result = match line.verb {
         Verb::Walk => walk(graph, &ch, &nodes[0]),
         Verb::Grab => grab(graph, &ch, &nodes[0]),
@@ -195,7 +201,9 @@ pub fn is_close(graph: &SceneGraph, character: NodeId, node: NodeId) -> bool {
     if graph.has_edge(character, Relation::Close, node) {
         return true;
     }
-    graph.targets(character, Relation::Close).any(|c| graph.has_edge(c, Relation::Close, node) || graph.has_edge(node, Relation::On, c))
+    graph
+        .targets(character, Relation::Close)
+        .any(|c| graph.has_edge(c, Relation::Close, node) || graph.has_edge(node, Relation::On, c))
 }
 
 /// Inside a closed container that is not a room.
@@ -216,10 +224,12 @@ fn free_hand(graph: &SceneGraph, character: NodeId) -> Option<Relation> {
 fn walk(graph: &mut SceneGraph, ch: &Node, node: &Node) -> Result<(), String> {
     let c = ch.id;
     let room = graph.room_of(node.id).ok_or_else(|| format!("{node} is not in any room"))?;
-    let containers: Vec<NodeId> = graph.targets(node.id, Relation::Inside).filter(|&p| !graph.node(p).is_some_and(Node::is_room)).collect();
+    let containers: Vec<NodeId> =
+        graph.targets(node.id, Relation::Inside).filter(|&p| !graph.node(p).is_some_and(Node::is_room)).collect();
     let body_parts: Vec<NodeId> = graph.nodes().iter().filter(|n| n.has("BODY_PART")).map(|n| n.id).collect();
     let held = graph.held_by(c);
-    let inside: Vec<NodeId> = if node.can_open() { graph.sources(node.id, Relation::Inside).collect() } else { Vec::new() };
+    let inside: Vec<NodeId> =
+        if node.can_open() { graph.sources(node.id, Relation::Inside).collect() } else { Vec::new() };
     let supports: Vec<NodeId> = graph.targets(node.id, Relation::On).collect();
 
     graph.remove_out_edges(c, &[Relation::Inside, Relation::Close, Relation::Facing], true);

@@ -48,7 +48,8 @@ pub struct Predicate {
 impl Predicate {
     /// Parse a WAH key such as `on_plate_231` with its count.
     pub fn parse(key: &str, count: u32) -> Result<Self, String> {
-        let (rel, rest) = key.split_once('_').ok_or_else(|| format!("`{key}` is not of the form on|inside_<class>_<id>"))?;
+        let (rel, rest) =
+            key.split_once('_').ok_or_else(|| format!("`{key}` is not of the form on|inside_<class>_<id>"))?;
         let relation = match rel {
             "on" => PlaceRelation::On,
             "inside" => PlaceRelation::Inside,

@@ -50,7 +50,8 @@ pub const TEMPLATES: [GoalTemplate; 4] = [
 
 /// Every object class any goal type mentions.
 pub fn goal_classes() -> Vec<String> {
-    let mut v: Vec<String> = TEMPLATES.iter().flat_map(|t| t.slots.iter().flat_map(|s| s.iter().map(|c| (*c).to_string()))).collect();
+    let mut v: Vec<String> =
+        TEMPLATES.iter().flat_map(|t| t.slots.iter().flat_map(|s| s.iter().map(|c| (*c).to_string()))).collect();
     v.sort();
     v.dedup();
     v
@@ -72,17 +73,25 @@ impl GoalSpace {
     /// with every other slot given any count from 0 to what the apartment can supply.
     pub fn from_request(graph: &SceneGraph, request: &[Predicate]) -> Self {
         let mut goals = Vec::new();
-        let Some(first) = request.first() else { return Self { goals } };
+        let Some(first) = request.first() else {
+            return Self { goals };
+        };
         let target = first.target;
         let target_class = graph.node(target).map(|n| n.class_name.clone()).unwrap_or_default();
-        let available = |class: &str| graph.nodes().iter().filter(|n| n.is_grabbable() && n.class_name == class).count() as u32;
+        let available =
+            |class: &str| graph.nodes().iter().filter(|n| n.is_grabbable() && n.class_name == class).count() as u32;
         // Templates for this kind of target; any template with the relation when none names it.
-        let strict = TEMPLATES.iter().any(|t| t.relation == first.relation && t.targets.contains(&target_class.as_str()));
+        let strict =
+            TEMPLATES.iter().any(|t| t.relation == first.relation && t.targets.contains(&target_class.as_str()));
         for tpl in &TEMPLATES {
             if tpl.relation != first.relation || (strict && !tpl.targets.contains(&target_class.as_str())) {
                 continue;
             }
-            if request.iter().any(|p| p.target != target || p.relation != tpl.relation || !tpl.slots.iter().any(|s| s.contains(&p.class.as_str()))) {
+            if request.iter().any(|p| {
+                p.target != target
+                    || p.relation != tpl.relation
+                    || !tpl.slots.iter().any(|s| s.contains(&p.class.as_str()))
+            }) {
                 continue;
             }
             // Expand slot by slot: each slot picks a class alternative and a count.

@@ -51,7 +51,9 @@ impl Message {
                 format!("request_help {}", parts.join(" "))
             }
             Self::AskInfo { class, object } => format!("ask_info {class}_{object}"),
-            Self::ShareInfo { class, object, relation, place, .. } => format!("share_info {}_{class}_{object}_{place}", relation.word()),
+            Self::ShareInfo { class, object, relation, place, .. } => {
+                format!("share_info {}_{class}_{object}_{place}", relation.word())
+            }
             Self::DontKnow { class, object } => format!("dont_know {class}_{object}"),
         }
     }
@@ -62,7 +64,16 @@ impl Message {
             Self::RequestHelp(preds) => {
                 let parts: Vec<String> = preds
                     .iter()
-                    .map(|p| format!("putting {} {} {} {}({})", p.count, p.class, p.relation.word(), class_of(p.target), p.target))
+                    .map(|p| {
+                        format!(
+                            "putting {} {} {} {}({})",
+                            p.count,
+                            p.class,
+                            p.relation.word(),
+                            class_of(p.target),
+                            p.target
+                        )
+                    })
                     .collect();
                 format!("Help me with {}", parts.join(" and "))
             }

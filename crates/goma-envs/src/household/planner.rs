@@ -116,7 +116,8 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
                 (PlaceKind::Room | PlaceKind::Container, false) => vec![place.id, obj],
                 _ => vec![layout.approach(v, obj)],
             };
-            let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id)).then(|| container_of(place.id, &mut containers));
+            let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id))
+                .then(|| container_of(place.id, &mut containers));
             let est = u32::from(Some(chain[0]) != input.at) + u32::from(blocker.is_some()) + chain.len() as u32;
             mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v) }));
         }
@@ -130,7 +131,8 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
         .iter()
         .map(|t| {
             let id = t.predicate.target;
-            (t.predicate.relation == super::goal::PlaceRelation::Inside && is_closed(id)).then(|| container_of(id, &mut containers))
+            (t.predicate.relation == super::goal::PlaceRelation::Inside && is_closed(id))
+                .then(|| container_of(id, &mut containers))
         })
         .collect();
 
@@ -146,15 +148,22 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
         .tasks
         .iter()
         .enumerate()
-        .map(|(t, task)| Task { predicate: task.predicate.clone(), need: task.need.min(cands.iter().filter(|c| c.task == t).count() as u32) })
+        .map(|(t, task)| Task {
+            predicate: task.predicate.clone(),
+            need: task.need.min(cands.iter().filter(|c| c.task == t).count() as u32),
+        })
         .collect();
     if capped.iter().all(|t| t.need == 0) {
         return Plan { first: None, cost: f64::INFINITY, complete: true };
     }
     let tasks = &capped[..];
 
-    let delivered_for = |s: &State, t: usize| (0..cands.len()).filter(|&i| s.delivered >> i & 1 == 1 && cands[i].task == t).count() as u32;
-    let held_for = |s: &State, t: usize| s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && cands[h as usize - 1].task == t).count() as u32;
+    let delivered_for = |s: &State, t: usize| {
+        (0..cands.len()).filter(|&i| s.delivered >> i & 1 == 1 && cands[i].task == t).count() as u32
+    };
+    let held_for = |s: &State, t: usize| {
+        s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && cands[h as usize - 1].task == t).count() as u32
+    };
     let is_goal = |s: &State| tasks.iter().enumerate().all(|(t, task)| delivered_for(s, t) >= task.need);
 
     let heuristic = |s: &State| -> u32 {
@@ -179,7 +188,7 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
 
     let successors = |s: &State| -> Vec<(State, u32)> {
         let mut out = Vec::new();
-        let free = s.hands.iter().filter(|&&h| h == 0).count();
+        let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
         let in_hand = |i: usize| s.hands.contains(&(i as u8 + 1));
         let mut walks: Vec<NodeId> = Vec::new();
         // Deliver held objects.
@@ -232,7 +241,9 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
                 let last = *c.chain.last().expect("non-empty chain");
                 if s.at == last {
                     match c.blocker {
-                        Some(b) if s.opened >> b & 1 == 0 => out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1)),
+                        Some(b) if s.opened >> b & 1 == 0 => {
+                            out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
+                        }
                         _ => {
                             let mut hands = s.hands;
                             let k = hands.iter().position(|&x| x == 0).expect("free hand");
@@ -256,7 +267,8 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
         out
     };
 
-    let result = astar_limited(&start, successors, heuristic, is_goal, SearchLimit { max_expansions: input.max_expansions });
+    let result =
+        astar_limited(&start, successors, heuristic, is_goal, SearchLimit { max_expansions: input.max_expansions });
     let (path, cost, complete) = match result {
         Ok(Some((p, c))) => (p, c, true),
         Ok(None) => return Plan { first: None, cost: f64::INFINITY, complete: true },
@@ -273,7 +285,14 @@ fn class(graph: &SceneGraph, id: NodeId) -> &str {
     graph.node(id).map_or("unknown", |n| n.class_name.as_str())
 }
 
-fn action_between(graph: &SceneGraph, cands: &[Cand], containers: &[NodeId], tasks: &[Task], a: &State, b: &State) -> ScriptLine {
+fn action_between(
+    graph: &SceneGraph,
+    cands: &[Cand],
+    containers: &[NodeId],
+    tasks: &[Task],
+    a: &State,
+    b: &State,
+) -> ScriptLine {
     if a.at != b.at {
         return ScriptLine::new(Verb::Walk, class(graph, b.at), b.at);
     }
@@ -294,4 +313,95 @@ fn action_between(graph: &SceneGraph, cands: &[Cand], containers: &[NodeId], tas
     let new = b.hands.iter().find(|h| **h != 0 && !a.hands.contains(h)).copied().unwrap_or(1);
     let obj = cands[new as usize - 1].obj;
     ScriptLine::new(Verb::Grab, class(graph, obj), obj)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::household::episode::load_episode;
+    use crate::household::executor::execute;
+    use crate::household::goals::goal_classes;
+    use crate::household::graph::HUMAN_ID;
+
+    fn tiny() -> (SceneGraph, Layout, Vec<Predicate>) {
+        let ep = load_episode(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json"))
+            .unwrap();
+        let layout = Layout::new(&ep.graph, &goal_classes());
+        (ep.graph, layout, ep.goal)
+    }
+
+    #[test]
+    fn optimal_plan_with_full_knowledge_and_execution_reaches_the_goal() {
+        let (mut graph, layout, goal) = tiny();
+        let known = vec![true; layout.objects.len()];
+        let excluded = vec![false; layout.objects.len()];
+        let mut at = None;
+        let mut steps = 0;
+        let mut first_cost = None;
+        while !crate::household::goal::goal_satisfied(&goal, &graph) {
+            let locations: Vec<usize> = layout.objects.iter().map(|&o| layout.locate(&graph, o).unwrap()).collect();
+            let tasks: Vec<Task> =
+                goal.iter().map(|p| Task { predicate: p.clone(), need: p.count - p.satisfied_count(&graph) }).collect();
+            let hands = graph.held_by(HUMAN_ID);
+            let p = plan(&PlanInput {
+                graph: &graph,
+                layout: &layout,
+                at,
+                hands,
+                locations: &locations,
+                known: &known,
+                excluded: &excluded,
+                tasks: &tasks,
+                max_expansions: 100_000,
+            });
+            assert!(p.complete);
+            first_cost.get_or_insert(p.cost);
+            let line = p.first.expect("a plan exists");
+            execute(&mut graph, HUMAN_ID, &line).unwrap_or_else(|e| panic!("{line}: {e}"));
+            if line.verb == Verb::Walk {
+                at = Some(line.args[0].id);
+            }
+            steps += 1;
+            assert!(steps < 30);
+        }
+        // 3 objects: 3 grabs + 3 puts, 3 containers to open, 5 walks (fridge, cabinet, table, cabinet, table).
+        assert_eq!(first_cost, Some(14.0));
+        assert_eq!(steps, 14, "executing the plan step by step keeps its cost");
+    }
+
+    #[test]
+    fn nothing_to_do_gives_no_action() {
+        let (graph, layout, goal) = tiny();
+        let locations: Vec<usize> = layout.objects.iter().map(|&o| layout.locate(&graph, o).unwrap()).collect();
+        let flags = vec![false; layout.objects.len()];
+        let tasks: Vec<Task> = goal.iter().map(|p| Task { predicate: p.clone(), need: 0 }).collect();
+        let p = plan(&PlanInput {
+            graph: &graph,
+            layout: &layout,
+            at: None,
+            hands: vec![],
+            locations: &locations,
+            known: &flags,
+            excluded: &flags,
+            tasks: &tasks,
+            max_expansions: 1000,
+        });
+        assert!(p.first.is_none());
+    }
+
+    #[test]
+    fn closed_containers_hide_their_contents() {
+        let (mut graph, layout, _) = tiny();
+        execute(&mut graph, HUMAN_ID, &ScriptLine::parse("[walk] <fridge> (21)").unwrap()).unwrap();
+        let plate = layout.object_of_node(30).unwrap();
+        let obs = crate::household::world::observe(&layout, &graph, 0);
+        assert!(!obs.seen.iter().any(|(i, _)| *i == plate), "plate inside the closed fridge is hidden");
+        execute(&mut graph, HUMAN_ID, &ScriptLine::parse("[open] <fridge> (21)").unwrap()).unwrap();
+        let obs = crate::household::world::observe(&layout, &graph, 0);
+        let fridge = layout.place_of_node(21).unwrap();
+        assert!(obs.seen.contains(&(plate, fridge)));
+        // The apple on the living-room coffee table is in another room: not seen.
+        let apple = layout.object_of_node(33).unwrap();
+        assert!(!obs.seen.iter().any(|(i, _)| *i == apple));
+    }
 }

@@ -36,7 +36,11 @@ pub fn parse_script(text: &str, path: &Path) -> Result<Vec<ScriptLine>, Househol
         if t.is_empty() || t.starts_with('#') {
             continue;
         }
-        out.push(ScriptLine::parse(t).map_err(|msg| HouseholdError::Script { path: path.to_path_buf(), line: i + 1, msg })?);
+        out.push(ScriptLine::parse(t).map_err(|msg| HouseholdError::Script {
+            path: path.to_path_buf(),
+            line: i + 1,
+            msg,
+        })?);
     }
     Ok(out)
 }
@@ -62,7 +66,9 @@ pub fn run_script(graph: &mut SceneGraph, lines: &[ScriptLine]) -> Vec<ScriptRec
             let obj_out_edges = named.iter().map(|&id| (id.to_string(), out_edges(graph, id))).collect();
             let states = named
                 .iter()
-                .map(|&id| (id.to_string(), graph.node(id).map(|n| n.states.iter().cloned().collect()).unwrap_or_default()))
+                .map(|&id| {
+                    (id.to_string(), graph.node(id).map(|n| n.states.iter().cloned().collect()).unwrap_or_default())
+                })
                 .collect();
             ScriptRecord {
                 action: line.to_string(),

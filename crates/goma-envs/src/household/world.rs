@@ -78,10 +78,15 @@ impl Layout {
             }
         }
         let place_index = places.iter().enumerate().map(|(i, p)| (p.id, i)).collect();
-        let mut objects: Vec<NodeId> =
-            graph.nodes().iter().filter(|n| n.is_grabbable() && classes.contains(&n.class_name)).map(|n| n.id).collect();
+        let mut objects: Vec<NodeId> = graph
+            .nodes()
+            .iter()
+            .filter(|n| n.is_grabbable() && classes.contains(&n.class_name))
+            .map(|n| n.id)
+            .collect();
         objects.sort_unstable();
-        let object_class = objects.iter().map(|&o| graph.node(o).map(|n| n.class_name.clone()).unwrap_or_default()).collect();
+        let object_class =
+            objects.iter().map(|&o| graph.node(o).map(|n| n.class_name.clone()).unwrap_or_default()).collect();
         let object_index = objects.iter().enumerate().map(|(i, &o)| (o, i)).collect();
         Self { places, place_index, objects, object_class, object_index }
     }
@@ -168,7 +173,9 @@ pub fn observe(layout: &Layout, graph: &SceneGraph, seat: usize) -> Observation 
     let room = graph.room_of(me).unwrap_or(0);
     let mut seen = Vec::new();
     for (i, &o) in layout.objects.iter().enumerate() {
-        let Some(v) = layout.locate(graph, o) else { continue };
+        let Some(v) = layout.locate(graph, o) else {
+            continue;
+        };
         let visible = if let Some(s) = layout.holder_seat(v) {
             s == seat || graph.room_of(CHARACTERS[s]) == Some(room)
         } else {
@@ -182,10 +189,13 @@ pub fn observe(layout: &Layout, graph: &SceneGraph, seat: usize) -> Observation 
         .places
         .iter()
         .enumerate()
-        .filter(|(_, p)| p.room == room && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(|n| !n.is("OPEN"))))
+        .filter(|(_, p)| {
+            p.room == room && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(|n| !n.is("OPEN")))
+        })
         .map(|(i, _)| i)
         .collect();
-    let co_located = (0..CHARACTERS.len()).filter(|&s| s != seat && graph.room_of(CHARACTERS[s]) == Some(room)).collect();
+    let co_located =
+        (0..CHARACTERS.len()).filter(|&s| s != seat && graph.room_of(CHARACTERS[s]) == Some(room)).collect();
     Observation { room, seen, open_places, co_located }
 }
 
@@ -201,7 +211,12 @@ fn hidden(graph: &SceneGraph, obj: NodeId) -> bool {
             .find(|p| !graph.node(*p).is_some_and(Node::is_room))
             .or_else(|| graph.targets(current, Relation::On).next());
         match parent {
-            Some(p) if graph.node(p).is_some_and(Node::is_grabbable) || graph.node(p).is_some_and(|n| n.has("CONTAINERS")) => current = p,
+            Some(p)
+                if graph.node(p).is_some_and(Node::is_grabbable)
+                    || graph.node(p).is_some_and(|n| n.has("CONTAINERS")) =>
+            {
+                current = p;
+            }
             _ => return false,
         }
     }

@@ -1,0 +1,105 @@
+//! The `goma` binary as a user runs it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn goma() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_goma"))
+}
+
+fn tiny() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../goma-envs/tests/data/tiny_kitchen.json")
+}
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("goma-cli-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn eval_writes_records_and_summary_identically_for_any_jobs() {
+    let d = temp("jobs");
+    let mut outs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = d.join(jobs);
+        let st = goma()
+            .args(["eval", "household", "--runs", "1", "--seed", "5", "--jobs", jobs, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        let table = String::from_utf8(st.stdout).unwrap();
+        assert!(table.contains("single") && table.contains("no-comm") && table.contains("speedup"), "{table}");
+        outs.push(std::fs::read(out.join("episodes.jsonl")).unwrap());
+    }
+    assert_eq!(outs[0], outs[1], "episodes.jsonl differs between --jobs 1 and --jobs 2");
+    let text = String::from_utf8(outs[0].clone()).unwrap();
+    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 50);
+    for key in ["domain", "scenario", "method", "run", "seed", "steps", "utterances", "cost", "success"] {
+        assert!(lines[0].get(key).is_some(), "record lacks {key}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("1/summary.json")).unwrap()).unwrap();
+    let nc = &summary["domains"]["household"]["methods"]["no-comm"];
+    for key in
+        ["episodes", "success_rate", "steps_mean", "speedup_mean", "speedup_ci95", "cost_mean", "utterances_mean"]
+    {
+        assert!(nc.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(nc["speedup_ci95"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn malformed_episode_is_a_one_line_error_with_exit_code_2() {
+    let d = temp("bad");
+    let bad = d.join("bad_episode.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(tiny()).unwrap()).unwrap();
+    v["init_graph"]["edges"][2]["from_id"] = serde_json::Value::String("twelve".into());
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let st = goma().args(["eval", "household", "--episodes"]).arg(&bad).output().unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8(st.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(lines[0].contains("bad_episode.json") && lines[0].contains("init_graph.edges[2].from_id"), "{err}");
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn unknown_method_is_refused() {
+    let st = goma().args(["eval", "household", "--methods", "telepathy"]).output().unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("telepathy"));
+}
+
+#[test]
+fn script_prints_one_record_per_line() {
+    let d = temp("script");
+    let script = d.join("s.txt");
+    std::fs::write(
+        &script,
+        "[walk] <fridge> (21)\n\n# a comment\n[open] <fridge> (21)\n[grab] <plate> (30)\n[grab] <plate> (31)\n",
+    )
+    .unwrap();
+    let st =
+        goma().args(["household", "script", "--episode"]).arg(tiny()).arg("--script").arg(&script).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let recs: Vec<serde_json::Value> =
+        String::from_utf8(st.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(recs.len(), 4);
+    assert_eq!(recs[2]["success"], true);
+    assert_eq!(recs[2]["char1_out_edges"].as_array().unwrap().iter().filter(|e| e[0] == "HOLDS_RH").count(), 1);
+    assert_eq!(recs[1]["states"]["21"], serde_json::json!(["OPEN"]));
+    assert_eq!(recs[3]["success"], false);
+    assert!(recs[3]["error"].as_str().unwrap().contains("is not close to <plate> (31)"));
+
+    std::fs::write(&script, "[walk] <fridge> (21)\n[teleport] <fridge> (21)\n").unwrap();
+    let st =
+        goma().args(["household", "script", "--episode"]).arg(tiny()).arg("--script").arg(&script).output().unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8(st.stderr).unwrap();
+    assert!(err.contains("line 2") && err.contains("teleport"), "{err}");
+}

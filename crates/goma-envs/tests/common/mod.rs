@@ -1,0 +1,37 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// `../shared/virtualhome` beside the repository (or `$GOMA_SHARED/virtualhome`), if present.
+/// Tests that need it print why they skip: users do not have this folder.
+pub fn virtualhome_dir() -> Option<PathBuf> {
+    let base = std::env::var_os("GOMA_SHARED")
+        .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared"), PathBuf::from);
+    let dir = base.join("virtualhome");
+    if dir.join("episodes").is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: {} not found (set GOMA_SHARED to the folder holding virtualhome/)", dir.display());
+        None
+    }
+}
+
+/// The tiny hand-made episode shipped with the tests.
+pub fn tiny_episode_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json")
+}
+
+/// A fresh empty temporary folder.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "goma-test-{}-{tag}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}

@@ -1,0 +1,62 @@
+//! Household episodes end to end: the simulated human alone and with the no-comm assistant.
+
+mod common;
+
+use goma_envs::eval::{speedups, summarize};
+use goma_envs::household::agents::AgentConfig;
+use goma_envs::household::{builtin_episodes, load_episode, run_episode, HouseholdMethod};
+use goma_envs::stats::ci95;
+
+#[test]
+fn builtin_scenarios_cover_four_goal_types_in_five_apartments() {
+    let eps = builtin_episodes().unwrap();
+    assert_eq!(eps.len(), 25);
+    for t in ["setup_table", "put_fridge", "prepare_food", "put_dishwasher"] {
+        let apts: std::collections::BTreeSet<i64> = eps.iter().filter(|e| e.task_name == t).map(|e| e.env_id).collect();
+        assert_eq!(apts.len(), 5, "{t} is not in all five apartments");
+    }
+}
+
+#[test]
+fn tiny_episode_is_solved_by_both_methods() {
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    for m in HouseholdMethod::ALL {
+        let (rec, log) = run_episode(&ep, 0, m, 0, 7, &AgentConfig::default());
+        assert!(rec.success, "{m}: {log:?}");
+        assert!(rec.steps <= 20, "{m} took {} steps", rec.steps);
+        assert_eq!(log.len() as u32, rec.steps);
+    }
+}
+
+#[test]
+fn same_seed_same_episode() {
+    let eps = builtin_episodes().unwrap();
+    let cfg = AgentConfig::default();
+    let a = run_episode(&eps[4], 4, HouseholdMethod::NoComm, 1, 3, &cfg).0;
+    let b = run_episode(&eps[4], 4, HouseholdMethod::NoComm, 1, 3, &cfg).0;
+    assert_eq!(a, b);
+    let single = run_episode(&eps[4], 4, HouseholdMethod::Single, 1, 3, &cfg).0;
+    assert_eq!(a.seed, single.seed, "methods are paired on the same seed");
+}
+
+#[test]
+fn no_comm_is_faster_than_single_on_builtin_scenarios() {
+    let eps = builtin_episodes().unwrap();
+    let cfg = AgentConfig::default();
+    let mut records = Vec::new();
+    for (i, ep) in eps.iter().enumerate() {
+        for m in HouseholdMethod::ALL {
+            for run in 0..2 {
+                records.push(run_episode(ep, i, m, run, 11, &cfg).0);
+            }
+        }
+    }
+    let names = vec!["single".to_string(), "no-comm".to_string()];
+    let s = summarize(&records, &names);
+    for n in &names {
+        assert!(s[n].success_rate >= 0.95, "{n}: success {}", s[n].success_rate);
+    }
+    let (lo, _) = ci95(&speedups(&records, "no-comm"));
+    assert!(lo > 0.0, "speedup CI lower bound {lo}");
+    assert!(s["no-comm"].steps_mean < s["single"].steps_mean);
+}
