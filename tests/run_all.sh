@@ -3,6 +3,8 @@
 # (once the Python package exists) the Python tests in a fresh virtual environment.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
 
 if cargo fmt --version >/dev/null 2>&1; then
   cargo fmt --all -- --check
@@ -10,13 +12,20 @@ fi
 if cargo clippy --version >/dev/null 2>&1; then
   cargo clippy --workspace --all-targets --quiet -- -D warnings
 fi
-cargo test --workspace --all-targets
-cargo test --workspace --doc
+cargo test --workspace --all-targets 2>&1 | tee -a "$log"
+cargo test --workspace --doc 2>&1 | tee -a "$log"
 
 if [ -f pyproject.toml ]; then
   python3 -m venv .venv
   .venv/bin/python -m pip install --quiet --upgrade pip
   .venv/bin/python -m pip install --quiet maturin pytest
   .venv/bin/python -m pip install --quiet ".[test]"
-  .venv/bin/python -m pytest tests -q
+  .venv/bin/python -m pytest tests -q 2>&1 | tee -a "$log"
 fi
+
+# One closing line over every runner above.
+awk '
+  /^test result:/ { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i } }
+  /^[0-9]+ passed/ || / [0-9]+ passed/ { if ($0 !~ /^test result:/) { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i } } }
+  END { printf "summary: %d passed, %d failed\n", p, f }
+' "$log"
