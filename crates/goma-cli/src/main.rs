@@ -26,6 +26,8 @@ struct Cli {
 enum Command {
     /// Run methods on scenarios and report success, steps, speedup, cost and utterances.
     Eval(EvalArgs),
+    /// Benchmark one GOMA decision on fixed mid-episode states.
+    Bench(BenchArgs),
     /// Household tools: run VirtualHome scripts, export the built-in scenarios.
     Household {
         #[command(subcommand)]
@@ -44,7 +46,7 @@ struct EvalArgs {
     /// Domain to evaluate (all domains when omitted).
     domain: Option<Domain>,
     /// Comma-separated methods.
-    #[arg(long, value_delimiter = ',', default_value = "single,no-comm")]
+    #[arg(long, value_delimiter = ',', default_value = "single,no-comm,goal-agnostic,coela,goma")]
     methods: Vec<String>,
     /// Runs per scenario.
     #[arg(long, default_value_t = 3)]
@@ -61,6 +63,90 @@ struct EvalArgs {
     /// Write episodes.jsonl and summary.json here.
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    goma: GomaArgs,
+}
+
+/// GOMA's settings (defaults in parentheses are the library's).
+#[derive(clap::Args, Clone)]
+struct GomaArgs {
+    /// Particles L of the human's belief (10).
+    #[arg(long)]
+    particles: Option<usize>,
+    /// Boltzmann rationality β of policies (per step of cost).
+    #[arg(long)]
+    beta: Option<f64>,
+    /// ε smoothing of policies before KL.
+    #[arg(long)]
+    epsilon: Option<f64>,
+    /// Entropy threshold H_max of knowledge (nats).
+    #[arg(long)]
+    h_max: Option<f64>,
+    /// Communication cost C subtracted from utterance rewards.
+    #[arg(long)]
+    comm_cost: Option<f64>,
+    /// Probability the human knows an object's location at the start (0.15).
+    #[arg(long)]
+    human_knows: Option<f64>,
+    /// Probability the assistant knows an object's location at the start (0.85).
+    #[arg(long)]
+    assistant_knows: Option<f64>,
+    /// Tell the assistant the human's whole goal (the paper's condition 1) instead of inferring it.
+    #[arg(long)]
+    known_goal: bool,
+}
+
+impl GomaArgs {
+    fn config(&self) -> Result<AgentConfig> {
+        let mut c = AgentConfig::default();
+        if let Some(v) = self.particles {
+            c.goma.particles = v;
+        }
+        if let Some(v) = self.beta {
+            c.goma.beta = v;
+        }
+        if let Some(v) = self.epsilon {
+            c.goma.epsilon = v;
+        }
+        if let Some(v) = self.h_max {
+            c.goma.h_max = v;
+        }
+        if let Some(v) = self.comm_cost {
+            c.goma.comm_cost = v;
+        }
+        c.known_goal = self.known_goal;
+        if let Some(v) = self.human_knows {
+            c.human_p_known = v;
+        }
+        if let Some(v) = self.assistant_knows {
+            c.assistant_p_known = v;
+        }
+        for (name, v) in [("--human-knows", c.human_p_known), ("--assistant-knows", c.assistant_p_known)] {
+            if !(0.0..=1.0).contains(&v) {
+                bail!("{name} must be a probability in [0, 1], got {v}");
+            }
+        }
+        c.goma.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
+        Ok(c)
+    }
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// Domain to benchmark.
+    domain: Domain,
+    /// Comma-separated particle counts.
+    #[arg(long, value_delimiter = ',', default_value = "10,50,200")]
+    particles: Vec<usize>,
+    /// Comma-separated thread counts.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    threads: Vec<usize>,
+    /// Repetitions of each decision.
+    #[arg(long, default_value_t = 5)]
+    reps: usize,
+    /// Print JSON records instead of a table.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Subcommand)]
@@ -92,6 +178,8 @@ enum HouseholdCommand {
         /// Base seed.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        #[command(flatten)]
+        goma: GomaArgs,
     },
     /// Write the built-in scenarios as WAH episode files into a folder.
     Export {
@@ -106,6 +194,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Eval(args) => eval(&args),
         Command::Household { command } => household(command),
+        Command::Bench(args) => bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -131,7 +220,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             }
             Ok(())
         }
-        HouseholdCommand::Run { episode, scenario, method, run, seed } => {
+        HouseholdCommand::Run { episode, scenario, method, run, seed, goma } => {
             let method: HouseholdMethod = method.parse().map_err(anyhow::Error::msg)?;
             let (ep, index) = match episode {
                 Some(p) => (load_episode(&p)?, 0),
@@ -145,7 +234,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
                     (ep, scenario)
                 }
             };
-            let (record, log) = run_episode(&ep, index, method, run, seed, &AgentConfig::default());
+            let (record, log) = run_episode(&ep, index, method, run, seed, &goma.config()?);
             let stdout = std::io::stdout();
             let mut out = stdout.lock();
             for step in &log {
@@ -178,8 +267,10 @@ fn eval(args: &EvalArgs) -> Result<()> {
         match domain {
             Domain::Household => {
                 let (records, table) = pool.install(|| eval_household(args))?;
+                let tests = goma_envs::eval::paired_tests(&records, &args.methods);
                 print_table("household", &table, &args.methods);
-                summary.insert("household".into(), serde_json::json!({ "methods": table }));
+                print_tests(&tests);
+                summary.insert("household".into(), serde_json::json!({ "methods": table, "tests": tests }));
                 all_records.extend(records);
             }
         }
@@ -212,7 +303,7 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
     );
     bar.set_prefix("household");
-    let config = AgentConfig::default();
+    let config = args.goma.config()?;
     let start = Instant::now();
     let mut records: Vec<EpisodeRecord> = jobs
         .par_iter()
@@ -254,6 +345,16 @@ fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSu
     }
 }
 
+fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::PairedTest>) {
+    if tests.is_empty() {
+        return;
+    }
+    println!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
+    for (name, t) in tests {
+        println!("  {name:<24} steps p = {:<10.3e} cost p = {:<10.3e} ({} pairs)", t.steps_p, t.cost_p, t.pairs);
+    }
+}
+
 fn write_outputs(
     dir: &Path,
     records: &[EpisodeRecord],
@@ -271,5 +372,86 @@ fn write_outputs(
     let doc = serde_json::json!({ "domains": summary });
     fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
         .with_context(|| format!("{}: cannot write", p.display()))?;
+    Ok(())
+}
+
+/// Fixed mid-episode GOMA states: steps 2, 5 and 8 of the first eight built-in scenarios.
+fn bench_states() -> Result<Vec<goma_envs::household::assistant::DecisionSnapshot>> {
+    let episodes = builtin_episodes()?;
+    let config = AgentConfig::default();
+    let mut states = Vec::new();
+    for ep in episodes.iter().take(8) {
+        let mut hook = |t: u32, layout: &_, graph: &_, a: &goma_envs::household::assistant::Assistant, human_at| {
+            if [2, 5, 8].contains(&t) {
+                if let Some(s) = a.snapshot(layout, graph, human_at, t) {
+                    states.push(s);
+                }
+            }
+        };
+        goma_envs::household::runner::run_episode_with(ep, HouseholdMethod::Goma, 0, 0, &config, &mut hook);
+    }
+    Ok(states)
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+fn bench(args: &BenchArgs) -> Result<()> {
+    let Domain::Household = args.domain;
+    if args.particles.contains(&0) || args.threads.contains(&0) {
+        bail!("--particles and --threads take positive numbers");
+    }
+    let states = bench_states()?;
+    eprintln!("household bench: {} decision states, {} repetitions each", states.len(), args.reps);
+    let mut records = Vec::new();
+    for &particles in &args.particles {
+        for &threads in &args.threads {
+            let pool =
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start worker threads")?;
+            let mut times = Vec::new();
+            let mut calls = Vec::new();
+            pool.install(|| {
+                for (k, s) in states.iter().enumerate() {
+                    for _ in 0..args.reps {
+                        let start = Instant::now();
+                        let (_, c) = s.decide(particles);
+                        let ms = start.elapsed().as_secs_f64() * 1e3;
+                        if std::env::var_os("GOMA_BENCH_VERBOSE").is_some() {
+                            eprintln!("state {k}: {ms:.2} ms, {c} planner calls");
+                        }
+                        times.push(ms);
+                        calls.push(c as f64);
+                    }
+                }
+            });
+            times.sort_by(f64::total_cmp);
+            let rec = serde_json::json!({
+                "particles": particles,
+                "threads": threads,
+                "p50_ms": percentile(&times, 0.5),
+                "p99_ms": percentile(&times, 0.99),
+                "planner_calls_mean": goma_envs::stats::mean(&calls),
+            });
+            if !args.json {
+                println!(
+                    "particles {:>4}  threads {}  p50 {:>8.2} ms  p99 {:>8.2} ms  planner calls {:>7.1}",
+                    particles,
+                    threads,
+                    rec["p50_ms"].as_f64().unwrap_or(f64::NAN),
+                    rec["p99_ms"].as_f64().unwrap_or(f64::NAN),
+                    rec["planner_calls_mean"].as_f64().unwrap_or(f64::NAN)
+                );
+            }
+            records.push(rec);
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&records)?);
+    }
     Ok(())
 }

@@ -37,7 +37,7 @@ fn eval_writes_records_and_summary_identically_for_any_jobs() {
     assert_eq!(outs[0], outs[1], "episodes.jsonl differs between --jobs 1 and --jobs 2");
     let text = String::from_utf8(outs[0].clone()).unwrap();
     let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(lines.len(), 50);
+    assert_eq!(lines.len(), 125, "25 scenarios x 5 methods x 1 run");
     for key in ["domain", "scenario", "method", "run", "seed", "steps", "utterances", "cost", "success"] {
         assert!(lines[0].get(key).is_some(), "record lacks {key}");
     }

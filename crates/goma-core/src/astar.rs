@@ -7,8 +7,39 @@
 use std::cmp::Ordering;
 use std::collections::hash_map::Entry;
 use std::collections::{BinaryHeap, HashMap};
-use std::hash::Hash;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::ops::Add;
+
+/// A small, fast, deterministic hasher for search nodes (multiply-rotate, as in rustc's Fx).
+#[derive(Default, Clone, Copy)]
+struct NodeHasher(u64);
+
+impl Hasher for NodeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut buf = [0u8; 8];
+            buf[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(buf));
+        }
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(u64::from(i));
+    }
+    fn write_u8(&mut self, i: u8) {
+        self.write_u64(u64::from(i));
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
+}
+
+type NodeMap<N> = HashMap<N, usize, BuildHasherDefault<NodeHasher>>;
 
 /// What a path cost must support: ordering, addition and a zero (`Default`).
 pub trait Cost: PartialOrd + Add<Output = Self> + Copy + Default {}
@@ -92,7 +123,7 @@ where
 {
     // nodes[i] = (node, parent index, best g)
     let mut nodes: Vec<(N, usize, C)> = vec![(start.clone(), usize::MAX, C::default())];
-    let mut index: HashMap<N, usize> = HashMap::new();
+    let mut index: NodeMap<N> = NodeMap::default();
     index.insert(start.clone(), 0);
     let mut open = BinaryHeap::new();
     let h0 = heuristic(start);

@@ -27,12 +27,20 @@
 //! assert!((cost - 8.5).abs() < 1e-9);
 //! ```
 
+#![deny(missing_docs)]
+
 pub mod astar;
 pub mod belief;
 pub mod goal;
+pub mod mind;
+pub mod policy;
 pub mod seed;
+pub mod utterance;
 
 pub use astar::{astar, astar_limited, Cost, SearchLimit};
 pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
+pub use mind::{Agent, BoltzmannActions, Decision, GoalLikelihood, GomaConfig, GomaDomain, Mind, Scored};
+pub use policy::{kl, Policy};
 pub use seed::{derive_seed, seeded_rng, Rng};
+pub use utterance::{Utterance, Vocabulary};

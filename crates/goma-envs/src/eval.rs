@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::stats::{ci95, mean};
+use crate::stats::{ci95, mean, wilcoxon_signed_rank_p};
 
 /// One episode's outcome (one line of `episodes.jsonl`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +80,48 @@ pub fn summarize(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<Stri
                 speedup_ci95: [lo, hi],
                 cost_mean: mean(&col(&|r| r.cost)),
                 utterances_mean: mean(&col(&|r| f64::from(r.utterances))),
+            },
+        );
+    }
+    out
+}
+
+/// Paired comparison of GOMA with another method over matched (scenario, run) pairs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairedTest {
+    /// Two-sided Wilcoxon signed-rank p-value of the steps.
+    pub steps_p: f64,
+    /// Two-sided Wilcoxon signed-rank p-value of the total cost.
+    pub cost_p: f64,
+    /// Number of matched pairs.
+    pub pairs: usize,
+}
+
+/// `goma_vs_<method>` for every other method present, when `goma` is.
+pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<String, PairedTest> {
+    let mut out = BTreeMap::new();
+    if !methods.iter().any(|m| m == "goma") {
+        return out;
+    }
+    let by = |m: &str| -> BTreeMap<(&str, u32), &EpisodeRecord> {
+        records.iter().filter(|r| r.method == m).map(|r| ((r.scenario.as_str(), r.run), r)).collect()
+    };
+    let goma = by("goma");
+    for m in methods.iter().filter(|m| *m != "goma") {
+        let other = by(m);
+        let pairs: Vec<(&EpisodeRecord, &EpisodeRecord)> =
+            goma.iter().filter_map(|(k, g)| other.get(k).map(|o| (*g, *o))).collect();
+        let col = |f: &dyn Fn(&EpisodeRecord) -> f64, first: bool| -> Vec<f64> {
+            pairs.iter().map(|(g, o)| if first { f(g) } else { f(o) }).collect()
+        };
+        let steps = |r: &EpisodeRecord| f64::from(r.steps);
+        let cost = |r: &EpisodeRecord| r.cost;
+        out.insert(
+            format!("goma_vs_{m}"),
+            PairedTest {
+                steps_p: wilcoxon_signed_rank_p(&col(&steps, true), &col(&steps, false)),
+                cost_p: wilcoxon_signed_rank_p(&col(&cost, true), &col(&cost, false)),
+                pairs: pairs.len(),
             },
         );
     }

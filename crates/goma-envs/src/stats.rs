@@ -135,6 +135,57 @@ pub fn paired_t_p(a: &[f64], b: &[f64]) -> f64 {
     2.0 * (1.0 - t_cdf(t.abs(), (d.len() - 1) as f64))
 }
 
+/// Standard normal CDF (Abramowitz–Stegun 7.1.26 via erf, |error| < 1.5e-7).
+pub fn normal_cdf(z: f64) -> f64 {
+    let x = z.abs() / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.327_591_1 * x);
+    let poly =
+        t * (0.254_829_592 + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let erf = 1.0 - poly * (-x * x).exp();
+    if z >= 0.0 {
+        0.5 * (1.0 + erf)
+    } else {
+        0.5 * (1.0 - erf)
+    }
+}
+
+/// Two-sided Wilcoxon signed-rank test of paired samples (`a[i]` vs `b[i]`): zero differences
+/// dropped, average ranks for ties, normal approximation with tie and continuity corrections.
+/// Returns 1.0 when no pair differs.
+pub fn wilcoxon_signed_rank_p(a: &[f64], b: &[f64]) -> f64 {
+    let mut d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).filter(|v| v.abs() > 1e-12).collect();
+    let n = d.len();
+    if n == 0 {
+        return 1.0;
+    }
+    d.sort_by(|x, y| x.abs().total_cmp(&y.abs()));
+    let mut ranks = vec![0.0; n];
+    let mut tie_term = 0.0;
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && (d[j + 1].abs() - d[i].abs()).abs() < 1e-12 {
+            j += 1;
+        }
+        let avg = (i + j) as f64 / 2.0 + 1.0;
+        for r in &mut ranks[i..=j] {
+            *r = avg;
+        }
+        let t = (j - i + 1) as f64;
+        tie_term += t * t * t - t;
+        i = j + 1;
+    }
+    let w_plus: f64 = d.iter().zip(&ranks).filter(|(v, _)| **v > 0.0).map(|(_, r)| r).sum();
+    let nf = n as f64;
+    let mean = nf * (nf + 1.0) / 4.0;
+    let var = nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - tie_term / 48.0;
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let z = ((w_plus - mean).abs() - 0.5).max(0.0) / var.sqrt();
+    (2.0 * (1.0 - normal_cdf(z))).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,6 +205,21 @@ mod tests {
         let ys: Vec<f64> = (0..1000).map(|i| f64::from(i % 10)).collect();
         let (lo2, hi2) = ci95(&ys);
         assert!(hi2 - lo2 < hi - lo);
+    }
+
+    #[test]
+    fn wilcoxon_matches_a_known_value_and_detects_shifts() {
+        // Differences 1..=10 all positive: W+ = 55, n = 10, z = (55 - 27.5 - 0.5)/sqrt(96.25).
+        let a: Vec<f64> = (1..=10).map(f64::from).collect();
+        let b = vec![0.0; 10];
+        let z: f64 = 27.0 / 96.25f64.sqrt();
+        let want = 2.0 * (1.0 - normal_cdf(z));
+        assert!((wilcoxon_signed_rank_p(&a, &b) - want).abs() < 1e-12);
+        assert!(want < 0.01);
+        assert!((wilcoxon_signed_rank_p(&a, &a) - 1.0).abs() < f64::EPSILON);
+        let c: Vec<f64> = a.iter().enumerate().map(|(i, x)| if i % 2 == 0 { x + 1.0 } else { x - 1.0 }).collect();
+        assert!(wilcoxon_signed_rank_p(&a, &c) > 0.5);
+        assert!((normal_cdf(1.959_964) - 0.975).abs() < 1e-6);
     }
 
     #[test]

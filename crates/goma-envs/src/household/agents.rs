@@ -1,13 +1,12 @@
 //! The household agents: the simulated human and the assistant's shared machinery (belief,
 //! determinisation, planning toward tasks, goal inference from observed actions).
 
-use goma_core::{derive_seed, seeded_rng, GoalPosterior, Rng};
+use goma_core::{derive_seed, seeded_rng, Rng};
 use rand::RngExt;
 
 use super::belief::LocationBelief;
 use super::executor::{ScriptLine, Verb};
 use super::goal::{Goal, Predicate};
-use super::goals::GoalSpace;
 use super::graph::{NodeId, SceneGraph};
 use super::message::Message;
 use super::planner::{plan, Plan, PlanInput, Task};
@@ -22,13 +21,28 @@ pub struct AgentConfig {
     pub assistant_p_known: f64,
     /// Entropy below which a location counts as known (nats).
     pub h_max: f64,
-    /// A* expansion budget per plan.
+    /// A* expansion budget of the plan an agent acts on.
     pub max_expansions: usize,
+    /// A* expansion budget of each cost-to-go behind a policy (GOMA's planner calls, goal inference).
+    pub value_expansions: usize,
+    /// Condition 1 of the paper: the assistant is told the human's whole goal with the request
+    /// (default false: it infers the goal, condition 2).
+    pub known_goal: bool,
+    /// GOMA's settings (particles, β, ε, H_max, C); `h_max` above is the household's own.
+    pub goma: goma_core::GomaConfig,
 }
 
 impl Default for AgentConfig {
     fn default() -> Self {
-        Self { human_p_known: 0.15, assistant_p_known: 0.85, h_max: 0.1, max_expansions: 4000 }
+        Self {
+            human_p_known: 0.15,
+            assistant_p_known: 0.85,
+            h_max: 0.1,
+            max_expansions: 4000,
+            value_expansions: 150,
+            known_goal: false,
+            goma: goma_core::GomaConfig::default(),
+        }
     }
 }
 
@@ -103,12 +117,27 @@ impl Body {
 
     /// Plan toward `tasks` on the committed determinisation.
     pub fn plan(&self, layout: &Layout, graph: &SceneGraph, tasks: &[Task], max_expansions: usize, h_max: f64) -> Plan {
+        self.plan_leaving(layout, graph, tasks, max_expansions, h_max, &[])
+    }
+
+    /// [`Body::plan`] leaving alone the objects flagged in `leave` (e.g. those the other agent
+    /// was told about and will fetch).
+    pub fn plan_leaving(
+        &self,
+        layout: &Layout,
+        graph: &SceneGraph,
+        tasks: &[Task],
+        max_expansions: usize,
+        h_max: f64,
+        leave: &[bool],
+    ) -> Plan {
         let me = CHARACTERS[self.seat];
         let hands = graph.held_by(me);
         let other_seat = 1 - self.seat;
         let known: Vec<bool> = (0..layout.objects.len()).map(|i| self.belief.knows(i, h_max)).collect();
-        let excluded: Vec<bool> =
-            (0..layout.objects.len()).map(|i| layout.holder_seat(self.sample[i]) == Some(other_seat)).collect();
+        let excluded: Vec<bool> = (0..layout.objects.len())
+            .map(|i| layout.holder_seat(self.sample[i]) == Some(other_seat) || leave.get(i).copied().unwrap_or(false))
+            .collect();
         let mut locations = self.sample.clone();
         // Never plan to fetch from a target an object only sampled there.
         for (i, loc) in locations.iter_mut().enumerate() {
@@ -295,102 +324,5 @@ pub fn action_likelihood(graph: &SceneGraph, goal: &Goal, action: &ScriptLine) -
             }
         }
         _ => 1.0,
-    }
-}
-
-/// The assistant's mind shared by every team method: belief, goal inference and its work list.
-#[derive(Debug)]
-pub struct AssistantCore {
-    /// Belief, position, determinisation.
-    pub body: Body,
-    /// Hypotheses about the human's goal (empty until the human asks for help).
-    pub goal_space: GoalSpace,
-    /// Posterior over `goal_space`.
-    pub posterior: Option<GoalPosterior>,
-    /// What the human asked for.
-    pub request: Vec<Predicate>,
-    /// Settings.
-    pub config: AgentConfig,
-}
-
-impl AssistantCore {
-    /// An assistant, seeded.
-    pub fn new(layout: &Layout, graph: &SceneGraph, config: AgentConfig, seed: u64) -> Self {
-        let body = Body::new(1, layout, graph, config.assistant_p_known, derive_seed(seed, &[1]));
-        Self { body, goal_space: GoalSpace { goals: Vec::new() }, posterior: None, request: Vec::new(), config }
-    }
-
-    /// Take in a human message: a request sets up goal inference; shared locations enter the belief.
-    pub fn hear(&mut self, layout: &Layout, graph: &SceneGraph, msg: &Message) {
-        match msg {
-            Message::RequestHelp(preds) => {
-                self.request.clone_from(preds);
-                self.goal_space = GoalSpace::from_request(graph, preds);
-                self.posterior = Some(GoalPosterior::uniform(self.goal_space.len()));
-            }
-            Message::ShareInfo { .. } => hear_location(&mut self.body, layout, msg),
-            Message::AskInfo { .. } | Message::DontKnow { .. } => {}
-        }
-    }
-
-    /// Update the goal posterior with a human action the assistant saw.
-    pub fn see_human_act(&mut self, graph: &SceneGraph, action: &ScriptLine) {
-        if let Some(post) = &mut self.posterior {
-            let goals = &self.goal_space.goals;
-            post.update(|g| action_likelihood(graph, &goals[g], action));
-        }
-    }
-
-    /// The predicates it believes the human's goal has beyond the request (marginal > 0.5, count
-    /// the posterior mean given the class is wanted, rounded up).
-    pub fn inferred_extra(&self) -> Vec<Predicate> {
-        let Some(post) = &self.posterior else {
-            return Vec::new();
-        };
-        let mut keys: Vec<(super::goal::PlaceRelation, String, NodeId)> = Vec::new();
-        for g in &self.goal_space.goals {
-            for p in g {
-                let k = (p.relation, p.class.clone(), p.target);
-                if !keys.contains(&k) && !self.request.iter().any(|r| r.class == p.class && r.target == p.target) {
-                    keys.push(k);
-                }
-            }
-        }
-        let mut out = Vec::new();
-        for (relation, class, target) in keys {
-            let count_in = |g: usize| {
-                self.goal_space.goals[g]
-                    .iter()
-                    .find(|p| p.class == class && p.target == target)
-                    .map_or(0.0, |p| f64::from(p.count))
-            };
-            let p_in = post.expect(|g| if count_in(g) > 0.0 { 1.0 } else { 0.0 });
-            if p_in > 0.5 {
-                let mean = post.expect(count_in) / p_in;
-                out.push(Predicate { relation, class, target, count: mean.ceil() as u32 });
-            }
-        }
-        out
-    }
-
-    /// Its work list in priority order: the request, then the inferred rest of the goal.
-    pub fn task_groups(&self) -> Vec<Vec<Predicate>> {
-        vec![self.request.clone(), self.inferred_extra()]
-    }
-
-    /// The action toward its work list (None when idle).
-    pub fn act(&mut self, layout: &Layout, graph: &SceneGraph) -> Option<ScriptLine> {
-        if self.request.is_empty() {
-            return None;
-        }
-        for group in self.task_groups() {
-            let tasks = self.body.tasks(layout, graph, &group);
-            if tasks.iter().all(|t| t.need == 0) {
-                continue;
-            }
-            let p = self.body.plan(layout, graph, &tasks, self.config.max_expansions, self.config.h_max);
-            return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
-        }
-        None
     }
 }

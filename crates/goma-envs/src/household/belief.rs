@@ -62,31 +62,12 @@ impl LocationBelief {
 
     /// Take in an observation made from `seat`.
     pub fn observe(&mut self, layout: &Layout, obs: &Observation, seat: usize) {
-        let mut seen = vec![false; layout.objects.len()];
-        for &(i, v) in &obs.seen {
-            self.belief.factor_mut(i).observe(v);
-            seen[i] = true;
-        }
-        for (i, was_seen) in seen.iter().enumerate() {
-            if *was_seen {
-                continue;
-            }
-            let f = self.belief.factor(i).clone();
-            let mut ruled: Vec<usize> = obs.open_places.clone();
-            ruled.push(layout.held_value(seat));
-            ruled.extend(obs.co_located.iter().map(|&s| layout.held_value(s)));
-            let ok = self.belief.factor_mut(i).condition(|v| if ruled.contains(&v) { 0.0 } else { 1.0 });
-            if !ok {
-                // The object moved where we did not look: fall back to the prior outside what we see.
-                let prior = self.prior.clone();
-                let mut reset = prior.clone();
-                if !reset.condition(|v| if ruled.contains(&v) { 0.0 } else { 1.0 }) {
-                    reset = prior;
-                }
-                let _ = f;
-                self.belief.set_factor(i, reset);
-            }
-        }
+        observe_into(&mut self.belief, &self.prior, layout, obs, seat);
+    }
+
+    /// The prior every unobserved object starts from.
+    pub fn prior(&self) -> &Categorical {
+        &self.prior
     }
 
     /// Take in a location stated in a message (a share, or an answer to a question).
@@ -102,5 +83,32 @@ impl LocationBelief {
     /// Whether object `i`'s location is known (entropy below `h_max`).
     pub fn knows(&self, i: usize, h_max: f64) -> bool {
         self.belief.entropy(i) < h_max
+    }
+}
+
+/// Fold an observation made from `seat` into a location belief: seen objects become certain;
+/// unseen ones lose the places the agent sees into and the hands it can see. An object that has
+/// moved where the agent did not look falls back to `prior` outside what it sees.
+pub fn observe_into(belief: &mut Belief, prior: &Categorical, layout: &Layout, obs: &Observation, seat: usize) {
+    let mut seen = vec![false; layout.objects.len()];
+    for &(i, v) in &obs.seen {
+        belief.factor_mut(i).observe(v);
+        seen[i] = true;
+    }
+    let mut ruled: Vec<usize> = obs.open_places.clone();
+    ruled.push(layout.held_value(seat));
+    ruled.extend(obs.co_located.iter().map(|&s| layout.held_value(s)));
+    let mask = |v: usize| if ruled.contains(&v) { 0.0 } else { 1.0 };
+    for (i, was_seen) in seen.iter().enumerate() {
+        if *was_seen {
+            continue;
+        }
+        if !belief.factor_mut(i).condition(mask) {
+            let mut reset = prior.clone();
+            if !reset.condition(mask) {
+                reset = prior.clone();
+            }
+            belief.set_factor(i, reset);
+        }
     }
 }

@@ -65,6 +65,9 @@ pub const MAX_COUNT: u32 = 6;
 pub struct GoalSpace {
     /// The hypotheses.
     pub goals: Vec<Goal>,
+    /// Prior weight of each hypothesis: every slot the request leaves open is used with
+    /// probability 1/2, its class alternatives and counts equally likely.
+    pub prior: Vec<f64>,
 }
 
 impl GoalSpace {
@@ -73,9 +76,8 @@ impl GoalSpace {
     /// with every other slot given any count from 0 to what the apartment can supply.
     pub fn from_request(graph: &SceneGraph, request: &[Predicate]) -> Self {
         let mut goals = Vec::new();
-        let Some(first) = request.first() else {
-            return Self { goals };
-        };
+        let mut prior = Vec::new();
+        let Some(first) = request.first() else { return Self { goals, prior } };
         let target = first.target;
         let target_class = graph.node(target).map(|n| n.class_name.clone()).unwrap_or_default();
         let available =
@@ -95,39 +97,49 @@ impl GoalSpace {
                 continue;
             }
             // Expand slot by slot: each slot picks a class alternative and a count.
-            let mut partial: Vec<Goal> = vec![Vec::new()];
+            let mut partial: Vec<(Goal, f64)> = vec![(Vec::new(), 1.0)];
             for slot in tpl.slots {
                 let requested: Vec<&Predicate> = request.iter().filter(|p| slot.contains(&p.class.as_str())).collect();
                 let mut next = Vec::new();
-                for g in &partial {
+                for (g, w) in &partial {
                     if let Some(p) = requested.first() {
                         let mut g2 = g.clone();
                         g2.push((*p).clone());
-                        next.push(g2);
+                        next.push((g2, *w));
                         continue;
                     }
-                    next.push(g.clone()); // slot unused
-                    for class in *slot {
-                        for count in 1..=available(class).min(MAX_COUNT) {
-                            let mut g2 = g.clone();
-                            g2.push(Predicate { relation: tpl.relation, class: (*class).to_string(), target, count });
-                            next.push(g2);
-                        }
+                    next.push((g.clone(), w * 0.5)); // slot unused
+                    let options: Vec<(&str, u32)> =
+                        slot.iter().flat_map(|c| (1..=available(c).min(MAX_COUNT)).map(move |k| (*c, k))).collect();
+                    for (class, count) in &options {
+                        let mut g2 = g.clone();
+                        g2.push(Predicate {
+                            relation: tpl.relation,
+                            class: (*class).to_string(),
+                            target,
+                            count: *count,
+                        });
+                        next.push((g2, w * 0.5 / options.len() as f64));
                     }
                 }
                 partial = next;
             }
-            for mut g in partial {
+            for (mut g, w) in partial {
                 g.sort();
-                if !goals.contains(&g) {
-                    goals.push(g);
+                match goals.iter().position(|x| *x == g) {
+                    Some(i) => prior[i] += w,
+                    None => {
+                        goals.push(g);
+                        prior.push(w);
+                    }
                 }
             }
         }
         if goals.is_empty() {
             goals.push(request.to_vec());
+            prior.push(1.0);
         }
-        Self { goals }
+        Self { goals, prior }
     }
 
     /// Number of hypotheses.

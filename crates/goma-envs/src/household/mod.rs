@@ -2,12 +2,14 @@
 //! observation, the simulated human, the assistant's shared machinery and the episode runner.
 
 pub mod agents;
+pub mod assistant;
 pub mod belief;
 pub mod builtin;
 pub mod episode;
 pub mod executor;
 pub mod goal;
 pub mod goals;
+pub mod goma;
 pub mod graph;
 pub mod message;
 pub mod planner;

@@ -75,8 +75,25 @@ struct State {
 
 const MAX_CANDS: usize = 30;
 
+/// Candidates kept per task beyond its need (the cheapest by a one-step estimate).
+pub const SPARE_CANDIDATES: usize = 1;
+
+/// Actions whose cost-to-go is provably more than this many steps above the best are not
+/// evaluated by [`action_values`] (their Boltzmann weight is below e^(-β·slack)).
+pub const VALUE_SLACK: u32 = 3;
+
 /// Plan toward `tasks` and return the first action.
 pub fn plan(input: &PlanInput<'_>) -> Plan {
+    plan_impl(input, false).0
+}
+
+/// Costs-to-go of every next action the plan model allows: `Q(a) = 1 + cost of the best plan
+/// after a` (one A* per action). Empty when there is nothing to do.
+pub fn action_values(input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
+    plan_impl(input, true).1
+}
+
+fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine, f64)>) {
     let layout = input.layout;
     let mut containers: Vec<NodeId> = Vec::new();
     let container_of = |id: NodeId, containers: &mut Vec<NodeId>| -> usize {
@@ -122,7 +139,7 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
             mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v) }));
         }
         mine.sort_by_key(|(e, c)| (*e, c.obj));
-        mine.truncate(task.need as usize + 2);
+        mine.truncate(task.need as usize + SPARE_CANDIDATES);
         cands.extend(mine.into_iter().map(|(_, c)| c));
     }
     cands.truncate(MAX_CANDS);
@@ -154,36 +171,79 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
         })
         .collect();
     if capped.iter().all(|t| t.need == 0) {
-        return Plan { first: None, cost: f64::INFINITY, complete: true };
+        return (Plan { first: None, cost: f64::INFINITY, complete: true }, Vec::new());
     }
     let tasks = &capped[..];
 
-    let delivered_for = |s: &State, t: usize| {
-        (0..cands.len()).filter(|&i| s.delivered >> i & 1 == 1 && cands[i].task == t).count() as u32
-    };
+    let prev_twin: Vec<Option<usize>> = (0..cands.len())
+        .map(|i| {
+            (0..i).rev().find(|&j| {
+                cands[j].task == cands[i].task && cands[j].place == cands[i].place && cands[j].chain == cands[i].chain
+            })
+        })
+        .collect();
+    let task_mask: Vec<u32> = (0..tasks.len())
+        .map(|t| cands.iter().enumerate().filter(|(_, c)| c.task == t).fold(0u32, |m, (i, _)| m | 1 << i))
+        .collect();
+    let delivered_for = |s: &State, t: usize| (s.delivered & task_mask[t]).count_ones();
     let held_for = |s: &State, t: usize| {
         s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && cands[h as usize - 1].task == t).count() as u32
     };
     let is_goal = |s: &State| tasks.iter().enumerate().all(|(t, task)| delivered_for(s, t) >= task.need);
 
+    // Admissible: every remaining object needs a put and (unless held) a grab; with two hands a
+    // target with r objects to go needs ceil(r/2) visits and u objects to fetch need ceil(u/2)
+    // source visits, less the one the agent is at; a closed container must be opened when the
+    // open sources cannot supply a task, and a closed target before its first put.
+    let source_is_target = cands.iter().any(|c| tasks.iter().any(|t| c.chain.last() == Some(&t.predicate.target)));
     let heuristic = |s: &State| -> u32 {
         let mut h = 0;
-        let mut need_grab = false;
-        let mut targets: Vec<NodeId> = Vec::new();
+        let mut ungrabbed_total = 0;
+        let mut opens = 0;
+        let mut per_target: Vec<(NodeId, u32, Option<usize>)> = Vec::new();
         for (t, task) in tasks.iter().enumerate() {
             let rem = task.need.saturating_sub(delivered_for(s, t));
             if rem == 0 {
                 continue;
             }
             let held = held_for(s, t).min(rem);
-            h += rem + (rem - held);
-            need_grab |= rem > held;
-            if task.predicate.target != s.at && !targets.contains(&task.predicate.target) {
-                targets.push(task.predicate.target);
+            let ungrabbed = rem - held;
+            h += rem + ungrabbed;
+            ungrabbed_total += ungrabbed;
+            if ungrabbed > 0 {
+                let open_supply = (0..cands.len())
+                    .filter(|&i| {
+                        let c = &cands[i];
+                        task_mask[t] >> i & 1 == 1
+                            && c.place.is_some()
+                            && s.delivered >> i & 1 == 0
+                            && !s.hands.contains(&(i as u8 + 1))
+                            && c.blocker.is_none_or(|b| s.opened >> b & 1 == 1)
+                    })
+                    .count() as u32;
+                if open_supply < ungrabbed {
+                    opens = 1;
+                }
+            }
+            match per_target.iter_mut().find(|(id, _, _)| *id == task.predicate.target) {
+                Some(e) => e.1 += rem,
+                None => per_target.push((task.predicate.target, rem, target_blocker[t])),
             }
         }
-        let at_source = cands.iter().any(|c| c.chain.last() == Some(&s.at));
-        h + targets.len() as u32 + u32::from(need_grab && !at_source)
+        let mut target_walks = 0;
+        for &(id, rem, blocker) in &per_target {
+            target_walks += rem.div_ceil(2).saturating_sub(u32::from(s.at == id));
+            if blocker.is_some_and(|b| s.opened >> b & 1 == 0) {
+                h += 1;
+            }
+        }
+        let at_source = ungrabbed_total > 0
+            && cands.iter().enumerate().any(|(i, c)| {
+                c.chain.last() == Some(&s.at) && s.delivered >> i & 1 == 0 && !s.hands.contains(&(i as u8 + 1))
+            });
+        let source_walks = ungrabbed_total.div_ceil(2).saturating_sub(u32::from(at_source));
+        let walks = if source_is_target { target_walks.max(source_walks) } else { target_walks + source_walks };
+        h + walks + opens
     };
 
     let successors = |s: &State| -> Vec<(State, u32)> {
@@ -231,12 +291,11 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
                 if delivered_for(s, t) + held_for(s, t) >= tasks[t].need {
                     continue;
                 }
-                // Symmetry: same task and place are fetched in index order.
-                let earlier_free = cands[..i].iter().enumerate().any(|(j, d)| {
-                    d.task == t && d.place == c.place && d.chain == c.chain && !in_hand(j) && s.delivered >> j & 1 == 0
-                });
-                if earlier_free {
-                    continue;
+                // Symmetry: interchangeable candidates (same task, same place) are fetched in order.
+                if let Some(j) = prev_twin[i] {
+                    if !in_hand(j) && s.delivered >> j & 1 == 0 {
+                        continue;
+                    }
                 }
                 let last = *c.chain.last().expect("non-empty chain");
                 if s.at == last {
@@ -267,18 +326,58 @@ pub fn plan(input: &PlanInput<'_>) -> Plan {
         out
     };
 
-    let result =
-        astar_limited(&start, successors, heuristic, is_goal, SearchLimit { max_expansions: input.max_expansions });
+    let limit = SearchLimit { max_expansions: input.max_expansions };
+    if want_values {
+        // Q(a) = 1 + cost-to-go after a, for every next action of the plan model.
+        let mut values = Vec::new();
+        // Costs-to-go proved by earlier searches are a perfect heuristic for later ones.
+        let mut exact: std::collections::HashMap<State, u32> = std::collections::HashMap::new();
+        if !is_goal(&start) {
+            // The best plan first: actions whose lower bound exceeds its cost by more than
+            // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
+            let best = match astar_limited(&start, &successors, &heuristic, &is_goal, limit) {
+                Ok(Some((path, c))) => {
+                    for (k, node) in path.into_iter().enumerate() {
+                        exact.insert(node, c - k as u32);
+                    }
+                    Some(c)
+                }
+                _ => None,
+            };
+            for (next, step) in successors(&start) {
+                if let Some(b) = best {
+                    if step + heuristic(&next) > b + VALUE_SLACK {
+                        continue;
+                    }
+                }
+                let h = |x: &State| exact.get(x).copied().unwrap_or_else(|| heuristic(x));
+                let rest = match astar_limited(&next, &successors, h, &is_goal, limit) {
+                    Ok(Some((path, c))) => {
+                        for (k, node) in path.into_iter().enumerate() {
+                            exact.entry(node).or_insert(c - k as u32);
+                        }
+                        f64::from(c)
+                    }
+                    Ok(None) => continue,
+                    Err((p, c)) => f64::from(c + heuristic(p.last().expect("non-empty"))),
+                };
+                let line = action_between(input.graph, &cands, &containers, tasks, &start, &next);
+                values.push((line, f64::from(step) + rest));
+            }
+        }
+        return (Plan { first: None, cost: f64::NAN, complete: true }, values);
+    }
+    let result = astar_limited(&start, &successors, &heuristic, &is_goal, limit);
     let (path, cost, complete) = match result {
         Ok(Some((p, c))) => (p, c, true),
-        Ok(None) => return Plan { first: None, cost: f64::INFINITY, complete: true },
+        Ok(None) => return (Plan { first: None, cost: f64::INFINITY, complete: true }, Vec::new()),
         Err((p, c)) => {
             let h = heuristic(p.last().expect("non-empty"));
             (p, c + h, false)
         }
     };
     let first = path.get(1).map(|next| action_between(input.graph, &cands, &containers, tasks, &path[0], next));
-    Plan { first, cost: f64::from(cost), complete }
+    (Plan { first, cost: f64::from(cost), complete }, Vec::new())
 }
 
 fn class(graph: &SceneGraph, id: NodeId) -> &str {

@@ -7,7 +7,8 @@ use std::str::FromStr;
 use goma_core::derive_seed;
 use serde::Serialize;
 
-use super::agents::{AgentConfig, AssistantCore, SimHuman};
+use super::agents::{AgentConfig, SimHuman};
+use super::assistant::{Assistant, Talk};
 use super::episode::Episode;
 use super::executor::{execute, ScriptLine};
 use super::goal::goal_satisfied;
@@ -30,23 +31,43 @@ pub enum HouseholdMethod {
     Single,
     /// The assistant joins after the initial request, infers the goal and helps; no messages.
     NoComm,
+    /// Shares, with probability 0.5 a step, a random known location the human has not seen.
+    GoalAgnostic,
+    /// An LLM-free stand-in for CoELA: reports findings and progress on its own sub-goal.
+    Coela,
+    /// GOMA: KL-scored sharing and requesting.
+    Goma,
 }
 
 impl HouseholdMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 2] = [Self::Single, Self::NoComm];
+    pub const ALL: [Self; 5] = [Self::Single, Self::NoComm, Self::GoalAgnostic, Self::Coela, Self::Goma];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
         match self {
             Self::Single => "single",
             Self::NoComm => "no-comm",
+            Self::GoalAgnostic => "goal-agnostic",
+            Self::Coela => "coela",
+            Self::Goma => "goma",
         }
     }
 
     /// Whether an assistant takes part.
     pub fn is_team(self) -> bool {
         !matches!(self, Self::Single)
+    }
+
+    /// What the assistant says under this method (None for `single`).
+    pub fn talk(self) -> Option<Talk> {
+        match self {
+            Self::Single => None,
+            Self::NoComm => Some(Talk::Silent),
+            Self::GoalAgnostic => Some(Talk::GoalAgnostic),
+            Self::Coela => Some(Talk::Coela),
+            Self::Goma => Some(Talk::Goma),
+        }
     }
 }
 
@@ -77,6 +98,8 @@ pub struct StepLog {
     pub assistant: Option<(String, Option<String>)>,
     /// Messages sent this step as `(speaker, symbolic)`.
     pub messages: Vec<(String, String)>,
+    /// GOMA's best-scored candidate utterances this step (empty for other methods).
+    pub scores: Vec<super::assistant::UtteranceScore>,
 }
 
 /// Run one household episode. The episode's seed is derived from `seed`, the episode's name and
@@ -91,6 +114,22 @@ pub fn run_episode(
     config: &AgentConfig,
 ) -> (EpisodeRecord, Vec<StepLog>) {
     let _ = scenario;
+    run_episode_with(episode, method, run, seed, config, &mut |_, _, _, _, _| {})
+}
+
+/// The assistant's state just before it speaks at a step, for benchmarks and inspection.
+pub type AssistantHook<'h> =
+    dyn FnMut(u32, &Layout, &super::graph::SceneGraph, &Assistant, Option<super::graph::NodeId>) + 'h;
+
+/// [`run_episode`] with a hook called every step, before the assistant speaks.
+pub fn run_episode_with(
+    episode: &Episode,
+    method: HouseholdMethod,
+    run: u32,
+    seed: u64,
+    config: &AgentConfig,
+    hook: &mut AssistantHook<'_>,
+) -> (EpisodeRecord, Vec<StepLog>) {
     let ep_seed = derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)]);
     let mut graph = episode.graph.clone();
     let mut classes = goal_classes();
@@ -99,7 +138,7 @@ pub fn run_episode(
     classes.dedup();
     let layout = Layout::new(&graph, &classes);
     let mut human = SimHuman::new(&layout, &graph, episode.goal.clone(), config.clone(), ep_seed);
-    let mut assistant = method.is_team().then(|| AssistantCore::new(&layout, &graph, config.clone(), ep_seed));
+    let mut assistant = method.talk().map(|talk| Assistant::new(&layout, &graph, config.clone(), talk, ep_seed));
 
     let mut to_human: Vec<Message> = Vec::new();
     let mut to_assistant: Vec<Message> = Vec::new();
@@ -125,17 +164,22 @@ pub fn run_episode(
         let human_action = human.act(&layout, &graph);
 
         // The assistant does the same.
-        let mut assistant_says: Vec<Message> = Vec::new();
-        let assistant_action = if let Some(a) = assistant.as_mut() {
-            a.body.perceive(&layout, &graph);
-            for m in std::mem::take(&mut to_assistant) {
-                a.hear(&layout, &graph, &m);
+        let human_at = human.body.at;
+        let (assistant_action, assistant_says) = match assistant.as_mut() {
+            Some(a) => {
+                for m in std::mem::take(&mut to_assistant) {
+                    a.hear(&layout, &graph, &m, &config.goma);
+                    if config.known_goal && matches!(m, Message::RequestHelp(_)) {
+                        a.know_goal(&episode.goal);
+                    }
+                }
+                a.perceive(&layout, &graph, human_at, t);
+                hook(t, &layout, &graph, a, human_at);
+                let says = a.speak(&layout, &graph, human_at, t);
+                (a.act(&layout, &graph), says)
             }
-            a.act(&layout, &graph)
-        } else {
-            None
+            None => (None, Vec::new()),
         };
-        assistant_says.retain(|_| true);
 
         // Execute, human first.
         let human_result = human_action.as_ref().map(|line| run_line(&mut graph, HUMAN_ID, line));
@@ -143,13 +187,13 @@ pub fn run_episode(
             human.body.moved(line);
             if let Some(a) = assistant.as_mut() {
                 if graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
-                    a.see_human_act(&graph, line);
+                    a.see_human_act(&layout, &graph, human.body.at, line, t);
                 }
             }
         }
         let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
         if let (Some(line), Some(Ok(())), Some(a)) = (&assistant_action, &assistant_result, assistant.as_mut()) {
-            a.body.moved(line);
+            a.acted(&layout, &graph, line);
         }
 
         for m in &human_says {
@@ -166,6 +210,7 @@ pub fn run_episode(
             human: human_action.map(|l| (l.to_string(), human_result.and_then(Result::err))),
             assistant: assistant_action.map(|l| (l.to_string(), assistant_result.and_then(Result::err))),
             messages,
+            scores: assistant.as_ref().map(|a| top_scores(a, t)).unwrap_or_default(),
         });
     }
     let success = goal_satisfied(&episode.goal, &graph);
@@ -184,6 +229,14 @@ pub fn run_episode(
         success,
     };
     (record, log)
+}
+
+fn top_scores(a: &Assistant, t: u32) -> Vec<super::assistant::UtteranceScore> {
+    let _ = t;
+    let mut v = a.last_scores.clone();
+    v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+    v.truncate(4);
+    v
 }
 
 /// FNV-1a of a name: seeds follow the scenario, not its position in a list.

@@ -1,0 +1,390 @@
+//! The robot's level-1 mind and Algorithm 1 of the paper: goal inference, particles of the
+//! human's belief, and the alignment optimizer that scores every utterance by the KL divergence
+//! it would cause between plans (Eq. 2–4), evaluated in parallel over particles × augmented
+//! beliefs.
+
+use std::collections::BTreeMap;
+use std::hash::Hash;
+
+use rand::RngExt;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::belief::Belief;
+use crate::goal::{GoalId, GoalPosterior};
+use crate::policy::{kl, Policy};
+use crate::seed::{derive_seed, seeded_rng, Rng};
+use crate::utterance::Utterance;
+
+/// Whose plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Agent {
+    /// The human H.
+    Human,
+    /// The robot assistant R.
+    Robot,
+}
+
+/// GOMA's settings. Defaults: L = 10 particles, β = 1 per step of cost, ε = 0.05,
+/// `H_max` = 0.1 nats, C = 0.5.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GomaConfig {
+    /// Number of particles L of the human's belief.
+    pub particles: usize,
+    /// Boltzmann rationality β of policies over costs-to-go.
+    pub beta: f64,
+    /// ε of the smoothing that keeps KL finite.
+    pub epsilon: f64,
+    /// Entropy (nats) below which a sub-state is knowledge.
+    pub h_max: f64,
+    /// Communication cost C of one utterance, subtracted from its reward.
+    pub comm_cost: f64,
+}
+
+impl Default for GomaConfig {
+    fn default() -> Self {
+        Self { particles: 10, beta: 1.0, epsilon: 0.05, h_max: 0.1, comm_cost: 0.5 }
+    }
+}
+
+impl GomaConfig {
+    /// Check the settings; the error names the bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.particles == 0 {
+            return Err("particles must be at least 1".into());
+        }
+        for (name, v) in
+            [("beta", self.beta), ("epsilon", self.epsilon), ("h_max", self.h_max), ("comm_cost", self.comm_cost)]
+        {
+            if !v.is_finite() || v < 0.0 {
+                return Err(format!("{name} must be a finite non-negative number, got {v}"));
+            }
+        }
+        if self.epsilon == 0.0 || self.epsilon > 1.0 {
+            return Err(format!("epsilon must be in (0, 1], got {}", self.epsilon));
+        }
+        Ok(())
+    }
+}
+
+/// What GOMA needs from a domain: costs-to-go of next actions from an off-the-shelf planner,
+/// and how the human observes. Implementations must be deterministic functions of their inputs.
+pub trait GomaDomain: Sync {
+    /// A next action of either agent.
+    type Action: Clone + Eq + Hash + Send + Sync + std::fmt::Debug;
+
+    /// Costs-to-go (lower is better; infinite for impossible) of `agent`'s next actions when it
+    /// plans on the determinised state `sample` (one value per sub-state), knowing the sub-states
+    /// its `belief` is certain about, toward goal `goal`. One call is one planner call.
+    fn action_values(&self, agent: Agent, belief: &Belief, sample: &[usize], goal: GoalId) -> Vec<(Self::Action, f64)>;
+
+    /// A key equal for two goals whenever they give `agent` the same action values now
+    /// (lets GOMA plan once per key). Default: the goal itself.
+    fn goal_key(&self, agent: Agent, goal: GoalId) -> u64 {
+        let _ = agent;
+        goal as u64
+    }
+
+    /// Whether sub-state `factor` can change `agent`'s plan toward `goal`. Returning `false`
+    /// must be safe: GOMA then takes the merged plan to equal the plain one. Default: always.
+    fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
+        let _ = (agent, factor, goal);
+        true
+    }
+
+    /// Sample what the human observes when the world is `state`, and fold it into `particle`.
+    fn observe_human(&self, particle: &mut Belief, state: &[usize], rng: &mut Rng);
+}
+
+/// A likelihood of evidence under each goal, e.g. `P(a_H | g)` or `P(u_H | g)`. The built-in
+/// [`BoltzmannActions`] is one; a Python or LLM callback is another.
+pub trait GoalLikelihood<E> {
+    /// Likelihood of `evidence` under `goal` (need not be normalised across goals).
+    fn likelihood(&self, evidence: &E, goal: GoalId) -> f64;
+}
+
+impl<E, F: Fn(&E, GoalId) -> f64> GoalLikelihood<E> for F {
+    fn likelihood(&self, evidence: &E, goal: GoalId) -> f64 {
+        self(evidence, goal)
+    }
+}
+
+/// Boltzmann inverse planning: `P(a_H | g) = E_l[π_H(a_H | b_H^l, g)]`, the human's policy under
+/// each goal, averaged over the particles given. Goals with the same [`GomaDomain::goal_key`]
+/// share one planner call per particle.
+pub struct BoltzmannActions<'a, D: GomaDomain> {
+    /// The domain.
+    pub domain: &'a D,
+    /// Particles and their determinised samples.
+    pub particles: Vec<(&'a Belief, Vec<usize>)>,
+    /// β and ε.
+    pub config: &'a GomaConfig,
+    cache: std::sync::Mutex<BTreeMap<u64, Vec<Policy<D::Action>>>>,
+}
+
+impl<'a, D: GomaDomain> BoltzmannActions<'a, D> {
+    /// Build from particles and their samples.
+    pub fn new(domain: &'a D, particles: Vec<(&'a Belief, Vec<usize>)>, config: &'a GomaConfig) -> Self {
+        Self { domain, particles, config, cache: std::sync::Mutex::new(BTreeMap::new()) }
+    }
+}
+
+impl<D: GomaDomain> GoalLikelihood<D::Action> for BoltzmannActions<'_, D> {
+    fn likelihood(&self, action: &D::Action, goal: GoalId) -> f64 {
+        let key = self.domain.goal_key(Agent::Human, goal);
+        let mut cache = self.cache.lock().expect("likelihood cache");
+        let policies = cache.entry(key).or_insert_with(|| {
+            self.particles
+                .iter()
+                .map(|(b, s)| Policy::boltzmann(&self.domain.action_values(Agent::Human, b, s, goal), self.config.beta))
+                .collect()
+        });
+        let n = policies.len().max(1) as f64;
+        let eps = self.config.epsilon;
+        policies.iter().map(|p| (1.0 - eps) * p.prob(action) + eps / p.entries().len().max(1) as f64).sum::<f64>() / n
+    }
+}
+
+/// The robot's mind `M_R`: goal posterior and particles of the human's level-0 belief. The
+/// robot's own level-0 belief is kept by the caller and passed in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mind {
+    /// `b(g_H)`.
+    pub goals: GoalPosterior,
+    /// `{b_{H,0}^{(l)}}`.
+    pub particles: Vec<Belief>,
+    /// Settings.
+    pub config: GomaConfig,
+}
+
+/// The score of one candidate utterance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scored {
+    /// The utterance.
+    pub utterance: Utterance,
+    /// Its reward `KL − C` (0 for `None`).
+    pub reward: f64,
+}
+
+/// The outcome of one GOMA step.
+#[derive(Debug, Clone)]
+pub struct Decision<A> {
+    /// The chosen utterance (the argmax; `None` when nothing beats 0).
+    pub utterance: Utterance,
+    /// Every candidate with its reward, `None` first.
+    pub scores: Vec<Scored>,
+    /// The robot's particle-averaged policy `Σ_l π_R(·|b_R, g^l) / L`.
+    pub robot_policy: Policy<A>,
+    /// The human policy expected by the robot, `E_l[π_H(·|b_H^l, g^l)]`.
+    pub human_policy: Policy<A>,
+    /// Planner calls made.
+    pub planner_calls: usize,
+}
+
+enum Job {
+    Human { l: usize, merged: Option<usize> },
+    Robot { key_goal: GoalId, merged: Option<(usize, usize)> },
+}
+
+impl Mind {
+    /// A mind with a goal prior and initial particles.
+    pub fn new(goals: GoalPosterior, particles: Vec<Belief>, config: GomaConfig) -> Self {
+        Self { goals, particles, config }
+    }
+
+    /// Goal inference: `b(g) ∝ P(e | g) b(g)`. Returns false (posterior unchanged) when the
+    /// evidence is impossible under every goal or the likelihood is not a finite number.
+    pub fn update_goals<E>(&mut self, likelihood: &impl GoalLikelihood<E>, evidence: &E) -> bool {
+        self.goals.update(|g| likelihood.likelihood(evidence, g))
+    }
+
+    /// Propagate the particles one step: each samples a world state from the robot's belief,
+    /// the human's observation of it, and takes in what the robot said last step.
+    pub fn propagate<D: GomaDomain>(&mut self, domain: &D, robot_belief: &Belief, said: &Utterance, seed: u64) {
+        let results: Vec<Belief> = self
+            .particles
+            .par_iter()
+            .enumerate()
+            .map(|(l, p)| {
+                let mut rng = seeded_rng(derive_seed(seed, &[l as u64]));
+                let mut p = p.clone();
+                let state = robot_belief.sample(&mut rng);
+                domain.observe_human(&mut p, &state, &mut rng);
+                if let Utterance::Share { factor, value } = said {
+                    p.set_factor(*factor, value.clone());
+                }
+                p
+            })
+            .collect();
+        self.particles = results;
+    }
+
+    /// The union of the particles' knowledge `K̂_H` (requests are scored for its sub-states the
+    /// robot does not know).
+    pub fn human_knowledge(&self) -> Vec<usize> {
+        let mut k: Vec<usize> = self.particles.iter().flat_map(|p| p.knowledge(self.config.h_max)).collect();
+        k.sort_unstable();
+        k.dedup();
+        k
+    }
+
+    /// One GOMA step (Algorithm 1, lines 10–30): sample goals and determinisations, plan for every
+    /// particle × augmented belief in parallel, score every utterance and pick the best.
+    /// `robot_sample` is the robot's determinised state; `seed` fixes this step's samples, so the
+    /// result is the same for any number of threads.
+    pub fn decide<D: GomaDomain>(
+        &self,
+        domain: &D,
+        robot_belief: &Belief,
+        robot_sample: &[usize],
+        seed: u64,
+    ) -> Decision<D::Action> {
+        let cfg = &self.config;
+        let l_count = self.particles.len();
+        // Per particle: a goal and a determinised human state.
+        let mut goals = Vec::with_capacity(l_count);
+        let mut human_samples = Vec::with_capacity(l_count);
+        for (l, p) in self.particles.iter().enumerate() {
+            let mut rng = seeded_rng(derive_seed(seed, &[l as u64, 1]));
+            goals.push(sample_goal(&self.goals, &mut rng));
+            human_samples.push(p.sample(&mut rng));
+        }
+        let k_r = robot_belief.knowledge(cfg.h_max);
+
+        // Jobs: human base + merged per relevant robot knowledge; robot base + merged per
+        // relevant human knowledge, deduplicated by goal key and merged value.
+        let mut jobs: Vec<Job> = Vec::new();
+        let mut human_job = BTreeMap::new();
+        for l in 0..l_count {
+            human_job.insert((l, None), jobs.len());
+            jobs.push(Job::Human { l, merged: None });
+            for &n in &k_r {
+                if self.particles[l].factor(n) == robot_belief.factor(n) || !domain.relevant(Agent::Human, n, goals[l])
+                {
+                    continue;
+                }
+                human_job.insert((l, Some(n)), jobs.len());
+                jobs.push(Job::Human { l, merged: Some(n) });
+            }
+        }
+        let mut robot_job: BTreeMap<(u64, Option<(usize, usize)>), usize> = BTreeMap::new();
+        let mut request_candidates: Vec<usize> = Vec::new();
+        for l in 0..l_count {
+            let key = domain.goal_key(Agent::Robot, goals[l]);
+            robot_job.entry((key, None)).or_insert_with(|| {
+                jobs.push(Job::Robot { key_goal: goals[l], merged: None });
+                jobs.len() - 1
+            });
+            // Requests are for what the robot does not know: merging a human's belief into a
+            // sub-state the robot is certain of could only make it wrong.
+            for n in self.particles[l].knowledge(cfg.h_max).into_iter().filter(|n| !k_r.contains(n)) {
+                if !request_candidates.contains(&n) {
+                    request_candidates.push(n);
+                }
+                let v = self.particles[l].factor(n).argmax();
+                if robot_belief.factor(n) == self.particles[l].factor(n) || !domain.relevant(Agent::Robot, n, goals[l])
+                {
+                    continue;
+                }
+                robot_job.entry((key, Some((n, v)))).or_insert_with(|| {
+                    jobs.push(Job::Robot { key_goal: goals[l], merged: Some((n, v)) });
+                    jobs.len() - 1
+                });
+            }
+        }
+        request_candidates.sort_unstable();
+
+        let policies: Vec<Policy<D::Action>> = jobs
+            .par_iter()
+            .map(|job| match *job {
+                Job::Human { l, merged } => {
+                    let (belief, sample) = match merged {
+                        None => (self.particles[l].clone(), human_samples[l].clone()),
+                        Some(n) => {
+                            let mut s = human_samples[l].clone();
+                            s[n] = robot_sample[n];
+                            (self.particles[l].merge(n, robot_belief), s)
+                        }
+                    };
+                    Policy::boltzmann(&domain.action_values(Agent::Human, &belief, &sample, goals[l]), cfg.beta)
+                }
+                Job::Robot { key_goal, merged } => {
+                    let (belief, sample) = match merged {
+                        None => (robot_belief.clone(), robot_sample.to_vec()),
+                        Some((n, v)) => {
+                            let mut b = robot_belief.clone();
+                            b.set_factor(n, crate::belief::Categorical::delta(b.factor(n).len(), v));
+                            let mut s = robot_sample.to_vec();
+                            s[n] = v;
+                            (b, s)
+                        }
+                    };
+                    Policy::boltzmann(&domain.action_values(Agent::Robot, &belief, &sample, key_goal), cfg.beta)
+                }
+            })
+            .collect();
+
+        let human_base: Vec<Policy<D::Action>> =
+            (0..l_count).map(|l| policies[human_job[&(l, None)]].clone()).collect();
+        let robot_base: Vec<Policy<D::Action>> = (0..l_count)
+            .map(|l| policies[robot_job[&(domain.goal_key(Agent::Robot, goals[l]), None)]].clone())
+            .collect();
+        let human_policy = Policy::mixture(&human_base);
+        let robot_policy = Policy::mixture(&robot_base);
+
+        let mut scores = vec![Scored { utterance: Utterance::None, reward: 0.0 }];
+        for &n in &k_r {
+            if (0..l_count).all(|l| !human_job.contains_key(&(l, Some(n)))) {
+                continue; // no particle's plan can change: KL would be 0
+            }
+            let merged: Vec<Policy<D::Action>> = (0..l_count)
+                .map(|l| human_job.get(&(l, Some(n))).map_or_else(|| human_base[l].clone(), |&j| policies[j].clone()))
+                .collect();
+            let reward = kl(&Policy::mixture(&merged), &human_policy, cfg.epsilon) - cfg.comm_cost;
+            scores.push(Scored {
+                utterance: Utterance::Share { factor: n, value: robot_belief.factor(n).clone() },
+                reward,
+            });
+        }
+        for &n in &request_candidates {
+            let merged: Vec<Policy<D::Action>> = (0..l_count)
+                .map(|l| {
+                    let key = domain.goal_key(Agent::Robot, goals[l]);
+                    let known = self.particles[l].entropy(n) < cfg.h_max;
+                    let v = self.particles[l].factor(n).argmax();
+                    match robot_job.get(&(key, Some((n, v)))) {
+                        Some(&j) if known => policies[j].clone(),
+                        _ => robot_base[l].clone(),
+                    }
+                })
+                .collect();
+            let reward = kl(&Policy::mixture(&merged), &robot_policy, cfg.epsilon) - cfg.comm_cost;
+            scores.push(Scored { utterance: Utterance::Request { factor: n }, reward });
+        }
+        let mut best = 0;
+        for (i, s) in scores.iter().enumerate() {
+            if s.reward > scores[best].reward + 1e-12 {
+                best = i;
+            }
+        }
+        Decision {
+            utterance: scores[best].utterance.clone(),
+            scores,
+            robot_policy,
+            human_policy,
+            planner_calls: jobs.len(),
+        }
+    }
+}
+
+fn sample_goal(post: &GoalPosterior, rng: &mut Rng) -> GoalId {
+    let u: f64 = rng.random();
+    let mut acc = 0.0;
+    for (g, p) in post.probs().iter().enumerate() {
+        acc += p;
+        if u < acc {
+            return g;
+        }
+    }
+    post.len() - 1
+}

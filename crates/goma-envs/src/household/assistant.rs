@@ -1,0 +1,495 @@
+//! The assistant: one mind shared by every team method (belief, goal inference over the goal
+//! space, particles of the human's belief, the shared action planner). Methods differ only in
+//! what the assistant says.
+
+use std::fmt;
+use std::str::FromStr;
+
+use goma_core::{
+    derive_seed, seeded_rng, Belief, BoltzmannActions, Categorical, GoalPosterior, GomaConfig, Mind, Rng, Utterance,
+};
+use rand::RngExt;
+use serde::Serialize;
+
+use super::agents::{hear_location, share_message, AgentConfig, Body};
+use super::executor::{ScriptLine, Verb};
+use super::goal::{PlaceRelation, Predicate};
+use super::goals::GoalSpace;
+use super::goma::HouseholdView;
+use super::graph::{NodeId, SceneGraph};
+use super::message::Message;
+use super::world::Layout;
+
+/// What the assistant says: the difference between the team methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+pub enum Talk {
+    /// Never speaks (`no-comm`).
+    Silent,
+    /// With probability 0.5 a step, shares a random known location of an object the human has not seen.
+    GoalAgnostic,
+    /// CoELA's observed behaviour: reports what it finds and delivers for its *own* sub-goal, a few times an episode.
+    Coela,
+    /// GOMA: the KL-scored utterance.
+    Goma,
+}
+
+impl Talk {
+    /// Method name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Silent => "no-comm",
+            Self::GoalAgnostic => "goal-agnostic",
+            Self::Coela => "coela",
+            Self::Goma => "goma",
+        }
+    }
+}
+
+impl fmt::Display for Talk {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Talk {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        [Self::Silent, Self::GoalAgnostic, Self::Coela, Self::Goma]
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| format!("`{s}` is not a team method"))
+    }
+}
+
+/// Fewest steps between two CoELA messages.
+pub const COELA_GAP: u32 = 4;
+/// Most CoELA messages in an episode.
+pub const COELA_MAX: u32 = 4;
+
+/// The score of a candidate utterance, for inspection.
+#[derive(Debug, Clone, Serialize)]
+pub struct UtteranceScore {
+    /// Symbolic form (`none`, `share_info …`, `ask_info …`).
+    pub utterance: String,
+    /// `KL − C` (0 for none).
+    pub reward: f64,
+}
+
+/// The assistant.
+#[derive(Debug)]
+pub struct Assistant {
+    /// Belief, position, determinisation.
+    pub body: Body,
+    /// Hypotheses about the human's goal (empty until the request).
+    pub goal_space: GoalSpace,
+    /// What the human asked for.
+    pub request: Vec<Predicate>,
+    /// Goal posterior and particles of the human's belief (after the request).
+    pub mind: Option<Mind>,
+    /// Household settings.
+    pub config: AgentConfig,
+    /// What it says.
+    pub talk: Talk,
+    /// The scores of the last GOMA decision.
+    pub last_scores: Vec<UtteranceScore>,
+    /// Planner calls of the last GOMA decision.
+    pub last_planner_calls: usize,
+    prior: Categorical,
+    human_seen: Vec<bool>,
+    talked_about: Vec<bool>,
+    shared: Vec<bool>,
+    last_said: Utterance,
+    known_last_step: Vec<bool>,
+    coela_events: Vec<Message>,
+    coela_said: u32,
+    coela_last: Option<u32>,
+    rng: Rng,
+    seed: u64,
+}
+
+impl Assistant {
+    /// An assistant with its settings, seeded.
+    pub fn new(layout: &Layout, graph: &SceneGraph, config: AgentConfig, talk: Talk, seed: u64) -> Self {
+        let body = Body::new(1, layout, graph, config.assistant_p_known, derive_seed(seed, &[1]));
+        let n = layout.objects.len();
+        let known_last_step = (0..n).map(|i| body.belief.knows(i, config.h_max)).collect();
+        let prior = body.belief.prior().clone();
+        Self {
+            body,
+            goal_space: GoalSpace { goals: Vec::new(), prior: Vec::new() },
+            request: Vec::new(),
+            mind: None,
+            config,
+            talk,
+            last_scores: Vec::new(),
+            last_planner_calls: 0,
+            prior,
+            human_seen: vec![false; n],
+            talked_about: vec![false; n],
+            shared: vec![false; n],
+            last_said: Utterance::None,
+            known_last_step,
+            coela_events: Vec::new(),
+            coela_said: 0,
+            coela_last: None,
+            rng: seeded_rng(derive_seed(seed, &[2])),
+            seed,
+        }
+    }
+
+    /// The view GOMA plans through.
+    pub fn view<'a>(
+        &'a self,
+        layout: &'a Layout,
+        graph: &'a SceneGraph,
+        human_at: Option<NodeId>,
+    ) -> HouseholdView<'a> {
+        HouseholdView {
+            layout,
+            graph,
+            goal_space: &self.goal_space,
+            request: &self.request,
+            robot_belief: &self.body.belief.belief,
+            at: [human_at, self.body.at],
+            prior: &self.prior,
+            h_max: self.config.h_max,
+            max_expansions: self.config.value_expansions,
+            skip: &self.talked_about,
+            memo: super::goma::PlanMemo::default(),
+        }
+    }
+
+    /// Condition 1 of the paper: the human's goal is shared and known. Replaces the goal space by
+    /// that one goal (call after the request).
+    pub fn know_goal(&mut self, goal: &[Predicate]) {
+        let mut g = goal.to_vec();
+        g.sort();
+        self.goal_space = GoalSpace { goals: vec![g], prior: vec![1.0] };
+        if let Some(m) = self.mind.as_mut() {
+            m.goals = GoalPosterior::uniform(1);
+        }
+    }
+
+    /// Take in a human message: a request builds the goal space and the particles; locations
+    /// and "don't know" answers reach both the belief and the particles.
+    pub fn hear(&mut self, layout: &Layout, graph: &SceneGraph, msg: &Message, goma: &GomaConfig) {
+        match msg {
+            Message::RequestHelp(preds) => {
+                self.request.clone_from(preds);
+                self.goal_space = GoalSpace::from_request(graph, preds);
+                let mut particles = Vec::with_capacity(goma.particles);
+                for l in 0..goma.particles {
+                    let mut rng = seeded_rng(derive_seed(self.seed, &[3, l as u64]));
+                    let mut b = Belief::new(vec![self.prior.clone(); layout.objects.len()]);
+                    for i in 0..layout.objects.len() {
+                        if rng.random_bool(self.config.human_p_known) {
+                            let v = self.body.belief.belief.factor(i).sample(&mut rng);
+                            b.factor_mut(i).observe(v);
+                        }
+                    }
+                    particles.push(b);
+                }
+                let prior = GoalPosterior::from_weights(&self.goal_space.prior)
+                    .unwrap_or_else(|| GoalPosterior::uniform(self.goal_space.len().max(1)));
+                self.mind = Some(Mind::new(prior, particles, goma.clone()));
+            }
+            Message::ShareInfo { object, place, .. } => {
+                hear_location(&mut self.body, layout, msg);
+                if let (Some(i), Some(p), Some(mind)) =
+                    (layout.object_of_node(*object), layout.place_of_node(*place), self.mind.as_mut())
+                {
+                    for b in &mut mind.particles {
+                        b.factor_mut(i).observe(p);
+                    }
+                }
+            }
+            Message::DontKnow { object, .. } => {
+                if let (Some(i), Some(mind)) = (layout.object_of_node(*object), self.mind.as_mut()) {
+                    for b in &mut mind.particles {
+                        if b.entropy(i) < self.config.h_max {
+                            b.set_factor(i, self.prior.clone());
+                        }
+                    }
+                }
+            }
+            Message::AskInfo { .. } => {}
+        }
+    }
+
+    /// Perceive, and propagate the particles with the human's sampled observation and what was said.
+    pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) {
+        let obs = self.body.perceive(layout, graph);
+        if obs.co_located.contains(&0) {
+            for &(i, _) in &obs.seen {
+                self.human_seen[i] = true;
+            }
+        }
+        // Objects of the request the assistant just found (CoELA reports these).
+        let known_now: Vec<bool> =
+            (0..layout.objects.len()).map(|i| self.body.belief.knows(i, self.config.h_max)).collect();
+        if self.talk == Talk::Coela {
+            for &(i, v) in &obs.seen {
+                let mine = self.request.iter().any(|p| p.class == layout.object_class[i]);
+                if mine && !self.known_last_step[i] && known_now[i] {
+                    if let Some(m) = share_message(layout, graph, layout.objects[i], v) {
+                        self.coela_events.push(m);
+                    }
+                }
+            }
+        }
+        self.known_last_step = known_now;
+        if self.mind.is_some() {
+            let said = std::mem::replace(&mut self.last_said, Utterance::None);
+            let seed = derive_seed(self.seed, &[4, u64::from(t)]);
+            let belief = self.body.belief.belief.clone();
+            let mut mind = self.mind.take().expect("checked");
+            mind.propagate(&self.view(layout, graph, human_at), &belief, &said, seed);
+            self.mind = Some(mind);
+        }
+    }
+
+    /// Goal inference from a human action the assistant saw: Boltzmann inverse planning for
+    /// grabs and puts (the informative actions), uninformative otherwise.
+    pub fn see_human_act(
+        &mut self,
+        layout: &Layout,
+        graph: &SceneGraph,
+        human_at: Option<NodeId>,
+        action: &ScriptLine,
+        t: u32,
+    ) {
+        if !matches!(action.verb, Verb::Grab | Verb::PutBack | Verb::PutIn) || self.goal_space.len() < 2 {
+            return;
+        }
+        let Some(mut mind) = self.mind.take() else { return };
+        {
+            let view = self.view(layout, graph, human_at);
+            let mut rng = seeded_rng(derive_seed(self.seed, &[5, u64::from(t)]));
+            let parts: Vec<(&Belief, Vec<usize>)> =
+                mind.particles.iter().take(2).map(|b| (b, b.sample(&mut rng))).collect();
+            let likelihood = BoltzmannActions::new(&view, parts, &mind.config);
+            let goals = mind.goals.clone();
+            let mut updated = goals.clone();
+            updated.update(|g| goma_core::GoalLikelihood::likelihood(&likelihood, action, g));
+            mind.goals = updated;
+        }
+        self.mind = Some(mind);
+    }
+
+    /// The predicates it believes the human's goal has beyond the request (marginal > 0.5, count
+    /// the posterior mean given the class is wanted, rounded up).
+    pub fn inferred_extra(&self) -> Vec<Predicate> {
+        let Some(mind) = &self.mind else { return Vec::new() };
+        let post = &mind.goals;
+        let mut keys: Vec<(PlaceRelation, String, NodeId)> = Vec::new();
+        for g in &self.goal_space.goals {
+            for p in g {
+                let k = (p.relation, p.class.clone(), p.target);
+                if !keys.contains(&k) && !self.request.iter().any(|r| r.class == p.class && r.target == p.target) {
+                    keys.push(k);
+                }
+            }
+        }
+        let mut out = Vec::new();
+        for (relation, class, target) in keys {
+            let count_in = |g: usize| {
+                self.goal_space.goals[g]
+                    .iter()
+                    .find(|p| p.class == class && p.target == target)
+                    .map_or(0.0, |p| f64::from(p.count))
+            };
+            let p_in = post.expect(|g| if count_in(g) > 0.0 { 1.0 } else { 0.0 });
+            if p_in > 0.5 {
+                let mean = post.expect(count_in) / p_in;
+                out.push(Predicate { relation, class, target, count: mean.ceil() as u32 });
+            }
+        }
+        out
+    }
+
+    /// The action toward its work list: the request, then the inferred rest (None when idle).
+    pub fn act(&mut self, layout: &Layout, graph: &SceneGraph) -> Option<ScriptLine> {
+        if self.request.is_empty() {
+            return None;
+        }
+        for (k, group) in [self.request.clone(), self.inferred_extra()].into_iter().enumerate() {
+            let tasks = self.body.tasks(layout, graph, &group);
+            if tasks.iter().all(|t| t.need == 0) {
+                continue;
+            }
+            // Helping with the human's part, it leaves alone what it told the human about.
+            let leave: &[bool] = if k == 0 { &[] } else { &self.shared };
+            let p = self.body.plan_leaving(layout, graph, &tasks, self.config.max_expansions, self.config.h_max, leave);
+            return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
+        }
+        None
+    }
+
+    /// Record a successful action of its own (CoELA reports deliveries of its sub-goal).
+    pub fn acted(&mut self, layout: &Layout, graph: &SceneGraph, line: &ScriptLine) {
+        self.body.moved(line);
+        if self.talk == Talk::Coela && matches!(line.verb, Verb::PutBack | Verb::PutIn) {
+            let obj = line.args[0].id;
+            if let (Some(_), Some(p)) = (layout.object_of_node(obj), layout.place_of_node(line.args[1].id)) {
+                if let Some(m) = share_message(layout, graph, obj, p) {
+                    self.coela_events.push(m);
+                }
+            }
+        }
+    }
+
+    /// What it says this step.
+    pub fn speak(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Vec<Message> {
+        if self.request.is_empty() {
+            return Vec::new();
+        }
+        match self.talk {
+            Talk::Silent => Vec::new(),
+            Talk::GoalAgnostic => {
+                if !self.rng.random_bool(0.5) {
+                    return Vec::new();
+                }
+                let candidates: Vec<usize> = (0..layout.objects.len())
+                    .filter(|&i| {
+                        let f = self.body.belief.belief.factor(i);
+                        f.entropy() < self.config.h_max
+                            && layout.holder_seat(f.argmax()).is_none()
+                            && !self.human_seen[i]
+                            && !self.talked_about[i]
+                    })
+                    .collect();
+                if candidates.is_empty() {
+                    return Vec::new();
+                }
+                let i = candidates[self.rng.random_range(0..candidates.len())];
+                self.talked_about[i] = true;
+                self.shared[i] = true;
+                share_message(layout, graph, layout.objects[i], self.body.belief.belief.factor(i).argmax())
+                    .into_iter()
+                    .collect()
+            }
+            Talk::Coela => {
+                let ready = self.coela_last.is_none_or(|l| t >= l + COELA_GAP) && self.coela_said < COELA_MAX;
+                if !ready || self.coela_events.is_empty() {
+                    return Vec::new();
+                }
+                let m = self.coela_events.remove(0);
+                self.coela_said += 1;
+                self.coela_last = Some(t);
+                vec![m]
+            }
+            Talk::Goma => self.goma_speak(layout, graph, human_at, t),
+        }
+    }
+
+    /// An owned copy of what one GOMA decision reads (None before the request).
+    pub fn snapshot(
+        &self,
+        layout: &Layout,
+        graph: &SceneGraph,
+        human_at: Option<NodeId>,
+        t: u32,
+    ) -> Option<DecisionSnapshot> {
+        Some(DecisionSnapshot {
+            layout: layout.clone(),
+            graph: graph.clone(),
+            goal_space: self.goal_space.clone(),
+            request: self.request.clone(),
+            robot_belief: self.body.belief.belief.clone(),
+            robot_sample: self.body.sample.clone(),
+            at: [human_at, self.body.at],
+            prior: self.prior.clone(),
+            config: self.config.clone(),
+            skip: self.talked_about.clone(),
+            mind: self.mind.clone()?,
+            seed: derive_seed(self.seed, &[6, u64::from(t)]),
+        })
+    }
+
+    fn goma_speak(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Vec<Message> {
+        self.last_scores.clear();
+        let Some(mind) = self.mind.as_ref() else { return Vec::new() };
+        let view = self.view(layout, graph, human_at);
+        let decision =
+            mind.decide(&view, &self.body.belief.belief, &self.body.sample, derive_seed(self.seed, &[6, u64::from(t)]));
+        let vocab = super::goma::HouseholdVocabulary { layout };
+        self.last_scores = decision
+            .scores
+            .iter()
+            .map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward })
+            .collect();
+        self.last_planner_calls = decision.planner_calls;
+        let msg = match &decision.utterance {
+            Utterance::None => None,
+            Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
+            Utterance::Request { factor } => {
+                Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
+            }
+        };
+        if let Some(n) = decision.utterance.factor() {
+            self.talked_about[n] = true;
+            if matches!(decision.utterance, Utterance::Share { .. }) {
+                self.shared[n] = true;
+            }
+        }
+        self.last_said = decision.utterance;
+        msg.into_iter().collect()
+    }
+
+    /// The goal posterior as (goal, probability) pairs, most probable first.
+    pub fn goal_posterior(&self) -> Vec<(Vec<Predicate>, f64)> {
+        let Some(mind) = &self.mind else { return Vec::new() };
+        let mut v: Vec<(Vec<Predicate>, f64)> =
+            self.goal_space.goals.iter().cloned().zip(mind.goals.probs().iter().copied()).collect();
+        v.sort_by(|a, b| b.1.total_cmp(&a.1));
+        v
+    }
+}
+
+/// Everything one GOMA decision reads, owned: replay a decision as often as a benchmark needs.
+#[derive(Debug, Clone)]
+pub struct DecisionSnapshot {
+    layout: Layout,
+    graph: SceneGraph,
+    goal_space: GoalSpace,
+    request: Vec<Predicate>,
+    robot_belief: Belief,
+    robot_sample: Vec<usize>,
+    at: [Option<NodeId>; 2],
+    prior: Categorical,
+    config: AgentConfig,
+    skip: Vec<bool>,
+    /// The mind at that step.
+    pub mind: Mind,
+    seed: u64,
+}
+
+impl DecisionSnapshot {
+    /// Run one decision, mind update included (particle propagation, then every planner call and
+    /// the utterance choice), with `particles` particles (cycling the stored ones when more are
+    /// asked for); returns the utterance and the planner calls.
+    pub fn decide(&self, particles: usize) -> (Utterance, usize) {
+        let view = HouseholdView {
+            layout: &self.layout,
+            graph: &self.graph,
+            goal_space: &self.goal_space,
+            request: &self.request,
+            robot_belief: &self.robot_belief,
+            at: self.at,
+            prior: &self.prior,
+            h_max: self.config.h_max,
+            max_expansions: self.config.value_expansions,
+            skip: &self.skip,
+            memo: super::goma::PlanMemo::default(),
+        };
+        let mut mind = self.mind.clone();
+        if particles != mind.particles.len() && !mind.particles.is_empty() {
+            let base = mind.particles.clone();
+            mind.particles = (0..particles).map(|l| base[l % base.len()].clone()).collect();
+            mind.config.particles = particles;
+        }
+        mind.propagate(&view, &self.robot_belief, &Utterance::None, self.seed);
+        let d = mind.decide(&view, &self.robot_belief, &self.robot_sample, self.seed);
+        (d.utterance, d.planner_calls)
+    }
+}

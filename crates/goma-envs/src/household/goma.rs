@@ -1,0 +1,279 @@
+//! GOMA in the household: the domain view `goma-core` plans through (costs-to-go from the shared
+//! A* planner, the human's sampled observations) and the vocabulary of its messages.
+//!
+//! Sub-states are the locations of the tracked objects (one factor each, see
+//! [`Layout`]). The assistant tracks where the human is and what it carries; it does not see
+//! what the human sees, and infers that with particles.
+
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+
+use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Vocabulary};
+
+use super::belief::observe_into;
+use super::executor::ScriptLine;
+use super::goal::{PlaceRelation, Predicate};
+use super::goals::GoalSpace;
+use super::graph::{NodeId, SceneGraph};
+use super::planner::{action_values, PlanInput, Task};
+use super::world::{Layout, Observation, PlaceKind, CHARACTERS};
+
+/// One step's view of the household for GOMA's planner calls.
+pub struct HouseholdView<'a> {
+    /// Places and tracked objects.
+    pub layout: &'a Layout,
+    /// The apartment: structure and container states (known to all), positions and hands.
+    pub graph: &'a SceneGraph,
+    /// Hypotheses about the human's goal.
+    pub goal_space: &'a GoalSpace,
+    /// What the human asked the assistant to do.
+    pub request: &'a [Predicate],
+    /// The assistant's own belief (for the work it believes remains).
+    pub robot_belief: &'a Belief,
+    /// The node each seat last walked to.
+    pub at: [Option<NodeId>; 2],
+    /// Prior of an object the human has not seen.
+    pub prior: &'a Categorical,
+    /// Entropy below which a location is known.
+    pub h_max: f64,
+    /// A* budget per search.
+    pub max_expansions: usize,
+    /// Sub-states already talked about (not shared or asked again).
+    pub skip: &'a [bool],
+    /// Memo of planner results by their inputs (plans are pure functions of them).
+    pub memo: PlanMemo,
+}
+
+/// A memo of action values keyed by everything the planner reads; safe to share across threads
+/// (equal inputs give equal outputs, so which thread fills an entry never changes a result).
+#[derive(Debug, Default)]
+pub struct PlanMemo(std::sync::Mutex<std::collections::HashMap<u64, Vec<(ScriptLine, f64)>>>);
+
+impl HouseholdView<'_> {
+    fn believed_satisfied(&self, belief: &Belief, p: &Predicate) -> u32 {
+        let Some(place) = self.layout.place_of_node(p.target) else { return 0 };
+        (0..self.layout.objects.len())
+            .filter(|&i| self.layout.object_class[i] == p.class && belief.factor(i).prob(place) > 0.5)
+            .count() as u32
+    }
+
+    fn with_need(&self, belief: &Belief, seat: usize, preds: &[Predicate]) -> Vec<Task> {
+        let held = self.graph.held_by(CHARACTERS[seat]);
+        preds
+            .iter()
+            .map(|p| {
+                let in_hand =
+                    held.iter().filter(|&&o| self.graph.node(o).is_some_and(|n| n.class_name == p.class)).count()
+                        as u32;
+                Task {
+                    predicate: p.clone(),
+                    need: p.count.saturating_sub(self.believed_satisfied(belief, p)).max(in_hand),
+                }
+            })
+            .collect()
+    }
+
+    /// The human's part of goal `g`: the predicates it did not delegate.
+    pub fn human_own(&self, goal: GoalId) -> Vec<Predicate> {
+        self.goal_space.goals[goal]
+            .iter()
+            .filter(|p| !self.request.iter().any(|r| r.class == p.class && r.target == p.target))
+            .cloned()
+            .collect()
+    }
+
+    /// The tasks `agent` works on under goal `g`, with the need its belief leaves: the human its
+    /// own part, then what it delegated; the assistant the request, then the rest of `g`.
+    pub fn tasks(&self, agent: Agent, belief: &Belief, goal: GoalId) -> Vec<Task> {
+        let own = self.human_own(goal);
+        let groups: [Vec<Predicate>; 2] = match agent {
+            Agent::Human => [own, self.request.to_vec()],
+            Agent::Robot => [self.request.to_vec(), own],
+        };
+        let seat = usize::from(agent == Agent::Robot);
+        for group in &groups {
+            let tasks = self.with_need(belief, seat, group);
+            if tasks.iter().any(|t| t.need > 0) {
+                return tasks;
+            }
+        }
+        Vec::new()
+    }
+
+    /// Classes `agent` works on now under goal `g` (by the assistant's belief of what remains).
+    fn classes(&self, agent: Agent, goal: GoalId) -> Vec<String> {
+        self.tasks(agent, self.robot_belief, goal).into_iter().map(|t| t.predicate.class).collect()
+    }
+
+    /// The observation the human would make if the world were `state`.
+    pub fn human_observation(&self, state: &[usize]) -> Observation {
+        let seat = 0;
+        let room = self.graph.room_of(CHARACTERS[seat]).unwrap_or(0);
+        let other_here = self.graph.room_of(CHARACTERS[1]) == Some(room);
+        let closed = |id: NodeId| self.graph.node(id).is_some_and(|n| n.can_open() && !n.is("OPEN"));
+        let mut seen = Vec::new();
+        for (i, &v) in state.iter().enumerate() {
+            let visible = match self.layout.holder_seat(v) {
+                Some(s) => s == seat || other_here,
+                None => {
+                    let p = &self.layout.places[v];
+                    p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id))
+                }
+            };
+            if visible {
+                seen.push((i, v));
+            }
+        }
+        let open_places = self
+            .layout
+            .places
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id)))
+            .map(|(i, _)| i)
+            .collect();
+        Observation { room, seen, open_places, co_located: if other_here { vec![1] } else { vec![] } }
+    }
+}
+
+impl GomaDomain for HouseholdView<'_> {
+    type Action = ScriptLine;
+
+    fn action_values(&self, agent: Agent, belief: &Belief, sample: &[usize], goal: GoalId) -> Vec<(ScriptLine, f64)> {
+        let seat = usize::from(agent == Agent::Robot);
+        let tasks = self.tasks(agent, belief, goal);
+        if tasks.is_empty() {
+            return Vec::new();
+        }
+        let n = self.layout.objects.len();
+        let known: Vec<bool> = (0..n).map(|i| belief.entropy(i) < self.h_max).collect();
+        let excluded: Vec<bool> = (0..n).map(|i| self.layout.holder_seat(sample[i]) == Some(1 - seat)).collect();
+        let hands = self.graph.held_by(CHARACTERS[seat]);
+        let mut locations = sample.to_vec();
+        for (i, loc) in locations.iter_mut().enumerate() {
+            let at_target = tasks.iter().any(|t| {
+                Some(*loc) == self.layout.place_of_node(t.predicate.target)
+                    && t.predicate.class == self.layout.object_class[i]
+            });
+            if at_target && !known[i] {
+                *loc = belief.factor(i).argmax();
+            }
+            if hands.contains(&self.layout.objects[i]) {
+                *loc = self.layout.held_value(seat);
+            }
+        }
+        // Only objects of the tasks' classes reach the planner: key the memo on those.
+        let mut h = DefaultHasher::new();
+        (seat, self.at[seat], &hands).hash(&mut h);
+        for t in &tasks {
+            (&t.predicate, t.need).hash(&mut h);
+        }
+        for i in 0..n {
+            if tasks.iter().any(|t| t.predicate.class == self.layout.object_class[i]) {
+                (i, locations[i], known[i], excluded[i]).hash(&mut h);
+            }
+        }
+        let key = h.finish();
+        if let Some(v) = self.memo.0.lock().expect("plan memo").get(&key) {
+            return v.clone();
+        }
+        let values = action_values(&PlanInput {
+            graph: self.graph,
+            layout: self.layout,
+            at: self.at[seat],
+            hands,
+            locations: &locations,
+            known: &known,
+            excluded: &excluded,
+            tasks: &tasks,
+            max_expansions: self.max_expansions,
+        });
+        self.memo.0.lock().expect("plan memo").insert(key, values.clone());
+        values
+    }
+
+    fn goal_key(&self, agent: Agent, goal: GoalId) -> u64 {
+        let mut h = DefaultHasher::new();
+        match agent {
+            // The robot works on the request while it believes any of it remains.
+            Agent::Robot if self.with_need(self.robot_belief, 1, self.request).iter().any(|t| t.need > 0) => {
+                0u8.hash(&mut h);
+            }
+            // Otherwise the plans depend on which classes go where (counts matter only near the end).
+            _ => {
+                1u8.hash(&mut h);
+                let own = self.human_own(goal);
+                let mut k: Vec<(&str, NodeId)> = own.iter().map(|p| (p.class.as_str(), p.target)).collect();
+                k.sort_unstable();
+                k.hash(&mut h);
+            }
+        }
+        h.finish()
+    }
+
+    fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
+        // Objects in someone's hands are not shared as locations; nothing is said twice.
+        if self.skip.get(factor).copied().unwrap_or(false)
+            || self.layout.holder_seat(self.robot_belief.factor(factor).argmax()).is_some()
+        {
+            return false;
+        }
+        self.classes(agent, goal).contains(&self.layout.object_class[factor])
+    }
+
+    fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
+        let obs = self.human_observation(state);
+        observe_into(particle, self.prior, self.layout, &obs, 0);
+    }
+}
+
+/// Names of the household's sub-states: `plate_459`, and `inside_plate_459_306` for a value.
+pub struct HouseholdVocabulary<'a> {
+    /// Places and tracked objects.
+    pub layout: &'a Layout,
+}
+
+impl HouseholdVocabulary<'_> {
+    fn relation(&self, place: usize) -> PlaceRelation {
+        match self.layout.places[place].kind {
+            PlaceKind::Surface => PlaceRelation::On,
+            _ => PlaceRelation::Inside,
+        }
+    }
+}
+
+impl Vocabulary for HouseholdVocabulary<'_> {
+    fn factor_name(&self, factor: usize) -> String {
+        format!("{}_{}", self.layout.object_class[factor], self.layout.objects[factor])
+    }
+
+    fn value_name(&self, factor: usize, value: usize) -> String {
+        match self.layout.places.get(value) {
+            Some(p) => format!("{}_{}_{}", self.relation(value).word(), self.factor_name(factor), p.id),
+            None => format!("held_{}_{}", self.factor_name(factor), CHARACTERS[value - self.layout.places.len()]),
+        }
+    }
+
+    fn parse_factor(&self, name: &str) -> Option<usize> {
+        let (_, id) = name.rsplit_once('_')?;
+        let i = self.layout.object_of_node(id.parse().ok()?)?;
+        (self.factor_name(i) == name).then_some(i)
+    }
+
+    fn parse_value(&self, name: &str) -> Option<(usize, usize)> {
+        let (rest, place) = name.rsplit_once('_')?;
+        let (_, obj) = rest.split_once('_')?;
+        let factor = self.parse_factor(obj)?;
+        let place_id: NodeId = place.parse().ok()?;
+        let value = if rest.starts_with("held_") {
+            self.layout.held_value(CHARACTERS.iter().position(|&c| c == place_id)?)
+        } else {
+            self.layout.place_of_node(place_id)?
+        };
+        (self.value_name(factor, value) == name).then_some((factor, value))
+    }
+
+    fn domain_size(&self, _factor: usize) -> usize {
+        self.layout.domain()
+    }
+}
