@@ -375,24 +375,6 @@ fn write_outputs(
     Ok(())
 }
 
-/// Fixed mid-episode GOMA states: steps 2, 5 and 8 of the first eight built-in scenarios.
-fn bench_states() -> Result<Vec<goma_envs::household::assistant::DecisionSnapshot>> {
-    let episodes = builtin_episodes()?;
-    let config = AgentConfig::default();
-    let mut states = Vec::new();
-    for ep in episodes.iter().take(8) {
-        let mut hook = |t: u32, layout: &_, graph: &_, a: &goma_envs::household::assistant::Assistant, human_at| {
-            if [2, 5, 8].contains(&t) {
-                if let Some(s) = a.snapshot(layout, graph, human_at, t) {
-                    states.push(s);
-                }
-            }
-        };
-        goma_envs::household::runner::run_episode_with(ep, HouseholdMethod::Goma, 0, 0, &config, &mut hook);
-    }
-    Ok(states)
-}
-
 fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
@@ -406,7 +388,7 @@ fn bench(args: &BenchArgs) -> Result<()> {
     if args.particles.contains(&0) || args.threads.contains(&0) {
         bail!("--particles and --threads take positive numbers");
     }
-    let states = bench_states()?;
+    let states = goma_envs::household::runner::benchmark_states()?;
     eprintln!("household bench: {} decision states, {} repetitions each", states.len(), args.reps);
     let mut records = Vec::new();
     for &particles in &args.particles {

@@ -25,8 +25,8 @@ pub enum Agent {
     Robot,
 }
 
-/// GOMA's settings. Defaults: L = 10 particles, β = 1 per step of cost, ε = 0.05,
-/// `H_max` = 0.1 nats, C = 0.5.
+/// GOMA's settings. Defaults: L = 10 particles (the paper's), β = 2 per step of cost,
+/// ε = 0.05, `H_max` = 0.1 nats, C = 0.5 nats.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GomaConfig {
     /// Number of particles L of the human's belief.
@@ -43,7 +43,7 @@ pub struct GomaConfig {
 
 impl Default for GomaConfig {
     fn default() -> Self {
-        Self { particles: 10, beta: 1.0, epsilon: 0.05, h_max: 0.1, comm_cost: 0.5 }
+        Self { particles: 10, beta: 2.0, epsilon: 0.05, h_max: 0.1, comm_cost: 0.5 }
     }
 }
 

@@ -24,7 +24,7 @@ pub struct EpisodeRecord {
     pub steps: u32,
     /// Utterances of the assistant.
     pub utterances: u32,
-    /// Total cost: steps plus communication cost.
+    /// Total cost: steps plus one per assistant utterance (`L + U`).
     pub cost: f64,
     /// Whether the goal held within the step limit.
     pub success: bool,

@@ -58,6 +58,8 @@ pub struct Body {
     /// One committed sampled location per object, redrawn only when the belief rules it out.
     pub sample: Vec<usize>,
     rng: Rng,
+    seed: u64,
+    redraws: Vec<u64>,
 }
 
 impl Body {
@@ -65,8 +67,13 @@ impl Body {
     pub fn new(seat: usize, layout: &Layout, graph: &SceneGraph, p_known: f64, seed: u64) -> Self {
         let mut rng = seeded_rng(seed);
         let belief = LocationBelief::initial(layout, graph, p_known, &mut rng);
-        let sample = belief.belief.sample(&mut rng);
-        Self { seat, belief, at: None, sample, rng }
+        // One random stream per object: what happens to one object's belief (a message, a
+        // sighting) never changes where the agent imagines the others (common random numbers
+        // across methods, so paired comparisons measure the method, not the noise).
+        let sample = (0..layout.objects.len())
+            .map(|i| belief.belief.factor(i).sample(&mut seeded_rng(derive_seed(seed, &[7, i as u64, 0]))))
+            .collect();
+        Self { seat, belief, at: None, sample, rng, seed, redraws: vec![0; layout.objects.len()] }
     }
 
     /// Observe and keep the determinisation consistent with the belief.
@@ -82,7 +89,8 @@ impl Body {
         for i in 0..self.sample.len() {
             let f = self.belief.belief.factor(i);
             if f.prob(self.sample[i]) <= 1e-9 || f.prob(f.argmax()) > 0.999 {
-                self.sample[i] = f.sample(&mut self.rng);
+                self.redraws[i] += 1;
+                self.sample[i] = f.sample(&mut seeded_rng(derive_seed(self.seed, &[7, i as u64, self.redraws[i]])));
             }
         }
     }

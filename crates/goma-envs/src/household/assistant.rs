@@ -317,12 +317,32 @@ impl Assistant {
             if tasks.iter().all(|t| t.need == 0) {
                 continue;
             }
-            // Helping with the human's part, it leaves alone what it told the human about.
-            let leave: &[bool] = if k == 0 { &[] } else { &self.shared };
+            // It leaves alone what it told the human about: the human will fetch those.
+            let _ = k;
+            let leave: &[bool] = &self.shared;
             let p = self.body.plan_leaving(layout, graph, &tasks, self.config.max_expansions, self.config.h_max, leave);
             return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
         }
-        None
+        // Nothing left it believes in, yet something in hand: deliver it where some hypothesis
+        // wants its class rather than keep it from the human.
+        let held = graph.held_by(self.id());
+        let deliver: Vec<Predicate> = held
+            .iter()
+            .filter_map(|&o| {
+                let class = &graph.node(o)?.class_name;
+                let p = self.goal_space.goals.iter().flatten().find(|p| &p.class == class)?;
+                Some(Predicate { count: p.count.max(1), ..p.clone() })
+            })
+            .collect();
+        if deliver.is_empty() {
+            return None;
+        }
+        let tasks: Vec<_> = self.body.tasks(layout, graph, &deliver).into_iter().filter(|t| t.need > 0).collect();
+        self.body.plan(layout, graph, &tasks, self.config.max_expansions, self.config.h_max).first
+    }
+
+    fn id(&self) -> NodeId {
+        super::world::CHARACTERS[self.body.seat]
     }
 
     /// Record a successful action of its own (CoELA reports deliveries of its sub-goal).

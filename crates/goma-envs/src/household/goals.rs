@@ -7,7 +7,8 @@ use serde::Serialize;
 use super::goal::{Goal, PlaceRelation, Predicate};
 use super::graph::SceneGraph;
 
-/// A goal type: relation, possible target classes and class slots (alternatives per slot).
+/// A goal type: relation, possible target classes, and the object classes it may ask for, each
+/// with the prior probability that a goal of this type includes it.
 #[derive(Debug, Clone, Serialize)]
 pub struct GoalTemplate {
     /// WAH task name.
@@ -16,8 +17,8 @@ pub struct GoalTemplate {
     pub relation: PlaceRelation,
     /// Classes of furniture the objects go to.
     pub targets: &'static [&'static str],
-    /// Object slots; each slot is one of its alternative classes.
-    pub slots: &'static [&'static [&'static str]],
+    /// Object classes with their prior probability of being part of the goal.
+    pub slots: &'static [(&'static str, f64)],
 }
 
 /// The four goal types of the paper.
@@ -26,32 +27,32 @@ pub const TEMPLATES: [GoalTemplate; 4] = [
         task_name: "setup_table",
         relation: PlaceRelation::On,
         targets: &["kitchentable", "coffeetable"],
-        slots: &[&["plate"], &["cutleryfork"], &["waterglass", "wineglass"]],
+        slots: &[("plate", 0.9), ("cutleryfork", 0.9), ("waterglass", 0.5), ("wineglass", 0.5)],
     },
     GoalTemplate {
         task_name: "put_fridge",
         relation: PlaceRelation::Inside,
         targets: &["fridge", "cabinet"],
-        slots: &[&["apple"], &["salmon"], &["pudding"], &["cupcake"]],
+        slots: &[("apple", 0.5), ("salmon", 0.5), ("pudding", 0.5), ("cupcake", 0.5)],
     },
     GoalTemplate {
         task_name: "prepare_food",
         relation: PlaceRelation::On,
         targets: &["kitchentable", "coffeetable"],
-        slots: &[&["apple"], &["salmon"], &["pudding"], &["cupcake"]],
+        slots: &[("apple", 0.5), ("salmon", 0.5), ("pudding", 0.5), ("cupcake", 0.5)],
     },
     GoalTemplate {
         task_name: "put_dishwasher",
         relation: PlaceRelation::Inside,
         targets: &["dishwasher"],
-        slots: &[&["plate"], &["cutleryfork"], &["waterglass", "wineglass"]],
+        slots: &[("plate", 0.5), ("cutleryfork", 0.5), ("waterglass", 0.5), ("wineglass", 0.5)],
     },
 ];
 
 /// Every object class any goal type mentions.
 pub fn goal_classes() -> Vec<String> {
     let mut v: Vec<String> =
-        TEMPLATES.iter().flat_map(|t| t.slots.iter().flat_map(|s| s.iter().map(|c| (*c).to_string()))).collect();
+        TEMPLATES.iter().flat_map(|t| t.slots.iter().map(|(c, _)| (*c).to_string())).collect();
     v.sort();
     v.dedup();
     v
@@ -92,14 +93,14 @@ impl GoalSpace {
             if request.iter().any(|p| {
                 p.target != target
                     || p.relation != tpl.relation
-                    || !tpl.slots.iter().any(|s| s.contains(&p.class.as_str()))
+                    || !tpl.slots.iter().any(|(c, _)| *c == p.class)
             }) {
                 continue;
             }
-            // Expand slot by slot: each slot picks a class alternative and a count.
+            // Expand class by class: absent, or present with any count.
             let mut partial: Vec<(Goal, f64)> = vec![(Vec::new(), 1.0)];
-            for slot in tpl.slots {
-                let requested: Vec<&Predicate> = request.iter().filter(|p| slot.contains(&p.class.as_str())).collect();
+            for &(class, p_used) in tpl.slots {
+                let requested: Vec<&Predicate> = request.iter().filter(|p| p.class == class).collect();
                 let mut next = Vec::new();
                 for (g, w) in &partial {
                     if let Some(p) = requested.first() {
@@ -108,18 +109,12 @@ impl GoalSpace {
                         next.push((g2, *w));
                         continue;
                     }
-                    next.push((g.clone(), w * 0.5)); // slot unused
-                    let options: Vec<(&str, u32)> =
-                        slot.iter().flat_map(|c| (1..=available(c).min(MAX_COUNT)).map(move |k| (*c, k))).collect();
-                    for (class, count) in &options {
+                    next.push((g.clone(), w * (1.0 - p_used))); // class not in the goal
+                    let counts = available(class).min(MAX_COUNT);
+                    for count in 1..=counts {
                         let mut g2 = g.clone();
-                        g2.push(Predicate {
-                            relation: tpl.relation,
-                            class: (*class).to_string(),
-                            target,
-                            count: *count,
-                        });
-                        next.push((g2, w * 0.5 / options.len() as f64));
+                        g2.push(Predicate { relation: tpl.relation, class: class.to_string(), target, count });
+                        next.push((g2, w * p_used / f64::from(counts)));
                     }
                 }
                 partial = next;

@@ -21,7 +21,7 @@ use crate::eval::EpisodeRecord;
 /// Step limit of a household episode.
 pub const MAX_STEPS: u32 = 100;
 
-/// Cost of one utterance, in steps.
+/// Cost of one utterance of the assistant, in steps: total cost is `L + U`.
 pub const UTTERANCE_COST: f64 = 1.0;
 
 /// The methods of the household domain.
@@ -246,4 +246,23 @@ pub fn stable_hash(name: &str) -> u64 {
 
 fn run_line(graph: &mut super::graph::SceneGraph, who: u32, line: &ScriptLine) -> Result<(), String> {
     execute(graph, who, line).map_err(|e| e.0)
+}
+
+/// Fixed mid-episode GOMA states for benchmarks: steps 2, 5 and 8 of the first eight built-in
+/// scenarios (run 0, seed 0, default settings).
+pub fn benchmark_states() -> Result<Vec<super::assistant::DecisionSnapshot>, crate::error::HouseholdError> {
+    let episodes = super::builtin::builtin_episodes()?;
+    let config = AgentConfig::default();
+    let mut states = Vec::new();
+    for ep in episodes.iter().take(8) {
+        let mut hook = |t: u32, layout: &Layout, graph: &super::graph::SceneGraph, a: &Assistant, human_at| {
+            if [2, 5, 8].contains(&t) {
+                if let Some(s) = a.snapshot(layout, graph, human_at, t) {
+                    states.push(s);
+                }
+            }
+        };
+        run_episode_with(ep, HouseholdMethod::Goma, 0, 0, &config, &mut hook);
+    }
+    Ok(states)
 }

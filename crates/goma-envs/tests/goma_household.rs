@@ -1,0 +1,87 @@
+//! GOMA in the household: it shares exactly the goal-relevant location the human lacks.
+
+mod common;
+
+use goma_core::{Belief, GoalPosterior, GomaConfig, Mind, Utterance};
+use goma_envs::household::belief::LocationBelief;
+use goma_envs::household::goals::{goal_classes, GoalSpace};
+use goma_envs::household::goma::{HouseholdView, PlanMemo};
+use goma_envs::household::load_episode;
+use goma_envs::household::world::Layout;
+
+#[test]
+fn shares_the_one_missing_relevant_location_and_nothing_else() {
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let graph = &ep.graph;
+    let layout = Layout::new(graph, &goal_classes());
+    // The robot knows every location.
+    let mut robot = LocationBelief::uninformed(&layout);
+    for (i, &o) in layout.objects.iter().enumerate() {
+        robot.tell(i, layout.locate(graph, o).unwrap());
+    }
+    // The human knows every location but plate 31's (in the living-room cabinet).
+    let plate = layout.object_of_node(31).unwrap();
+    let mut human = robot.belief.clone();
+    human.set_factor(plate, robot.prior().clone());
+    // The human asked for the fork; its own part is the two plates. The goal is known.
+    let request: Vec<_> = ep.goal.iter().filter(|p| p.class == "cutleryfork").cloned().collect();
+    let mut goal = ep.goal.clone();
+    goal.sort();
+    let space = GoalSpace { goals: vec![goal], prior: vec![1.0] };
+    let config = GomaConfig::default();
+    let skip = vec![false; layout.objects.len()];
+    let view = HouseholdView {
+        layout: &layout,
+        graph,
+        goal_space: &space,
+        request: &request,
+        robot_belief: &robot.belief,
+        at: [None, None],
+        prior: robot.prior(),
+        h_max: config.h_max,
+        max_expansions: 400,
+        skip: &skip,
+        memo: PlanMemo::default(),
+    };
+    let particles: Vec<Belief> = vec![human; config.particles];
+    let mind = Mind::new(GoalPosterior::uniform(1), particles, config);
+    let sample: Vec<usize> = robot.belief.factors().iter().map(goma_core::Categorical::argmax).collect();
+    let d = mind.decide(&view, &robot.belief, &sample, 1);
+    match &d.utterance {
+        Utterance::Share { factor, .. } => assert_eq!(*factor, plate, "shared the wrong sub-state: {:?}", d.utterance),
+        other => panic!("expected a share of plate 31, got {other:?}; scores {:?}", d.scores),
+    }
+    // Nothing else is worth saying: every other candidate scores below 0 (None).
+    for s in &d.scores {
+        if s.utterance.factor() != Some(plate) && s.utterance != Utterance::None {
+            assert!(s.reward < 0.0, "{:?} scored {}", s.utterance, s.reward);
+        }
+    }
+    // When nothing is worth its cost, the optimizer says nothing.
+    let mut pricey = mind.clone();
+    pricey.config.comm_cost = 50.0;
+    let quiet = pricey.decide(&view, &robot.belief, &sample, 1);
+    assert_eq!(quiet.utterance, Utterance::None);
+    assert!(quiet.scores.iter().skip(1).all(|s| s.reward < 0.0));
+    // Once the location is shared (the particles know it), GOMA goes quiet.
+    let mut told = mind.clone();
+    for p in &mut told.particles {
+        p.set_factor(plate, robot.belief.factor(plate).clone());
+    }
+    assert_eq!(told.decide(&view, &robot.belief, &sample, 2).utterance, Utterance::None);
+}
+
+#[test]
+fn goma_is_deterministic_for_any_thread_count() {
+    let ep = goma_envs::household::builtin_episodes().unwrap().remove(4);
+    let cfg = goma_envs::household::agents::AgentConfig::default();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| goma_envs::household::run_episode(&ep, 4, goma_envs::household::HouseholdMethod::Goma, 0, 9, &cfg))
+    };
+    let (a, la) = run(1);
+    let (b, lb) = run(2);
+    assert_eq!(a, b);
+    let msgs = |l: &[goma_envs::household::runner::StepLog]| l.iter().map(|s| s.messages.clone()).collect::<Vec<_>>();
+    assert_eq!(msgs(&la), msgs(&lb));
+}
