@@ -14,6 +14,8 @@ if cargo clippy --version >/dev/null 2>&1; then
 fi
 cargo test --workspace --all-targets 2>&1 | tee -a "$log"
 cargo test --workspace --doc 2>&1 | tee -a "$log"
+# The embedding example asserts its own behaviour (GOMA shares the one location the human lacks).
+cargo run --quiet -p goma-core --example hidden_keys
 
 if [ -f pyproject.toml ]; then
   python3 -m venv .venv

@@ -351,7 +351,8 @@ fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::Paire
     }
     println!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
     for (name, t) in tests {
-        println!("  {name:<24} steps p = {:<10.3e} cost p = {:<10.3e} ({} pairs)", t.steps_p, t.cost_p, t.pairs);
+        let fmt = |p: f64| if p < 1e-15 { "<1e-15".to_string() } else { format!("{p:.3e}") };
+        println!("  {name:<24} steps p = {:<10} cost p = {:<10} ({} pairs)", fmt(t.steps_p), fmt(t.cost_p), t.pairs);
     }
 }
 

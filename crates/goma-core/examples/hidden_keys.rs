@@ -2,7 +2,15 @@
 //!
 //! A 7×5 grid holds five chests and a door. Three keys are hidden in the chests; the human must
 //! fetch one of them (its goal) and carry it to the door. The robot knows where every key is; the
-//! human knows where keys 2 and 3 are but not key 1, which is the one it needs.
+//! human knows where keys 2 and 3 are but not key 1, which is the one it needs:
+//!
+//! ```text
+//!   1 . 2 . 3 . 4      1–5: chests (key 2 in chest 2, key 3 in chest 4)
+//!   . . . . . . .
+//!   . . H . . . D      H: the human, D: the door
+//!   . . . . . . .
+//!   . . 5 . . . .      key 1 is in chest 5, the lone one the human would search last
+//! ```
 //!
 //! GOMA only needs three things from a domain ([`GomaDomain`]): costs-to-go of the next actions
 //! on a determinised state (here from [`goma_core::astar`]), which sub-states can matter for which
@@ -12,6 +20,10 @@
 //! Sub-states (factors of a [`Belief`]): factor `n` is the chest key `n` is in. Goals: goal `g` is
 //! "bring key `g` to the door". Agent positions are not factors: both agents see them, so there is
 //! nothing to communicate about them, and the domain value carries them instead.
+//!
+//! The robot speaks only when GOMA says the utterance changes the human's expected plan by more
+//! than its cost; here it shares `key_1_in_chest_5` at once, and stays quiet afterwards because
+//! the human's belief then agrees with its own.
 //!
 //! Run with `cargo run -p goma-core --example hidden_keys`.
 
@@ -28,11 +40,11 @@ const WIDTH: i32 = 7;
 /// Grid height: y in `0..HEIGHT`.
 const HEIGHT: i32 = 5;
 /// Where the human starts.
-const START: Cell = (0, 2);
+const START: Cell = (2, 2);
 /// Where every key must be brought.
 const DOOR: Cell = (6, 2);
 /// The chest cells; a key's sub-state is an index into this list.
-const CHESTS: [Cell; 5] = [(1, 0), (3, 0), (5, 0), (1, 4), (5, 4)];
+const CHESTS: [Cell; 5] = [(0, 0), (2, 0), (4, 0), (6, 0), (2, 4)];
 /// Number of keys, hence of factors and of goals.
 const KEYS: usize = 3;
 /// The true world: key 1 in chest 5, key 2 in chest 2, key 3 in chest 4 (0-based indices).
@@ -40,7 +52,7 @@ const TRUTH: [usize; KEYS] = [4, 1, 3];
 /// The human's real goal: key 1 (factor 0), the one whose chest it does not know.
 const HUMAN_GOAL: GoalId = 0;
 /// Base seed of the run; every step derives its own sub-seed from it.
-const SEED: u64 = 9;
+const SEED: u64 = 8;
 /// Safety bound on the simulated episode.
 const MAX_STEPS: u64 = 40;
 
@@ -65,20 +77,26 @@ impl Action {
     /// Every action, in the order used to break ties between equally good ones.
     const ALL: [Action; 6] = [Action::Up, Action::Down, Action::Left, Action::Right, Action::Stay, Action::Open];
 
-    /// Where the human goes from `(cell, has_key)` by this action when the goal key is in the
-    /// chest at `target`; `None` when the action is illegal (off the grid, or opening no chest).
-    fn apply(self, (cell, has_key): (Cell, bool), target: Cell) -> Option<(Cell, bool)> {
-        let (x, y) = cell;
-        let moved = match self {
+    /// The cell this action leads to from `cell`, or `None` off the grid (`Stay`, `Open` stay put).
+    fn moved(self, (x, y): Cell) -> Option<Cell> {
+        let next = match self {
             Action::Up => (x, y - 1),
             Action::Down => (x, y + 1),
             Action::Left => (x - 1, y),
             Action::Right => (x + 1, y),
-            Action::Stay => cell,
-            Action::Open if CHESTS.contains(&cell) => return Some((cell, has_key || cell == target)),
-            Action::Open => return None,
+            Action::Stay | Action::Open => (x, y),
         };
-        ((0..WIDTH).contains(&moved.0) && (0..HEIGHT).contains(&moved.1)).then_some((moved, has_key))
+        ((0..WIDTH).contains(&next.0) && (0..HEIGHT).contains(&next.1)).then_some(next)
+    }
+
+    /// The planner's transition: where the human goes from `(cell, has_key)` when its goal key is
+    /// in the chest at `target`; `None` when illegal (off the grid, or opening where there is no
+    /// chest). Opening the wrong chest is legal but useless, exactly as in the real world.
+    fn apply(self, (cell, has_key): (Cell, bool), target: Cell) -> Option<(Cell, bool)> {
+        match self {
+            Action::Open => CHESTS.contains(&cell).then_some((cell, has_key || cell == target)),
+            _ => self.moved(cell).map(|next| (next, has_key)),
+        }
     }
 }
 
@@ -117,7 +135,7 @@ struct HiddenKeys {
 impl HiddenKeys {
     /// Carry out the human's `action` in the true world `truth`.
     fn act(&mut self, action: Action, truth: &[usize]) {
-        if let Some((cell, _)) = action.apply((self.human, false), DOOR) {
+        if let Some(cell) = action.moved(self.human) {
             self.human = cell;
         }
         if action == Action::Open {
@@ -180,9 +198,12 @@ impl GomaDomain for HiddenKeys {
     }
 }
 
-/// Message names: `key_1` for a factor, `key_1_in_chest_5` for one of its values (1-based, as a
-/// person would say it; goma's indices are 0-based).
-impl Vocabulary for HiddenKeys {
+/// The domain's message names: `key_1` for a factor, `key_1_in_chest_5` for one of its values
+/// (1-based, as a person would say them; goma's indices are 0-based). A separate value from
+/// [`HiddenKeys`] because naming does not depend on where anyone stands.
+struct Names;
+
+impl Vocabulary for Names {
     fn factor_name(&self, factor: usize) -> String {
         format!("key_{}", factor + 1)
     }
@@ -226,12 +247,24 @@ fn episode(talk: bool) -> (u64, Utterance) {
     // The human shares the robot's knowledge except for the goal key, about which it knows nothing.
     let mut human_belief = robot_belief.clone();
     human_belief.set_factor(HUMAN_GOAL, Categorical::uniform(chests));
-    // The robot's mind: a goal prior (the human mentioned key 1 earlier, so it leads) and
-    // L particles of the human's belief, all equal to what the robot knows the human knows.
-    let config = GomaConfig { particles: 32, beta: 2.0, ..GomaConfig::default() };
+    // The robot's mind: a goal prior (the human mentioned key 1 earlier, so it leads, but the
+    // robot leaves room for doubt) and L = 8 particles of the human's belief, all equal to what
+    // the robot knows the human knows. β = 3 per step: on a grid one wrong move costs only two
+    // steps, so with the default β = 1 next-action policies are too flat for any share to beat
+    // C = 0.5; a human who walks nearly optimally is the better model here.
+    let config = GomaConfig { particles: 8, beta: 3.0, ..GomaConfig::default() };
     config.validate().expect("the example's settings are valid");
-    let prior = GoalPosterior::from_weights(&[0.6, 0.2, 0.2]).expect("positive weights");
+    let prior = GoalPosterior::from_weights(&[0.9, 0.05, 0.05]).expect("positive weights");
     let mut mind = Mind::new(prior, vec![human_belief.clone(); config.particles], config);
+    if talk {
+        let names = |k: Vec<usize>| k.into_iter().map(|n| Names.factor_name(n)).collect::<Vec<_>>().join(", ");
+        let h_max = mind.config.h_max;
+        println!(
+            "robot knows {}; human knows {}",
+            names(robot_belief.knowledge(h_max)),
+            names(human_belief.knowledge(h_max))
+        );
+    }
 
     let mut first = None;
     let mut step = 0;
@@ -242,7 +275,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
         if talk && step == 0 {
             println!("step 0 candidates (reward = KL - C, C = {}):", mind.config.comm_cost);
             for s in &decision.scores {
-                println!("  {:<28} {:+.3}", s.utterance.symbolic(&world), s.reward);
+                println!("  {:<28} {:+.3}", s.utterance.symbolic(&Names), s.reward);
             }
             println!("  ({} planner calls)", decision.planner_calls);
         }
@@ -278,7 +311,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
         if talk {
             println!(
                 "step {step:>2}: robot says {:<28} human {:<5} -> {:?}  carrying {:?}  P(goal = key_1) = {:.2}",
-                format!("`{}`", said.symbolic(&world)),
+                format!("`{}`", said.symbolic(&Names)),
                 format!("{action:?}"),
                 world.human,
                 world.carrying,
@@ -293,17 +326,16 @@ fn episode(talk: bool) -> (u64, Utterance) {
 
 fn main() {
     let (steps, first) = episode(true);
-    let vocabulary = HiddenKeys { human: DOOR, carrying: [false; KEYS] };
-    let text = first.symbolic(&vocabulary);
+    let text = first.symbolic(&Names);
     println!("first utterance chosen by GOMA: {text}");
 
     // Symbolic form round-trips: a shared delta parses back to the same utterance.
-    assert_eq!(Utterance::parse(&text, &vocabulary).as_ref(), Ok(&first));
+    assert_eq!(Utterance::parse(&text, &Names).as_ref(), Ok(&first));
     for line in ["none", "ask_info key_2", "share_info key_3_in_chest_4"] {
-        let parsed = Utterance::parse(line, &vocabulary).expect("a well-formed utterance");
-        assert_eq!(parsed.symbolic(&vocabulary), line);
+        let parsed = Utterance::parse(line, &Names).expect("a well-formed utterance");
+        assert_eq!(parsed.symbolic(&Names), line);
     }
-    assert!(Utterance::parse("share_info key_9_in_chest_1", &vocabulary).is_err(), "key 9 does not exist");
+    assert!(Utterance::parse("share_info key_9_in_chest_1", &Names).is_err(), "key 9 does not exist");
 
     let (silent_steps, _) = episode(false);
     println!("human reached the door with key_1 in {steps} steps (silent robot: {silent_steps})");

@@ -77,7 +77,9 @@ fn goma_is_deterministic_for_any_thread_count() {
     let cfg = goma_envs::household::agents::AgentConfig::default();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| goma_envs::household::run_episode(&ep, 4, goma_envs::household::HouseholdMethod::Goma, 0, 9, &cfg))
+        pool.install(|| {
+            goma_envs::household::run_episode(&ep, 4, goma_envs::household::HouseholdMethod::Goma, 0, 9, &cfg)
+        })
     };
     let (a, la) = run(1);
     let (b, lb) = run(2);

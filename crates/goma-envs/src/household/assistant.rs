@@ -317,9 +317,9 @@ impl Assistant {
             if tasks.iter().all(|t| t.need == 0) {
                 continue;
             }
-            // It leaves alone what it told the human about: the human will fetch those.
-            let _ = k;
-            let leave: &[bool] = &self.shared;
+            // Helping with the human's part, it leaves alone what it told the human about: the
+            // human will fetch those.
+            let leave: &[bool] = if k == 0 { &[] } else { &self.shared };
             let p = self.body.plan_leaving(layout, graph, &tasks, self.config.max_expansions, self.config.h_max, leave);
             return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
         }

@@ -51,8 +51,7 @@ pub const TEMPLATES: [GoalTemplate; 4] = [
 
 /// Every object class any goal type mentions.
 pub fn goal_classes() -> Vec<String> {
-    let mut v: Vec<String> =
-        TEMPLATES.iter().flat_map(|t| t.slots.iter().map(|(c, _)| (*c).to_string())).collect();
+    let mut v: Vec<String> = TEMPLATES.iter().flat_map(|t| t.slots.iter().map(|(c, _)| (*c).to_string())).collect();
     v.sort();
     v.dedup();
     v
@@ -91,9 +90,7 @@ impl GoalSpace {
                 continue;
             }
             if request.iter().any(|p| {
-                p.target != target
-                    || p.relation != tpl.relation
-                    || !tpl.slots.iter().any(|(c, _)| *c == p.class)
+                p.target != target || p.relation != tpl.relation || !tpl.slots.iter().any(|(c, _)| *c == p.class)
             }) {
                 continue;
             }

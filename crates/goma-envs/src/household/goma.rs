@@ -170,7 +170,13 @@ impl GomaDomain for HouseholdView<'_> {
         }
         for i in 0..n {
             if tasks.iter().any(|t| t.predicate.class == self.layout.object_class[i]) {
-                (i, locations[i], known[i], excluded[i]).hash(&mut h);
+                // Knowing a location only changes the plan where it must be looked for on arrival.
+                let looked_for = self
+                    .layout
+                    .places
+                    .get(locations[i])
+                    .is_some_and(|p| matches!(p.kind, PlaceKind::Room | PlaceKind::Container));
+                (i, locations[i], known[i] && looked_for, excluded[i]).hash(&mut h);
             }
         }
         let key = h.finish();
