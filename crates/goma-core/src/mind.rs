@@ -187,9 +187,31 @@ enum Job {
 }
 
 impl Mind {
-    /// A mind with a goal prior and initial particles.
-    pub fn new(goals: GoalPosterior, particles: Vec<Belief>, config: GomaConfig) -> Self {
+    /// A mind with a goal prior and initial particles (`config.particles` is set to their number).
+    pub fn new(goals: GoalPosterior, particles: Vec<Belief>, mut config: GomaConfig) -> Self {
+        config.particles = particles.len();
         Self { goals, particles, config }
+    }
+
+    /// Goal inference from an observed human action by Boltzmann inverse planning
+    /// ([`BoltzmannActions`]) over the first `particles` particles, each planned on a sample
+    /// drawn with `seed`. Returns false (posterior unchanged) when no goal explains the action.
+    pub fn infer_from_action<D: GomaDomain>(
+        &mut self,
+        domain: &D,
+        action: &D::Action,
+        particles: usize,
+        seed: u64,
+    ) -> bool {
+        let mut rng = seeded_rng(seed);
+        let parts: Vec<(&Belief, Vec<usize>)> =
+            self.particles.iter().take(particles.max(1)).map(|b| (b, b.sample(&mut rng))).collect();
+        let likelihood = BoltzmannActions::new(domain, parts, &self.config);
+        let mut goals = self.goals.clone();
+        let ok = goals.update(|g| likelihood.likelihood(action, g));
+        drop(likelihood);
+        self.goals = goals;
+        ok
     }
 
     /// Goal inference: `b(g) ∝ P(e | g) b(g)`. Returns false (posterior unchanged) when the

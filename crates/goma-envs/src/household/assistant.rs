@@ -5,9 +5,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use goma_core::{
-    derive_seed, seeded_rng, Belief, BoltzmannActions, Categorical, GoalPosterior, GomaConfig, Mind, Rng, Utterance,
-};
+use goma_core::{derive_seed, seeded_rng, Belief, Categorical, GoalPosterior, GomaConfig, Mind, Rng, Utterance};
 use rand::RngExt;
 use serde::Serialize;
 
@@ -262,17 +260,12 @@ impl Assistant {
             return;
         }
         let Some(mut mind) = self.mind.take() else { return };
-        {
-            let view = self.view(layout, graph, human_at);
-            let mut rng = seeded_rng(derive_seed(self.seed, &[5, u64::from(t)]));
-            let parts: Vec<(&Belief, Vec<usize>)> =
-                mind.particles.iter().take(2).map(|b| (b, b.sample(&mut rng))).collect();
-            let likelihood = BoltzmannActions::new(&view, parts, &mind.config);
-            let goals = mind.goals.clone();
-            let mut updated = goals.clone();
-            updated.update(|g| goma_core::GoalLikelihood::likelihood(&likelihood, action, g));
-            mind.goals = updated;
-        }
+        mind.infer_from_action(
+            &self.view(layout, graph, human_at),
+            action,
+            2,
+            derive_seed(self.seed, &[5, u64::from(t)]),
+        );
         self.mind = Some(mind);
     }
 
