@@ -87,3 +87,23 @@ fn goma_is_deterministic_for_any_thread_count() {
     let msgs = |l: &[goma_envs::household::runner::StepLog]| l.iter().map(|s| s.messages.clone()).collect::<Vec<_>>();
     assert_eq!(msgs(&la), msgs(&lb));
 }
+
+#[test]
+fn utterances_round_trip_through_the_household_vocabulary() {
+    use goma_envs::household::goma::HouseholdVocabulary;
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let layout = Layout::new(&ep.graph, &goal_classes());
+    let vocab = HouseholdVocabulary { layout: &layout };
+    let plate = layout.object_of_node(30).unwrap();
+    let fridge = layout.place_of_node(21).unwrap();
+    let share = Utterance::Share { factor: plate, value: goma_core::Categorical::delta(layout.domain(), fridge) };
+    assert_eq!(share.symbolic(&vocab), "share_info inside_plate_30_21");
+    assert_eq!(Utterance::parse(&share.symbolic(&vocab), &vocab).unwrap(), share);
+    let ask = Utterance::Request { factor: plate };
+    assert_eq!(ask.symbolic(&vocab), "ask_info plate_30");
+    assert_eq!(Utterance::parse("ask_info plate_30", &vocab).unwrap(), ask);
+    assert_eq!(Utterance::parse("none", &vocab).unwrap(), Utterance::None);
+    for bad in ["ask_info plate_99", "share_info inside_plate_30_99", "yell plate_30", "ask_info fork_30"] {
+        assert!(Utterance::parse(bad, &vocab).is_err(), "{bad} parsed");
+    }
+}

@@ -86,8 +86,118 @@ impl Message {
     }
 }
 
+impl Message {
+    /// Parse the symbolic form back (`request_help on_plate_231:2 …`, `ask_info plate_459`,
+    /// `share_info inside_plate_459_306`, `dont_know plate_459`). Classes of places and objects
+    /// come from `class_of`, which returns `None` for an unknown id; the error names what is wrong.
+    pub fn parse(text: &str, class_of: impl Fn(NodeId) -> Option<String>) -> Result<Self, String> {
+        let text = text.trim();
+        let (kind, rest) = text.split_once(' ').ok_or_else(|| format!("`{text}`: expected `<kind> <argument>`"))?;
+        let rest = rest.trim();
+        let object = |arg: &str| -> Result<(String, NodeId), String> {
+            let (class, id) = arg.rsplit_once('_').ok_or_else(|| format!("`{arg}` is not <class>_<id>"))?;
+            let id: NodeId = id.parse().map_err(|_| format!("`{arg}`: `{id}` is not a node id"))?;
+            match class_of(id) {
+                Some(c) if c == class => Ok((c, id)),
+                Some(c) => Err(format!("`{arg}`: node {id} is a {c}, not a {class}")),
+                None => Err(format!("`{arg}`: no node {id}")),
+            }
+        };
+        match kind {
+            "request_help" => {
+                let mut preds = Vec::new();
+                for part in rest.split_whitespace() {
+                    let (key, count) =
+                        part.rsplit_once(':').ok_or_else(|| format!("`{part}` is not <predicate>:<count>"))?;
+                    let count = count.parse().map_err(|_| format!("`{part}`: `{count}` is not a count"))?;
+                    let p = Predicate::parse(key, count)?;
+                    if class_of(p.target).is_none() {
+                        return Err(format!("`{part}`: no node {}", p.target));
+                    }
+                    preds.push(p);
+                }
+                if preds.is_empty() {
+                    return Err("request_help names no predicate".into());
+                }
+                Ok(Self::RequestHelp(preds))
+            }
+            "ask_info" => object(rest).map(|(class, object)| Self::AskInfo { class, object }),
+            "dont_know" => object(rest).map(|(class, object)| Self::DontKnow { class, object }),
+            "share_info" => {
+                let (rel, rest2) =
+                    rest.split_once('_').ok_or_else(|| format!("`{rest}` is not <rel>_<class>_<id>_<place>"))?;
+                let relation = match rel {
+                    "on" => PlaceRelation::On,
+                    "inside" => PlaceRelation::Inside,
+                    other => return Err(format!("`{rest}`: relation `{other}` is neither `on` nor `inside`")),
+                };
+                let (obj, place) = rest2.rsplit_once('_').ok_or_else(|| format!("`{rest}` has no place id"))?;
+                let (class, object) = object(obj)?;
+                let place: NodeId = place.parse().map_err(|_| format!("`{rest}`: `{place}` is not a node id"))?;
+                let place_class = class_of(place).ok_or_else(|| format!("`{rest}`: no node {place}"))?;
+                Ok(Self::ShareInfo { class, object, relation, place_class, place })
+            }
+            other => Err(format!("`{other}` is not a message kind (request_help, ask_info, share_info, dont_know)")),
+        }
+    }
+}
+
 impl fmt::Display for Message {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.symbolic())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn class_of(id: NodeId) -> Option<String> {
+        Some(
+            match id {
+                231 => "kitchentable",
+                306 => "fridge",
+                459 | 460 => "plate",
+                _ => return None,
+            }
+            .to_string(),
+        )
+    }
+
+    #[test]
+    fn every_kind_round_trips() {
+        let msgs = [
+            Message::RequestHelp(vec![Predicate::parse("on_plate_231", 2).unwrap()]),
+            Message::AskInfo { class: "plate".into(), object: 459 },
+            Message::DontKnow { class: "plate".into(), object: 460 },
+            Message::ShareInfo {
+                class: "plate".into(),
+                object: 459,
+                relation: PlaceRelation::Inside,
+                place_class: "fridge".into(),
+                place: 306,
+            },
+        ];
+        for m in msgs {
+            assert_eq!(Message::parse(&m.symbolic(), class_of).unwrap(), m);
+        }
+        let share = Message::parse("share_info inside_plate_459_306", class_of).unwrap();
+        assert_eq!(share.text(|id| class_of(id).unwrap_or_default()), "plate(459) is inside fridge(306)");
+    }
+
+    #[test]
+    fn malformed_messages_say_what_is_wrong() {
+        for (text, needle) in [
+            ("share_info under_plate_459_306", "neither"),
+            ("share_info inside_plate_459_999", "no node 999"),
+            ("ask_info fridge_459", "is a plate, not a fridge"),
+            ("ask_info plate_x", "not a node id"),
+            ("request_help on_plate_231", "<predicate>:<count>"),
+            ("shout plate_459", "not a message kind"),
+            ("hello", "expected"),
+        ] {
+            let e = Message::parse(text, class_of).unwrap_err();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
     }
 }
