@@ -25,15 +25,7 @@ impl GoalPosterior {
     /// A prior proportional to non-negative `weights`; `None` when they are empty, negative,
     /// not finite or all zero.
     pub fn from_weights(weights: &[f64]) -> Option<Self> {
-        let total: f64 = weights.iter().sum();
-        if weights.is_empty()
-            || !total.is_finite()
-            || total <= 0.0
-            || weights.iter().any(|w| *w < 0.0 || !w.is_finite())
-        {
-            return None;
-        }
-        Some(Self { probs: weights.iter().map(|w| w / total).collect() })
+        crate::belief::Categorical::from_weights(weights.to_vec()).map(|c| Self { probs: c.probs().to_vec() })
     }
 
     /// Number of goals in the space.

@@ -97,30 +97,14 @@ impl Body {
 
     /// How many objects this agent believes already satisfy `p` (seen there).
     pub fn believed_satisfied(&self, layout: &Layout, p: &Predicate) -> u32 {
-        let Some(place) = layout.place_of_node(p.target) else {
-            return 0;
-        };
-        (0..layout.objects.len())
-            .filter(|&i| layout.object_class[i] == p.class && self.belief.prob(i, place) > 0.5)
-            .count() as u32
+        believed_satisfied(layout, &self.belief.belief, p)
     }
 
     /// Tasks for predicates, with the need this agent believes remains. Objects of a predicate's
     /// class already in hand are always delivered: an extra one on the table costs nothing, one
     /// kept in hand can block the team.
     pub fn tasks(&self, layout: &Layout, graph: &SceneGraph, preds: &[Predicate]) -> Vec<Task> {
-        let held = graph.held_by(CHARACTERS[self.seat]);
-        preds
-            .iter()
-            .map(|p| {
-                let in_hand =
-                    held.iter().filter(|&&o| graph.node(o).is_some_and(|n| n.class_name == p.class)).count() as u32;
-                Task {
-                    predicate: p.clone(),
-                    need: p.count.saturating_sub(self.believed_satisfied(layout, p)).max(in_hand),
-                }
-            })
-            .collect()
+        tasks_with_need(layout, graph, &self.belief.belief, self.seat, preds)
     }
 
     /// Plan toward `tasks` on the committed determinisation.
@@ -333,4 +317,38 @@ pub fn action_likelihood(graph: &SceneGraph, goal: &Goal, action: &ScriptLine) -
         }
         _ => 1.0,
     }
+}
+
+/// How many objects a location belief holds to satisfy `p` already (more likely than not there).
+pub fn believed_satisfied(layout: &Layout, belief: &goma_core::Belief, p: &Predicate) -> u32 {
+    let Some(place) = layout.place_of_node(p.target) else {
+        return 0;
+    };
+    (0..layout.objects.len())
+        .filter(|&i| layout.object_class[i] == p.class && belief.factor(i).prob(place) > 0.5)
+        .count() as u32
+}
+
+/// Tasks for `preds` with the need a belief leaves for `seat`. Objects of a predicate's class
+/// already in that seat's hands are always delivered: an extra one on the table costs nothing,
+/// one kept in hand can block the team.
+pub fn tasks_with_need(
+    layout: &Layout,
+    graph: &SceneGraph,
+    belief: &goma_core::Belief,
+    seat: usize,
+    preds: &[Predicate],
+) -> Vec<Task> {
+    let held = graph.held_by(CHARACTERS[seat]);
+    preds
+        .iter()
+        .map(|p| {
+            let in_hand =
+                held.iter().filter(|&&o| graph.node(o).is_some_and(|n| n.class_name == p.class)).count() as u32;
+            Task {
+                predicate: p.clone(),
+                need: p.count.saturating_sub(believed_satisfied(layout, belief, p)).max(in_hand),
+            }
+        })
+        .collect()
 }

@@ -10,6 +10,7 @@ use std::hash::{Hash, Hasher};
 
 use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Vocabulary};
 
+use super::agents::tasks_with_need;
 use super::belief::observe_into;
 use super::executor::ScriptLine;
 use super::goal::{PlaceRelation, Predicate};
@@ -50,27 +51,8 @@ pub struct HouseholdView<'a> {
 pub struct PlanMemo(std::sync::Mutex<std::collections::HashMap<u64, Vec<(ScriptLine, f64)>>>);
 
 impl HouseholdView<'_> {
-    fn believed_satisfied(&self, belief: &Belief, p: &Predicate) -> u32 {
-        let Some(place) = self.layout.place_of_node(p.target) else { return 0 };
-        (0..self.layout.objects.len())
-            .filter(|&i| self.layout.object_class[i] == p.class && belief.factor(i).prob(place) > 0.5)
-            .count() as u32
-    }
-
     fn with_need(&self, belief: &Belief, seat: usize, preds: &[Predicate]) -> Vec<Task> {
-        let held = self.graph.held_by(CHARACTERS[seat]);
-        preds
-            .iter()
-            .map(|p| {
-                let in_hand =
-                    held.iter().filter(|&&o| self.graph.node(o).is_some_and(|n| n.class_name == p.class)).count()
-                        as u32;
-                Task {
-                    predicate: p.clone(),
-                    need: p.count.saturating_sub(self.believed_satisfied(belief, p)).max(in_hand),
-                }
-            })
-            .collect()
+        tasks_with_need(self.layout, self.graph, belief, seat, preds)
     }
 
     /// The human's part of goal `g`: the predicates it did not delegate.
