@@ -42,6 +42,7 @@ fn shares_the_one_missing_relevant_location_and_nothing_else() {
         max_expansions: 400,
         skip: &skip,
         memo: PlanMemo::default(),
+        at_next_walk: false,
     };
     let particles: Vec<Belief> = vec![human; config.particles];
     let mind = Mind::new(GoalPosterior::uniform(1), particles, config);

@@ -25,6 +25,10 @@ pub struct AgentConfig {
     pub max_expansions: usize,
     /// A* expansion budget of each cost-to-go behind a policy (GOMA's planner calls, goal inference).
     pub value_expansions: usize,
+    /// GOMA scores policies at each agent's next walk (true), not its very next macro action:
+    /// the grabs and puts before a walk are the same whatever it is told, so a share that will
+    /// redirect that walk is scored while it can still arrive in time.
+    pub score_at_next_walk: bool,
     /// Condition 1 of the paper: the assistant is told the human's whole goal with the request
     /// (default false: it infers the goal, condition 2).
     pub known_goal: bool,
@@ -41,6 +45,7 @@ impl Default for AgentConfig {
             max_expansions: 4000,
             value_expansions: 150,
             known_goal: false,
+            score_at_next_walk: true,
             goma: goma_core::GomaConfig::default(),
         }
     }
@@ -155,6 +160,7 @@ impl Body {
             excluded: &excluded,
             tasks,
             max_expansions,
+            at_next_walk: false,
         })
     }
 

@@ -141,6 +141,7 @@ impl Assistant {
         layout: &'a Layout,
         graph: &'a SceneGraph,
         human_at: Option<NodeId>,
+        at_next_walk: bool,
     ) -> HouseholdView<'a> {
         HouseholdView {
             layout,
@@ -154,6 +155,7 @@ impl Assistant {
             max_expansions: self.config.value_expansions,
             skip: &self.talked_about,
             memo: super::goma::PlanMemo::default(),
+            at_next_walk,
         }
     }
 
@@ -241,7 +243,7 @@ impl Assistant {
             let seed = derive_seed(self.seed, &[4, u64::from(t)]);
             let belief = self.body.belief.belief.clone();
             let mut mind = self.mind.take().expect("checked");
-            mind.propagate(&self.view(layout, graph, human_at), &belief, &said, seed);
+            mind.propagate(&self.view(layout, graph, human_at, false), &belief, &said, seed);
             self.mind = Some(mind);
         }
     }
@@ -261,7 +263,7 @@ impl Assistant {
         }
         let Some(mut mind) = self.mind.take() else { return };
         mind.infer_from_action(
-            &self.view(layout, graph, human_at),
+            &self.view(layout, graph, human_at, false),
             action,
             2,
             derive_seed(self.seed, &[5, u64::from(t)]),
@@ -422,7 +424,7 @@ impl Assistant {
     fn goma_speak(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Vec<Message> {
         self.last_scores.clear();
         let Some(mind) = self.mind.as_ref() else { return Vec::new() };
-        let view = self.view(layout, graph, human_at);
+        let view = self.view(layout, graph, human_at, self.config.score_at_next_walk);
         let decision =
             mind.decide(&view, &self.body.belief.belief, &self.body.sample, derive_seed(self.seed, &[6, u64::from(t)]));
         let vocab = super::goma::HouseholdVocabulary { layout };
@@ -494,6 +496,7 @@ impl DecisionSnapshot {
             max_expansions: self.config.value_expansions,
             skip: &self.skip,
             memo: super::goma::PlanMemo::default(),
+            at_next_walk: self.config.score_at_next_walk,
         };
         let mut mind = self.mind.clone();
         if particles != mind.particles.len() && !mind.particles.is_empty() {

@@ -43,6 +43,9 @@ pub struct HouseholdView<'a> {
     pub skip: &'a [bool],
     /// Memo of planner results by their inputs (plans are pure functions of them).
     pub memo: PlanMemo,
+    /// Score policies at each agent's next walk rather than its very next action (GOMA's
+    /// decisions); goal inference scores the action actually taken, so it leaves this off.
+    pub at_next_walk: bool,
 }
 
 /// A memo of action values keyed by everything the planner reads; safe to share across threads
@@ -146,7 +149,7 @@ impl GomaDomain for HouseholdView<'_> {
         }
         // Only objects of the tasks' classes reach the planner: key the memo on those.
         let mut h = DefaultHasher::new();
-        (seat, self.at[seat], &hands).hash(&mut h);
+        (seat, self.at[seat], &hands, self.at_next_walk).hash(&mut h);
         for t in &tasks {
             (&t.predicate, t.need).hash(&mut h);
         }
@@ -175,6 +178,7 @@ impl GomaDomain for HouseholdView<'_> {
             excluded: &excluded,
             tasks: &tasks,
             max_expansions: self.max_expansions,
+            at_next_walk: self.at_next_walk,
         });
         self.memo.0.lock().expect("plan memo").insert(key, values.clone());
         values

@@ -52,6 +52,9 @@ pub struct PlanInput<'a> {
     pub tasks: &'a [Task],
     /// Search budget.
     pub max_expansions: usize,
+    /// For [`action_values`]: score the actions at the plan's next walk instead of now (the
+    /// grabs, opens and puts before it are the same whatever the agent is told).
+    pub at_next_walk: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -335,16 +338,24 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
         if !is_goal(&start) {
             // The best plan first: actions whose lower bound exceeds its cost by more than
             // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
+            let mut origin = start.clone();
             let best = match astar_limited(&start, &successors, &heuristic, &is_goal, limit) {
                 Ok(Some((path, c))) => {
+                    let mut skipped = 0;
+                    if input.at_next_walk {
+                        if let Some(k) = path.windows(2).position(|w| w[0].at != w[1].at) {
+                            origin = path[k].clone();
+                            skipped = k as u32;
+                        }
+                    }
                     for (k, node) in path.into_iter().enumerate() {
                         exact.insert(node, c - k as u32);
                     }
-                    Some(c)
+                    Some(c - skipped)
                 }
                 _ => None,
             };
-            for (next, step) in successors(&start) {
+            for (next, step) in successors(&origin) {
                 if let Some(b) = best {
                     if step + heuristic(&next) > b + VALUE_SLACK {
                         continue;
@@ -361,7 +372,7 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                     Ok(None) => continue,
                     Err((p, c)) => f64::from(c + heuristic(p.last().expect("non-empty"))),
                 };
-                let line = action_between(input.graph, &cands, &containers, tasks, &start, &next);
+                let line = action_between(input.graph, &cands, &containers, tasks, &origin, &next);
                 values.push((line, f64::from(step) + rest));
             }
         }
@@ -452,6 +463,7 @@ mod tests {
                 excluded: &excluded,
                 tasks: &tasks,
                 max_expansions: 100_000,
+                at_next_walk: false,
             });
             assert!(p.complete);
             first_cost.get_or_insert(p.cost);
@@ -484,6 +496,7 @@ mod tests {
             excluded: &flags,
             tasks: &tasks,
             max_expansions: 1000,
+            at_next_walk: false,
         });
         assert!(p.first.is_none());
     }
