@@ -58,6 +58,11 @@ impl HouseholdView<'_> {
         tasks_with_need(self.layout, self.graph, belief, seat, preds)
     }
 
+    /// Whether the assistant believes the request still needs objects.
+    fn robot_on_request(&self) -> bool {
+        self.with_need(self.robot_belief, 1, self.request).iter().any(|t| t.need > 0)
+    }
+
     /// The human's part of goal `g`: the predicates it did not delegate.
     pub fn human_own(&self, goal: GoalId) -> Vec<Predicate> {
         self.goal_space.goals[goal]
@@ -188,7 +193,7 @@ impl GomaDomain for HouseholdView<'_> {
         let mut h = DefaultHasher::new();
         match agent {
             // The robot works on the request while it believes any of it remains.
-            Agent::Robot if self.with_need(self.robot_belief, 1, self.request).iter().any(|t| t.need > 0) => {
+            Agent::Robot if self.robot_on_request() => {
                 0u8.hash(&mut h);
             }
             // Otherwise the plans depend on which classes go where (counts matter only near the end).
@@ -210,7 +215,13 @@ impl GomaDomain for HouseholdView<'_> {
         {
             return false;
         }
-        self.classes(agent, goal).contains(&self.layout.object_class[factor])
+        let class = &self.layout.object_class[factor];
+        // While the assistant still works on the request, objects of the request are its own to
+        // fetch: telling the human about them could only make both go for them.
+        if agent == Agent::Human && self.request.iter().any(|p| &p.class == class) && self.robot_on_request() {
+            return false;
+        }
+        self.classes(agent, goal).contains(class)
     }
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
