@@ -96,6 +96,9 @@ pub struct Assistant {
     human_seen: Vec<bool>,
     talked_about: Vec<bool>,
     shared: Vec<bool>,
+    /// Objects outside the goal classes (goal-agnostic talks about any object): id, whether the
+    /// assistant knows where it is, whether the human has seen it, whether it was mentioned.
+    others: Vec<(NodeId, bool, bool, bool)>,
     last_said: Utterance,
     known_last_step: Vec<bool>,
     coela_events: Vec<Message>,
@@ -112,6 +115,7 @@ impl Assistant {
         let n = layout.objects.len();
         let known_last_step = (0..n).map(|i| body.belief.knows(i, config.h_max)).collect();
         let prior = body.belief.prior().clone();
+        let p_known = config.assistant_p_known;
         Self {
             body,
             goal_space: GoalSpace { goals: Vec::new(), prior: Vec::new() },
@@ -125,6 +129,15 @@ impl Assistant {
             human_seen: vec![false; n],
             talked_about: vec![false; n],
             shared: vec![false; n],
+            others: {
+                let mut rng = seeded_rng(derive_seed(seed, &[8]));
+                graph
+                    .nodes()
+                    .iter()
+                    .filter(|o| o.is_grabbable() && layout.object_of_node(o.id).is_none())
+                    .map(|o| (o.id, rng.random_bool(p_known), false, false))
+                    .collect()
+            },
             last_said: Utterance::None,
             known_last_step,
             coela_events: Vec::new(),
@@ -222,6 +235,15 @@ impl Assistant {
         if obs.co_located.contains(&0) {
             for &(i, _) in &obs.seen {
                 self.human_seen[i] = true;
+            }
+        }
+        if self.talk == Talk::GoalAgnostic {
+            let visible = super::world::visible_objects(graph, 1);
+            for o in &mut self.others {
+                if visible.contains(&o.0) {
+                    o.1 = true;
+                    o.2 |= obs.co_located.contains(&0);
+                }
             }
         }
         // Objects of the request the assistant just found (CoELA reports these).
@@ -364,24 +386,35 @@ impl Assistant {
                 if !self.rng.random_bool(0.5) {
                     return Vec::new();
                 }
-                let candidates: Vec<usize> = (0..layout.objects.len())
-                    .filter(|&i| {
-                        let f = self.body.belief.belief.factor(i);
-                        f.entropy() < self.config.h_max
-                            && layout.holder_seat(f.argmax()).is_none()
-                            && !self.human_seen[i]
-                            && !self.talked_about[i]
-                    })
-                    .collect();
+                // Any object it knows and the human has not seen: goal classes or not.
+                let tracked = (0..layout.objects.len()).filter(|&i| {
+                    let f = self.body.belief.belief.factor(i);
+                    f.entropy() < self.config.h_max
+                        && layout.holder_seat(f.argmax()).is_none()
+                        && !self.human_seen[i]
+                        && !self.talked_about[i]
+                });
+                let mut candidates: Vec<(NodeId, Option<usize>)> =
+                    tracked.map(|i| (layout.objects[i], Some(i))).collect();
+                candidates.extend(self.others.iter().filter(|o| o.1 && !o.2 && !o.3).map(|o| (o.0, None)));
                 if candidates.is_empty() {
                     return Vec::new();
                 }
-                let i = candidates[self.rng.random_range(0..candidates.len())];
-                self.talked_about[i] = true;
-                self.shared[i] = true;
-                share_message(layout, graph, layout.objects[i], self.body.belief.belief.factor(i).argmax())
-                    .into_iter()
-                    .collect()
+                let (obj, tracked) = candidates[self.rng.random_range(0..candidates.len())];
+                let value = match tracked {
+                    Some(i) => {
+                        self.talked_about[i] = true;
+                        self.shared[i] = true;
+                        Some(self.body.belief.belief.factor(i).argmax())
+                    }
+                    None => {
+                        if let Some(o) = self.others.iter_mut().find(|o| o.0 == obj) {
+                            o.3 = true;
+                        }
+                        layout.locate(graph, obj)
+                    }
+                };
+                value.and_then(|v| share_message(layout, graph, obj, v)).into_iter().collect()
             }
             Talk::Coela => {
                 let ready = self.coela_last.is_none_or(|l| t >= l + COELA_GAP) && self.coela_said < COELA_MAX;

@@ -199,8 +199,22 @@ pub fn observe(layout: &Layout, graph: &SceneGraph, seat: usize) -> Observation 
     Observation { room, seen, open_places, co_located }
 }
 
+/// Every grabbable object `seat` sees now, tracked or not (its room, outside closed
+/// containers), plus what it holds.
+pub fn visible_objects(graph: &SceneGraph, seat: usize) -> Vec<NodeId> {
+    let me = CHARACTERS[seat];
+    let room = graph.room_of(me);
+    graph
+        .nodes()
+        .iter()
+        .filter(|n| n.is_grabbable())
+        .filter(|n| graph.holder_of(n.id) == Some(me) || (graph.room_of(n.id) == room && !hidden(graph, n.id)))
+        .map(|n| n.id)
+        .collect()
+}
+
 /// Hidden from view: inside a closed container, directly or through what it stands on or in.
-fn hidden(graph: &SceneGraph, obj: NodeId) -> bool {
+pub fn hidden(graph: &SceneGraph, obj: NodeId) -> bool {
     let mut current = obj;
     for _ in 0..8 {
         if is_inside_closed(graph, current) {
