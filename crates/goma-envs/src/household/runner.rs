@@ -210,13 +210,10 @@ pub fn run_episode_with(
             human: human_action.map(|l| (l.to_string(), human_result.and_then(Result::err))),
             assistant: assistant_action.map(|l| (l.to_string(), assistant_result.and_then(Result::err))),
             messages,
-            scores: assistant.as_ref().map(|a| top_scores(a, t)).unwrap_or_default(),
+            scores: assistant.as_ref().map(top_scores).unwrap_or_default(),
         });
     }
     let success = goal_satisfied(&episode.goal, &graph);
-    if success && steps == MAX_STEPS {
-        steps = MAX_STEPS;
-    }
     let record = EpisodeRecord {
         domain: "household".into(),
         scenario: episode.name.clone(),
@@ -231,8 +228,7 @@ pub fn run_episode_with(
     (record, log)
 }
 
-fn top_scores(a: &Assistant, t: u32) -> Vec<super::assistant::UtteranceScore> {
-    let _ = t;
+fn top_scores(a: &Assistant) -> Vec<super::assistant::UtteranceScore> {
     let mut v = a.last_scores.clone();
     v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
     v.truncate(4);
