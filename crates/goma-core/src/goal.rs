@@ -52,12 +52,13 @@ impl GoalPosterior {
     /// impossible (or non-finite likelihoods) leaves the posterior unchanged and returns `false`.
     pub fn update(&mut self, likelihood: impl Fn(GoalId) -> f64) -> bool {
         let post: Vec<f64> = self.probs.iter().enumerate().map(|(g, p)| p * likelihood(g)).collect();
-        let total: f64 = post.iter().sum();
-        if !total.is_finite() || total <= 0.0 || post.iter().any(|p| !p.is_finite() || *p < 0.0) {
-            return false;
+        match Self::from_weights(&post) {
+            Some(updated) => {
+                *self = updated;
+                true
+            }
+            None => false,
         }
-        self.probs = post.into_iter().map(|p| p / total).collect();
-        true
     }
 
     /// The most probable goal (lowest index on ties).

@@ -23,6 +23,15 @@ impl PlaceRelation {
             Self::Inside => Relation::Inside,
         }
     }
+    /// Parse `on` or `inside`.
+    pub fn parse(word: &str) -> Option<Self> {
+        match word {
+            "on" => Some(Self::On),
+            "inside" => Some(Self::Inside),
+            _ => None,
+        }
+    }
+
     /// `on` or `inside`.
     pub fn word(self) -> &'static str {
         match self {
@@ -50,11 +59,8 @@ impl Predicate {
     pub fn parse(key: &str, count: u32) -> Result<Self, String> {
         let (rel, rest) =
             key.split_once('_').ok_or_else(|| format!("`{key}` is not of the form on|inside_<class>_<id>"))?;
-        let relation = match rel {
-            "on" => PlaceRelation::On,
-            "inside" => PlaceRelation::Inside,
-            other => return Err(format!("`{key}`: relation `{other}` is neither `on` nor `inside`")),
-        };
+        let relation = PlaceRelation::parse(rel)
+            .ok_or_else(|| format!("`{key}`: relation `{rel}` is neither `on` nor `inside`"))?;
         let (class, id) = rest.rsplit_once('_').ok_or_else(|| format!("`{key}` has no target id"))?;
         if class.is_empty() {
             return Err(format!("`{key}` has an empty class"));

@@ -126,11 +126,8 @@ impl Message {
             "share_info" => {
                 let (rel, rest2) =
                     rest.split_once('_').ok_or_else(|| format!("`{rest}` is not <rel>_<class>_<id>_<place>"))?;
-                let relation = match rel {
-                    "on" => PlaceRelation::On,
-                    "inside" => PlaceRelation::Inside,
-                    other => return Err(format!("`{rest}`: relation `{other}` is neither `on` nor `inside`")),
-                };
+                let relation = PlaceRelation::parse(rel)
+                    .ok_or_else(|| format!("`{rest}`: relation `{rel}` is neither `on` nor `inside`"))?;
                 let (obj, place) = rest2.rsplit_once('_').ok_or_else(|| format!("`{rest}` has no place id"))?;
                 let (class, object) = object(obj)?;
                 let place: NodeId = place.parse().map_err(|_| format!("`{rest}`: `{place}` is not a node id"))?;
