@@ -270,8 +270,9 @@ impl Assistant {
         }
     }
 
-    /// Goal inference from a human action the assistant saw: Boltzmann inverse planning for
-    /// grabs and puts (the informative actions), uninformative otherwise.
+    /// Goal inference from a human action the assistant sees: Boltzmann inverse planning for
+    /// grabs and puts (the informative actions), uninformative otherwise. Call it with the state
+    /// the action was chosen in, before it is executed.
     pub fn see_human_act(
         &mut self,
         layout: &Layout,

@@ -100,6 +100,9 @@ pub struct StepLog {
     pub messages: Vec<(String, String)>,
     /// GOMA's best-scored candidate utterances this step (empty for other methods).
     pub scores: Vec<super::assistant::UtteranceScore>,
+    /// The predicates the assistant believes the human's goal has beyond the request, after this
+    /// step (empty without an assistant).
+    pub inferred: Vec<String>,
 }
 
 /// Run one household episode. The episode's seed is derived from `seed`, the episode's name and
@@ -181,15 +184,24 @@ pub fn run_episode_with(
             None => (None, Vec::new()),
         };
 
+        // Goal inference scores the human's action in the state it was chosen in; an action that
+        // then fails is not evidence, and the posterior goes back.
+        let before_inference = match (assistant.as_mut(), &human_action) {
+            (Some(a), Some(line)) if graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) => {
+                let saved = a.mind.as_ref().map(|m| m.goals.clone());
+                a.see_human_act(&layout, &graph, human_at, line, t);
+                saved
+            }
+            _ => None,
+        };
         // Execute, human first.
         let human_result = human_action.as_ref().map(|line| run_line(&mut graph, HUMAN_ID, line));
         if let (Some(line), Some(Ok(()))) = (&human_action, &human_result) {
             human.body.moved(line);
-            if let Some(a) = assistant.as_mut() {
-                if graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
-                    a.see_human_act(&layout, &graph, human.body.at, line, t);
-                }
-            }
+        } else if let (Some(goals), Some(mind)) =
+            (before_inference, assistant.as_mut().and_then(|a| a.mind.as_mut()))
+        {
+            mind.goals = goals;
         }
         let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
         if let (Some(line), Some(Ok(())), Some(a)) = (&assistant_action, &assistant_result, assistant.as_mut()) {
@@ -211,6 +223,10 @@ pub fn run_episode_with(
             assistant: assistant_action.map(|l| (l.to_string(), assistant_result.and_then(Result::err))),
             messages,
             scores: assistant.as_ref().map(top_scores).unwrap_or_default(),
+            inferred: assistant
+                .as_ref()
+                .map(|a| a.inferred_extra().iter().map(ToString::to_string).collect())
+                .unwrap_or_default(),
         });
     }
     let success = goal_satisfied(&episode.goal, &graph);
