@@ -141,7 +141,7 @@ impl<D: GomaDomain> GoalLikelihood<D::Action> for BoltzmannActions<'_, D> {
         });
         let n = policies.len().max(1) as f64;
         let eps = self.config.epsilon;
-        policies.iter().map(|p| (1.0 - eps) * p.prob(action) + eps / p.entries().len().max(1) as f64).sum::<f64>() / n
+        policies.iter().map(|p| (1.0 - eps) * p.prob(action) + eps / p.outcomes().max(1) as f64).sum::<f64>() / n
     }
 }
 

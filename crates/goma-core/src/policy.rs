@@ -8,42 +8,53 @@
 use std::collections::HashMap;
 use std::hash::Hash;
 
-/// A distribution over next actions.
+/// A distribution over next actions, plus the probability of *no* action: an agent with
+/// nothing left to do (under its goal, on its belief) is idle, and that is an outcome like any
+/// other. Mixing an idle particle with a busy one keeps the idle mass, so a message that changes
+/// only the busy particles' plans is weighed by how likely they are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Policy<A> {
     entries: Vec<(A, f64)>,
+    idle: f64,
 }
 
 impl<A: Clone + Eq + Hash> Policy<A> {
     /// Boltzmann policy over costs-to-go: `π(a) ∝ exp(−β Q(a))`. Non-finite costs get no mass;
-    /// an empty or all-infinite input gives the empty policy.
+    /// an empty or all-infinite input gives the idle policy.
     pub fn boltzmann(costs: &[(A, f64)], beta: f64) -> Self {
         let finite: Vec<&(A, f64)> = costs.iter().filter(|(_, q)| q.is_finite()).collect();
-        let Some(min) = finite.iter().map(|(_, q)| *q).reduce(f64::min) else { return Self { entries: Vec::new() } };
+        let Some(min) = finite.iter().map(|(_, q)| *q).reduce(f64::min) else { return Self::idle() };
         let weights: Vec<f64> = finite.iter().map(|(_, q)| (-beta * (q - min)).exp()).collect();
         let total: f64 = weights.iter().sum();
-        Self { entries: finite.iter().zip(weights).map(|((a, _), w)| (a.clone(), w / total)).collect() }
+        Self { entries: finite.iter().zip(weights).map(|((a, _), w)| (a.clone(), w / total)).collect(), idle: 0.0 }
     }
 
-    /// A policy from explicit `(action, probability)` pairs (normalised; duplicates merged).
+    /// The policy of an agent with nothing to do.
+    pub fn idle() -> Self {
+        Self { entries: Vec::new(), idle: 1.0 }
+    }
+
+    /// A policy from explicit `(action, probability)` pairs (normalised; duplicates merged; no
+    /// positive mass gives the idle policy).
     pub fn from_probs(pairs: Vec<(A, f64)>) -> Self {
-        Self::mixture(&[Self { entries: pairs }])
+        Self::mixture(&[Self { entries: pairs, idle: 0.0 }])
     }
 
-    /// The uniform mixture of policies (the expectation over particles). Empty policies are skipped.
+    /// The uniform mixture of policies (the expectation over particles), idle mass included.
+    /// No policies, or none with mass, give the idle policy.
     pub fn mixture(policies: &[Self]) -> Self {
         let mut index: HashMap<A, usize> = HashMap::new();
         let mut entries: Vec<(A, f64)> = Vec::new();
-        let nonempty: Vec<&Self> = policies.iter().filter(|p| !p.entries.is_empty()).collect();
-        if nonempty.is_empty() {
-            return Self { entries };
-        }
-        let w = 1.0 / nonempty.len() as f64;
-        for p in &nonempty {
-            let total: f64 = p.entries.iter().map(|(_, q)| q.max(0.0)).sum();
+        let mut idle = 0.0;
+        let w = 1.0 / policies.len().max(1) as f64;
+        let mut mass = 0.0;
+        for p in policies {
+            let total: f64 = p.entries.iter().map(|(_, q)| q.max(0.0)).sum::<f64>() + p.idle.max(0.0);
             if total <= 0.0 {
                 continue;
             }
+            mass += w;
+            idle += w * p.idle.max(0.0) / total;
             for (a, q) in &p.entries {
                 let i = *index.entry(a.clone()).or_insert_with(|| {
                     entries.push((a.clone(), 0.0));
@@ -52,13 +63,13 @@ impl<A: Clone + Eq + Hash> Policy<A> {
                 entries[i].1 += w * q.max(0.0) / total;
             }
         }
-        let total: f64 = entries.iter().map(|(_, q)| q).sum();
-        if total > 0.0 {
-            for e in &mut entries {
-                e.1 /= total;
-            }
+        if mass <= 0.0 {
+            return Self::idle();
         }
-        Self { entries }
+        for e in &mut entries {
+            e.1 /= mass;
+        }
+        Self { entries, idle: idle / mass }
     }
 
     /// Probability of `a` (0 when absent).
@@ -66,17 +77,27 @@ impl<A: Clone + Eq + Hash> Policy<A> {
         self.entries.iter().find(|(b, _)| b == a).map_or(0.0, |(_, p)| *p)
     }
 
-    /// The actions with their probabilities, in insertion order.
+    /// Probability of no action.
+    pub fn idle_prob(&self) -> f64 {
+        self.idle
+    }
+
+    /// The actions with their probabilities, in insertion order (idle mass not included).
     pub fn entries(&self) -> &[(A, f64)] {
         &self.entries
     }
 
-    /// True when the policy has no action.
+    /// Number of outcomes with mass: the actions, and idleness when it has any.
+    pub fn outcomes(&self) -> usize {
+        self.entries.len() + usize::from(self.idle > 0.0)
+    }
+
+    /// True when the policy has no action (the agent is idle).
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
 
-    /// The most probable action (first on ties).
+    /// The most probable action (first on ties; idleness is not an action).
     pub fn argmax(&self) -> Option<&A> {
         let mut best: Option<&(A, f64)> = None;
         for e in &self.entries {
@@ -88,34 +109,30 @@ impl<A: Clone + Eq + Hash> Policy<A> {
     }
 }
 
-/// `KL(p || q)` in nats after ε-smoothing both policies over the union of their actions:
-/// `p̃(a) = (1 − ε) p(a) + ε / |U|`. Always ≥ 0, and 0 exactly when the smoothed policies agree.
-/// Two empty policies have divergence 0.
+/// `KL(p || q)` in nats after ε-smoothing both policies over the union of their outcomes (their
+/// actions, and idleness when either is ever idle): `p̃(x) = (1 − ε) p(x) + ε / |U|`. Always ≥ 0,
+/// and 0 exactly when the smoothed policies agree.
 pub fn kl<A: Clone + Eq + Hash>(p: &Policy<A>, q: &Policy<A>, epsilon: f64) -> f64 {
-    let mut union: Vec<&A> = Vec::new();
+    let mut union: Vec<Option<&A>> = Vec::new();
     for (a, _) in p.entries.iter().chain(&q.entries) {
-        if !union.contains(&a) {
-            union.push(a);
+        if !union.contains(&Some(a)) {
+            union.push(Some(a));
         }
+    }
+    if p.idle > 0.0 || q.idle > 0.0 {
+        union.push(None);
     }
     if union.is_empty() {
         return 0.0;
     }
     let eps = epsilon.clamp(1e-9, 1.0);
     let u = eps / union.len() as f64;
-    // An empty policy is "no information": uniform over the union.
-    let smooth = |pol: &Policy<A>, a: &A| {
-        if pol.entries.is_empty() {
-            1.0 / union.len() as f64
-        } else {
-            (1.0 - eps) * pol.prob(a) + u
-        }
-    };
+    let smooth = |pol: &Policy<A>, x: Option<&A>| (1.0 - eps) * x.map_or(pol.idle, |a| pol.prob(a)) + u;
     let d: f64 = union
         .iter()
-        .map(|a| {
-            let (pa, qa) = (smooth(p, a), smooth(q, a));
-            pa * (pa / qa).ln()
+        .map(|&x| {
+            let (px, qx) = (smooth(p, x), smooth(q, x));
+            px * (px / qx).ln()
         })
         .sum();
     d.max(0.0)
@@ -144,6 +161,21 @@ mod tests {
         let r = Policy::boltzmann(&[("c", 1.0)], 1.0);
         let d = kl(&p, &r, 0.05);
         assert!(d.is_finite() && d > 1.0);
+    }
+
+    #[test]
+    fn idle_particles_keep_their_mass_in_a_mixture() {
+        let busy = Policy::from_probs(vec![("a", 1.0)]);
+        let m = Policy::mixture(&[busy.clone(), Policy::idle(), Policy::idle(), Policy::idle()]);
+        assert!((m.prob(&"a") - 0.25).abs() < 1e-12);
+        assert!((m.idle_prob() - 0.75).abs() < 1e-12);
+        // A change in the busy quarter only weighs a quarter.
+        let moved = Policy::mixture(&[Policy::from_probs(vec![("b", 1.0)]), Policy::idle(), Policy::idle(), Policy::idle()]);
+        let alone = kl(&Policy::from_probs(vec![("b", 1.0)]), &busy, 0.05);
+        let diluted = kl(&moved, &m, 0.05);
+        assert!(diluted > 0.0 && diluted < 0.5 * alone, "{diluted} vs {alone}");
+        assert_eq!(Policy::<&str>::boltzmann(&[], 1.0), Policy::idle());
+        assert!(kl(&Policy::<&str>::idle(), &Policy::idle(), 0.05).abs() < 1e-12);
     }
 
     #[test]

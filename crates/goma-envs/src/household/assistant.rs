@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::agents::{hear_location, share_message, AgentConfig, Body};
 use super::executor::{ScriptLine, Verb};
 use super::goal::{PlaceRelation, Predicate};
-use super::goals::GoalSpace;
+use super::goals::{GoalSpace, RequestLikelihood};
 use super::goma::HouseholdView;
 use super::graph::{NodeId, SceneGraph};
 use super::message::Message;
@@ -204,7 +204,10 @@ impl Assistant {
                 }
                 let prior = GoalPosterior::from_weights(&self.goal_space.prior)
                     .unwrap_or_else(|| GoalPosterior::uniform(self.goal_space.len().max(1)));
-                self.mind = Some(Mind::new(prior, particles, goma.clone()));
+                let mut mind = Mind::new(prior, particles, goma.clone());
+                // The request itself is evidence: P(u_H | g) of the human's way of asking.
+                mind.update_goals(&RequestLikelihood { space: &self.goal_space }, preds);
+                self.mind = Some(mind);
             }
             Message::ShareInfo { object, place, .. } => {
                 hear_location(&mut self.body, layout, msg);

@@ -60,13 +60,23 @@ pub fn goal_classes() -> Vec<String> {
 /// Largest count a hypothesis gives one class.
 pub const MAX_COUNT: u32 = 6;
 
+/// Prior weight of a count: the paper's tasks ask for one to three objects of a class ("set the
+/// table for two"), more only rarely, so counts above three weigh a fifth as much.
+pub fn count_weight(count: u32) -> f64 {
+    if count <= 3 {
+        1.0
+    } else {
+        0.2
+    }
+}
+
 /// A finite goal space: the hypotheses the assistant weighs.
 #[derive(Debug, Clone, Serialize)]
 pub struct GoalSpace {
     /// The hypotheses.
     pub goals: Vec<Goal>,
-    /// Prior weight of each hypothesis: every slot the request leaves open is used with
-    /// probability 1/2, its class alternatives and counts equally likely.
+    /// Prior weight of each hypothesis: every slot the request leaves open is used with its
+    /// template's probability, with a count weighted by [`count_weight`].
     pub prior: Vec<f64>,
 }
 
@@ -108,10 +118,11 @@ impl GoalSpace {
                     }
                     next.push((g.clone(), w * (1.0 - p_used))); // class not in the goal
                     let counts = available(class).min(MAX_COUNT);
+                    let total: f64 = (1..=counts).map(count_weight).sum();
                     for count in 1..=counts {
                         let mut g2 = g.clone();
                         g2.push(Predicate { relation: tpl.relation, class: class.to_string(), target, count });
-                        next.push((g2, w * p_used / f64::from(counts)));
+                        next.push((g2, w * p_used * count_weight(count) / total));
                     }
                 }
                 partial = next;
@@ -142,5 +153,59 @@ impl GoalSpace {
     /// True when there are no hypotheses.
     pub fn is_empty(&self) -> bool {
         self.goals.is_empty()
+    }
+}
+
+/// Probability that the simulated human's request ([`SimHuman::request_help`]) names a given
+/// `k` of its goal's `n` predicates: each predicate is named with probability 1/2, and a draw
+/// naming none or (for n > 1) all of them is replaced by one predicate chosen uniformly.
+///
+/// [`SimHuman::request_help`]: super::agents::SimHuman::request_help
+pub fn request_probability(n: usize, k: usize) -> f64 {
+    if k == 0 || k > n || (k == n && n > 1) {
+        return 0.0;
+    }
+    let each = 0.5f64.powi(i32::try_from(n).unwrap_or(i32::MAX));
+    let redrawn = if n > 1 { 2.0 * each } else { each };
+    each + if k == 1 { redrawn / n as f64 } else { 0.0 }
+}
+
+/// The built-in message likelihood `P(u_H | g)` of a help request: zero for a goal that does not
+/// contain the requested predicates (counts included), else [`request_probability`]. Smaller
+/// goals explain a request better: a human who wants a lot asks for more.
+#[derive(Debug, Clone, Copy)]
+pub struct RequestLikelihood<'a> {
+    /// The hypotheses the goal ids index.
+    pub space: &'a GoalSpace,
+}
+
+impl goma_core::GoalLikelihood<Vec<Predicate>> for RequestLikelihood<'_> {
+    fn likelihood(&self, request: &Vec<Predicate>, goal: goma_core::GoalId) -> f64 {
+        let Some(g) = self.space.goals.get(goal) else { return 0.0 };
+        if request.iter().all(|r| g.contains(r)) {
+            request_probability(g.len(), request.len())
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn request_probabilities_sum_to_one_over_the_subsets() {
+        for n in 1..=6usize {
+            // Σ_k C(n, k) · P(one particular subset of size k).
+            let mut total = 0.0;
+            for k in 1..=n {
+                let subsets = (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64);
+                total += subsets * request_probability(n, k);
+            }
+            assert!((total - 1.0).abs() < 1e-12, "n = {n}: {total}");
+        }
+        assert_eq!(request_probability(3, 3), 0.0, "the whole goal is never requested");
+        assert!(request_probability(2, 1) > request_probability(3, 1), "a single request favours small goals");
     }
 }

@@ -215,6 +215,12 @@ impl GomaDomain for HouseholdView<'_> {
         {
             return false;
         }
+        // The human sees what is where it stands (it walked there to look) without being told.
+        if agent == Agent::Human
+            && self.at[0].is_some_and(|at| self.layout.places.get(self.robot_belief.factor(factor).argmax()).is_some_and(|p| p.id == at))
+        {
+            return false;
+        }
         let class = &self.layout.object_class[factor];
         // While the assistant still works on the request, objects of the request are its own to
         // fetch: telling the human about them could only make both go for them.

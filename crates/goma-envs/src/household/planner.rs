@@ -66,6 +66,8 @@ struct Cand {
     /// Index into `containers` of a closed container to open first.
     blocker: Option<usize>,
     place: Option<usize>,
+    /// Its location is only sampled: grabbing it costs [`GUESS_COST`] more.
+    guessed: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -80,6 +82,12 @@ const MAX_CANDS: usize = 30;
 
 /// Candidates kept per task beyond its need (the cheapest by a one-step estimate).
 pub const SPARE_CANDIDATES: usize = 1;
+
+/// Extra steps the plan model charges for fetching an object whose location is only sampled:
+/// the look that may find nothing (a walk and an open). An agent prefers a location it knows
+/// (seen, or told) to a guess that looks up to this many steps cheaper, as a searcher that
+/// weighs its uncertainty would.
+pub const GUESS_COST: u32 = 2;
 
 /// Actions whose cost-to-go is provably more than this many steps above the best are not
 /// evaluated by [`action_values`] (their Boltzmann weight is below e^(-β·slack)).
@@ -125,7 +133,7 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             }
             let v = input.locations[i];
             if input.hands.contains(&obj) {
-                mine.push((0, Cand { obj, task: t, chain: vec![], blocker: None, place: None }));
+                mine.push((0, Cand { obj, task: t, chain: vec![], blocker: None, place: None, guessed: false }));
                 continue;
             }
             if layout.holder_seat(v).is_some() || Some(v) == target_place {
@@ -138,8 +146,12 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             };
             let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id))
                 .then(|| container_of(place.id, &mut containers));
-            let est = u32::from(Some(chain[0]) != input.at) + u32::from(blocker.is_some()) + chain.len() as u32;
-            mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v) }));
+            let guessed = !input.known[i];
+            let est = u32::from(Some(chain[0]) != input.at)
+                + u32::from(blocker.is_some())
+                + chain.len() as u32
+                + if guessed { GUESS_COST } else { 0 };
+            mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v), guessed }));
         }
         mine.sort_by_key(|(e, c)| (*e, c.obj));
         mine.truncate(task.need as usize + SPARE_CANDIDATES);
@@ -181,7 +193,10 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
     let prev_twin: Vec<Option<usize>> = (0..cands.len())
         .map(|i| {
             (0..i).rev().find(|&j| {
-                cands[j].task == cands[i].task && cands[j].place == cands[i].place && cands[j].chain == cands[i].chain
+                cands[j].task == cands[i].task
+                    && cands[j].place == cands[i].place
+                    && cands[j].chain == cands[i].chain
+                    && cands[j].guessed == cands[i].guessed
             })
         })
         .collect();
@@ -311,7 +326,7 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                             let k = hands.iter().position(|&x| x == 0).expect("free hand");
                             hands[k] = i as u8 + 1;
                             hands.sort_unstable();
-                            out.push((State { hands, ..s.clone() }, 1));
+                            out.push((State { hands, ..s.clone() }, 1 + if c.guessed { GUESS_COST } else { 0 }));
                         }
                     }
                 } else if c.chain.len() == 2 && s.at == c.chain[0] {
