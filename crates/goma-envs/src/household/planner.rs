@@ -354,19 +354,32 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             // The best plan first: actions whose lower bound exceeds its cost by more than
             // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
             let mut origin = start.clone();
+            // Cost-to-go of every node on a path (steps are not all 1: guesses cost more).
+            let to_go = |path: &[State], total: u32| -> Vec<u32> {
+                let mut left = total;
+                let mut out = vec![total];
+                for w in path.windows(2) {
+                    let step = successors(&w[0]).into_iter().find(|(n, _)| *n == w[1]).map_or(1, |(_, c)| c);
+                    left = left.saturating_sub(step);
+                    out.push(left);
+                }
+                out
+            };
             let best = match astar_limited(&start, &successors, &heuristic, &is_goal, limit) {
                 Ok(Some((path, c))) => {
-                    let mut skipped = 0;
+                    let left = to_go(&path, c);
+                    let mut from = 0;
                     if input.at_next_walk {
                         if let Some(k) = path.windows(2).position(|w| w[0].at != w[1].at) {
+                            from = k;
                             origin = path[k].clone();
-                            skipped = k as u32;
                         }
                     }
-                    for (k, node) in path.into_iter().enumerate() {
-                        exact.insert(node, c - k as u32);
+                    let best = left[from];
+                    for (node, l) in path.into_iter().zip(left) {
+                        exact.insert(node, l);
                     }
-                    Some(c - skipped)
+                    Some(best)
                 }
                 _ => None,
             };
@@ -379,8 +392,8 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                 let h = |x: &State| exact.get(x).copied().unwrap_or_else(|| heuristic(x));
                 let rest = match astar_limited(&next, &successors, h, &is_goal, limit) {
                     Ok(Some((path, c))) => {
-                        for (k, node) in path.into_iter().enumerate() {
-                            exact.entry(node).or_insert(c - k as u32);
+                        for (node, l) in path.iter().cloned().zip(to_go(&path, c)) {
+                            exact.entry(node).or_insert(l);
                         }
                         f64::from(c)
                     }
