@@ -170,7 +170,8 @@ mod tests {
         assert!((m.prob(&"a") - 0.25).abs() < 1e-12);
         assert!((m.idle_prob() - 0.75).abs() < 1e-12);
         // A change in the busy quarter only weighs a quarter.
-        let moved = Policy::mixture(&[Policy::from_probs(vec![("b", 1.0)]), Policy::idle(), Policy::idle(), Policy::idle()]);
+        let moved =
+            Policy::mixture(&[Policy::from_probs(vec![("b", 1.0)]), Policy::idle(), Policy::idle(), Policy::idle()]);
         let alone = kl(&Policy::from_probs(vec![("b", 1.0)]), &busy, 0.05);
         let diluted = kl(&moved, &m, 0.05);
         assert!(diluted > 0.0 && diluted < 0.5 * alone, "{diluted} vs {alone}");

@@ -108,3 +108,46 @@ fn utterances_round_trip_through_the_household_vocabulary() {
         assert!(Utterance::parse(bad, &vocab).is_err(), "{bad} parsed");
     }
 }
+
+/// The posterior probability that the human's goal has a predicate of `class`.
+fn class_marginal(a: &goma_envs::household::assistant::Assistant, class: &str) -> f64 {
+    let mind = a.mind.as_ref().expect("a mind after the request");
+    a.goal_space
+        .goals
+        .iter()
+        .zip(mind.goals.probs())
+        .filter(|(g, _)| g.iter().any(|p| p.class == class))
+        .map(|(_, p)| p)
+        .sum()
+}
+
+#[test]
+fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
+    use goma_envs::household::agents::AgentConfig;
+    use goma_envs::household::assistant::{Assistant, Talk};
+    use goma_envs::household::goal::PlaceRelation;
+    use goma_envs::household::graph::HUMAN_ID;
+    use goma_envs::household::{execute, Message, Predicate, ScriptLine};
+
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let mut graph = ep.graph.clone();
+    let layout = Layout::new(&graph, &goal_classes());
+    let config = AgentConfig::default();
+    let mut a = Assistant::new(&layout, &graph, config.clone(), Talk::Goma, 7);
+    let fork = Predicate { relation: PlaceRelation::On, class: "cutleryfork".into(), target: 20, count: 1 };
+    a.hear(&layout, &graph, &Message::RequestHelp(vec![fork]), &config.goma);
+    // The request is evidence: a human who names one predicate more likely wants one more thing
+    // than three more, so each open class sits below the prior's conditional share.
+    let before = class_marginal(&a, "plate");
+    assert!(before > 0.0 && before < 0.9, "plate marginal after the request: {before}");
+    // The human, at the open fridge, grabs plate 30: scored in the state it chose it in.
+    for line in ["[walk] <fridge> (21)", "[open] <fridge> (21)"] {
+        execute(&mut graph, HUMAN_ID, &ScriptLine::parse(line).unwrap()).unwrap();
+    }
+    let grab = ScriptLine::parse("[grab] <plate> (30)").unwrap();
+    a.see_human_act(&layout, &graph, Some(21), &grab, 3);
+    let after = class_marginal(&a, "plate");
+    assert!(after > before + 0.05, "a seen grab of a plate raises its marginal: {before} -> {after}");
+    let post: f64 = a.mind.as_ref().unwrap().goals.probs().iter().sum();
+    assert!((post - 1.0).abs() < 1e-9);
+}

@@ -205,7 +205,7 @@ mod tests {
             }
             assert!((total - 1.0).abs() < 1e-12, "n = {n}: {total}");
         }
-        assert_eq!(request_probability(3, 3), 0.0, "the whole goal is never requested");
+        assert!(request_probability(3, 3).abs() < f64::EPSILON, "the whole goal is never requested");
         assert!(request_probability(2, 1) > request_probability(3, 1), "a single request favours small goals");
     }
 }

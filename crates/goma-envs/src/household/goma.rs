@@ -217,7 +217,9 @@ impl GomaDomain for HouseholdView<'_> {
         }
         // The human sees what is where it stands (it walked there to look) without being told.
         if agent == Agent::Human
-            && self.at[0].is_some_and(|at| self.layout.places.get(self.robot_belief.factor(factor).argmax()).is_some_and(|p| p.id == at))
+            && self.at[0].is_some_and(|at| {
+                self.layout.places.get(self.robot_belief.factor(factor).argmax()).is_some_and(|p| p.id == at)
+            })
         {
             return false;
         }

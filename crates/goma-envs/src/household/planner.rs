@@ -509,6 +509,42 @@ mod tests {
     }
 
     #[test]
+    fn a_known_location_beats_an_equally_far_guess() {
+        let (graph, layout, _) = tiny();
+        // One plate for the table; plate 30 is in the kitchen fridge, plate 31 in the
+        // living-room cabinet: the same number of macro steps either way.
+        let task = Task {
+            predicate: Predicate {
+                relation: super::super::goal::PlaceRelation::On,
+                class: "plate".into(),
+                target: 20,
+                count: 1,
+            },
+            need: 1,
+        };
+        let locations: Vec<usize> = layout.objects.iter().map(|&o| layout.locate(&graph, o).unwrap()).collect();
+        let excluded = vec![false; layout.objects.len()];
+        let first_walk = |known_plate: NodeId| {
+            let known: Vec<bool> = layout.objects.iter().map(|&o| o == known_plate).collect();
+            let p = plan(&PlanInput {
+                graph: &graph,
+                layout: &layout,
+                at: Some(20),
+                hands: vec![],
+                locations: &locations,
+                known: &known,
+                excluded: &excluded,
+                tasks: std::slice::from_ref(&task),
+                max_expansions: 10_000,
+                at_next_walk: false,
+            });
+            p.first.expect("a plan").args[0].id
+        };
+        assert_eq!(first_walk(31), 24, "goes to the cabinet it knows, not the fridge it guesses");
+        assert_eq!(first_walk(30), 21, "goes to the fridge it knows");
+    }
+
+    #[test]
     fn nothing_to_do_gives_no_action() {
         let (graph, layout, goal) = tiny();
         let locations: Vec<usize> = layout.objects.iter().map(|&o| layout.locate(&graph, o).unwrap()).collect();

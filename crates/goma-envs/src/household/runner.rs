@@ -198,9 +198,7 @@ pub fn run_episode_with(
         let human_result = human_action.as_ref().map(|line| run_line(&mut graph, HUMAN_ID, line));
         if let (Some(line), Some(Ok(()))) = (&human_action, &human_result) {
             human.body.moved(line);
-        } else if let (Some(goals), Some(mind)) =
-            (before_inference, assistant.as_mut().and_then(|a| a.mind.as_mut()))
-        {
+        } else if let (Some(goals), Some(mind)) = (before_inference, assistant.as_mut().and_then(|a| a.mind.as_mut())) {
             mind.goals = goals;
         }
         let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
