@@ -103,3 +103,21 @@ fn script_prints_one_record_per_line() {
     let err = String::from_utf8(st.stderr).unwrap();
     assert!(err.contains("line 2") && err.contains("teleport"), "{err}");
 }
+
+#[test]
+fn household_run_logs_each_step_with_what_the_assistant_infers() {
+    let out = goma().args(["household", "run", "--scenario", "11", "--method", "goma"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8(out.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let (record, steps) = lines.split_last().unwrap();
+    assert_eq!(record["method"], "goma");
+    assert_eq!(record["steps"].as_u64().unwrap() as usize, steps.len());
+    assert!(steps.iter().all(|s| s["inferred"].is_array() && s["scores"].is_array()));
+    // The human asks for the salmon only; watching it put a pudding in the fridge, the assistant
+    // infers puddings are part of the goal.
+    assert!(
+        steps.iter().any(|s| s["inferred"].as_array().unwrap().iter().any(|p| p.as_str().unwrap().contains("pudding"))),
+        "no step infers the pudding"
+    );
+}
