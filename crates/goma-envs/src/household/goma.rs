@@ -209,18 +209,13 @@ impl GomaDomain for HouseholdView<'_> {
     }
 
     fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
+        let value = self.robot_belief.factor(factor).argmax();
         // Objects in someone's hands are not shared as locations; nothing is said twice.
-        if self.skip.get(factor).copied().unwrap_or(false)
-            || self.layout.holder_seat(self.robot_belief.factor(factor).argmax()).is_some()
-        {
+        if self.skip.get(factor).copied().unwrap_or(false) || self.layout.holder_seat(value).is_some() {
             return false;
         }
         // The human sees what is where it stands (it walked there to look) without being told.
-        if agent == Agent::Human
-            && self.at[0].is_some_and(|at| {
-                self.layout.places.get(self.robot_belief.factor(factor).argmax()).is_some_and(|p| p.id == at)
-            })
-        {
+        if agent == Agent::Human && self.at[0].is_some() && self.layout.places.get(value).map(|p| p.id) == self.at[0] {
             return false;
         }
         let class = &self.layout.object_class[factor];

@@ -70,6 +70,13 @@ struct Cand {
     guessed: bool,
 }
 
+impl Cand {
+    /// Steps the plan model charges for grabbing it.
+    fn grab_cost(&self) -> u32 {
+        1 + if self.guessed { GUESS_COST } else { 0 }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 struct State {
     at: NodeId,
@@ -146,12 +153,13 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             };
             let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id))
                 .then(|| container_of(place.id, &mut containers));
-            let guessed = !input.known[i];
-            let est = u32::from(Some(chain[0]) != input.at)
-                + u32::from(blocker.is_some())
-                + chain.len() as u32
-                + if guessed { GUESS_COST } else { 0 };
-            mine.push((est, Cand { obj, task: t, chain, blocker, place: Some(v), guessed }));
+            let cand = Cand { obj, task: t, chain, blocker, place: Some(v), guessed: !input.known[i] };
+            // One-step estimate; a guess costs what its grab costs beyond one step more.
+            let est = u32::from(Some(cand.chain[0]) != input.at)
+                + u32::from(cand.blocker.is_some())
+                + cand.chain.len() as u32
+                + (cand.grab_cost() - 1);
+            mine.push((est, cand));
         }
         mine.sort_by_key(|(e, c)| (*e, c.obj));
         mine.truncate(task.need as usize + SPARE_CANDIDATES);
@@ -326,7 +334,7 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                             let k = hands.iter().position(|&x| x == 0).expect("free hand");
                             hands[k] = i as u8 + 1;
                             hands.sort_unstable();
-                            out.push((State { hands, ..s.clone() }, 1 + if c.guessed { GUESS_COST } else { 0 }));
+                            out.push((State { hands, ..s.clone() }, c.grab_cost()));
                         }
                     }
                 } else if c.chain.len() == 2 && s.at == c.chain[0] {
@@ -354,13 +362,14 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             // The best plan first: actions whose lower bound exceeds its cost by more than
             // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
             let mut origin = start.clone();
-            // Cost-to-go of every node on a path (steps are not all 1: guesses cost more).
+            // Cost-to-go of every node on a path: every step costs 1 but a grab, which costs its
+            // candidate's grab cost (the one hand that is new after the step).
             let to_go = |path: &[State], total: u32| -> Vec<u32> {
                 let mut left = total;
                 let mut out = vec![total];
                 for w in path.windows(2) {
-                    let step = successors(&w[0]).into_iter().find(|(n, _)| *n == w[1]).map_or(1, |(_, c)| c);
-                    left = left.saturating_sub(step);
+                    let grabbed = w[1].hands.iter().find(|&&h| h != 0 && h != u8::MAX && !w[0].hands.contains(&h));
+                    left = left.saturating_sub(grabbed.map_or(1, |&h| cands[h as usize - 1].grab_cost()));
                     out.push(left);
                 }
                 out
