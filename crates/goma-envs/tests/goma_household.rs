@@ -151,3 +151,46 @@ fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
     let post: f64 = a.mind.as_ref().unwrap().goals.probs().iter().sum();
     assert!((post - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn planner_memo_tells_a_known_location_from_a_guessed_one() {
+    use goma_core::{Agent, GomaDomain};
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let graph = &ep.graph;
+    let layout = Layout::new(graph, &goal_classes());
+    let mut robot = LocationBelief::uninformed(&layout);
+    for (i, &o) in layout.objects.iter().enumerate() {
+        robot.tell(i, layout.locate(graph, o).unwrap());
+    }
+    let sample: Vec<usize> = robot.belief.factors().iter().map(goma_core::Categorical::argmax).collect();
+    // The same world, but plate 30 (in the closed fridge) only guessed there.
+    let mut guessing = robot.belief.clone();
+    guessing.set_factor(layout.object_of_node(30).unwrap(), robot.prior().clone());
+    let mut goal = ep.goal.clone();
+    goal.sort();
+    let space = GoalSpace { goals: vec![goal], prior: vec![1.0] };
+    let skip = vec![false; layout.objects.len()];
+    let view = || HouseholdView {
+        layout: &layout,
+        graph,
+        goal_space: &space,
+        request: &[],
+        robot_belief: &robot.belief,
+        at: [None, None],
+        prior: robot.prior(),
+        h_max: 0.1,
+        max_expansions: 400,
+        skip: &skip,
+        memo: PlanMemo::default(),
+        at_next_walk: false,
+    };
+    let shared = view();
+    let knowing = shared.action_values(Agent::Human, &robot.belief, &sample, 0);
+    let guessed = shared.action_values(Agent::Human, &guessing, &sample, 0);
+    assert_eq!(
+        guessed,
+        view().action_values(Agent::Human, &guessing, &sample, 0),
+        "memo returned another input's values"
+    );
+    assert_ne!(knowing, guessed, "a guess costs more than a known location");
+}

@@ -160,13 +160,9 @@ impl GomaDomain for HouseholdView<'_> {
         }
         for i in 0..n {
             if tasks.iter().any(|t| t.predicate.class == self.layout.object_class[i]) {
-                // Knowing a location only changes the plan where it must be looked for on arrival.
-                let looked_for = self
-                    .layout
-                    .places
-                    .get(locations[i])
-                    .is_some_and(|p| matches!(p.kind, PlaceKind::Room | PlaceKind::Container));
-                (i, locations[i], known[i] && looked_for, excluded[i]).hash(&mut h);
+                // Whether a location is known changes the plan everywhere (a guess costs
+                // GUESS_COST more), so it is part of the key.
+                (i, locations[i], known[i], excluded[i]).hash(&mut h);
             }
         }
         let key = h.finish();
