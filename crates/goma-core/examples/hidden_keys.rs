@@ -255,7 +255,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
     let config = GomaConfig { particles: 8, beta: 3.0, ..GomaConfig::default() };
     config.validate().expect("the example's settings are valid");
     let prior = GoalPosterior::from_weights(&[0.9, 0.05, 0.05]).expect("positive weights");
-    let mut mind = Mind::new(prior, vec![human_belief.clone(); config.particles], config);
+    let mut mind = Mind::new(prior, vec![human_belief.clone(); config.particles], config, SEED);
     if talk {
         let names = |k: Vec<usize>| k.into_iter().map(|n| Names.factor_name(n)).collect::<Vec<_>>().join(", ");
         let h_max = mind.config.h_max;

@@ -147,12 +147,18 @@ impl<D: GomaDomain> GoalLikelihood<D::Action> for BoltzmannActions<'_, D> {
 
 /// The robot's mind `M_R`: goal posterior and particles of the human's level-0 belief. The
 /// robot's own level-0 belief is kept by the caller and passed in.
+///
+/// Each particle is a belief *and* the determinisation the human plans on under it: one committed
+/// value per sub-state, kept while the belief allows it, as a planner that commits to a guess
+/// does (redrawing it every step would make the modelled human change its mind at random).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mind {
     /// `b(g_H)`.
     pub goals: GoalPosterior,
     /// `{b_{H,0}^{(l)}}`.
     pub particles: Vec<Belief>,
+    /// The determinised state each particle's human plans on (one value per sub-state).
+    pub samples: Vec<Vec<usize>>,
     /// Settings.
     pub config: GomaConfig,
 }
@@ -175,7 +181,7 @@ pub struct Decision<A> {
     pub scores: Vec<Scored>,
     /// The robot's particle-averaged policy `Σ_l π_R(·|b_R, g^l) / L`.
     pub robot_policy: Policy<A>,
-    /// The human policy expected by the robot, `E_l[π_H(·|b_H^l, g^l)]`.
+    /// The human policy expected by the robot, `E_l[π_H(·|b_H^l, s^l, g^l)]`.
     pub human_policy: Policy<A>,
     /// Planner calls made.
     pub planner_calls: usize,
@@ -187,15 +193,41 @@ enum Job {
 }
 
 impl Mind {
-    /// A mind with a goal prior and initial particles (`config.particles` is set to their number).
-    pub fn new(goals: GoalPosterior, particles: Vec<Belief>, mut config: GomaConfig) -> Self {
+    /// A mind with a goal prior and initial particles (`config.particles` is set to their
+    /// number); `seed` draws each particle's determinisation from its belief.
+    pub fn new(goals: GoalPosterior, particles: Vec<Belief>, mut config: GomaConfig, seed: u64) -> Self {
         config.particles = particles.len();
-        Self { goals, particles, config }
+        let samples = particles
+            .iter()
+            .enumerate()
+            .map(|(l, p)| p.sample(&mut seeded_rng(derive_seed(seed, &[l as u64]))))
+            .collect();
+        Self { goals, particles, samples, config }
+    }
+
+    /// Particle `l`'s determinisation made consistent with its belief: a value the belief rules
+    /// out, or one other than a value it is certain of, is redrawn (with `seed`).
+    fn consistent_sample(&self, l: usize, seed: u64) -> Vec<usize> {
+        let p = &self.particles[l];
+        let mut s = self.samples.get(l).cloned().unwrap_or_default();
+        s.resize(p.len(), usize::MAX);
+        for (n, v) in s.iter_mut().enumerate() {
+            let f = p.factor(n);
+            let certain = f.prob(f.argmax()) > 0.999;
+            if *v >= f.len() || f.prob(*v) <= 1e-9 || (certain && *v != f.argmax()) {
+                *v = if certain {
+                    f.argmax()
+                } else {
+                    f.sample(&mut seeded_rng(derive_seed(seed, &[l as u64, n as u64])))
+                };
+            }
+        }
+        s
     }
 
     /// Goal inference from an observed human action by Boltzmann inverse planning
-    /// ([`BoltzmannActions`]) over the first `particles` particles, each planned on a sample
-    /// drawn with `seed`. Returns false (posterior unchanged) when no goal explains the action.
+    /// ([`BoltzmannActions`]) over the first `particles` particles, each planned on its committed
+    /// determinisation (`seed` redraws what its belief has ruled out). Returns false (posterior unchanged) when no goal explains the action.
     pub fn infer_from_action<D: GomaDomain>(
         &mut self,
         domain: &D,
@@ -203,9 +235,9 @@ impl Mind {
         particles: usize,
         seed: u64,
     ) -> bool {
-        let mut rng = seeded_rng(seed);
-        let parts: Vec<(&Belief, Vec<usize>)> =
-            self.particles.iter().take(particles.max(1)).map(|b| (b, b.sample(&mut rng))).collect();
+        let parts: Vec<(&Belief, Vec<usize>)> = (0..self.particles.len().min(particles.max(1)))
+            .map(|l| (&self.particles[l], self.consistent_sample(l, derive_seed(seed, &[l as u64]))))
+            .collect();
         let likelihood = BoltzmannActions::new(domain, parts, &self.config);
         let mut goals = self.goals.clone();
         let ok = goals.update(|g| likelihood.likelihood(action, g));
@@ -221,7 +253,8 @@ impl Mind {
     }
 
     /// Propagate the particles one step: each samples a world state from the robot's belief,
-    /// the human's observation of it, and takes in what the robot said last step.
+    /// the human's observation of it, and takes in what the robot said last step; its
+    /// determinisation keeps every value the new belief still allows.
     pub fn propagate<D: GomaDomain>(&mut self, domain: &D, robot_belief: &Belief, said: &Utterance, seed: u64) {
         let results: Vec<Belief> = self
             .particles
@@ -239,6 +272,8 @@ impl Mind {
             })
             .collect();
         self.particles = results;
+        self.samples =
+            (0..self.particles.len()).map(|l| self.consistent_sample(l, derive_seed(seed, &[l as u64, 3]))).collect();
     }
 
     /// The union of the particles' knowledge `K̂_H` (requests are scored for its sub-states the
@@ -266,10 +301,10 @@ impl Mind {
         // Per particle: a goal and a determinised human state.
         let mut goals = Vec::with_capacity(l_count);
         let mut human_samples = Vec::with_capacity(l_count);
-        for (l, p) in self.particles.iter().enumerate() {
+        for l in 0..l_count {
             let mut rng = seeded_rng(derive_seed(seed, &[l as u64, 1]));
             goals.push(sample_goal(&self.goals, &mut rng));
-            human_samples.push(p.sample(&mut rng));
+            human_samples.push(self.consistent_sample(l, derive_seed(seed, &[l as u64, 2])));
         }
         let k_r = robot_belief.knowledge(cfg.h_max);
 
@@ -409,4 +444,51 @@ fn sample_goal(post: &GoalPosterior, rng: &mut Rng) -> GoalId {
         }
     }
     post.len() - 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::belief::Categorical;
+
+    /// A domain whose human, on each observation, rules out one value of one sub-state.
+    struct RulesOut(Option<(usize, usize)>);
+
+    impl GomaDomain for RulesOut {
+        type Action = u8;
+        fn action_values(&self, _: Agent, _: &Belief, _: &[usize], _: GoalId) -> Vec<(u8, f64)> {
+            vec![(0, 1.0)]
+        }
+        fn observe_human(&self, particle: &mut Belief, _: &[usize], _: &mut Rng) {
+            if let Some((n, v)) = self.0 {
+                particle.factor_mut(n).rule_out(v);
+            }
+        }
+    }
+
+    #[test]
+    fn determinisations_stay_committed_until_the_belief_rules_them_out() {
+        let belief = Belief::new(vec![Categorical::uniform(6); 3]);
+        let mut mind = Mind::new(GoalPosterior::uniform(1), vec![belief.clone(); 4], GomaConfig::default(), 11);
+        let start = mind.samples.clone();
+        for t in 0..5 {
+            mind.propagate(&RulesOut(None), &belief, &Utterance::None, t);
+        }
+        assert_eq!(mind.samples, start, "nothing observed: every particle keeps its guess");
+        // Particle 0's guess for sub-state 1 is ruled out: only that value is redrawn.
+        let guess = start[0][1];
+        mind.propagate(&RulesOut(Some((1, guess))), &belief, &Utterance::None, 9);
+        assert_ne!(mind.samples[0][1], guess);
+        assert!(mind.particles[0].factor(1).prob(mind.samples[0][1]) > 0.0);
+        assert_eq!((mind.samples[0][0], mind.samples[0][2]), (start[0][0], start[0][2]));
+        for l in 1..4 {
+            if start[l][1] != guess {
+                assert_eq!(mind.samples[l], start[l], "particle {l} lost a guess its belief allows");
+            }
+        }
+        // A share settles the sub-state: every particle's guess becomes the shared value.
+        let said = Utterance::Share { factor: 2, value: Categorical::delta(6, 4) };
+        mind.propagate(&RulesOut(None), &belief, &said, 10);
+        assert!(mind.samples.iter().all(|s| s[2] == 4));
+    }
 }

@@ -45,7 +45,7 @@ fn shares_the_one_missing_relevant_location_and_nothing_else() {
         at_next_walk: false,
     };
     let particles: Vec<Belief> = vec![human; config.particles];
-    let mind = Mind::new(GoalPosterior::uniform(1), particles, config);
+    let mind = Mind::new(GoalPosterior::uniform(1), particles, config, 0);
     let sample: Vec<usize> = robot.belief.factors().iter().map(goma_core::Categorical::argmax).collect();
     let d = mind.decide(&view, &robot.belief, &sample, 1);
     match &d.utterance {

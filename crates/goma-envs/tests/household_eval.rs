@@ -60,3 +60,22 @@ fn no_comm_is_faster_than_single_on_builtin_scenarios() {
     assert!(lo > 0.0, "speedup CI lower bound {lo}");
     assert!(s["no-comm"].steps_mean < s["single"].steps_mean);
 }
+
+#[test]
+fn oracle_tells_only_hidden_objects_and_beats_silence() {
+    let eps = builtin_episodes().unwrap();
+    let cfg = AgentConfig::default();
+    let (mut silent, mut oracle, mut told) = (0, 0, 0);
+    for ep in eps.iter().take(10) {
+        silent += run_episode(ep, 0, HouseholdMethod::NoComm, 0, 5, &cfg).0.steps;
+        let (rec, log) = run_episode(ep, 0, HouseholdMethod::Oracle, 0, 5, &cfg);
+        assert!(rec.success, "{}", ep.name);
+        oracle += rec.steps;
+        for (who, m) in log.iter().flat_map(|s| &s.messages).filter(|(who, _)| who == "assistant") {
+            assert!(m.starts_with("share_info inside_"), "{who}: {m} is not a hidden location");
+            told += 1;
+        }
+    }
+    assert!(told > 0, "the oracle never spoke");
+    assert!(oracle < silent, "knowing what the human lacks must help: {oracle} vs {silent} steps");
+}

@@ -204,7 +204,7 @@ impl Assistant {
                 }
                 let prior = GoalPosterior::from_weights(&self.goal_space.prior)
                     .unwrap_or_else(|| GoalPosterior::uniform(self.goal_space.len().max(1)));
-                let mut mind = Mind::new(prior, particles, goma.clone());
+                let mut mind = Mind::new(prior, particles, goma.clone(), derive_seed(self.seed, &[3, u64::MAX]));
                 // The request itself is evidence: P(u_H | g) of the human's way of asking.
                 mind.update_goals(&RequestLikelihood { space: &self.goal_space }, preds);
                 self.mind = Some(mind);
@@ -488,6 +488,20 @@ impl Assistant {
         msg.into_iter().collect()
     }
 
+    /// Per tracked object, whether it was shared or asked about already.
+    pub fn talked_about(&self) -> &[bool] {
+        &self.talked_about
+    }
+
+    /// Record that object `i`'s location was told to the human by someone speaking for the
+    /// assistant (the `oracle`): it is not repeated, and the assistant leaves it to the human.
+    pub fn told_human(&mut self, i: usize) {
+        if let (Some(t), Some(s)) = (self.talked_about.get_mut(i), self.shared.get_mut(i)) {
+            *t = true;
+            *s = true;
+        }
+    }
+
     /// The goal posterior as (goal, probability) pairs, most probable first.
     pub fn goal_posterior(&self) -> Vec<(Vec<Predicate>, f64)> {
         let Some(mind) = &self.mind else { return Vec::new() };
@@ -537,8 +551,9 @@ impl DecisionSnapshot {
         };
         let mut mind = self.mind.clone();
         if particles != mind.particles.len() && !mind.particles.is_empty() {
-            let base = mind.particles.clone();
+            let (base, samples) = (mind.particles.clone(), mind.samples.clone());
             mind.particles = (0..particles).map(|l| base[l % base.len()].clone()).collect();
+            mind.samples = (0..particles).map(|l| samples[l % samples.len()].clone()).collect();
             mind.config.particles = particles;
         }
         mind.propagate(&view, &self.robot_belief, &Utterance::None, self.seed);

@@ -12,6 +12,7 @@ pub mod goals;
 pub mod goma;
 pub mod graph;
 pub mod message;
+pub mod oracle;
 pub mod planner;
 pub mod runner;
 pub mod script;

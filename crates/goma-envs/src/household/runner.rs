@@ -15,6 +15,7 @@ use super::goal::goal_satisfied;
 use super::goals::goal_classes;
 use super::graph::{ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
+use super::oracle::oracle_share;
 use super::world::Layout;
 use crate::eval::EpisodeRecord;
 
@@ -37,11 +38,14 @@ pub enum HouseholdMethod {
     Coela,
     /// GOMA: KL-scored sharing and requesting.
     Goma,
+    /// Reference bound, not a real assistant: reads the human's goal, belief and guesses and
+    /// tells it, one a step, where an object it lacks is (see [`super::oracle`]).
+    Oracle,
 }
 
 impl HouseholdMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 5] = [Self::Single, Self::NoComm, Self::GoalAgnostic, Self::Coela, Self::Goma];
+    pub const ALL: [Self; 6] = [Self::Single, Self::NoComm, Self::GoalAgnostic, Self::Coela, Self::Goma, Self::Oracle];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -51,6 +55,7 @@ impl HouseholdMethod {
             Self::GoalAgnostic => "goal-agnostic",
             Self::Coela => "coela",
             Self::Goma => "goma",
+            Self::Oracle => "oracle",
         }
     }
 
@@ -63,7 +68,8 @@ impl HouseholdMethod {
     pub fn talk(self) -> Option<Talk> {
         match self {
             Self::Single => None,
-            Self::NoComm => Some(Talk::Silent),
+            // The oracle's assistant is silent itself; the runner speaks for it from the human's mind.
+            Self::NoComm | Self::Oracle => Some(Talk::Silent),
             Self::GoalAgnostic => Some(Talk::GoalAgnostic),
             Self::Coela => Some(Talk::Coela),
             Self::Goma => Some(Talk::Goma),
@@ -178,7 +184,16 @@ pub fn run_episode_with(
                 }
                 a.perceive(&layout, &graph, human_at, t);
                 hook(t, &layout, &graph, a, human_at);
-                let says = a.speak(&layout, &graph, human_at, t);
+                let mut says = a.speak(&layout, &graph, human_at, t);
+                if method == HouseholdMethod::Oracle && !a.request.is_empty() {
+                    let told = a.talked_about();
+                    if let Some((i, m)) =
+                        oracle_share(&layout, &graph, &human, &a.body.belief.belief, told, config.h_max)
+                    {
+                        a.told_human(i);
+                        says.push(m);
+                    }
+                }
                 (a.act(&layout, &graph), says)
             }
             None => (None, Vec::new()),
