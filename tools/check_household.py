@@ -19,7 +19,12 @@ FOODS = ["apple", "salmon", "pudding", "cupcake"]
 GOAL_CLASSES = ["plate", "cutleryfork", "wineglass", "waterglass"] + FOODS
 NODE_KEYS = ["id", "category", "class_name", "prefab_name", "obj_transform", "bounding_box", "properties", "states"]
 RELS = {"INSIDE", "ON", "BETWEEN", "FACING"}
-CATS = {"Rooms", "Doors", "Furniture", "Appliances", "Props", "Food"}
+CATS = {"Rooms", "Doors", "Furniture", "Appliances", "Electronics", "Lamps", "Decor", "Windows", "Props", "Food"}
+OPENABLE = {"CAN_OPEN", "CONTAINERS"}
+# goal-class objects per class, distractors, openable / open-container / surface places per apartment
+RANGES = {"goal class": (0, 8), "goal objects": (12, 34), "distractors": (90, 190), "openable": (12, 26),
+          "container": (3, 10), "surface": (8, 22)}
+TARGETS = {"dish": ("kitchentable", "coffeetable", "dishwasher"), "food": ("kitchentable", "coffeetable", "fridge", "stove")}
 errors = []
 
 
@@ -73,7 +78,9 @@ def check_apartment(path, k):
         out[e["from_id"]].append((e["relation_type"], e["to_id"]))
     cat = lambda c: [n for n in nodes if n["category"] in c]
     rooms = {n["id"]: n for n in cat(["Rooms"])}
-    err(W, "rooms must be exactly %s" % ROOMS, sorted(n["class_name"] for n in rooms.values()) != sorted(ROOMS))
+    rc = Counter(n["class_name"] for n in rooms.values())
+    err(W, "rooms must be %s, plus at most one more bedroom (have %s)" % (ROOMS, dict(rc)),
+        set(rc) != set(ROOMS) or sum(rc.values()) - len(ROOMS) > (rc["bedroom"] == 2))
     rl = list(rooms.values())
     for i, a in enumerate(rl):
         err(W, "room %d has outgoing edges" % a["id"], out[a["id"]])
@@ -103,48 +110,78 @@ def check_apartment(path, k):
             reach.add(r)
             todo += adj[r]
     err(W, "floor plan not connected by doors", reach != set(rooms))
-    # furniture
-    furn = {n["id"]: n for n in cat(["Furniture", "Appliances"])}
+    # furniture and fixtures: every non-grabbable node that is no room or door
+    furn = {n["id"]: n for n in nodes if n["category"] not in ("Rooms", "Doors") and "GRABBABLE" not in n["properties"]}
     for n in furn.values():
         for r, t in out[n["id"]]:
             err(W, "furniture %d bad edge %s %d" % (n["id"], r, t), r not in ("INSIDE", "ON") or r == "INSIDE" and t not in rooms
                 or r == "ON" and (t not in furn or room_of.get(t) != room_of.get(n["id"])))
-        err(W, "openable container %d not CLOSED" % n["id"], {"CAN_OPEN", "CONTAINERS"} <= set(n["properties"])
+    for n in nodes:
+        err(W, "openable container %d not CLOSED" % n["id"], OPENABLE <= set(n["properties"])
             and ("CLOSED" not in n["states"] or "OPEN" in n["states"]))
-    floor = [n for n in furn.values() if len(out[n["id"]]) == 1 and n["obj_transform"]["position"][1] < 0.5]
+    floor = [n for n in furn.values() if len(out[n["id"]]) == 1 and n["obj_transform"]["position"][1] < 0.01]
     for i, a in enumerate(floor):
         for b in floor[i + 1:]:
             err(W, "floor furniture %d and %d overlap" % (a["id"], b["id"]),
                 room_of.get(a["id"]) == room_of.get(b["id"]) and xz_overlap(a["bounding_box"], b["bounding_box"]))
     fc = Counter(n["class_name"] for n in furn.values())
-    err(W, "%d furniture nodes (want 25-40)" % len(furn), not 25 <= len(furn) <= 40)
+    kind = {}  # place kinds as goma's Layout sees them
+    for n in furn.values():
+        p = set(n["properties"])
+        kind[n["id"]] = ("openable" if "CAN_OPEN" in p else "container") if "CONTAINERS" in p else \
+            "surface" if "SURFACES" in p else None
+    kc = Counter(kind.values())
+    for k in ("openable", "container", "surface"):
+        lo, hi = RANGES[k]
+        err(W, "%d %s places (want %d-%d)" % (kc[k], k, lo, hi), not lo <= kc[k] <= hi)
     for c in ["kitchentable", "kitchencounter", "fridge", "dishwasher", "stove", "microwave", "coffeetable", "sofa",
-              "cabinet", "tvstand", "bookshelf", "bed", "nightstand", "closet", "desk", "bathroomcabinet",
-              "bathroomcounter", "toilet"]:
+              "cabinet", "bed", "nightstand", "closet", "bathroomcabinet", "bathroomcounter", "toilet", "washingmachine"]:
         err(W, "missing %s" % c, fc[c] < 1)
-    err(W, "kitchencabinet count %d" % fc["kitchencabinet"], not 3 <= fc["kitchencabinet"] <= 8)
-    # objects
-    objs = {n["id"]: n for n in cat(["Props", "Food"])}
+    err(W, "cabinet count %d (want 1)" % fc["cabinet"], fc["cabinet"] != 1)
+    err(W, "kitchencabinet count %d" % fc["kitchencabinet"], not 2 <= fc["kitchencabinet"] <= 8)
+    first = {}  # the goal targets: the first of each class (kitchen / living room)
+    for c, room in [("kitchentable", "kitchen"), ("coffeetable", "livingroom"), ("fridge", "kitchen"),
+                    ("dishwasher", "kitchen"), ("stove", "kitchen")]:
+        first[c] = next((n["id"] for n in furn.values() if n["class_name"] == c
+                         and rooms.get(room_of.get(n["id"]), {}).get("class_name") == room), None)
+        err(W, "no %s in the %s" % (c, room), first[c] is None)
+    # objects: every grabbable node, in one room, INSIDE or ON one place of it or on its floor / a wall
+    objs = {n["id"]: n for n in nodes if "GRABBABLE" in n["properties"]}
     loc = {}
     for n in objs.values():
         err(W, "object %d not GRABBABLE+MOVABLE" % n["id"], not {"GRABBABLE", "MOVABLE"} <= set(n["properties"]))
+        err(W, "object %d category %s" % (n["id"], n["category"]), n["category"] in ("Rooms", "Doors"))
         host = [(r, t) for r, t in out[n["id"]] if t not in rooms]
-        if err(W, "object %d needs exactly one host edge + one room edge" % n["id"], len(host) != 1 or len(out[n["id"]]) != 2):
+        if err(W, "object %d needs at most one host edge + one room edge" % n["id"], len(host) > 1
+               or len(out[n["id"]]) != len(host) + 1):
+            continue
+        if not host:
+            loc[n["id"]] = ("FLOOR", room_of.get(n["id"]))
             continue
         (r, t), h = host[0], furn.get(host[0][1], {"properties": [], "states": []})
         err(W, "object %d: bad host %s %d" % (n["id"], r, t), room_of.get(t) != room_of.get(n["id"]) or not (
-            r == "INSIDE" and {"CAN_OPEN", "CONTAINERS"} <= set(h["properties"]) and "CLOSED" in h["states"]
-            or r == "ON" and "SURFACES" in h["properties"]))
+            r == "INSIDE" and kind.get(t) == "openable" and "CLOSED" in h["states"]
+            or r == "INSIDE" and kind.get(t) == "container" or r == "ON" and "SURFACES" in h["properties"]))
         loc[n["id"]] = (r, t)
     oc = Counter(n["class_name"] for n in objs.values())
+    lo, hi = RANGES["goal class"]
     for c in GOAL_CLASSES:
-        err(W, "goal class %s: %d objects (want 3-6, >=2 locations)" % (c, oc[c]), not 3 <= oc[c] <= 6
-            or len({loc.get(o["id"]) for o in objs.values() if o["class_name"] == c}) < 2)
-    ndis = sum(v for c, v in oc.items() if c not in GOAL_CLASSES)
-    err(W, "%d distractors (want 15-25)" % ndis, not 15 <= ndis <= 25)
-    ocont = sum(1 for n in furn.values() if {"CAN_OPEN", "CONTAINERS"} <= set(n["properties"]))
-    return {"nodes": by, "objs": objs, "loc": loc, "stats": (len(rooms), len(cat(["Doors"])), len(furn), ocont, len(objs)),
-            "name": d["name"]}
+        err(W, "goal class %s: %d objects (want %d-%d)" % (c, oc[c], lo, hi), not lo <= oc[c] <= hi)
+        group = "food" if c in FOODS else "dish"
+        for o in objs.values():
+            if o["class_name"] != c:
+                continue
+            err(W, "goal-class object %d (%s) starts at a goal target" % (o["id"], c),
+                loc.get(o["id"], (None, None))[1] in [first[t] for t in TARGETS[group]])
+            err(W, "goal-class object %d (%s) in the bathroom" % (o["id"], c),
+                rooms.get(room_of.get(o["id"]), {}).get("class_name") == "bathroom")
+    ngoal = sum(oc[c] for c in GOAL_CLASSES)
+    ndis = len(objs) - ngoal
+    for what, v in (("goal objects", ngoal), ("distractors", ndis)):
+        lo, hi = RANGES[what]
+        err(W, "%d %s (want %d-%d)" % (v, what, lo, hi), not lo <= v <= hi)
+    return {"nodes": by, "objs": objs, "loc": loc, "name": d["name"],
+            "stats": (len(rooms), len(cat(["Doors"])), kc["openable"], kc["container"], kc["surface"], ngoal, ndis)}
 
 
 def check_scenarios(path, apts):
@@ -153,11 +190,12 @@ def check_scenarios(path, apts):
     if err(W, "want a list of 25 scenarios", not isinstance(sc, list) or len(sc) != 25):
         return []
     pred = re.compile(r"^(on|inside)_([a-z]+)_(\d+)$")
-    allowed = {"setup_table": ("on", {"plate", "cutleryfork", "wineglass", "waterglass"}, {"kitchentable", "coffeetable"}),
-               "put_fridge": ("inside", set(FOODS), {"fridge"}),
-               "prepare_food": ("on", set(FOODS), {"kitchentable", "coffeetable"}),
-               "put_dishwasher": ("inside", {"plate", "cutleryfork", "wineglass", "waterglass"}, {"dishwasher"})}
-    ids, per_env = set(), defaultdict(list)
+    dishes = {"plate", "cutleryfork", "wineglass", "waterglass"}
+    allowed = {"setup_table": [("on", dishes, {"kitchentable", "coffeetable"})],
+               "put_fridge": [("inside", set(FOODS), {"fridge"})],
+               "prepare_food": [("on", set(FOODS), {"kitchentable", "coffeetable"}), ("inside", set(FOODS), {"stove"})],
+               "put_dishwasher": [("inside", dishes, {"dishwasher"})]}
+    ids, per_env, goals_of = set(), defaultdict(list), defaultdict(list)
     for i, s in enumerate(sc):
         w = "%s[%d]" % (W, i)
         if err(w, "keys %s" % list(s), list(s) != ["task_id", "task_name", "env_id", "init_rooms", "task_goal"]) or \
@@ -172,7 +210,6 @@ def check_scenarios(path, apts):
         if err(w, "task_goal must be {'0': {...}, '1': {}}", list(g) != ["0", "1"] or g["1"] != {} or not g["0"]):
             continue
         A = apts[s["env_id"]]
-        rel, classes, tclasses = allowed[s["task_name"]]
         total, targets = 0, set()
         for p, cnt in g["0"].items():
             m = pred.match(p)
@@ -181,8 +218,9 @@ def check_scenarios(path, apts):
             r, c, t = m.group(1), m.group(2), int(m.group(3))
             targets.add(t)
             total += cnt
-            if err(w, "predicate %s not allowed for %s" % (p, s["task_name"]), r != rel or c not in classes
-                   or A["nodes"].get(t, {}).get("class_name") not in tclasses):
+            if err(w, "predicate %s not allowed for %s" % (p, s["task_name"]), not any(
+                    r == rel and c in classes and A["nodes"].get(t, {}).get("class_name") in tclasses
+                    for rel, classes, tclasses in allowed[s["task_name"]])):
                 continue
             same = [o for o in A["objs"].values() if o["class_name"] == c]
             there = [o for o in same if A["loc"].get(o["id"]) == (r.upper(), t)]
@@ -190,6 +228,8 @@ def check_scenarios(path, apts):
             err(w, "%s: %d objects already at target" % (p, len(there)), there)
         err(w, "want one target and 3-9 goal objects (got %d)" % total, len(targets) != 1 or not 3 <= total <= 9)
         err(w, "setup_table needs plate, fork and a glass", s["task_name"] == "setup_table" and len(g["0"]) != 3)
+        err(w, "goal repeats an earlier scenario's goal in this apartment", g["0"] in goals_of[s["env_id"]])
+        goals_of[s["env_id"]].append(g["0"])
     for k in apts:
         err(W, "env %d must have all 4 task types + 1 extra (has %s)" % (k, per_env[k]),
             sorted(set(per_env[k])) != sorted(allowed) or len(per_env[k]) != 5)
@@ -206,7 +246,8 @@ def main():
         _, bad, missing = filecmp.cmpfiles(data, tmp, names, shallow=False)
         err("determinism", "regenerated files differ: %s" % (bad + missing), bad or missing)
     for k, a in apts.items():
-        print("apt_%d %-14s rooms=%d doors=%d furniture=%d openable_containers=%d objects=%d" % ((k, a["name"]) + a["stats"]))
+        print("apt_%d %-16s rooms=%d doors=%d openable=%d open_containers=%d surfaces=%d goal_objects=%d distractors=%d"
+              % ((k, a["name"]) + a["stats"]))
     for i, s in enumerate(sc):
         print("%2d task_id=%-2d env=%d %-14s rooms=%-22s %s" % (i, s["task_id"], s["env_id"], s["task_name"],
               ",".join(s["init_rooms"]), " ".join("%s=%d" % kv for kv in s["task_goal"]["0"].items())))

@@ -114,10 +114,10 @@ fn household_run_logs_each_step_with_what_the_assistant_infers() {
     assert_eq!(record["method"], "goma");
     assert_eq!(record["steps"].as_u64().unwrap() as usize, steps.len());
     assert!(steps.iter().all(|s| s["inferred"].is_array() && s["scores"].is_array()));
-    // The human asks for the salmon only; watching it put a pudding in the fridge, the assistant
-    // infers puddings are part of the goal.
+    // The human asks for the puddings only; watching it put apples in the fridge, the assistant
+    // infers apples are part of the goal.
     assert!(
-        steps.iter().any(|s| s["inferred"].as_array().unwrap().iter().any(|p| p.as_str().unwrap().contains("pudding"))),
-        "no step infers the pudding"
+        steps.iter().any(|s| s["inferred"].as_array().unwrap().iter().any(|p| p.as_str().unwrap().contains("apple"))),
+        "no step infers the apples"
     );
 }
