@@ -79,3 +79,21 @@ fn oracle_tells_only_hidden_objects_and_beats_silence() {
     assert!(told > 0, "the oracle never spoke");
     assert!(oracle < silent, "knowing what the human lacks must help: {oracle} vs {silent} steps");
 }
+
+#[test]
+fn an_openable_that_is_neither_open_nor_closed_is_searched_without_opening() {
+    // Real VirtualHome graphs have such nodes (a coffee maker with CAN_OPEN whose only state is
+    // OFF): the executor will not open it, and its contents are in view. Agents that took it for
+    // closed tried to open it forever.
+    let mut ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let cabinet = ep.graph.node_mut(24).unwrap();
+    cabinet.states.clear();
+    cabinet.states.insert("OFF".to_string());
+    for m in [HouseholdMethod::Single, HouseholdMethod::NoComm] {
+        let (rec, log) = run_episode(&ep, 0, m, 0, 3, &AgentConfig::default());
+        assert!(rec.success, "{m}: not done after {} steps", rec.steps);
+        let failed_opens =
+            log.iter().filter_map(|s| s.human.as_ref()).filter(|(a, e)| a.starts_with("[open]") && e.is_some());
+        assert_eq!(failed_opens.count(), 0, "{m}: the human tried to open what cannot be opened");
+    }
+}

@@ -273,9 +273,10 @@ impl Assistant {
         }
     }
 
-    /// Goal inference from a human action the assistant sees: Boltzmann inverse planning for
-    /// grabs and puts (the informative actions), uninformative otherwise. Call it with the state
-    /// the action was chosen in, before it is executed.
+    /// Goal inference from a human action the assistant sees — grabs, puts, opens and walks
+    /// (a walk to a cabinet is evidence for the goals whose objects the human may expect there) —
+    /// by Boltzmann inverse planning. Call it with the state the action was chosen in, before it
+    /// is executed.
     pub fn see_human_act(
         &mut self,
         layout: &Layout,
@@ -284,7 +285,8 @@ impl Assistant {
         action: &ScriptLine,
         t: u32,
     ) {
-        if !matches!(action.verb, Verb::Grab | Verb::PutBack | Verb::PutIn) || self.goal_space.len() < 2 {
+        let informative = matches!(action.verb, Verb::Grab | Verb::PutBack | Verb::PutIn | Verb::Open | Verb::Walk);
+        if !informative || self.goal_space.len() < 2 {
             return;
         }
         let Some(mut mind) = self.mind.take() else { return };

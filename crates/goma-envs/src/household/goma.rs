@@ -100,7 +100,7 @@ impl HouseholdView<'_> {
         let seat = 0;
         let room = self.graph.room_of(CHARACTERS[seat]).unwrap_or(0);
         let other_here = self.graph.room_of(CHARACTERS[1]) == Some(room);
-        let closed = |id: NodeId| self.graph.node(id).is_some_and(|n| n.can_open() && !n.is("OPEN"));
+        let closed = |id: NodeId| self.graph.node(id).is_some_and(super::graph::Node::is_closed);
         let mut seen = Vec::new();
         for (i, &v) in state.iter().enumerate() {
             let visible = match self.layout.holder_seat(v) {

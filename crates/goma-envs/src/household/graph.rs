@@ -118,6 +118,12 @@ impl Node {
     pub fn can_open(&self) -> bool {
         self.has("CAN_OPEN")
     }
+    /// In state CLOSED: it hides its contents and must be opened before they are grabbed. As for
+    /// the reference executor, an openable node with neither OPEN nor CLOSED (e.g. a coffee maker
+    /// whose only state is OFF) is not closed and cannot be opened.
+    pub fn is_closed(&self) -> bool {
+        self.is("CLOSED")
+    }
 }
 
 impl fmt::Display for Node {

@@ -122,7 +122,7 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             containers.len() - 1
         }
     };
-    let is_closed = |id: NodeId| input.graph.node(id).is_some_and(|n| n.can_open() && !n.is("OPEN"));
+    let is_closed = |id: NodeId| input.graph.node(id).is_some_and(super::graph::Node::is_closed);
 
     let mut cands: Vec<Cand> = Vec::new();
     for (t, task) in input.tasks.iter().enumerate() {

@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::agents::{AgentConfig, SimHuman};
 use super::assistant::{Assistant, Talk};
 use super::episode::Episode;
-use super::executor::{execute, ScriptLine};
+use super::executor::{execute, ScriptLine, Verb};
 use super::goal::goal_satisfied;
 use super::goals::goal_classes;
 use super::graph::{ASSISTANT_ID, HUMAN_ID};
@@ -199,10 +199,13 @@ pub fn run_episode_with(
             None => (None, Vec::new()),
         };
 
-        // Goal inference scores the human's action in the state it was chosen in; an action that
-        // then fails is not evidence, and the posterior goes back.
+        // Goal inference scores the human's action in the state it was chosen in; the assistant
+        // sees the human's actions in its own room, and its walks anywhere (it tracks where the
+        // human is). An action that then fails is not evidence, and the posterior goes back.
         let before_inference = match (assistant.as_mut(), &human_action) {
-            (Some(a), Some(line)) if graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) => {
+            (Some(a), Some(line))
+                if line.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) =>
+            {
                 let saved = a.mind.as_ref().map(|m| m.goals.clone());
                 a.see_human_act(&layout, &graph, human_at, line, t);
                 saved

@@ -190,7 +190,8 @@ pub fn observe(layout: &Layout, graph: &SceneGraph, seat: usize) -> Observation 
         .iter()
         .enumerate()
         .filter(|(_, p)| {
-            p.room == room && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(|n| !n.is("OPEN")))
+            p.room == room
+                && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(super::graph::Node::is_closed))
         })
         .map(|(i, _)| i)
         .collect();
