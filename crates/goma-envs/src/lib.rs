@@ -2,12 +2,14 @@
 //!
 //! The two domains of the GOMA paper on top of `goma-core`: a VirtualHome-style household that
 //! loads real Watch-And-Help episodes (and ships its own apartments), with simulated humans, the
-//! paper's baselines, the episode runner and the paper's metrics.
+//! paper's baselines, the episode runner and the paper's metrics; and a two-room, partially
+//! observable Overcooked kitchen with cooking and cooling ([`overcooked`]).
 
 pub mod error;
 pub mod eval;
 pub mod household;
+pub mod overcooked;
 pub mod stats;
 
-pub use error::HouseholdError;
+pub use error::{HouseholdError, KitchenError, LevelError};
 pub use eval::{EpisodeRecord, MethodSummary};
