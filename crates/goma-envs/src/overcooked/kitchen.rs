@@ -477,9 +477,8 @@ impl Kitchen {
             return StepOutcome { events, done: true };
         }
         self.t += 1;
-        let layout = Arc::clone(&self.layout);
         for (pos, obj) in &mut self.objects {
-            if layout.kind(*pos) == Some(CellKind::Stove) {
+            if self.layout.kind(*pos) == Some(CellKind::Stove) {
                 if let Some(ingredient) = obj.tick(self.t) {
                     events.push(Event::Cooked { at: *pos, ingredient });
                 }
@@ -496,8 +495,8 @@ impl Kitchen {
                 continue;
             }
             match action.target(agent.pos) {
-                Some(t) if layout.is_walkable(t) => dest[i] = t,
-                Some(t) if layout.level.contains(t) => interact[i] = Some(t),
+                Some(t) if self.layout.is_walkable(t) => dest[i] = t,
+                Some(t) if self.layout.level.contains(t) => interact[i] = Some(t),
                 _ => {}
             }
         }

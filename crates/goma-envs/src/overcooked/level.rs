@@ -603,6 +603,8 @@ fn parse_recipes(cx: &Ctx, lines: &[Line], level: &Level) -> Result<Vec<Recipe>,
                 Process::Cook if count(CellKind::Stove) == 0 => return Err(lacks(&format!("a stove (`S`) for {ing}"))),
                 _ => {}
             }
+        }
+        for &ing in recipe.ingredients() {
             let n = &mut needed[ing as usize];
             *n += 1;
             let have = level.objects.iter().filter(|(_, o)| o.as_single().is_some_and(|i| i.ingredient == ing)).count();

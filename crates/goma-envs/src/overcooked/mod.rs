@@ -80,10 +80,10 @@
 //!   the agent stays in place:
 //!   - empty hands, an object on a counter, cutting board or stove: pick it up (not while it is
 //!     cooking);
-//!   - holding something, an empty counter, cutting board or stove: put it down; a lone fresh
-//!     cookable ingredient put on a stove starts cooking;
 //!   - holding a lone fresh choppable ingredient, an empty cutting board: chop it in one step,
 //!     the agent keeps holding it (now chopped);
+//!   - holding anything else, an empty counter, cutting board or stove: put it down; a lone
+//!     fresh cookable ingredient put on a stove starts cooking (anything else just stands there);
 //!   - holding X, object Y on the cell, X and Y mergeable (every ingredient on both fully
 //!     prepared, at most one plate between them, at most [`MAX_ITEMS`] ingredients): the merged
 //!     object is now in the agent's hand and the cell is empty;
