@@ -194,3 +194,57 @@ fn planner_memo_tells_a_known_location_from_a_guessed_one() {
     );
     assert_ne!(knowing, guessed, "a guess costs more than a known location");
 }
+
+#[test]
+fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wandering() {
+    use goma_envs::household::agents::AgentConfig;
+    use goma_envs::household::assistant::{Assistant, Talk};
+    use goma_envs::household::goal::PlaceRelation;
+    use goma_envs::household::graph::{ASSISTANT_ID, HUMAN_ID};
+    use goma_envs::household::{execute, Message, Predicate, ScriptLine, Verb};
+
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let mut graph = ep.graph.clone();
+    let layout = Layout::new(&graph, &goal_classes());
+    let config = AgentConfig::default();
+    let mut a = Assistant::new(&layout, &graph, config.clone(), Talk::Silent, 7);
+    let on_table =
+        |class: &str, count| Predicate { relation: PlaceRelation::On, class: class.into(), target: 20, count };
+    a.hear(&layout, &graph, &Message::RequestHelp(vec![on_table("cutleryfork", 1)]), &config.goma);
+    // The assistant puts the requested fork on the table and picks up the apple; the human holds
+    // both plates.
+    let mut t = 0;
+    for (who, line) in [
+        (ASSISTANT_ID, "[walk] <kitchencabinet> (22)"),
+        (ASSISTANT_ID, "[open] <kitchencabinet> (22)"),
+        (ASSISTANT_ID, "[grab] <cutleryfork> (32)"),
+        (ASSISTANT_ID, "[walk] <kitchentable> (20)"),
+        (ASSISTANT_ID, "[putback] <cutleryfork> (32) <kitchentable> (20)"),
+        (HUMAN_ID, "[walk] <fridge> (21)"),
+        (HUMAN_ID, "[open] <fridge> (21)"),
+        (HUMAN_ID, "[grab] <plate> (30)"),
+        (HUMAN_ID, "[walk] <cabinet> (24)"),
+        (HUMAN_ID, "[open] <cabinet> (24)"),
+        (HUMAN_ID, "[grab] <plate> (31)"),
+        (ASSISTANT_ID, "[walk] <coffeetable> (23)"),
+        (ASSISTANT_ID, "[grab] <apple> (33)"),
+    ] {
+        let line = ScriptLine::parse(line).unwrap();
+        execute(&mut graph, who, &line).unwrap();
+        if who == ASSISTANT_ID {
+            a.acted(&layout, &graph, &line);
+        }
+        a.perceive(&layout, &graph, Some(24).filter(|_| t >= 8), t);
+        t += 1;
+    }
+    // It believes the goal wants two plates (which only the human has) and, less likely, an apple.
+    let mut plates = vec![on_table("cutleryfork", 1), on_table("plate", 2)];
+    let mut apple = vec![on_table("cutleryfork", 1), on_table("apple", 1)];
+    plates.sort();
+    apple.sort();
+    a.goal_space = GoalSpace { goals: vec![plates, apple], prior: vec![0.9, 0.1] };
+    a.mind.as_mut().unwrap().goals = GoalPosterior::from_weights(&[0.9, 0.1]).unwrap();
+    let action = a.act(&layout, &graph).expect("it has something to do");
+    assert_eq!(action.verb, Verb::Walk);
+    assert_eq!(action.args[0].id, 20, "it should take the apple to the table, not search: {action}");
+}

@@ -344,10 +344,18 @@ impl Assistant {
             // human will fetch those.
             let leave: &[bool] = if k == 0 { &[] } else { &self.shared };
             let p = self.body.plan_leaving(layout, graph, &tasks, self.config.max_expansions, self.config.h_max, leave);
-            return Some(p.first.unwrap_or_else(|| self.body.explore(layout, graph)));
+            if let Some(first) = p.first {
+                return Some(first);
+            }
+            // Nothing it believes in can be fetched: search, unless its hands are full of
+            // things the human may need (kept, they block the team; deliver them below).
+            if graph.held_by(self.id()).is_empty() {
+                return Some(self.body.explore(layout, graph));
+            }
+            break;
         }
-        // Nothing left it believes in, yet something in hand: deliver it where some hypothesis
-        // wants its class rather than keep it from the human.
+        // Nothing left it believes in (or can find), yet something in hand: deliver it where some
+        // hypothesis wants its class rather than keep it from the human.
         let held = graph.held_by(self.id());
         let deliver: Vec<Predicate> = held
             .iter()
