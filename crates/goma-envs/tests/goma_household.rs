@@ -213,8 +213,7 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
     a.hear(&layout, &graph, &Message::RequestHelp(vec![on_table("cutleryfork", 1)]), &config.goma);
     // The assistant puts the requested fork on the table and picks up the apple; the human holds
     // both plates.
-    let mut t = 0;
-    for (who, line) in [
+    for (t, (who, line)) in [
         (ASSISTANT_ID, "[walk] <kitchencabinet> (22)"),
         (ASSISTANT_ID, "[open] <kitchencabinet> (22)"),
         (ASSISTANT_ID, "[grab] <cutleryfork> (32)"),
@@ -228,14 +227,17 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
         (HUMAN_ID, "[grab] <plate> (31)"),
         (ASSISTANT_ID, "[walk] <coffeetable> (23)"),
         (ASSISTANT_ID, "[grab] <apple> (33)"),
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let line = ScriptLine::parse(line).unwrap();
         execute(&mut graph, who, &line).unwrap();
         if who == ASSISTANT_ID {
             a.acted(&layout, &graph, &line);
         }
+        let t = u32::try_from(t).unwrap();
         a.perceive(&layout, &graph, Some(24).filter(|_| t >= 8), t);
-        t += 1;
     }
     // It believes the goal wants two plates (which only the human has) and, less likely, an apple.
     let mut plates = vec![on_table("cutleryfork", 1), on_table("plate", 2)];
