@@ -12,6 +12,8 @@ use goma_envs::eval::{summarize, EpisodeRecord, MethodSummary};
 use goma_envs::household::agents::AgentConfig;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
+use goma_envs::overcooked::agents::AgentConfig as OcConfig;
+use goma_envs::overcooked::{builtin_levels, run_episode as run_overcooked, Level, OvercookedMethod};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -39,21 +41,33 @@ enum Command {
 enum Domain {
     /// The VirtualHome-style household.
     Household,
+    /// The two-room Overcooked kitchen with cooling.
+    Overcooked,
 }
 
 #[derive(clap::Args)]
 struct EvalArgs {
     /// Domain to evaluate (all domains when omitted).
     domain: Option<Domain>,
-    /// Comma-separated methods.
-    #[arg(long, value_delimiter = ',', default_value = "single,no-comm,goal-agnostic,coela,goma")]
-    methods: Vec<String>,
-    /// Runs per scenario.
-    #[arg(long, default_value_t = 3)]
-    runs: u32,
+    /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
+    /// single,no-comm,heur-comm,goma).
+    #[arg(long, value_delimiter = ',')]
+    methods: Option<Vec<String>>,
+    /// Runs per scenario (household 3, overcooked 10).
+    #[arg(long)]
+    runs: Option<u32>,
     /// A WAH episode file or a folder of them (default: the 25 built-in scenarios).
     #[arg(long)]
     episodes: Option<PathBuf>,
+    /// Overcooked: a level file or a folder of them (default: the 4 built-in recipes).
+    #[arg(long)]
+    levels: Option<PathBuf>,
+    /// Overcooked: probability per step that the simulated human dawdles (0.1).
+    #[arg(long)]
+    dawdle: Option<f64>,
+    /// Overcooked: heur-comm asks the human's progress every this many steps (5).
+    #[arg(long)]
+    ask_every: Option<u32>,
     /// Base seed.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -255,8 +269,17 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
     }
 }
 
+const HOUSEHOLD_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
+const OVERCOOKED_METHODS: &str = "single,no-comm,heur-comm,goma";
+
+impl EvalArgs {
+    fn methods_or(&self, default: &str) -> Vec<String> {
+        self.methods.clone().unwrap_or_else(|| default.split(',').map(str::to_string).collect())
+    }
+}
+
 fn eval(args: &EvalArgs) -> Result<()> {
-    let domains: Vec<Domain> = args.domain.map_or_else(|| vec![Domain::Household], |d| vec![d]);
+    let domains: Vec<Domain> = args.domain.map_or_else(|| vec![Domain::Household, Domain::Overcooked], |d| vec![d]);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -266,11 +289,21 @@ fn eval(args: &EvalArgs) -> Result<()> {
     for domain in domains {
         match domain {
             Domain::Household => {
-                let (records, table) = pool.install(|| eval_household(args))?;
-                let tests = goma_envs::eval::paired_tests(&records, &args.methods);
-                print_table("household", &table, &args.methods);
+                let methods = args.methods_or(HOUSEHOLD_METHODS);
+                let (records, table) = pool.install(|| eval_household(args, &methods))?;
+                let tests = goma_envs::eval::paired_tests(&records, &methods);
+                print_table("household", &table, &methods);
                 print_tests(&tests);
                 summary.insert("household".into(), serde_json::json!({ "methods": table, "tests": tests }));
+                all_records.extend(records);
+            }
+            Domain::Overcooked => {
+                let methods = args.methods_or(OVERCOOKED_METHODS);
+                let (records, table) = pool.install(|| eval_overcooked(args, &methods))?;
+                let tests = goma_envs::eval::paired_tests(&records, &methods);
+                print_table("overcooked", &table, &methods);
+                print_tests(&tests);
+                summary.insert("overcooked".into(), serde_json::json!({ "methods": table, "tests": tests }));
                 all_records.extend(records);
             }
         }
@@ -281,9 +314,99 @@ fn eval(args: &EvalArgs) -> Result<()> {
     Ok(())
 }
 
-fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>)> {
+type Evaluated = (Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>);
+
+fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
+    let mut c = OcConfig::default();
+    let g = &args.goma;
+    if let Some(v) = g.particles {
+        c.goma.particles = v;
+    }
+    if let Some(v) = g.beta {
+        c.goma.beta = v;
+    }
+    if let Some(v) = g.epsilon {
+        c.goma.epsilon = v;
+    }
+    if let Some(v) = g.h_max {
+        c.goma.h_max = v;
+    }
+    if let Some(v) = g.comm_cost {
+        c.goma.comm_cost = v;
+    }
+    if let Some(v) = args.dawdle {
+        if !(0.0..=1.0).contains(&v) {
+            bail!("--dawdle must be a probability in [0, 1], got {v}");
+        }
+        c.dawdle = v;
+    }
+    if let Some(v) = args.ask_every {
+        c.ask_every = v;
+    }
+    c.goma.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
+    Ok(c)
+}
+
+fn load_levels(path: &Path) -> Result<Vec<Level>> {
+    if path.is_dir() {
+        let mut files: Vec<PathBuf> = fs::read_dir(path)
+            .with_context(|| format!("{}: cannot read folder", path.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            bail!("{}: no level files in this folder", path.display());
+        }
+        files.iter().map(|f| Level::load(f).map_err(anyhow::Error::from)).collect()
+    } else {
+        Ok(vec![Level::load(path)?])
+    }
+}
+
+fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
+    let methods: Vec<OvercookedMethod> =
+        names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
+    if methods.is_empty() {
+        bail!("--methods: give at least one method");
+    }
+    let levels: Vec<Level> = match &args.levels {
+        Some(p) => load_levels(p)?,
+        None => builtin_levels()?,
+    };
+    let mut all_methods = methods.clone();
+    if !all_methods.contains(&OvercookedMethod::Single) {
+        all_methods.insert(0, OvercookedMethod::Single);
+    }
+    let runs = args.runs.unwrap_or(10);
+    let jobs: Vec<(usize, OvercookedMethod, u32)> = (0..levels.len())
+        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
+        .collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
+    );
+    bar.set_prefix("overcooked");
+    let config = overcooked_config(args)?;
+    let start = Instant::now();
+    let mut records: Vec<EpisodeRecord> = jobs
+        .par_iter()
+        .map(|&(s, m, r)| {
+            let out = run_overcooked(&levels[s], m, r, args.seed, &config).map(|(rec, _)| rec);
+            bar.inc(1);
+            out.with_context(|| format!("level {}", levels[s].name()))
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    eprintln!("overcooked: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
+    let table = summarize(&records, names);
+    records.retain(|r| names.contains(&r.method));
+    Ok((records, table))
+}
+
+fn eval_household(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
     let methods: Vec<HouseholdMethod> =
-        args.methods.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
+        names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
     if methods.is_empty() {
         bail!("--methods: give at least one method");
     }
@@ -291,12 +414,13 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
         Some(p) => load_episodes(p)?,
         None => builtin_episodes()?,
     };
+    let runs = args.runs.unwrap_or(3);
     let mut all_methods = methods.clone();
     if !all_methods.contains(&HouseholdMethod::Single) {
         all_methods.insert(0, HouseholdMethod::Single); // speedup needs the single-agent baseline
     }
     let jobs: Vec<(usize, HouseholdMethod, u32)> = (0..episodes.len())
-        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..args.runs).map(move |r| (s, m, r))))
+        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
         .collect();
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
@@ -315,8 +439,7 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
         .collect();
     bar.finish_and_clear();
     eprintln!("household: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
-    let names: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
-    let table = summarize(&records, &names);
+    let table = summarize(&records, names);
     records.retain(|r| names.contains(&r.method));
     Ok((records, table))
 }
@@ -324,13 +447,13 @@ fn eval_household(args: &EvalArgs) -> Result<(Vec<EpisodeRecord>, std::collectio
 fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
     println!("{domain}");
     println!(
-        "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7}",
-        "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter."
+        "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7} {:>8}",
+        "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter.", "cold"
     );
     for m in order {
         if let Some(s) = table.get(m) {
             println!(
-                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2}",
+                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2} {:>8}",
                 m,
                 s.episodes,
                 100.0 * s.success_rate,
@@ -339,7 +462,8 @@ fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSu
                 s.speedup_ci95[0],
                 s.speedup_ci95[1],
                 s.cost_mean,
-                s.utterances_mean
+                s.utterances_mean,
+                s.coldness_mean.map_or_else(|| "-".to_string(), |c| format!("{c:.2}"))
             );
         }
     }
@@ -352,7 +476,13 @@ fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::Paire
     println!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
     for (name, t) in tests {
         let fmt = |p: f64| if p < 1e-15 { "<1e-15".to_string() } else { format!("{p:.3e}") };
-        println!("  {name:<24} steps p = {:<10} cost p = {:<10} ({} pairs)", fmt(t.steps_p), fmt(t.cost_p), t.pairs);
+        let cold = t.coldness_p.map(|p| format!(" coldness p = {:<10}", fmt(p))).unwrap_or_default();
+        println!(
+            "  {name:<24} steps p = {:<10} cost p = {:<10}{cold} ({} pairs)",
+            fmt(t.steps_p),
+            fmt(t.cost_p),
+            t.pairs
+        );
     }
 }
 
@@ -385,7 +515,9 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
-    let Domain::Household = args.domain;
+    if let Domain::Overcooked = args.domain {
+        bail!("overcooked bench is not implemented yet");
+    }
     if args.particles.contains(&0) || args.threads.contains(&0) {
         bail!("--particles and --threads take positive numbers");
     }

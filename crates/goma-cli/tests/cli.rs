@@ -121,3 +121,49 @@ fn household_run_logs_each_step_with_what_the_assistant_infers() {
         "no step infers the apples"
     );
 }
+
+#[test]
+fn overcooked_eval_is_identical_for_any_jobs_and_reports_coldness() {
+    let d = temp("oc-jobs");
+    let mut outs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = d.join(jobs);
+        let st = goma()
+            .args(["eval", "overcooked", "--runs", "3", "--seed", "4", "--jobs", jobs, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        let table = String::from_utf8(st.stdout).unwrap();
+        assert!(table.contains("heur-comm") && table.contains("cold"), "{table}");
+        outs.push(std::fs::read(out.join("episodes.jsonl")).unwrap());
+    }
+    assert_eq!(outs[0], outs[1], "episodes.jsonl differs between --jobs 1 and --jobs 2");
+    let text = String::from_utf8(outs[0].clone()).unwrap();
+    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 48, "4 recipes x 4 methods x 3 runs");
+    for l in &lines {
+        let cost = l["steps"].as_f64().unwrap() + l["utterances"].as_f64().unwrap() + l["coldness"].as_f64().unwrap();
+        assert!((l["cost"].as_f64().unwrap() - cost).abs() < 1e-9);
+        assert_eq!(l["success"], serde_json::Value::Bool(true), "{l}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("1/summary.json")).unwrap()).unwrap();
+    let oc = &summary["domains"]["overcooked"];
+    assert!(oc["methods"]["goma"]["coldness_mean"].is_number());
+    assert!(oc["tests"]["goma_vs_no-comm"]["coldness_p"].is_number());
+}
+
+#[test]
+fn overcooked_levels_option_reads_a_folder_and_names_a_bad_file() {
+    let d = temp("oc-levels");
+    std::fs::write(d.join("a.txt"), "-t-\n/ *\n-p-\n\nSimpleTomato\n\n1 1\n").unwrap();
+    let st =
+        goma().args(["eval", "overcooked", "--methods", "single", "--runs", "2", "--levels"]).arg(&d).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    std::fs::write(d.join("b.txt"), "-t-\n/ ?\n-p-\n\nSimpleTomato\n\n1 1\n").unwrap();
+    let st = goma().args(["eval", "overcooked", "--levels"]).arg(&d).output().unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(err.contains("b.txt") && !err.contains("panicked"), "{err}");
+}

@@ -24,10 +24,15 @@ pub struct EpisodeRecord {
     pub steps: u32,
     /// Utterances of the assistant.
     pub utterances: u32,
-    /// Total cost: steps plus one per assistant utterance (`L + U`).
+    /// Total cost: steps plus one per assistant utterance (`L + U`), plus the coldness in
+    /// Overcooked (`L + U + coldness`).
     pub cost: f64,
     /// Whether the goal held within the step limit.
     pub success: bool,
+    /// Overcooked only: the summed coldness of the delivered dishes, `Σ_hot (L − L_i)`. Absent
+    /// (not written) for the household, whose records are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coldness: Option<f64>,
 }
 
 /// A method's row of the report.
@@ -47,6 +52,9 @@ pub struct MethodSummary {
     pub cost_mean: f64,
     /// Mean utterances.
     pub utterances_mean: f64,
+    /// Mean coldness, when the records have one (Overcooked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coldness_mean: Option<f64>,
 }
 
 /// Speedups of `method` over `single`, matched by (scenario, run).
@@ -80,6 +88,11 @@ pub fn summarize(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<Stri
                 speedup_ci95: [lo, hi],
                 cost_mean: mean(&col(&|r| r.cost)),
                 utterances_mean: mean(&col(&|r| f64::from(r.utterances))),
+                coldness_mean: rs
+                    .iter()
+                    .all(|r| r.coldness.is_some())
+                    .then(|| mean(&col(&|r| r.coldness.unwrap_or(0.0))))
+                    .filter(|_| !rs.is_empty()),
             },
         );
     }
@@ -93,6 +106,9 @@ pub struct PairedTest {
     pub steps_p: f64,
     /// Two-sided Wilcoxon signed-rank p-value of the total cost.
     pub cost_p: f64,
+    /// Two-sided Wilcoxon signed-rank p-value of the coldness, when the records have one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coldness_p: Option<f64>,
     /// Number of matched pairs.
     pub pairs: usize,
 }
@@ -116,11 +132,15 @@ pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<S
         };
         let steps = |r: &EpisodeRecord| f64::from(r.steps);
         let cost = |r: &EpisodeRecord| r.cost;
+        let cold = |r: &EpisodeRecord| r.coldness.unwrap_or(0.0);
         out.insert(
             format!("goma_vs_{m}"),
             PairedTest {
                 steps_p: wilcoxon_signed_rank_p(&col(&steps, true), &col(&steps, false)),
                 cost_p: wilcoxon_signed_rank_p(&col(&cost, true), &col(&cost, false)),
+                coldness_p: (!pairs.is_empty()
+                    && pairs.iter().all(|(g, o)| g.coldness.is_some() && o.coldness.is_some()))
+                .then(|| wilcoxon_signed_rank_p(&col(&cold, true), &col(&cold, false))),
                 pairs: pairs.len(),
             },
         );

@@ -256,6 +256,7 @@ pub fn run_episode_with(
         utterances,
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances),
         success,
+        coldness: None,
     };
     (record, log)
 }

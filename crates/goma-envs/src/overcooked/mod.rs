@@ -7,6 +7,9 @@
 //! - [`Kitchen`] is the state and [`Kitchen::step`] the dynamics ([rules below](#dynamics));
 //!   [`Layout`] is what stays fixed during an episode, [`Rooms`] the rooms that follow from it.
 //! - [`Kitchen::observe`] gives an agent's [`Observation`]: its own room only.
+//! - The agents and the experiment: [`plan`] (seats, work split, progress sub-states),
+//!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`agents`] (beliefs,
+//!   simulated human, messages), [`goma`] (the GOMA domain), [`runner`] (methods, episodes).
 //!
 //! ```
 //! use goma_envs::overcooked::{Action, Kitchen, Level};
@@ -109,13 +112,18 @@
 //! two rooms is a *pass-through* counter in both ([`Rooms`]). An agent observes only its own
 //! room: those cells, the objects on them and the agents standing there (with what they hold).
 
+pub mod agents;
 pub mod builtin;
+pub mod goma;
 pub mod kitchen;
 pub mod level;
 pub mod object;
 pub mod observation;
+pub mod plan;
+pub mod planner;
 pub mod recipe;
 pub mod rooms;
+pub mod runner;
 
 pub use builtin::{builtin_level, builtin_levels, BUILTIN_LEVELS};
 pub use kitchen::{
@@ -126,6 +134,7 @@ pub use object::{Item, ItemState, Object, MAX_ITEMS};
 pub use observation::Observation;
 pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
+pub use runner::{run_episode, OvercookedMethod};
 
 pub use crate::error::{KitchenError, LevelError};
 

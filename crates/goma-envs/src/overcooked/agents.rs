@@ -1,0 +1,254 @@
+//! The Overcooked agents: each agent's belief of the other room's progress, the simulated human,
+//! and messages.
+//!
+//! **Belief.** A [`ProgressBelief`] is a [`Belief`] with one factor per task item
+//! ([`super::plan`]): the agent's own items are certain (it sees its room); the other seat's
+//! items follow the prior progress model [`TaskPlan::advance`] and are conditioned on what the
+//! agent sees on its pass-through counters (an item of the other seat arriving there, when the
+//! agent is the assembler). The agent plans on a committed *trajectory* sample of that belief:
+//! each step every sampled stage of the other room advances with the prior's probability, and a
+//! sample the belief rules out is redrawn — a planner that commits to a guess of how far the
+//! other room is and keeps it until contradicted, like the household human.
+//!
+//! **Simulated human** (seat 0): the shared [`planner`](super::planner) on its own room and its
+//! sampled estimate of the assistant's progress; it takes in what it is told (a share sets that
+//! item's belief and sample) and answers a progress question at the next step. Its variability
+//! is seeded: its own items are worked in a random order (ties among equal sub-tasks), and each
+//! step it dawdles (stays) with probability [`AgentConfig::dawdle`].
+
+use goma_core::belief::{Belief, Categorical};
+use goma_core::utterance::Vocabulary;
+use goma_core::{seeded_rng, Rng};
+use rand::seq::SliceRandom;
+use rand::RngExt;
+
+use super::kitchen::{Action, Event, Kitchen};
+use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+use super::planner::{action_values, best_action, Ctx};
+
+/// Settings of the Overcooked agents.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentConfig {
+    /// Probability per step that the simulated human dawdles (stays instead of acting), 0.1.
+    pub dawdle: f64,
+    /// `heur-comm` asks about the human's progress every this many steps (5).
+    pub ask_every: u32,
+    /// GOMA's settings (L = 10 particles, C = 0.5, ...).
+    pub goma: goma_core::GomaConfig,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        Self { dawdle: 0.1, ask_every: 5, goma: goma_core::GomaConfig::default() }
+    }
+}
+
+/// A message between the agents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Message {
+    /// `share_info <item>_<stage>`: the speaker's own item `item` is at `stage`.
+    Share {
+        /// Task item index.
+        item: usize,
+        /// Its stage.
+        stage: Stage,
+    },
+    /// `ask_info <item>`: how far is your item `item`?
+    Ask {
+        /// Task item index.
+        item: usize,
+    },
+}
+
+impl Message {
+    /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato`.
+    pub fn symbolic(&self, plan: &TaskPlan) -> String {
+        match *self {
+            Message::Share { item, stage } => format!("share_info {}", plan.value_name(item, stage as usize)),
+            Message::Ask { item } => format!("ask_info {}", plan.factor_name(item)),
+        }
+    }
+}
+
+impl Vocabulary for TaskPlan {
+    fn factor_name(&self, factor: usize) -> String {
+        self.items.get(factor).map_or_else(|| format!("item{factor}"), |it| it.name.clone())
+    }
+    fn value_name(&self, factor: usize, value: usize) -> String {
+        let stage = Stage::from_index(value).map_or("unknown", Stage::name);
+        format!("{}_{stage}", self.factor_name(factor))
+    }
+    fn parse_factor(&self, name: &str) -> Option<usize> {
+        self.items.iter().position(|it| it.name == name)
+    }
+    fn parse_value(&self, name: &str) -> Option<(usize, usize)> {
+        let (item, stage) = name.rsplit_once('_')?;
+        let f = self.parse_factor(item)?;
+        let v = Stage::ALL.iter().position(|s| s.name() == stage)?;
+        Some((f, v))
+    }
+    fn domain_size(&self, _factor: usize) -> usize {
+        Stage::ALL.len()
+    }
+}
+
+/// One agent's belief of every item's progress and the trajectory sample it plans on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgressBelief {
+    /// Seat of the believer.
+    pub seat: usize,
+    /// One factor per task item.
+    pub belief: Belief,
+    /// The committed stage of each item it plans on.
+    pub sample: Vec<usize>,
+}
+
+/// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
+/// other seat's (it arrives on a pass-through counter of its room).
+pub fn sees_assembled(plan: &TaskPlan, seat: usize, j: usize) -> bool {
+    seat == plan.assembler && plan.items[j].processor != seat
+}
+
+impl ProgressBelief {
+    /// At the start every item is fresh, and both agents know it.
+    pub fn new(plan: &TaskPlan, seat: usize) -> Self {
+        let n = plan.items.len();
+        Self { seat, belief: Belief::new(vec![Categorical::delta(5, 0); n]), sample: vec![0; n] }
+    }
+
+    /// One step: own items from the kitchen (its room), the other's by the prior and what the
+    /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
+    pub fn update(&mut self, plan: &TaskPlan, kitchen: &Kitchen, rng: &mut Rng) {
+        let truth = plan.stages(kitchen);
+        for (j, it) in plan.items.iter().enumerate() {
+            if it.processor == self.seat {
+                self.belief.set_factor(j, Categorical::delta(5, truth[j] as usize));
+                self.sample[j] = truth[j] as usize;
+                continue;
+            }
+            let before = self.belief.factor(j).clone();
+            let mut f = plan.advance(j, &before);
+            // The sample walks along the same chain.
+            let s = self.sample[j];
+            if s < 4 {
+                let p_stay = plan.advance(j, &Categorical::delta(5, s)).prob(s);
+                if rng.random::<f64>() >= p_stay {
+                    self.sample[j] = if s == 1 && !it.is_hot() { 3 } else { s + 1 };
+                }
+            }
+            if sees_assembled(plan, self.seat, j) {
+                if truth[j] == Stage::Assembled {
+                    f = Categorical::delta(5, 4);
+                } else {
+                    f.rule_out(4);
+                }
+            }
+            if f.prob(self.sample[j]) <= 1e-9 {
+                self.sample[j] = f.sample(rng);
+            }
+            self.belief.set_factor(j, f);
+        }
+    }
+
+    /// Take in a share: the item is at `stage`.
+    pub fn hear(&mut self, item: usize, stage: Stage) {
+        if item < self.sample.len() {
+            self.belief.set_factor(item, Categorical::delta(5, stage as usize));
+            self.sample[item] = stage as usize;
+        }
+    }
+
+    /// The sampled stages.
+    pub fn sampled_stages(&self) -> Vec<Stage> {
+        self.sample.iter().map(|&s| Stage::from_index(s).unwrap_or(Stage::Assembled)).collect()
+    }
+
+    /// Estimated steps until the other seat's items are all assembled, on the sample.
+    pub fn other_eta(&self, plan: &TaskPlan) -> f64 {
+        let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
+        plan.eta(other, &self.sampled_stages())
+    }
+}
+
+/// Plates `seat` put on a pass-through counter during a step.
+pub fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize {
+    events
+        .iter()
+        .filter(|e| matches!(e, Event::Put { agent, at, object } if *agent == seat && object.is_empty_plate() && kitchen.rooms().is_shared(*at)))
+        .count()
+}
+
+/// The simulated human.
+#[derive(Debug)]
+pub struct SimHuman {
+    /// Its seat (0).
+    pub seat: usize,
+    /// Its belief of the assistant's progress.
+    pub belief: ProgressBelief,
+    /// Preference order of its items (seeded).
+    pub order: Vec<usize>,
+    /// Plates it passed.
+    pub plates_sent: usize,
+    /// Items it was asked about, answered next step.
+    pub asked: Vec<usize>,
+    dawdle: f64,
+    rng: Rng,
+}
+
+impl SimHuman {
+    /// A human on seat `seat` with its own seeded order and dawdling.
+    pub fn new(plan: &TaskPlan, seat: usize, config: &AgentConfig, seed: u64) -> Self {
+        let mut rng = seeded_rng(seed);
+        let mut order: Vec<usize> = plan.items_of(seat).collect();
+        order.shuffle(&mut rng);
+        Self {
+            seat,
+            belief: ProgressBelief::new(plan, seat),
+            order,
+            plates_sent: 0,
+            asked: Vec::new(),
+            dawdle: config.dawdle,
+            rng,
+        }
+    }
+
+    /// Observe the kitchen (its room) and take in messages.
+    pub fn perceive(&mut self, plan: &TaskPlan, kitchen: &Kitchen, heard: &[Message]) {
+        self.belief.update(plan, kitchen, &mut self.rng);
+        for m in heard {
+            match *m {
+                Message::Share { item, stage } => self.belief.hear(item, stage),
+                Message::Ask { item } => {
+                    if !self.asked.contains(&item) {
+                        self.asked.push(item);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Answers to last step's questions: its own items' true stages.
+    pub fn answers(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Vec<Message> {
+        let truth = plan.stages(kitchen);
+        std::mem::take(&mut self.asked)
+            .into_iter()
+            .filter(|&j| plan.items.get(j).is_some_and(|it| it.processor == self.seat))
+            .map(|j| Message::Share { item: j, stage: truth[j] })
+            .collect()
+    }
+
+    /// The planner's context for this agent now.
+    pub fn ctx(&self, plan: &TaskPlan) -> Ctx {
+        Ctx { other_eta: self.belief.other_eta(plan), plates_sent: self.plates_sent, order: self.order.clone() }
+    }
+
+    /// Its action: the planner's best, or a dawdle.
+    pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
+        let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan)));
+        if self.rng.random::<f64>() < self.dawdle {
+            Action::Stay
+        } else {
+            a
+        }
+    }
+}

@@ -1,0 +1,298 @@
+//! The team's work split and the progress model that GOMA reasons about.
+//!
+//! **Seats.** Seat 0 is the (simulated) human, seat 1 the assistant; in the built-in layouts the
+//! human starts in the room without the delivery window. Each agent plays in the room it starts
+//! in (doors are walls in team play).
+//!
+//! **Work split.** One [`TaskItem`] per recipe ingredient (recipe by recipe, in the recipe's
+//! canonical order). It is fetched from a counter that holds it at the start; it is *processed*
+//! (chopped or cooked) by the agent whose room has the station — the owner of the source if its
+//! room has one, else the other agent, to whom the owner passes it fresh over a pass-through
+//! counter ([`super::Rooms::shared`]). The dish is assembled by the *assembler*, the agent in the
+//! room with the delivery window; the other agent puts its prepared ingredients (and, when the
+//! assembler's room has no plate, a plate) on a pass-through counter.
+//!
+//! **Progress, GOMA's sub-states.** One sub-state per task item, its [`Stage`]:
+//! fresh → held (fresh, in hand) → cooking (on a stove; chopped items skip it) → ready (prepared,
+//! in a hand or on a counter of the processor's room) → assembled (on a pass-through counter, on
+//! a plate, or delivered). An agent sees the stages of what is in its own room; the other room's
+//! are a belief that, without messages, follows [`TaskPlan::advance`]: each step an item leaves
+//! its stage with probability one over the stage's nominal duration (from the layout's walking
+//! distances and the cook time), so the belief spreads out as time passes.
+
+use goma_core::belief::Categorical;
+
+use super::kitchen::{Kitchen, Layout};
+use super::level::{CellKind, Pos};
+use super::object::ItemState;
+use super::recipe::{Ingredient, Process};
+
+/// Seat of the simulated human.
+pub const HUMAN: usize = 0;
+/// Seat of the assistant.
+pub const ASSISTANT: usize = 1;
+
+/// An item's progress stage (the values of one GOMA sub-state).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    /// Fresh, on a counter.
+    Fresh = 0,
+    /// Fresh, in a hand.
+    Held = 1,
+    /// Cooking on a stove.
+    Cooking = 2,
+    /// Prepared, in the processor's room (in a hand or on a counter), not yet on a plate.
+    Ready = 3,
+    /// On a pass-through counter, on a plate, or delivered.
+    Assembled = 4,
+}
+
+impl Stage {
+    /// Every stage, in order.
+    pub const ALL: [Stage; 5] = [Stage::Fresh, Stage::Held, Stage::Cooking, Stage::Ready, Stage::Assembled];
+
+    /// The stage with index `i`.
+    pub fn from_index(i: usize) -> Option<Stage> {
+        Self::ALL.get(i).copied()
+    }
+
+    /// Its name in messages.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Stage::Fresh => "fresh",
+            Stage::Held => "held",
+            Stage::Cooking => "cooking",
+            Stage::Ready => "ready",
+            Stage::Assembled => "assembled",
+        }
+    }
+}
+
+/// One ingredient of one dish, and who handles it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskItem {
+    /// The ingredient.
+    pub ingredient: Ingredient,
+    /// Which entry of the level's recipe list it is for.
+    pub dish: usize,
+    /// The counter it starts on.
+    pub source: Pos,
+    /// Seat that fetches it.
+    pub owner: usize,
+    /// Seat that chops or cooks it.
+    pub processor: usize,
+    /// Message name: the ingredient's lowercase name, with the dish number after the first dish
+    /// that needs it (`tomato`, `tomato2`).
+    pub name: String,
+    /// Nominal steps the processor spends in each stage (fresh, held, cooking, ready).
+    pub durations: [f64; 4],
+}
+
+impl TaskItem {
+    /// Whether it is cooked (its readiness time matters for coldness).
+    pub fn is_hot(&self) -> bool {
+        self.ingredient.process() == Process::Cook
+    }
+}
+
+/// The work split of a level and its nominal timing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskPlan {
+    /// Task items, dish by dish.
+    pub items: Vec<TaskItem>,
+    /// The assembler's seat.
+    pub assembler: usize,
+    /// Room of each seat.
+    pub rooms: Vec<usize>,
+    /// Cook time of the level.
+    pub cook_time: u16,
+    /// Whether the assembler's room has no plate, so the other agent passes plates.
+    pub plates_passed: bool,
+    /// Per shared cell: the assembler's walk from it to the nearest delivery window.
+    pub downstream: Vec<(Pos, f64)>,
+}
+
+fn station(kind_of: Process) -> CellKind {
+    match kind_of {
+        Process::Chop => CellKind::CuttingBoard,
+        Process::Cook => CellKind::Stove,
+    }
+}
+
+/// Walking distance from `from` to a cell next to `target` (0 when `from` touches it already).
+fn reach(layout: &Layout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
+    target
+        .neighbours()
+        .filter(|&q| layout.is_walkable(q))
+        .filter_map(|q| layout.level().index(q).and_then(|i| dist[i]))
+        .min()
+}
+
+impl TaskPlan {
+    /// The plan of a kitchen at its start (the layout and initial objects).
+    pub fn new(kitchen: &Kitchen) -> TaskPlan {
+        let layout = kitchen.layout();
+        let n = layout.num_agents();
+        let rooms: Vec<usize> = (0..n).map(|i| kitchen.room_of_agent(i)).collect();
+        let rs = layout.rooms();
+        let deliveries = layout.cells_of_kind(CellKind::Delivery);
+        let assembler = (0..n).rev().find(|&i| deliveries.iter().any(|&d| rs.in_room(d, rooms[i]))).unwrap_or(0);
+        let in_room = |p: Pos, seat: usize| rs.in_room(p, rooms[seat]);
+        let has_station = |seat: usize, k: CellKind| layout.cells_of_kind(k).iter().any(|&p| in_room(p, seat));
+        let plates_passed = !kitchen.objects().iter().any(|(p, o)| o.has_plate() && in_room(*p, assembler));
+        let mut used: Vec<Pos> = Vec::new();
+        let mut items = Vec::new();
+        let mut names: Vec<Ingredient> = Vec::new();
+        for (dish, recipe) in layout.level().recipes().iter().enumerate() {
+            for &ing in recipe.ingredients() {
+                let source = kitchen
+                    .objects()
+                    .iter()
+                    .filter(|(p, o)| {
+                        !used.contains(p)
+                            && o.as_single().is_some_and(|i| i.ingredient == ing && i.state == ItemState::Fresh)
+                    })
+                    .map(|(p, _)| *p)
+                    .min_by_key(|p| (!(0..n).any(|s| in_room(*p, s) && s == assembler), *p));
+                let Some(source) = source else { continue };
+                used.push(source);
+                let owner = (0..n).find(|&s| in_room(source, s)).unwrap_or(0);
+                let kind = station(ing.process());
+                let processor = if has_station(owner, kind) {
+                    owner
+                } else {
+                    (0..n).find(|&s| has_station(s, kind)).unwrap_or(owner)
+                };
+                let count = names.iter().filter(|&&i| i == ing).count();
+                names.push(ing);
+                let name = if count == 0 {
+                    ing.name().to_ascii_lowercase()
+                } else {
+                    format!("{}{}", ing.name().to_ascii_lowercase(), count + 1)
+                };
+                // Nominal durations from the owner's start: walk to the source, to the station,
+                // cook, to the pass-through counter (or the plate, for the assembler).
+                let start = layout.level().starts()[owner.min(layout.level().starts().len() - 1)];
+                let d_start = layout.distances(start);
+                let fetch = f64::from(reach(layout, &d_start, source).unwrap_or(4)) + 1.0;
+                let stations: Vec<Pos> =
+                    layout.cells_of_kind(kind).iter().copied().filter(|&p| in_room(p, processor)).collect();
+                let d_src = layout.distances(source.neighbours().find(|&q| layout.is_walkable(q)).unwrap_or(start));
+                let to_station = stations.iter().filter_map(|&p| reach(layout, &d_src, p)).min().unwrap_or(3);
+                let carry = if processor == assembler { 2.0 } else { 3.0 };
+                let cook = if ing.process() == Process::Cook { f64::from(layout.level().cook_time()) } else { 0.0 };
+                items.push(TaskItem {
+                    ingredient: ing,
+                    dish,
+                    source,
+                    owner,
+                    processor,
+                    name,
+                    durations: [fetch, f64::from(to_station) + 1.0, cook, carry],
+                });
+            }
+        }
+        let mut downstream = Vec::new();
+        for &p in rs.shared() {
+            let side = p.neighbours().find(|&q| rs.room_of_floor(q) == Some(rooms[assembler]));
+            let d = side.map_or(0.0, |q| {
+                let dist = layout.distances(q);
+                deliveries.iter().filter_map(|&t| reach(layout, &dist, t)).min().map_or(0.0, f64::from)
+            });
+            downstream.push((p, d));
+        }
+        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
+    }
+
+    /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
+    /// an ingredient take the most advanced objects of it first.
+    pub fn stages(&self, kitchen: &Kitchen) -> Vec<Stage> {
+        let rs = kitchen.rooms();
+        let mut found: Vec<(Ingredient, Stage)> = Vec::new();
+        for d in kitchen.delivered() {
+            for &i in d.recipe.ingredients() {
+                found.push((i, Stage::Assembled));
+            }
+        }
+        for (loc, obj) in kitchen.all_objects() {
+            let (held, shared) = match loc {
+                super::kitchen::Location::Held(_) => (true, false),
+                super::kitchen::Location::Cell(p) => (false, rs.is_shared(p)),
+            };
+            for item in obj.items() {
+                let s = match item.state {
+                    ItemState::Fresh if held => Stage::Held,
+                    ItemState::Fresh => Stage::Fresh,
+                    ItemState::Cooking { .. } => Stage::Cooking,
+                    _ if obj.has_plate() || shared => Stage::Assembled,
+                    _ => Stage::Ready,
+                };
+                found.push((item.ingredient, s));
+            }
+        }
+        found.sort_by_key(|f| std::cmp::Reverse(f.1));
+        self.items
+            .iter()
+            .map(|it| {
+                let k = found.iter().position(|(i, _)| *i == it.ingredient);
+                k.map_or(Stage::Assembled, |k| found.remove(k).1)
+            })
+            .collect()
+    }
+
+    /// The assembler's walk from shared cell `p` to the delivery (0 for other cells).
+    pub fn downstream(&self, p: Pos) -> f64 {
+        self.downstream.iter().find(|(q, _)| *q == p).map_or(0.0, |(_, d)| *d)
+    }
+
+    /// Indices of the items seat `seat` processes.
+    pub fn items_of(&self, seat: usize) -> impl Iterator<Item = usize> + '_ {
+        self.items.iter().enumerate().filter(move |(_, it)| it.processor == seat).map(|(j, _)| j)
+    }
+
+    /// Nominal steps item `j` needs from `stage` until it is assembled.
+    pub fn remaining(&self, j: usize, stage: Stage) -> f64 {
+        let d = &self.items[j].durations;
+        d[(stage as usize).min(4)..].iter().sum()
+    }
+
+    /// Nominal steps of hands-on work (not cooking) item `j` needs from `stage`.
+    pub fn handling(&self, j: usize, stage: Stage) -> f64 {
+        let d = &self.items[j].durations;
+        let s = stage as usize;
+        (s..4).filter(|&k| k != 2).map(|k| d[k]).sum()
+    }
+
+    /// Estimated steps until every item of seat `seat` is assembled, when its items are at
+    /// `stages` (indexed like [`TaskPlan::items`]): the larger of its summed hands-on work and
+    /// the longest single item (cooking overlaps other work).
+    pub fn eta(&self, seat: usize, stages: &[Stage]) -> f64 {
+        let mut work = 0.0;
+        let mut longest: f64 = 0.0;
+        for j in self.items_of(seat) {
+            let s = stages.get(j).copied().unwrap_or(Stage::Assembled);
+            work += self.handling(j, s);
+            longest = longest.max(self.remaining(j, s));
+        }
+        work.max(longest)
+    }
+
+    /// One step of the prior progress model of item `j`: each stage is left with probability
+    /// one over its nominal duration (chopped items go from held straight to ready).
+    pub fn advance(&self, j: usize, belief: &Categorical) -> Categorical {
+        let d = &self.items[j].durations;
+        let hot = self.items[j].is_hot();
+        let mut w = vec![0.0; Stage::ALL.len()];
+        for (s, &p) in belief.probs().iter().enumerate().take(Stage::ALL.len()) {
+            if s == 4 {
+                w[4] += p;
+                continue;
+            }
+            let leave = 1.0 / d[s].max(1.0);
+            let next = if s == 1 && !hot { 3 } else { s + 1 };
+            w[s] += p * (1.0 - leave);
+            w[next] += p * leave;
+        }
+        Categorical::from_weights(w).unwrap_or_else(|| belief.clone())
+    }
+}

@@ -1,0 +1,465 @@
+//! The planner every Overcooked agent uses: sub-task sequencing over what its room holds, moves
+//! by breadth-first search on the grid, and costs-to-go of all five actions (`Q(a) = 1 + cost of
+//! the best plan after a`) for Boltzmann policies.
+//!
+//! **Sub-tasks**, from what the agent sees in its own room (see [`super::plan`] for who does
+//! what): pick up a fresh ingredient it processes (or passes on), chop it on an empty board or
+//! put it on an empty stove, bring prepared ingredients (and plates, when the assembler's room
+//! has none) to a pass-through counter; the assembler merges its prepared ingredients onto a
+//! plate, parks the plate while it still has fresh work, then collects everything with the plate
+//! in hand and delivers. Order: a finished dish first, then a cooked item waiting on a stove,
+//! then fresh work (cold work before hot work, unless the agent is the one the dish waits for),
+//! then passing and plating.
+//!
+//! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery.
+//! Putting a fresh cookable item on the stove is therefore gated: the agent estimates when the
+//! dish can be assembled — the later of the other room's estimated arrival ([`Ctx::other_eta`],
+//! from its belief of the other room's progress) and its own other remaining work — and the
+//! *slack* between that and when the item would be ready if started now. Starting now costs the
+//! slack in coldness, waiting a step costs nothing while slack remains, so `Q(put) = 1 + slack`
+//! and `Q(stay) = 2` next to the stove: the agent waits with the item in hand until the slack is
+//! gone. A wrong belief about the other room thus shows up as coldness (started too early) or
+//! as lost steps (started too late). The gate opens unconditionally after
+//! [`GATE_DEADLINE`] steps, so no belief can stall an episode.
+
+use super::kitchen::{Action, Kitchen};
+use super::level::{CellKind, Pos};
+use super::object::{ItemState, Object};
+use super::plan::{Stage, TaskPlan};
+use super::recipe::{Ingredient, Process};
+
+/// Step from which hot items are started without waiting.
+pub const GATE_DEADLINE: u16 = 60;
+
+/// Extra cost of an action that would interact with something other than the planned target.
+const HARM: f64 = 3.0;
+
+/// What the planner needs beyond the kitchen: the agent's estimate of the other room.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Ctx {
+    /// Estimated steps until the other seat's items are all assembled (0: no wait).
+    pub other_eta: f64,
+    /// Plates this agent has passed so far.
+    pub plates_sent: usize,
+    /// Preference order of the agent's items (indices into [`TaskPlan::items`]); items not
+    /// listed come after, by index.
+    pub order: Vec<usize>,
+}
+
+/// What the agent is about to do.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Intent {
+    /// Walk next to `target` and interact with it; interacting now costs `extra` more
+    /// (the coldness of starting a hot item early).
+    Interact {
+        /// The cell.
+        target: Pos,
+        /// Extra cost of interacting now.
+        extra: f64,
+    },
+    /// Walk onto the floor cell `cell` and wait there.
+    Stand {
+        /// The cell.
+        cell: Pos,
+    },
+    /// Nothing useful to do now.
+    Wait,
+}
+
+struct View<'a> {
+    k: &'a Kitchen,
+    plan: &'a TaskPlan,
+    seat: usize,
+    room: usize,
+    dist: Vec<Option<u16>>,
+}
+
+impl View<'_> {
+    fn in_room(&self, p: Pos) -> bool {
+        self.k.rooms().in_room(p, self.room)
+    }
+    fn reach(&self, target: Pos) -> Option<u16> {
+        let layout = self.k.layout();
+        target
+            .neighbours()
+            .filter(|&q| layout.is_walkable(q))
+            .filter_map(|q| layout.level().index(q).and_then(|i| self.dist[i]))
+            .min()
+    }
+    fn objects(&self) -> impl Iterator<Item = (Pos, Object)> + '_ {
+        self.k.objects().iter().filter(|(p, _)| self.in_room(*p)).copied()
+    }
+    fn nearest(&self, cells: impl Iterator<Item = Pos>) -> Option<Pos> {
+        cells.filter_map(|p| self.reach(p).map(|d| (d, p))).min().map(|(_, p)| p)
+    }
+    fn free(&self, kind: CellKind, shared: Option<bool>) -> Option<Pos> {
+        let rs = self.k.rooms();
+        self.nearest(
+            self.k
+                .layout()
+                .cells_of_kind(kind)
+                .iter()
+                .copied()
+                .filter(|&p| self.in_room(p) && self.k.object_at(p).is_none())
+                .filter(|&p| shared.is_none_or(|s| rs.is_shared(p) == s)),
+        )
+    }
+    fn can_process(&self, ing: Ingredient) -> bool {
+        let kind = match ing.process() {
+            Process::Chop => CellKind::CuttingBoard,
+            Process::Cook => CellKind::Stove,
+        };
+        self.k.layout().cells_of_kind(kind).iter().any(|&p| self.in_room(p))
+    }
+    fn is_assembler(&self) -> bool {
+        self.seat == self.plan.assembler || self.k.num_agents() == 1
+    }
+    /// Whether `obj` could still become a pending dish (its ingredients fit one).
+    fn fits(&self, obj: &Object) -> bool {
+        self.k.pending().any(|(_, r)| {
+            let mut need: Vec<Ingredient> = r.ingredients().to_vec();
+            obj.items().iter().all(|i| need.iter().position(|&n| n == i.ingredient).map(|k| need.remove(k)).is_some())
+        })
+    }
+    fn needed(&self, ing: Ingredient) -> bool {
+        self.k.pending().any(|(_, r)| r.ingredients().contains(&ing))
+    }
+    /// The free pass-through counter that gets an object to the delivery soonest: the agent's
+    /// walk there plus the assembler's walk from it to the delivery window.
+    fn pass_cell(&self) -> Option<Pos> {
+        if self.k.num_agents() == 1 {
+            return None;
+        }
+        let rs = self.k.rooms();
+        self.k
+            .layout()
+            .cells_of_kind(CellKind::Counter)
+            .iter()
+            .copied()
+            .filter(|&p| self.in_room(p) && rs.is_shared(p) && self.k.object_at(p).is_none())
+            .filter_map(|p| self.reach(p).map(|d| (f64::from(d) + self.plan.downstream(p), p)))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, p)| p)
+    }
+    /// Where to wait for a plate the other room passes: beside the free pass-through counter
+    /// nearest the delivery.
+    fn plate_arrival(&self) -> Intent {
+        if !self.plan.plates_passed || self.k.num_agents() == 1 {
+            return Intent::Wait;
+        }
+        let rs = self.k.rooms();
+        let best = rs
+            .shared()
+            .iter()
+            .copied()
+            .filter(|&p| {
+                self.in_room(p) && self.k.object_at(p).is_none() && self.k.layout().kind(p) == Some(CellKind::Counter)
+            })
+            .map(|p| (self.plan.downstream(p), p))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let side = best.and_then(|(_, p)| p.neighbours().find(|&q| rs.room_of_floor(q) == Some(self.room)));
+        side.map_or(Intent::Wait, |cell| Intent::Stand { cell })
+    }
+
+    /// Fresh ingredients on this room's cells this agent should pick up (to process or pass).
+    fn fresh_work(&self) -> Vec<(Pos, Ingredient)> {
+        let rs = self.k.rooms();
+        self.objects()
+            .filter_map(|(p, o)| {
+                let i = o.as_single()?;
+                (i.state == ItemState::Fresh && self.needed(i.ingredient)).then_some((p, i.ingredient))
+            })
+            .filter(|&(p, ing)| {
+                if self.k.num_agents() == 1 {
+                    return ing.process() != Process::Cook || self.free(CellKind::Stove, None).is_some();
+                }
+                if self.can_process(ing) {
+                    ing.process() != Process::Cook || self.free(CellKind::Stove, None).is_some()
+                } else {
+                    !rs.is_shared(p)
+                }
+            })
+            .collect()
+    }
+}
+
+fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
+    // Alone there is no one to align with: hot items first, so they cook while it works.
+    if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
+        return 0.0;
+    }
+    let stages = v.plan.stages(v.k);
+    let mut own_other = 0.0;
+    for j in v.plan.items_of(v.seat) {
+        // Cold work the agent can do while the item cooks; its other hot items cook in parallel.
+        if v.plan.items[j].ingredient != ing && !v.plan.items[j].is_hot() {
+            own_other += v.plan.handling(j, stages[j]);
+        }
+    }
+    let carry = if v.is_assembler() { 1.0 } else { 3.0 };
+    let need = ctx.other_eta.max(own_other);
+    need - (f64::from(v.plan.cook_time) + carry)
+}
+
+/// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
+pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Intent {
+    let me = kitchen.agents()[seat];
+    let v =
+        View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
+    let go = |p: Option<Pos>| p.map_or(Intent::Wait, |target| Intent::Interact { target, extra: 0.0 });
+    let rs = kitchen.rooms();
+    let fresh = v.fresh_work();
+    if let Some(h) = me.holding {
+        if h.has_plate() {
+            if h.dish().is_some_and(|r| kitchen.pending().any(|(_, p)| p == r)) {
+                if let Some(d) = v.nearest(
+                    kitchen.layout().cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| v.in_room(p)),
+                ) {
+                    return go(Some(d));
+                }
+                return go(v.pass_cell());
+            }
+            if !v.is_assembler() {
+                return go(v.pass_cell());
+            }
+            let collect = v.nearest(
+                v.objects()
+                    .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
+                    .map(|(p, _)| p),
+            );
+            if collect.is_some() {
+                return go(collect);
+            }
+            if !fresh.is_empty() {
+                return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
+            }
+            return Intent::Wait;
+        }
+        if let Some(item) = h.as_single() {
+            if item.state == ItemState::Fresh {
+                if v.can_process(item.ingredient) {
+                    return match item.ingredient.process() {
+                        Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
+                        Process::Cook => match v.free(CellKind::Stove, None) {
+                            Some(target) => {
+                                let slack = cook_slack(&v, ctx, item.ingredient);
+                                let cold_work = fresh.iter().any(|&(_, i)| i.process() == Process::Chop);
+                                if slack > 1.0 && cold_work {
+                                    // Do the cold work first: park the hot item.
+                                    return go(v.free(CellKind::Counter, Some(false)));
+                                }
+                                Intent::Interact { target, extra: slack.max(0.0) }
+                            }
+                            // Every stove busy: park it if a cooked item waits on one.
+                            None => {
+                                let cooked_waiting = v
+                                    .objects()
+                                    .any(|(p, o)| kitchen.layout().kind(p) == Some(CellKind::Stove) && !o.is_cooking());
+                                if cooked_waiting {
+                                    go(v.free(CellKind::Counter, Some(false)))
+                                } else {
+                                    Intent::Wait
+                                }
+                            }
+                        },
+                    };
+                }
+                return go(v.pass_cell());
+            }
+        }
+        // Prepared ingredient(s) without a plate.
+        if v.is_assembler() {
+            let plate = v.nearest(
+                v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
+            );
+            if plate.is_some() {
+                return go(plate);
+            }
+            if !fresh.is_empty() {
+                return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
+            }
+            return v.plate_arrival();
+        }
+        return go(v.pass_cell());
+    }
+    // Empty hands. A finished dish first.
+    let dish = v.nearest(
+        v.objects()
+            .filter(|(p, o)| {
+                o.dish().is_some_and(|r| kitchen.pending().any(|(_, q)| q == r))
+                    && (v.is_assembler() || !rs.is_shared(*p))
+            })
+            .map(|(p, _)| p),
+    );
+    if dish.is_some() {
+        return go(dish);
+    }
+    if !v.is_assembler() {
+        // A cooked item on a stove, then prepared items lying in the room.
+        let ready = v.nearest(
+            v.objects()
+                .filter(|(p, o)| !rs.is_shared(*p) && !o.has_plate() && o.is_prepared() && v.fits(o))
+                .map(|(p, _)| p),
+        );
+        if ready.is_some() {
+            return go(ready);
+        }
+    }
+    if !fresh.is_empty() {
+        return go(Some(pick_fresh(&v, ctx, &fresh)));
+    }
+    // A cooked item occupies the stove a fresh cookable of this room needs: take it off.
+    let blocked = v.objects().any(|(_, o)| {
+        o.as_single().is_some_and(|i| {
+            i.state == ItemState::Fresh
+                && i.ingredient.process() == Process::Cook
+                && v.needed(i.ingredient)
+                && v.can_process(i.ingredient)
+        })
+    });
+    if blocked && v.free(CellKind::Stove, None).is_none() {
+        let cooked = v.nearest(
+            v.objects()
+                .filter(|(p, o)| {
+                    kitchen.layout().kind(*p) == Some(CellKind::Stove) && !o.is_cooking() && o.is_prepared()
+                })
+                .map(|(p, _)| p),
+        );
+        if cooked.is_some() {
+            return go(cooked);
+        }
+    }
+    if v.is_assembler() {
+        // Plate up: the fullest plate that can still become a dish.
+        let plate = v
+            .objects()
+            .filter(|(_, o)| o.has_plate() && v.fits(o))
+            .filter_map(|(p, o)| v.reach(p).map(|d| (std::cmp::Reverse(o.items().len()), d, p)))
+            .min()
+            .map(|(_, _, p)| p);
+        return go(plate);
+    }
+    if plan.plates_passed && ctx.plates_sent < kitchen.level().recipes().len() {
+        let plate_waiting = v.objects().any(|(p, o)| rs.is_shared(p) && o.is_empty_plate());
+        if !plate_waiting {
+            return go(v.nearest(v.objects().filter(|(p, o)| !rs.is_shared(*p) && o.is_empty_plate()).map(|(p, _)| p)));
+        }
+    }
+    Intent::Wait
+}
+
+/// Which fresh ingredient to fetch: cold (chopped) work first while the other room is the one
+/// the dish waits for, hot work first otherwise; then the agent's preference order, then nearest.
+fn pick_fresh(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Pos {
+    let hot_first = fresh.iter().any(|&(p, ing)| {
+        let _ = p;
+        ing.process() == Process::Cook && cook_slack(v, ctx, ing) <= 1.0
+    });
+    let rank = |ing: Ingredient| -> usize {
+        let j = v.plan.items.iter().position(|it| it.ingredient == ing).unwrap_or(usize::MAX);
+        ctx.order.iter().position(|&o| o == j).unwrap_or(ctx.order.len() + j.min(1000))
+    };
+    fresh
+        .iter()
+        .map(|&(p, ing)| {
+            let hot = ing.process() == Process::Cook;
+            let class = usize::from(hot != hot_first);
+            (class, rank(ing), v.reach(p).unwrap_or(u16::MAX), p)
+        })
+        .min()
+        .map_or(fresh[0].0, |t| t.3)
+}
+
+fn harmful(k: &Kitchen, seat: usize, cell: Pos) -> bool {
+    let held = k.agents()[seat].holding;
+    let there = k.object_at(cell);
+    let kind = k.layout().kind(cell);
+    match (held, there) {
+        (None, Some(o)) => !o.is_cooking(),
+        (Some(_), None) => kind.is_some_and(CellKind::holds_objects),
+        (Some(h), Some(o)) => h.merged(o).is_some(),
+        (None, None) => false,
+    }
+}
+
+/// Costs-to-go of all five actions of seat `seat` (lower is better): `1 +` the steps its plan
+/// needs after the action, plus the coldness of starting a hot item early.
+pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
+    let it = intent(kitchen, plan, seat, ctx);
+    let me = kitchen.agents()[seat];
+    let layout = kitchen.layout();
+    let occupied = |p: Pos| kitchen.agents().iter().enumerate().any(|(i, a)| i != seat && a.pos == p);
+    match it {
+        Intent::Wait => Action::ALL
+            .iter()
+            .map(|&a| {
+                let q = match a.target(me.pos) {
+                    Some(p) if p == me.pos => 1.0,
+                    Some(p) if layout.is_walkable(p) => 2.0,
+                    Some(p) if harmful(kitchen, seat, p) => 1.0 + HARM,
+                    _ => 1.5,
+                };
+                (a, q)
+            })
+            .collect(),
+        Intent::Stand { cell } => {
+            let d = layout.distances(cell);
+            let togo = |p: Pos| layout.level().index(p).and_then(|i| d[i]).map_or(1e3, f64::from);
+            Action::ALL
+                .iter()
+                .map(|&a| {
+                    let q = match a.target(me.pos) {
+                        Some(p) if p == me.pos => 1.0 + togo(p),
+                        Some(p) if layout.is_walkable(p) && !occupied(p) => 1.0 + togo(p),
+                        Some(p) if harmful(kitchen, seat, p) => 1.0 + togo(me.pos) + HARM,
+                        _ => 1.5 + togo(me.pos),
+                    };
+                    (a, q)
+                })
+                .collect()
+        }
+        Intent::Interact { target, extra } => {
+            let togo = |from: Pos| -> f64 {
+                let d = layout.distances(from);
+                let r = target
+                    .neighbours()
+                    .filter(|&q| layout.is_walkable(q))
+                    .filter_map(|q| layout.level().index(q).and_then(|i| d[i]))
+                    .min();
+                r.map_or(1e3, |r| f64::from(r) + 1.0)
+            };
+            let here = togo(me.pos);
+            Action::ALL
+                .iter()
+                .map(|&a| {
+                    let q = match a.target(me.pos) {
+                        Some(p) if p == target && a != Action::Stay => 1.0 + extra,
+                        Some(p) if p == me.pos => 1.0 + here,
+                        Some(p) if layout.is_walkable(p) && !occupied(p) => 1.0 + togo(p),
+                        Some(p) if layout.is_walkable(p) => 1.0 + here + 0.5,
+                        Some(p) if harmful(kitchen, seat, p) => 1.0 + here + HARM,
+                        _ => 1.0 + here + 0.5,
+                    };
+                    (a, q)
+                })
+                .collect()
+        }
+    }
+}
+
+/// The best action (lowest cost-to-go; ties go to the earlier of [`Action::ALL`]).
+pub fn best_action(values: &[(Action, f64)]) -> Action {
+    let mut best = (Action::Stay, f64::INFINITY);
+    for &(a, q) in values {
+        if q < best.1 - 1e-9 {
+            best = (a, q);
+        }
+    }
+    best.0
+}
+
+/// Stages of seat `seat`'s items only (others reported as [`Stage::Assembled`]).
+pub fn own_stages(plan: &TaskPlan, kitchen: &Kitchen, seat: usize) -> Vec<Stage> {
+    let all = plan.stages(kitchen);
+    all.iter().enumerate().map(|(j, &s)| if plan.items[j].processor == seat { s } else { Stage::Assembled }).collect()
+}

@@ -1,0 +1,275 @@
+//! The Overcooked episode loop and the methods.
+//!
+//! Each step both agents observe (their own room), take in last step's messages, speak, and
+//! choose an action; the kitchen then steps both actions. Messages arrive at the next step. The
+//! episode ends when every recipe is delivered or after [`MAX_STEPS`]. Cost = `L + U + coldness`
+//! with `U` the assistant's utterances (the human's answers are not counted).
+//!
+//! Methods (all team methods share the assistant's planner and belief and differ only in what
+//! the assistant says):
+//! - `single`: the human alone (seat 0, doors open) does everything;
+//! - `no-comm`: the assistant never speaks;
+//! - `heur-comm`: the assistant shares an item's stage every time one of its items advances (a
+//!   completed sub-goal) and asks about one of the human's unassembled items (round robin) every
+//!   [`AgentConfig::ask_every`] steps;
+//! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step.
+
+use std::fmt;
+use std::str::FromStr;
+use std::sync::Arc;
+
+use goma_core::{derive_seed, seeded_rng, Rng};
+use serde::Serialize;
+
+use super::agents::{plates_passed, AgentConfig, Message, ProgressBelief, SimHuman};
+use super::goma::GomaAssistant;
+use super::kitchen::{Action, Kitchen, Layout};
+use super::level::Level;
+use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+use super::planner::{action_values, best_action, Ctx};
+use super::MAX_STEPS;
+use crate::error::KitchenError;
+use crate::eval::EpisodeRecord;
+
+/// The methods of the Overcooked experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub enum OvercookedMethod {
+    /// One agent, doors open.
+    Single,
+    /// Two agents, no messages.
+    NoComm,
+    /// Shares on every completed sub-goal, asks every k steps.
+    HeurComm,
+    /// GOMA.
+    Goma,
+}
+
+impl OvercookedMethod {
+    /// Every method, in report order.
+    pub const ALL: [Self; 4] = [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Single => "single",
+            Self::NoComm => "no-comm",
+            Self::HeurComm => "heur-comm",
+            Self::Goma => "goma",
+        }
+    }
+}
+
+impl fmt::Display for OvercookedMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for OvercookedMethod {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown overcooked method `{s}` (expected one of: {})", names.join(", "))
+        })
+    }
+}
+
+/// One step of an episode, for inspection.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepLog {
+    /// Step index.
+    pub t: u16,
+    /// Actions, by seat.
+    pub actions: Vec<String>,
+    /// Messages sent this step as `(speaker, symbolic)`.
+    pub messages: Vec<(String, String)>,
+    /// The true stage of every item after the step, as `<item>_<stage>`.
+    pub stages: Vec<String>,
+    /// What each seat holds after the step (`-` for nothing).
+    pub holding: Vec<String>,
+}
+
+/// What the assistant says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Talk {
+    /// Nothing.
+    Silent,
+    /// Heuristic sharing and asking.
+    Heuristic,
+    /// GOMA.
+    Goma,
+}
+
+/// The assistant (seat 1).
+pub struct Assistant {
+    /// Its belief of the human's progress.
+    pub belief: ProgressBelief,
+    /// Plates it passed.
+    pub plates_sent: usize,
+    /// What it says.
+    pub talk: Talk,
+    /// GOMA's mind, for [`Talk::Goma`].
+    pub goma: Option<GomaAssistant>,
+    last_own: Vec<Stage>,
+    next_ask: usize,
+    rng: Rng,
+}
+
+impl Assistant {
+    /// A new assistant.
+    pub fn new(plan: &TaskPlan, kitchen: &Kitchen, talk: Talk, config: &AgentConfig, seed: u64) -> Self {
+        let goma =
+            (talk == Talk::Goma).then(|| GomaAssistant::new(plan, kitchen, &config.goma, derive_seed(seed, &[7])));
+        Self {
+            belief: ProgressBelief::new(plan, ASSISTANT),
+            plates_sent: 0,
+            talk,
+            goma,
+            last_own: plan.stages(kitchen),
+            next_ask: 0,
+            rng: seeded_rng(seed),
+        }
+    }
+
+    /// The planner's context.
+    pub fn ctx(&self, plan: &TaskPlan) -> Ctx {
+        Ctx { other_eta: self.belief.other_eta(plan), plates_sent: self.plates_sent, order: Vec::new() }
+    }
+
+    /// Observe and take in the human's messages.
+    pub fn perceive(&mut self, plan: &TaskPlan, kitchen: &Kitchen, heard: &[Message]) {
+        self.belief.update(plan, kitchen, &mut self.rng);
+        for m in heard {
+            if let Message::Share { item, stage } = *m {
+                self.belief.hear(item, stage);
+            }
+        }
+    }
+
+    /// What it says this step.
+    pub fn speak(&mut self, plan: &TaskPlan, kitchen: &Kitchen, t: u16, ask_every: u32) -> Vec<Message> {
+        let truth = plan.stages(kitchen);
+        let mut out = Vec::new();
+        match self.talk {
+            Talk::Silent => {}
+            Talk::Heuristic => {
+                for j in plan.items_of(ASSISTANT) {
+                    if truth[j] != self.last_own[j] {
+                        out.push(Message::Share { item: j, stage: truth[j] });
+                    }
+                }
+                if ask_every > 0 && t > 0 && u32::from(t) % ask_every == 0 {
+                    let human: Vec<usize> = plan
+                        .items_of(HUMAN)
+                        .filter(|&j| self.belief.belief.factor(j).prob(Stage::Assembled as usize) < 0.999)
+                        .collect();
+                    if !human.is_empty() {
+                        out.push(Message::Ask { item: human[self.next_ask % human.len()] });
+                        self.next_ask += 1;
+                    }
+                }
+            }
+            Talk::Goma => {
+                if let Some(g) = self.goma.as_mut() {
+                    let ctx = Ctx { other_eta: 0.0, plates_sent: self.plates_sent, order: Vec::new() };
+                    out.extend(g.step(plan, kitchen, &self.belief, &ctx, t));
+                }
+            }
+        }
+        self.last_own = truth;
+        out
+    }
+
+    /// Its action.
+    pub fn act(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
+        best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan)))
+    }
+}
+
+/// FNV-1a of a name: seeds follow the level, not its position in a list.
+pub fn stable_hash(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Run one episode of `level` with `method`; the episode's seed follows the level's name and
+/// `run`, so every method meets the same human for the same level and run.
+pub fn run_episode(
+    level: &Level,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    config: &AgentConfig,
+) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
+    let ep_seed = derive_seed(seed, &[stable_hash(level.name()), u64::from(run)]);
+    let team = method != OvercookedMethod::Single;
+    let mut kitchen = Kitchen::from_layout(Arc::new(Layout::new(level.clone(), if team { 2 } else { 1 })?));
+    let plan = TaskPlan::new(&kitchen);
+    let mut human = SimHuman::new(&plan, HUMAN, config, derive_seed(ep_seed, &[1]));
+    let talk = match method {
+        OvercookedMethod::Single => None,
+        OvercookedMethod::NoComm => Some(Talk::Silent),
+        OvercookedMethod::HeurComm => Some(Talk::Heuristic),
+        OvercookedMethod::Goma => Some(Talk::Goma),
+    };
+    let mut assistant = talk.map(|t| Assistant::new(&plan, &kitchen, t, config, derive_seed(ep_seed, &[2])));
+    let mut to_human: Vec<Message> = Vec::new();
+    let mut to_assistant: Vec<Message> = Vec::new();
+    let mut utterances = 0u32;
+    let mut log = Vec::new();
+    while !kitchen.is_done() {
+        let t = kitchen.step_count();
+        let mut messages = Vec::new();
+        human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
+        let human_says = human.answers(&plan, &kitchen);
+        let mut actions = vec![human.act(&plan, &kitchen)];
+        let mut assistant_says = Vec::new();
+        if let Some(a) = assistant.as_mut() {
+            a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
+            assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
+            actions.push(a.act(&plan, &kitchen));
+        }
+        let outcome = kitchen.step(&actions);
+        human.plates_sent += plates_passed(&kitchen, &outcome.events, HUMAN);
+        if let Some(a) = assistant.as_mut() {
+            a.plates_sent += plates_passed(&kitchen, &outcome.events, ASSISTANT);
+        }
+        for m in &human_says {
+            messages.push(("human".to_string(), m.symbolic(&plan)));
+        }
+        for m in &assistant_says {
+            messages.push(("assistant".to_string(), m.symbolic(&plan)));
+        }
+        utterances += assistant_says.len() as u32;
+        to_assistant = human_says;
+        to_human = assistant_says;
+        let stages = plan.stages(&kitchen);
+        log.push(StepLog {
+            t,
+            actions: actions.iter().map(ToString::to_string).collect(),
+            messages,
+            stages: stages.iter().enumerate().map(|(j, s)| format!("{}_{}", plan.items[j].name, s.name())).collect(),
+            holding: kitchen
+                .agents()
+                .iter()
+                .map(|a| a.holding.map_or_else(|| "-".to_string(), |o| o.to_string()))
+                .collect(),
+        });
+    }
+    let success = kitchen.all_delivered();
+    let steps = if success { u32::from(kitchen.step_count()) } else { u32::from(MAX_STEPS) };
+    let coldness = f64::from(kitchen.coldness());
+    let record = EpisodeRecord {
+        domain: "overcooked".into(),
+        scenario: level.name().to_string(),
+        method: method.name().into(),
+        run,
+        seed: ep_seed,
+        steps,
+        utterances,
+        cost: f64::from(steps) + f64::from(utterances) + coldness,
+        success,
+        coldness: Some(coldness),
+    };
+    Ok((record, log))
+}

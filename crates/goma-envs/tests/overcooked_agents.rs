@@ -1,0 +1,59 @@
+//! The Overcooked agents and methods on the built-in layouts and gym-cooking's levels.
+
+mod common;
+
+use goma_envs::overcooked::agents::AgentConfig;
+use goma_envs::overcooked::{builtin_levels, run_episode, Level, OvercookedMethod};
+
+fn gym_levels() -> Vec<Level> {
+    let Some(dir) = common::overcooked_levels_dir() else { return Vec::new() };
+    let mut v: Vec<Level> = std::fs::read_dir(dir).unwrap().map(|e| Level::load(e.unwrap().path()).unwrap()).collect();
+    v.sort_by(|a, b| a.name().cmp(b.name()));
+    v
+}
+
+fn steps(level: &Level, m: OvercookedMethod, runs: u32) -> Vec<u32> {
+    let cfg = AgentConfig::default();
+    (0..runs)
+        .map(|run| {
+            let (r, _) = run_episode(level, m, run, 0, &cfg).unwrap();
+            assert!(r.success, "{} {m} run {run}: not delivered in {} steps", level.name(), r.steps);
+            assert!((r.cost - (f64::from(r.steps) + f64::from(r.utterances) + r.coldness.unwrap())).abs() < 1e-9);
+            r.steps
+        })
+        .collect()
+}
+
+fn mean(v: &[u32]) -> f64 {
+    v.iter().map(|&s| f64::from(s)).sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn every_builtin_is_solved_by_single_and_no_comm_and_the_team_is_faster() {
+    for level in builtin_levels().unwrap() {
+        let single = steps(&level, OvercookedMethod::Single, 4);
+        let team = steps(&level, OvercookedMethod::NoComm, 4);
+        assert!(mean(&team) < mean(&single), "{}: no-comm {team:?} vs single {single:?}", level.name());
+    }
+}
+
+#[test]
+fn gym_cooking_levels_are_solved_by_no_comm() {
+    for level in gym_levels() {
+        let s = steps(&level, OvercookedMethod::NoComm, 10);
+        if level.name() == "full-divider_tomato" {
+            assert!(mean(&s) <= 20.0, "tomato: {s:?}");
+        }
+    }
+}
+
+#[test]
+fn episodes_are_reproducible() {
+    let level = &builtin_levels().unwrap()[0];
+    let cfg = AgentConfig::default();
+    for m in OvercookedMethod::ALL {
+        let a = run_episode(level, m, 3, 9, &cfg).unwrap().0;
+        let b = run_episode(level, m, 3, 9, &cfg).unwrap().0;
+        assert_eq!(a, b);
+    }
+}
