@@ -57,3 +57,17 @@ fn episodes_are_reproducible() {
         assert_eq!(a, b);
     }
 }
+
+#[test]
+#[ignore = "debug printout"]
+fn debug_log() {
+    let name = std::env::var("OCLEVEL").unwrap_or_else(|_| "burger".into());
+    let m: OvercookedMethod = std::env::var("OCMETHOD").unwrap_or_else(|_| "no-comm".into()).parse().unwrap();
+    let run: u32 = std::env::var("OCRUN").map_or(0, |r| r.parse().unwrap());
+    let level = builtin_levels().unwrap().into_iter().chain(gym_levels()).find(|l| l.name() == name).unwrap();
+    let (r, log) = run_episode(&level, m, run, 0, &AgentConfig::default()).unwrap();
+    for s in &log {
+        println!("{:>3} {:?} {:?} {:?} {:?}", s.t, s.actions, s.holding, s.stages, s.messages);
+    }
+    println!("{r:?}");
+}

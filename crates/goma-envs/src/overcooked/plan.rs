@@ -251,8 +251,15 @@ impl TaskPlan {
     }
 
     /// Nominal steps item `j` needs from `stage` until it is assembled.
+    ///
+    /// A hot item held fresh counts as standing at its stove (one step to put it on): an agent
+    /// holding one is either walking there or waiting there to time it, and counting the walk
+    /// would have two waiting agents each believe the other is the later one.
     pub fn remaining(&self, j: usize, stage: Stage) -> f64 {
         let d = &self.items[j].durations;
+        if stage == Stage::Held && self.items[j].is_hot() {
+            return 1.0 + d[2] + d[3];
+        }
         d[(stage as usize).min(4)..].iter().sum()
     }
 

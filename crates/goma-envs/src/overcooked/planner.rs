@@ -141,6 +141,26 @@ impl View<'_> {
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
             .map(|(_, p)| p)
     }
+    /// Where the assembler parks its plate: the free counter (not a pass-through one) nearest
+    /// the delivery window, so collecting and delivering later is short.
+    fn staging(&self) -> Option<Pos> {
+        let layout = self.k.layout();
+        let deliveries: Vec<Pos> =
+            layout.cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| self.in_room(p)).collect();
+        let rs = self.k.rooms();
+        layout
+            .cells_of_kind(CellKind::Counter)
+            .iter()
+            .copied()
+            .filter(|&p| {
+                self.in_room(p) && !rs.is_shared(p) && self.k.object_at(p).is_none() && self.reach(p).is_some()
+            })
+            .min_by_key(|&p| (deliveries.iter().map(|&d| d.manhattan(p)).min().unwrap_or(0), self.reach(p), p))
+            .or_else(|| self.free(CellKind::Counter, None))
+            .filter(|_| self.k.num_agents() > 1)
+            .or_else(|| self.free(CellKind::Counter, Some(false)).or_else(|| self.free(CellKind::Counter, None)))
+    }
+
     /// Where to wait for a plate the other room passes: beside the free pass-through counter
     /// nearest the delivery.
     fn plate_arrival(&self) -> Intent {
@@ -183,7 +203,7 @@ impl View<'_> {
     }
 }
 
-fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
+fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient, with_own_work: bool) -> f64 {
     // Alone there is no one to align with: hot items first, so they cook while it works.
     if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
         return 0.0;
@@ -192,13 +212,19 @@ fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
     let mut own_other = 0.0;
     for j in v.plan.items_of(v.seat) {
         // Cold work the agent can do while the item cooks; its other hot items cook in parallel.
-        if v.plan.items[j].ingredient != ing && !v.plan.items[j].is_hot() {
+        if with_own_work && v.plan.items[j].ingredient != ing && !v.plan.items[j].is_hot() {
             own_other += v.plan.handling(j, stages[j]);
         }
     }
-    let carry = if v.is_assembler() { 1.0 } else { 3.0 };
+    // The item's own nominal time to assembly, by the same formula the other agent uses for
+    // it ([`TaskPlan::remaining`]): with true beliefs two agents never both wait.
+    let ready = v
+        .plan
+        .items_of(v.seat)
+        .find(|&j| v.plan.items[j].ingredient == ing)
+        .map_or(f64::from(v.plan.cook_time), |j| v.plan.remaining(j, stages[j]));
     let need = ctx.other_eta.max(own_other);
-    need - (f64::from(v.plan.cook_time) + carry)
+    need - ready
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
@@ -222,6 +248,10 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
             if !v.is_assembler() {
                 return go(v.pass_cell());
             }
+            // Fresh work first (a hot item must not wait for the collecting), then collect.
+            if !fresh.is_empty() {
+                return go(v.staging());
+            }
             let collect = v.nearest(
                 v.objects()
                     .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
@@ -229,9 +259,6 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
             );
             if collect.is_some() {
                 return go(collect);
-            }
-            if !fresh.is_empty() {
-                return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
             }
             return Intent::Wait;
         }
@@ -242,12 +269,9 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
                         Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
                         Process::Cook => match v.free(CellKind::Stove, None) {
                             Some(target) => {
-                                let slack = cook_slack(&v, ctx, item.ingredient);
-                                let cold_work = fresh.iter().any(|&(_, i)| i.process() == Process::Chop);
-                                if slack > 1.0 && cold_work {
-                                    // Do the cold work first: park the hot item.
-                                    return go(v.free(CellKind::Counter, Some(false)));
-                                }
+                                // In hand, only the other room is waited for: cold work of its
+                                // own was done first, or judged not worth waiting for.
+                                let slack = cook_slack(&v, ctx, item.ingredient, false);
                                 Intent::Interact { target, extra: slack.max(0.0) }
                             }
                             // Every stove busy: park it if a cooked item waits on one.
@@ -353,7 +377,7 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
 fn pick_fresh(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Pos {
     let hot_first = fresh.iter().any(|&(p, ing)| {
         let _ = p;
-        ing.process() == Process::Cook && cook_slack(v, ctx, ing) <= 1.0
+        ing.process() == Process::Cook && cook_slack(v, ctx, ing, true) <= 1.0
     });
     let rank = |ing: Ingredient| -> usize {
         let j = v.plan.items.iter().position(|it| it.ingredient == ing).unwrap_or(usize::MAX);
