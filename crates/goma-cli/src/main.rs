@@ -13,7 +13,10 @@ use goma_envs::household::agents::AgentConfig;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
 use goma_envs::overcooked::agents::AgentConfig as OcConfig;
-use goma_envs::overcooked::{builtin_levels, run_episode as run_overcooked, Level, OvercookedMethod};
+use goma_envs::overcooked::{
+    builtin_levels, run_episode as run_overcooked, run_episode_timed as run_overcooked_timed, DecisionTimes, Level,
+    OvercookedMethod,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -28,7 +31,8 @@ struct Cli {
 enum Command {
     /// Run methods on scenarios and report success, steps, speedup, cost and utterances.
     Eval(EvalArgs),
-    /// Benchmark one GOMA decision on fixed mid-episode states.
+    /// Benchmark GOMA decisions: household, one decision on fixed mid-episode states;
+    /// overcooked, the simulated human's and GOMA's decision time per step of GOMA episodes.
     Bench(BenchArgs),
     /// Household tools: run VirtualHome scripts, export the built-in scenarios.
     Household {
@@ -514,9 +518,68 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i.min(sorted.len() - 1)]
 }
 
+/// Decision time per step of the simulated human and of the GOMA assistant over GOMA episodes
+/// of the built-in recipes (runs 0..reps), for each particle count and thread count.
+fn bench_overcooked(args: &BenchArgs) -> Result<()> {
+    if args.particles.contains(&0) || args.threads.contains(&0) || args.reps == 0 {
+        bail!("--particles, --threads and --reps take positive numbers");
+    }
+    let levels = builtin_levels()?;
+    eprintln!("overcooked bench: {} recipes x {} runs of GOMA episodes", levels.len(), args.reps);
+    let mut records = Vec::new();
+    for &particles in &args.particles {
+        for &threads in &args.threads {
+            let pool =
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start worker threads")?;
+            let mut config = OcConfig::default();
+            config.goma.particles = particles;
+            let mut times = DecisionTimes::default();
+            pool.install(|| -> Result<()> {
+                for level in &levels {
+                    for run in 0..args.reps as u32 {
+                        run_overcooked_timed(level, OvercookedMethod::Goma, run, 0, &config, Some(&mut times))?;
+                    }
+                }
+                Ok(())
+            })?;
+            let mut h = times.human_ms.clone();
+            let mut g = times.assistant_ms.clone();
+            h.sort_by(f64::total_cmp);
+            g.sort_by(f64::total_cmp);
+            let rec = serde_json::json!({
+                "domain": "overcooked",
+                "particles": particles,
+                "threads": threads,
+                "steps": h.len(),
+                "human_p50_ms": percentile(&h, 0.5),
+                "human_p99_ms": percentile(&h, 0.99),
+                "goma_p50_ms": percentile(&g, 0.5),
+                "goma_p99_ms": percentile(&g, 0.99),
+            });
+            if !args.json {
+                println!(
+                    "particles {:>4}  threads {}  human p50 {:>7.3} ms  p99 {:>7.3} ms   goma p50 {:>8.3} ms  p99 {:>8.3} ms  ({} steps)",
+                    particles,
+                    threads,
+                    percentile(&h, 0.5),
+                    percentile(&h, 0.99),
+                    percentile(&g, 0.5),
+                    percentile(&g, 0.99),
+                    h.len()
+                );
+            }
+            records.push(rec);
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&records)?);
+    }
+    Ok(())
+}
+
 fn bench(args: &BenchArgs) -> Result<()> {
     if let Domain::Overcooked = args.domain {
-        bail!("overcooked bench is not implemented yet");
+        return bench_overcooked(args);
     }
     if args.particles.contains(&0) || args.threads.contains(&0) {
         bail!("--particles and --threads take positive numbers");

@@ -167,3 +167,17 @@ fn overcooked_levels_option_reads_a_folder_and_names_a_bad_file() {
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(err.contains("b.txt") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn overcooked_bench_prints_json_records() {
+    let st = goma()
+        .args(["bench", "overcooked", "--particles", "4", "--threads", "1", "--reps", "1", "--json"])
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&st.stdout).unwrap();
+    let r = &v[0];
+    for key in ["human_p50_ms", "human_p99_ms", "goma_p50_ms", "goma_p99_ms", "particles", "threads"] {
+        assert!(r.get(key).is_some(), "record lacks {key}: {r}");
+    }
+}

@@ -201,6 +201,28 @@ pub fn run_episode(
     seed: u64,
     config: &AgentConfig,
 ) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
+    run_episode_timed(level, method, run, seed, config, None)
+}
+
+/// Wall-clock decision times of one episode, in milliseconds per step (for benchmarks only;
+/// nothing decides by the clock).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DecisionTimes {
+    /// The simulated human's perceive + answer + act, per step.
+    pub human_ms: Vec<f64>,
+    /// The assistant's perceive + speak + act (GOMA's decision included), per step.
+    pub assistant_ms: Vec<f64>,
+}
+
+/// [`run_episode`], recording decision times into `times` when given.
+pub fn run_episode_timed(
+    level: &Level,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    config: &AgentConfig,
+    mut times: Option<&mut DecisionTimes>,
+) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
     let ep_seed = derive_seed(seed, &[stable_hash(level.name()), u64::from(run)]);
     let team = method != OvercookedMethod::Single;
     let mut kitchen = Kitchen::from_layout(Arc::new(Layout::new(level.clone(), if team { 2 } else { 1 })?));
@@ -220,14 +242,22 @@ pub fn run_episode(
     while !kitchen.is_done() {
         let t = kitchen.step_count();
         let mut messages = Vec::new();
+        let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
+        if let Some(ts) = times.as_deref_mut() {
+            ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+        }
         let mut assistant_says = Vec::new();
         if let Some(a) = assistant.as_mut() {
+            let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
+            if let Some(ts) = times.as_deref_mut() {
+                ts.assistant_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+            }
         }
         let outcome = kitchen.step(&actions);
         human.plates_sent += plates_passed(&kitchen, &outcome.events, HUMAN);

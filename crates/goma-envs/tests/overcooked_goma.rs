@@ -1,0 +1,121 @@
+//! Messages, heur-comm and GOMA's domain in the kitchen.
+
+use goma_core::belief::{Belief, Categorical};
+use goma_core::goal::GoalPosterior;
+use goma_core::mind::{GomaConfig, Mind};
+use goma_core::utterance::Utterance;
+use goma_envs::overcooked::agents::{AgentConfig, Message, SimHuman};
+use goma_envs::overcooked::goma::KitchenDomain;
+use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+use goma_envs::overcooked::planner::Ctx;
+use goma_envs::overcooked::{builtin_level, builtin_levels, run_episode, Kitchen, OvercookedMethod};
+
+fn burger() -> (Kitchen, TaskPlan) {
+    let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
+    let plan = TaskPlan::new(&k);
+    (k, plan)
+}
+
+fn item(plan: &TaskPlan, name: &str) -> usize {
+    plan.items.iter().position(|it| it.name == name).unwrap()
+}
+
+#[test]
+fn the_burger_split_follows_the_rooms() {
+    let (_, plan) = burger();
+    assert_eq!(plan.assembler, ASSISTANT, "the assistant is in the room with the delivery");
+    for (name, seat) in [("tomato", HUMAN), ("patty", HUMAN), ("lettuce", ASSISTANT), ("potato", ASSISTANT)] {
+        assert_eq!(plan.items[item(&plan, name)].processor, seat, "{name}");
+    }
+}
+
+#[test]
+fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
+    let (k, plan) = burger();
+    let mut human = SimHuman::new(&plan, HUMAN, &AgentConfig::default(), 3);
+    let potato = item(&plan, "potato");
+    for _ in 0..6 {
+        human.perceive(&plan, &k, &[]);
+    }
+    let before = human.belief.belief.factor(potato).clone();
+    assert!(before.entropy() > 0.1, "without messages the belief spreads: {before:?}");
+    let eta_before = human.belief.other_eta(&plan);
+    human.perceive(&plan, &k, &[Message::Share { item: potato, stage: Stage::Fresh }]);
+    assert_eq!(human.belief.belief.factor(potato), &Categorical::delta(5, 0));
+    assert!(human.belief.other_eta(&plan) >= eta_before);
+    let patty = item(&plan, "patty");
+    human.perceive(&plan, &k, &[Message::Ask { item: patty }]);
+    assert_eq!(human.answers(&plan, &k), vec![Message::Share { item: patty, stage: Stage::Fresh }]);
+    assert_eq!(Message::Share { item: patty, stage: Stage::Held }.symbolic(&plan), "share_info patty_held");
+    assert_eq!(Message::Ask { item: potato }.symbolic(&plan), "ask_info potato");
+}
+
+#[test]
+fn heur_comm_speaks_the_most() {
+    let cfg = AgentConfig::default();
+    let mut u = [0u32; 3];
+    for level in builtin_levels().unwrap() {
+        for run in 0..3 {
+            for (i, m) in
+                [OvercookedMethod::NoComm, OvercookedMethod::HeurComm, OvercookedMethod::Goma].into_iter().enumerate()
+            {
+                u[i] += run_episode(&level, m, run, 0, &cfg).unwrap().0.utterances;
+            }
+        }
+    }
+    assert_eq!(u[0], 0);
+    assert!(u[1] > u[2], "heur-comm {} vs goma {}", u[1], u[2]);
+}
+
+/// The human holds its patty at its stove and believes the assistant's potato nearly done; it is
+/// untouched. Everything else both agree on.
+fn timing_state(comm_cost: f64) -> Utterance {
+    let (mut k, plan) = burger();
+    let template = k.clone();
+    let (tomato, lettuce, patty, potato) =
+        (item(&plan, "tomato"), item(&plan, "lettuce"), item(&plan, "patty"), item(&plan, "potato"));
+    let delta = |v: Stage| Categorical::delta(5, v as usize);
+    let mut robot = vec![Categorical::delta(5, 0); 4];
+    robot[tomato] = delta(Stage::Assembled);
+    robot[patty] = delta(Stage::Held);
+    robot[lettuce] = delta(Stage::Assembled);
+    robot[potato] = delta(Stage::Fresh);
+    let mut human = robot.clone();
+    human[potato] = delta(Stage::Ready);
+    let robot_belief = Belief::new(robot);
+    let robot_sample: Vec<usize> = robot_belief.factors().iter().map(Categorical::argmax).collect();
+    // The assistant's room as the robot belief has it: lettuce chopped and on the plate.
+    let plate = k.objects().iter().find(|(_, o)| o.is_empty_plate()).map(|(p, _)| *p).unwrap();
+    let lettuce_at = plan.items[lettuce].source;
+    k.set_object(lettuce_at, None).unwrap();
+    let dish = goma_envs::overcooked::Object::new(
+        true,
+        &[goma_envs::overcooked::Item {
+            ingredient: goma_envs::overcooked::Ingredient::Lettuce,
+            state: goma_envs::overcooked::ItemState::Chopped,
+        }],
+    )
+    .unwrap();
+    k.set_object(plate, Some(dish)).unwrap();
+    let config = GomaConfig { comm_cost, ..GomaConfig::default() };
+    let mind = Mind::new(GoalPosterior::uniform(1), vec![Belief::new(human); 10], config, 5);
+    let domain = KitchenDomain { plan: &plan, kitchen: &k, template: &template, robot_ctx: Ctx::default() };
+    mind.decide(&domain, &robot_belief, &robot_sample, 11).utterance
+}
+
+#[test]
+fn goma_shares_the_timing_relevant_progress_the_human_lacks_and_nothing_else() {
+    let (_, plan) = burger();
+    match timing_state(0.5) {
+        Utterance::Share { factor, value } => {
+            assert_eq!(plan.items[factor].name, "potato");
+            assert_eq!(value, Categorical::delta(5, Stage::Fresh as usize));
+        }
+        other => panic!("expected a share of the potato, got {other:?}"),
+    }
+}
+
+#[test]
+fn with_a_huge_communication_cost_goma_stays_silent() {
+    assert_eq!(timing_state(1e6), Utterance::None);
+}
