@@ -120,6 +120,9 @@ impl ProgressBelief {
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
     pub fn update(&mut self, plan: &TaskPlan, kitchen: &Kitchen, rng: &mut Rng) {
         let truth = plan.stages(kitchen);
+        let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
+        let hands = plan.hands(other, |j, s| self.belief.factor(j).prob(s));
+        let sample_hands = plan.hands(other, |j, s| f64::from(u8::from(self.sample[j] == s)));
         for (j, it) in plan.items.iter().enumerate() {
             if it.processor == self.seat {
                 self.belief.set_factor(j, Categorical::delta(5, truth[j] as usize));
@@ -127,14 +130,11 @@ impl ProgressBelief {
                 continue;
             }
             let before = self.belief.factor(j).clone();
-            let mut f = plan.advance(j, &before);
+            let mut f = plan.advance(j, &before, hands);
             // The sample walks along the same chain.
             let s = self.sample[j];
-            if s < 4 {
-                let p_stay = plan.advance(j, &Categorical::delta(5, s)).prob(s);
-                if rng.random::<f64>() >= p_stay {
-                    self.sample[j] = if s == 1 && !it.is_hot() { 3 } else { s + 1 };
-                }
+            if s < 4 && rng.random::<f64>() < plan.leave(j, s, sample_hands) {
+                self.sample[j] = if s == 1 && !it.is_hot() { 3 } else { s + 1 };
             }
             if sees_assembled(plan, self.seat, j) {
                 if truth[j] == Stage::Assembled {

@@ -153,13 +153,14 @@ impl GomaDomain for KitchenDomain<'_> {
     }
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
+        let hands = self.plan.hands(ASSISTANT, |j, s| particle.factor(j).prob(s));
         for (j, it) in self.plan.items.iter().enumerate() {
             let s = state.get(j).copied().unwrap_or(0);
             if it.processor == HUMAN {
                 particle.set_factor(j, Categorical::delta(5, s));
                 continue;
             }
-            let mut f = self.plan.advance(j, particle.factor(j));
+            let mut f = self.plan.advance(j, particle.factor(j), hands);
             if sees_assembled(self.plan, HUMAN, j) {
                 if s == Stage::Assembled as usize {
                     f = Categorical::delta(5, s);
@@ -207,15 +208,13 @@ impl GomaAssistant {
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
         for (l, sample) in self.mind.samples.iter_mut().enumerate() {
             let mut rng = seeded_rng(derive_seed(self.seed, &[u64::from(t), 1, l as u64]));
+            let hands = plan.hands(ASSISTANT, |j, s| f64::from(u8::from(sample[j] == s)));
             for j in plan.items_of(ASSISTANT) {
                 let s = sample[j];
-                if s < 4 {
-                    let p_stay = plan.advance(j, &Categorical::delta(5, s)).prob(s);
-                    if rng.random::<f64>() >= p_stay {
-                        let next = if s == 1 && !plan.items[j].is_hot() { 3 } else { s + 1 };
-                        if self.mind.particles[l].factor(j).prob(next) > 1e-9 {
-                            sample[j] = next;
-                        }
+                if s < 4 && rng.random::<f64>() < plan.leave(j, s, hands) {
+                    let next = if s == 1 && !plan.items[j].is_hot() { 3 } else { s + 1 };
+                    if self.mind.particles[l].factor(j).prob(next) > 1e-9 {
+                        sample[j] = next;
                     }
                 }
             }

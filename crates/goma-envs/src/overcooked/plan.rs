@@ -284,9 +284,28 @@ impl TaskPlan {
         work.max(longest)
     }
 
+    /// Expected number of seat `seat`'s items in a hands-on stage (fresh, held or ready) under
+    /// `stage_prob(j, stage)`, at least 1.
+    pub fn hands(&self, seat: usize, stage_prob: impl Fn(usize, usize) -> f64) -> f64 {
+        self.items_of(seat).map(|j| stage_prob(j, 0) + stage_prob(j, 1) + stage_prob(j, 3)).sum::<f64>().max(1.0)
+    }
+
+    /// The probability of leaving `stage` in one step for item `j` (see [`TaskPlan::advance`]).
+    pub fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
+        if stage >= 4 {
+            return 0.0;
+        }
+        let slow = if stage == 2 { 1.0 } else { hands.max(1.0) };
+        1.0 / (self.items[j].durations[stage].max(1.0) * slow)
+    }
+
     /// One step of the prior progress model of item `j`: each stage is left with probability
     /// one over its nominal duration (chopped items go from held straight to ready).
-    pub fn advance(&self, j: usize, belief: &Categorical) -> Categorical {
+    ///
+    /// `hands` is how many of the seat's items compete for its hands (see
+    /// [`TaskPlan::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
+    /// held, ready) are left `hands` times more slowly; cooking runs by itself.
+    pub fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
         let d = &self.items[j].durations;
         let hot = self.items[j].is_hot();
         let mut w = vec![0.0; Stage::ALL.len()];
@@ -295,7 +314,8 @@ impl TaskPlan {
                 w[4] += p;
                 continue;
             }
-            let leave = 1.0 / d[s].max(1.0);
+            let slow = if s == 2 { 1.0 } else { hands.max(1.0) };
+            let leave = 1.0 / (d[s].max(1.0) * slow);
             let next = if s == 1 && !hot { 3 } else { s + 1 };
             w[s] += p * (1.0 - leave);
             w[next] += p * leave;

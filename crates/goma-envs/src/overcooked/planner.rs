@@ -62,6 +62,14 @@ pub enum Intent {
         /// The cell.
         cell: Pos,
     },
+    /// Fetching the hot item on `target` now would start it `slack` steps early: wait, or
+    /// fetch it at the cost of that coldness.
+    Gate {
+        /// The cell holding the item.
+        target: Pos,
+        /// Steps it would be early.
+        slack: f64,
+    },
     /// Nothing useful to do now.
     Wait,
 }
@@ -330,7 +338,17 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
         }
     }
     if !fresh.is_empty() {
-        return go(Some(pick_fresh(&v, ctx, &fresh)));
+        let p = pick_fresh(&v, ctx, &fresh);
+        // Timing starts at the fetch: a hot item is not even picked up while the other room is
+        // far behind (the same slack as at the stove, from the item's fresh stage).
+        let hot = fresh.iter().find(|&&(q, _)| q == p).map(|&(_, i)| i).filter(|i| i.process() == Process::Cook);
+        if let Some(ing) = hot {
+            let slack = cook_slack(&v, ctx, ing, false);
+            if slack > 1.0 {
+                return Intent::Gate { target: p, slack };
+            }
+        }
+        return go(Some(p));
     }
     // A cooked item occupies the stove a fresh cookable of this room needs: take it off.
     let blocked = v.objects().any(|(_, o)| {
@@ -375,10 +393,10 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
 /// Which fresh ingredient to fetch: cold (chopped) work first while the other room is the one
 /// the dish waits for, hot work first otherwise; then the agent's preference order, then nearest.
 fn pick_fresh(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Pos {
-    let hot_first = fresh.iter().any(|&(p, ing)| {
-        let _ = p;
-        ing.process() == Process::Cook && cook_slack(v, ctx, ing, true) <= 1.0
-    });
+    // Cold work first in a team: done after a hot item it would make that item wait (coldness
+    // on every hot item), done before it only delays the start of cooking. Alone, hot first.
+    let _ = ctx;
+    let hot_first = v.k.num_agents() == 1 || !fresh.iter().any(|&(_, ing)| ing.process() == Process::Chop);
     let rank = |ing: Ingredient| -> usize {
         let j = v.plan.items.iter().position(|it| it.ingredient == ing).unwrap_or(usize::MAX);
         ctx.order.iter().position(|&o| o == j).unwrap_or(ctx.order.len() + j.min(1000))
@@ -441,6 +459,19 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
                     (a, q)
                 })
                 .collect()
+        }
+        Intent::Gate { target, slack } => {
+            // Walking toward the item costs what being early costs; staying is free while slack remains.
+            let mut q = action_values(kitchen, plan, seat, &Ctx { other_eta: 0.0, ..ctx.clone() });
+            for (a, v) in &mut q {
+                if *a == Action::Stay {
+                    *v = 1.0;
+                } else {
+                    *v += slack;
+                }
+            }
+            let _ = target;
+            q
         }
         Intent::Interact { target, extra } => {
             let togo = |from: Pos| -> f64 {

@@ -88,6 +88,8 @@ pub struct StepLog {
     pub stages: Vec<String>,
     /// What each seat holds after the step (`-` for nothing).
     pub holding: Vec<String>,
+    /// GOMA's best-scored utterances this step as `(symbolic, KL − C)` (empty for other methods).
+    pub scores: Vec<(String, f64)>,
 }
 
 /// What the assistant says.
@@ -284,6 +286,7 @@ pub fn run_episode_timed(
                 .iter()
                 .map(|a| a.holding.map_or_else(|| "-".to_string(), |o| o.to_string()))
                 .collect(),
+            scores: assistant.as_ref().and_then(|a| a.goma.as_ref()).map(|g| g.last_scores.clone()).unwrap_or_default(),
         });
     }
     let success = kitchen.all_delivered();
