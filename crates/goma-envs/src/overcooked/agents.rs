@@ -10,7 +10,7 @@
 //! sample the belief rules out is redrawn — a planner that commits to a guess of how far the
 //! other room is and keeps it until contradicted, like the household human.
 //!
-//! **Simulated human** (seat 0): the shared [`planner`](super::planner) on its own room and its
+//! **Simulated human** (seat 0): the shared [`super::planner`] on its own room and its
 //! sampled estimate of the assistant's progress; it takes in what it is told (a share sets that
 //! item's belief and sample) and answers a progress question at the next step. Its variability
 //! is seeded: its own items are worked in a random order (ties among equal sub-tasks), and each

@@ -5,7 +5,7 @@
 //! - **Goal**: the level's recipes, known to both agents — a goal space of one (condition 1 of
 //!   the paper).
 //! - **Actions**: the five grid actions. The assistant's costs-to-go come from the shared
-//!   [`planner`](super::planner) on the real kitchen (it reads only its own room) with the
+//!   [`super::planner`] on the real kitchen (it reads only its own room) with the
 //!   human's progress taken from the determinised sample. The human's come from the same planner
 //!   on a *hypothetical* kitchen built from the sample: the human's room at its start, each of
 //!   its items moved to where its sampled stage puts it (held next to its station, cooking on a

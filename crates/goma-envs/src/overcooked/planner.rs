@@ -301,6 +301,11 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
         }
         // Prepared ingredient(s) without a plate.
         if v.is_assembler() {
+            // With fresh work left in a team, set it down near the delivery (merging onto the
+            // plate would put the plate in hand, to be parked again).
+            if !fresh.is_empty() && kitchen.num_agents() > 1 {
+                return go(v.staging());
+            }
             let plate = v.nearest(
                 v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
             );
