@@ -110,6 +110,8 @@ pub struct TaskPlan {
     pub plates_passed: bool,
     /// Per shared cell: the assembler's walk from it to the nearest delivery window.
     pub downstream: Vec<(Pos, f64)>,
+    /// Stoves in each seat's room.
+    pub stoves: Vec<usize>,
 }
 
 fn station(kind_of: Process) -> CellKind {
@@ -201,7 +203,10 @@ impl TaskPlan {
             });
             downstream.push((p, d));
         }
-        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
+        let stoves = (0..n)
+            .map(|seat| layout.cells_of_kind(CellKind::Stove).iter().filter(|&&p| in_room(p, seat)).count())
+            .collect();
+        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream, stoves }
     }
 
     /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
@@ -273,6 +278,9 @@ impl TaskPlan {
     /// Estimated steps until every item of seat `seat` is assembled, when its items are at
     /// `stages` (indexed like [`TaskPlan::items`]): the larger of its summed hands-on work and
     /// the longest single item (cooking overlaps other work).
+    ///
+    /// Hot items not yet on a stove queue for the room's stoves: each full round of them adds a
+    /// cook time.
     pub fn eta(&self, seat: usize, stages: &[Stage]) -> f64 {
         let mut work = 0.0;
         let mut longest: f64 = 0.0;
@@ -281,7 +289,21 @@ impl TaskPlan {
             work += self.handling(j, s);
             longest = longest.max(self.remaining(j, s));
         }
-        work.max(longest)
+        work.max(longest + self.queue_delay(seat, stages, None))
+    }
+
+    /// Extra cooking rounds, in steps, that seat `seat`'s unstarted hot items (other than
+    /// `except`) need because its room has fewer stoves than them.
+    pub fn queue_delay(&self, seat: usize, stages: &[Stage], except: Option<usize>) -> f64 {
+        let waiting = self
+            .items_of(seat)
+            .filter(|&j| Some(j) != except && self.items[j].is_hot())
+            .filter(|&j| stages.get(j).is_some_and(|&s| s <= Stage::Held))
+            .count()
+            + usize::from(except.is_some());
+        let stoves = self.stoves.get(seat).copied().unwrap_or(1).max(1);
+        let rounds = waiting.div_ceil(stoves).saturating_sub(1);
+        rounds as f64 * f64::from(self.cook_time)
     }
 
     /// Expected number of seat `seat`'s items in a hands-on stage (fresh, held or ready) under

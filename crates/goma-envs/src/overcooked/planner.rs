@@ -211,28 +211,23 @@ impl View<'_> {
     }
 }
 
-fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient, with_own_work: bool) -> f64 {
+fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
     // Alone there is no one to align with: hot items first, so they cook while it works.
     if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
         return 0.0;
     }
     let stages = v.plan.stages(v.k);
-    let mut own_other = 0.0;
-    for j in v.plan.items_of(v.seat) {
-        // Cold work the agent can do while the item cooks; its other hot items cook in parallel.
-        if with_own_work && v.plan.items[j].ingredient != ing && !v.plan.items[j].is_hot() {
-            own_other += v.plan.handling(j, stages[j]);
-        }
-    }
-    // The item's own nominal time to assembly, by the same formula the other agent uses for
-    // it ([`TaskPlan::remaining`]): with true beliefs two agents never both wait.
-    let ready = v
+    // When this seat's items would all be assembled if it went on now, by the same formula the
+    // other agent uses for it ([`TaskPlan::eta`]), and no earlier than this item itself with
+    // the items queued behind it for the stoves. Both agents compare the same two numbers, so
+    // with true beliefs they never both wait.
+    let item = v
         .plan
         .items_of(v.seat)
         .find(|&j| v.plan.items[j].ingredient == ing)
-        .map_or(f64::from(v.plan.cook_time), |j| v.plan.remaining(j, stages[j]));
-    let need = ctx.other_eta.max(own_other);
-    need - ready
+        .map_or(0.0, |j| v.plan.remaining(j, stages[j]) + v.plan.queue_delay(v.seat, &stages, Some(j)));
+    let ready = v.plan.eta(v.seat, &stages).max(item);
+    ctx.other_eta - ready
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
@@ -279,7 +274,7 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
                             Some(target) => {
                                 // In hand, only the other room is waited for: cold work of its
                                 // own was done first, or judged not worth waiting for.
-                                let slack = cook_slack(&v, ctx, item.ingredient, false);
+                                let slack = cook_slack(&v, ctx, item.ingredient);
                                 Intent::Interact { target, extra: slack.max(0.0) }
                             }
                             // Every stove busy: park it if a cooked item waits on one.
@@ -348,7 +343,7 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
         // far behind (the same slack as at the stove, from the item's fresh stage).
         let hot = fresh.iter().find(|&&(q, _)| q == p).map(|&(_, i)| i).filter(|i| i.process() == Process::Cook);
         if let Some(ing) = hot {
-            let slack = cook_slack(&v, ctx, ing, false);
+            let slack = cook_slack(&v, ctx, ing);
             if slack > 1.0 {
                 return Intent::Gate { target: p, slack };
             }
