@@ -5,22 +5,25 @@
 //! **Sub-tasks**, from what the agent sees in its own room (see [`super::plan`] for who does
 //! what): pick up a fresh ingredient it processes (or passes on), chop it on an empty board or
 //! put it on an empty stove, bring prepared ingredients (and plates, when the assembler's room
-//! has none) to a pass-through counter; the assembler merges its prepared ingredients onto a
-//! plate, parks the plate while it still has fresh work, then collects everything with the plate
-//! in hand and delivers. Order: a finished dish first, then a cooked item waiting on a stove,
-//! then fresh work (cold work before hot work, unless the agent is the one the dish waits for),
-//! then passing and plating.
+//! has none) to the pass-through counter that gets them to the delivery soonest. The assembler
+//! sets its prepared ingredients (and its plate) down near the delivery while it still has fresh
+//! work, then collects everything with the plate in hand and delivers; waiting for a passed plate
+//! it stands beside the pass counter nearest the delivery. Order: a finished dish first, then
+//! (not the assembler) prepared items to pass on, then fresh work — cold (chopped) before hot in
+//! a team, since a hot item done before the cold work would wait through it; alone, hot first so
+//! it cooks while the agent works — then a cooked item blocking a needed stove, then plating.
 //!
-//! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery.
-//! Putting a fresh cookable item on the stove is therefore gated: the agent estimates when the
-//! dish can be assembled — the later of the other room's estimated arrival ([`Ctx::other_eta`],
-//! from its belief of the other room's progress) and its own other remaining work — and the
-//! *slack* between that and when the item would be ready if started now. Starting now costs the
-//! slack in coldness, waiting a step costs nothing while slack remains, so `Q(put) = 1 + slack`
-//! and `Q(stay) = 2` next to the stove: the agent waits with the item in hand until the slack is
-//! gone. A wrong belief about the other room thus shows up as coldness (started too early) or
-//! as lost steps (started too late). The gate opens unconditionally after
-//! [`GATE_DEADLINE`] steps, so no belief can stall an episode.
+//! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
+//! so starting a hot item is gated, both when fetching it ([`Intent::Gate`]) and when putting it
+//! on the stove. The agent compares the other seat's estimated finish ([`Ctx::other_eta`], from
+//! its belief of the other room's progress) with its own ([`TaskPlan::eta`] on its own items,
+//! the same formula the other agent applies to it); the difference is the *slack*. Starting now
+//! costs the slack in coldness and waiting a step costs nothing while slack remains, so next to
+//! the stove `Q(put) = 1 + slack` and `Q(stay) = 2`: the agent waits with the item in hand until
+//! the slack is gone. With true beliefs the two agents never both wait (each waits only for a
+//! strictly later partner); a wrong belief shows up as coldness (started too early) or as lost
+//! steps (started too late), which is what messages can fix. The gate opens unconditionally
+//! after [`GATE_DEADLINE`] steps, so no belief can stall an episode. Alone there is no gate.
 
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};

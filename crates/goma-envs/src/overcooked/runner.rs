@@ -12,7 +12,14 @@
 //! - `heur-comm`: the assistant shares an item's stage every time one of its items advances (a
 //!   completed sub-goal) and asks about one of the human's unassembled items (round robin) every
 //!   [`AgentConfig::ask_every`] steps;
-//! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step.
+//! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step
+//!   (L = 10 particles, C = 0.5 by default).
+//!
+//! Seeds: the episode seed is derived from the base seed, the level's name and the run
+//! ([`goma_core::derive_seed`]); the human, the assistant and GOMA draw from seeds derived from
+//! it, so an episode is the same for any number of threads and wherever the level stands in a
+//! list. Records carry `coldness` ([`EpisodeRecord::coldness`]); failed episodes count the
+//! step limit as their length.
 
 use std::fmt;
 use std::str::FromStr;
