@@ -57,8 +57,8 @@ struct EvalArgs {
     /// single,no-comm,heur-comm,goma).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
-    /// Runs per scenario (household 3, overcooked 10).
-    #[arg(long)]
+    /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).
+    #[arg(long, alias = "seeds")]
     runs: Option<u32>,
     /// A WAH episode file or a folder of them (default: the 25 built-in scenarios).
     #[arg(long)]
