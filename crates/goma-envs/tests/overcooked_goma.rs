@@ -67,8 +67,9 @@ fn heur_comm_speaks_the_most() {
     assert!(u[1] > u[2], "heur-comm {} vs goma {}", u[1], u[2]);
 }
 
-/// The human holds its patty at its stove and believes the assistant's potato nearly done; it is
-/// untouched. Everything else both agree on.
+/// The human holds its patty at its stove and believes the assistant's potato already on the
+/// plate (so only the patty is awaited and it starts it); the potato is untouched. Everything
+/// else both agree on.
 fn timing_state(comm_cost: f64) -> Utterance {
     let (mut k, plan) = burger();
     let template = k.clone();
@@ -81,7 +82,7 @@ fn timing_state(comm_cost: f64) -> Utterance {
     robot[lettuce] = delta(Stage::Assembled);
     robot[potato] = delta(Stage::Fresh);
     let mut human = robot.clone();
-    human[potato] = delta(Stage::Ready);
+    human[potato] = delta(Stage::Assembled);
     let robot_belief = Belief::new(robot);
     let robot_sample: Vec<usize> = robot_belief.factors().iter().map(Categorical::argmax).collect();
     // The assistant's room as the robot belief has it: lettuce chopped and on the plate.

@@ -112,6 +112,13 @@ pub struct TaskPlan {
     pub downstream: Vec<(Pos, f64)>,
     /// Stoves in each seat's room.
     pub stoves: Vec<usize>,
+    /// Nominal steps from the other seat's last item on a pass-through counter to delivery: the
+    /// assembler, waiting there with the plate, picks it up, walks to the window and delivers.
+    pub pass_tail: f64,
+    /// Nominal steps of the assembler's final round after its own items are handled: fetch
+    /// the plate (unless plates are passed), collect every item onto it, walk to the window and
+    /// deliver.
+    pub collect: f64,
 }
 
 fn station(kind_of: Process) -> CellKind {
@@ -206,7 +213,43 @@ impl TaskPlan {
         let stoves = (0..n)
             .map(|seat| layout.cells_of_kind(CellKind::Stove).iter().filter(|&&p| in_room(p, seat)).count())
             .collect();
-        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream, stoves }
+        // The assembler's final round, from the layout: from beside the window to its plate and
+        // back toward the pass-through counters, one interaction per item, then the delivery.
+        let near = downstream.iter().map(|&(_, d)| d).fold(f64::INFINITY, f64::min);
+        let near = if near.is_finite() { near } else { 0.0 };
+        let plate_leg = if plates_passed {
+            0.0
+        } else {
+            let plates: Vec<Pos> = kitchen
+                .objects()
+                .iter()
+                .filter(|(p, o)| o.is_empty_plate() && in_room(*p, assembler))
+                .map(|(p, _)| *p)
+                .collect();
+            deliveries
+                .iter()
+                .filter(|&&d| in_room(d, assembler))
+                .filter_map(|&d| d.neighbours().find(|&q| layout.is_walkable(q)))
+                .filter_map(|q| {
+                    let dist = layout.distances(q);
+                    plates.iter().filter_map(|&p| reach(layout, &dist, p)).min()
+                })
+                .min()
+                .map_or(0.0, |d| f64::from(d) + 1.0)
+        };
+        let pass_tail = near + 2.0;
+        let collect = plate_leg + items.len() as f64 + near + 1.0;
+        TaskPlan {
+            items,
+            assembler,
+            rooms,
+            cook_time: layout.level().cook_time(),
+            plates_passed,
+            downstream,
+            stoves,
+            pass_tail,
+            collect,
+        }
     }
 
     /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
@@ -290,6 +333,22 @@ impl TaskPlan {
             longest = longest.max(self.remaining(j, s));
         }
         work.max(longest + self.queue_delay(seat, stages, None))
+    }
+
+    /// Estimated steps until the dish is delivered if seat `seat`'s items, assembled in `eta`
+    /// steps ([`TaskPlan::eta`]), are the last ones: the assembler's final round
+    /// ([`TaskPlan::collect`]) after its own items, [`TaskPlan::pass_tail`] after the other
+    /// seat's. Alone, the same final round.
+    pub fn finish(&self, seat: usize, eta: f64) -> f64 {
+        if seat == self.assembler || self.rooms.len() == 1 {
+            if eta > 0.0 {
+                eta + self.collect
+            } else {
+                self.pass_tail
+            }
+        } else {
+            eta + self.pass_tail
+        }
     }
 
     /// Extra cooking rounds, in steps, that seat `seat`'s unstarted hot items (other than

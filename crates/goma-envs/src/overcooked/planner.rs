@@ -15,9 +15,15 @@
 //!
 //! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
 //! so starting a hot item is gated, both when fetching it ([`Intent::Gate`]) and when putting it
-//! on the stove. The agent compares the other seat's estimated finish ([`Ctx::other_eta`], from
-//! its belief of the other room's progress) with its own ([`TaskPlan::eta`] on its own items,
-//! the same formula the other agent applies to it); the difference is the *slack*. Starting now
+//! on the stove. The agent compares when the dish would be delivered if the other seat's items
+//! were the last ones with the same if its own were: each seat's estimated finish
+//! ([`Ctx::other_eta`], from its belief of the other room's progress, and [`TaskPlan::eta`] on
+//! its own items, the same formula the other agent applies to it) plus what still follows it
+//! before delivery ([`TaskPlan::finish`]): after the assembler's own items, its final round
+//! (fetch the plate, collect every item, deliver; [`TaskPlan::collect`]), after the other seat's,
+//! the pass-through pick-up and the walk to the window ([`TaskPlan::pass_tail`]). The difference
+//! is the *slack*, so a hot item is timed to be done when it will be collected, not merely when
+//! the other room finishes. Starting now
 //! costs the slack in coldness and waiting a step costs nothing while slack remains, so next to
 //! the stove `Q(put) = 1 + slack` and `Q(stay) = 2`: the agent waits with the item in hand until
 //! the slack is gone. With true beliefs the two agents never both wait (each waits only for a
@@ -230,7 +236,9 @@ fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
         .find(|&j| v.plan.items[j].ingredient == ing)
         .map_or(0.0, |j| v.plan.remaining(j, stages[j]) + v.plan.queue_delay(v.seat, &stages, Some(j)));
     let ready = v.plan.eta(v.seat, &stages).max(item);
-    ctx.other_eta - ready
+    // Compared as delivery times, each finish plus what follows it ([`TaskPlan::finish`]).
+    let other = usize::from(v.seat == 0);
+    v.plan.finish(other, ctx.other_eta) - v.plan.finish(v.seat, ready)
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
