@@ -7,6 +7,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::stats::{ci95, mean, wilcoxon_signed_rank_p};
 
+/// Cost of one assistant utterance in the total cost, in steps (both domains: `L + U`, plus
+/// coldness in Overcooked).
+pub const UTTERANCE_COST: f64 = 1.0;
+
+/// FNV-1a of a scenario or level name: episode seeds follow the name, not its position in a list.
+pub fn stable_hash(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
 /// One episode's outcome (one line of `episodes.jsonl`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {

@@ -22,8 +22,7 @@ use crate::eval::EpisodeRecord;
 /// Step limit of a household episode.
 pub const MAX_STEPS: u32 = 100;
 
-/// Cost of one utterance of the assistant, in steps: total cost is `L + U`.
-pub const UTTERANCE_COST: f64 = 1.0;
+pub use crate::eval::{stable_hash, UTTERANCE_COST};
 
 /// The methods of the household domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -266,11 +265,6 @@ fn top_scores(a: &Assistant) -> Vec<super::assistant::UtteranceScore> {
     v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
     v.truncate(4);
     v
-}
-
-/// FNV-1a of a name: seeds follow the scenario, not its position in a list.
-pub fn stable_hash(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 fn run_line(graph: &mut super::graph::SceneGraph, who: u32, line: &ScriptLine) -> Result<(), String> {

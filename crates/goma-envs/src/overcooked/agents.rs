@@ -132,10 +132,7 @@ impl ProgressBelief {
             let before = self.belief.factor(j).clone();
             let mut f = plan.advance(j, &before, hands);
             // The sample walks along the same chain.
-            let s = self.sample[j];
-            if s < 4 && rng.random::<f64>() < plan.leave(j, s, sample_hands) {
-                self.sample[j] = if s == 1 && !it.is_hot() { 3 } else { s + 1 };
-            }
+            self.sample[j] = plan.walk_sample(j, self.sample[j], sample_hands, rng);
             if sees_assembled(plan, self.seat, j) {
                 if truth[j] == Stage::Assembled {
                     f = Categorical::delta(5, 4);
@@ -160,7 +157,7 @@ impl ProgressBelief {
 
     /// The sampled stages.
     pub fn sampled_stages(&self) -> Vec<Stage> {
-        self.sample.iter().map(|&s| Stage::from_index(s).unwrap_or(Stage::Assembled)).collect()
+        Stage::of_sample(&self.sample)
     }
 
     /// Estimated steps until the other seat's items are all assembled, on the sample.

@@ -23,7 +23,6 @@ use goma_core::goal::{GoalId, GoalPosterior};
 use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind};
 use goma_core::utterance::Utterance;
 use goma_core::{derive_seed, seeded_rng, Rng};
-use rand::RngExt;
 
 use super::agents::{sees_assembled, Message, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
@@ -42,10 +41,6 @@ pub struct KitchenDomain<'a> {
     pub template: &'a Kitchen,
     /// The assistant's planner context (its progress estimate is replaced by the sample's).
     pub robot_ctx: Ctx,
-}
-
-fn stages_of(sample: &[usize]) -> Vec<Stage> {
-    sample.iter().map(|&s| Stage::from_index(s).unwrap_or(Stage::Assembled)).collect()
 }
 
 fn prepared(item: &super::plan::TaskItem) -> Object {
@@ -130,7 +125,7 @@ impl GomaDomain for KitchenDomain<'_> {
     type Action = Action;
 
     fn action_values(&self, agent: Agent, _belief: &Belief, sample: &[usize], _goal: GoalId) -> Vec<(Action, f64)> {
-        let stages = stages_of(sample);
+        let stages = Stage::of_sample(sample);
         match agent {
             Agent::Robot => {
                 let ctx = Ctx { other_eta: self.plan.eta(HUMAN, &stages), ..self.robot_ctx.clone() };
@@ -210,12 +205,9 @@ impl GomaAssistant {
             let mut rng = seeded_rng(derive_seed(self.seed, &[u64::from(t), 1, l as u64]));
             let hands = plan.hands(ASSISTANT, |j, s| f64::from(u8::from(sample[j] == s)));
             for j in plan.items_of(ASSISTANT) {
-                let s = sample[j];
-                if s < 4 && rng.random::<f64>() < plan.leave(j, s, hands) {
-                    let next = if s == 1 && !plan.items[j].is_hot() { 3 } else { s + 1 };
-                    if self.mind.particles[l].factor(j).prob(next) > 1e-9 {
-                        sample[j] = next;
-                    }
+                let next = plan.walk_sample(j, sample[j], hands, &mut rng);
+                if self.mind.particles[l].factor(j).prob(next) > 1e-9 {
+                    sample[j] = next;
                 }
             }
         }

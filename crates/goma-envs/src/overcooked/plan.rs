@@ -56,6 +56,11 @@ impl Stage {
         Self::ALL.get(i).copied()
     }
 
+    /// The stages of a determinised state (one index per item; out of range reads as assembled).
+    pub fn of_sample(sample: &[usize]) -> Vec<Stage> {
+        sample.iter().map(|&s| Self::from_index(s).unwrap_or(Stage::Assembled)).collect()
+    }
+
     /// Its name in messages.
     pub const fn name(self) -> &'static str {
         match self {
@@ -371,6 +376,27 @@ impl TaskPlan {
         self.items_of(seat).map(|j| stage_prob(j, 0) + stage_prob(j, 1) + stage_prob(j, 3)).sum::<f64>().max(1.0)
     }
 
+    /// The stage item `j` goes to from `stage` in the prior progress model (chopped items go
+    /// from held straight to ready; assembled stays).
+    pub fn next_stage(&self, j: usize, stage: usize) -> usize {
+        match stage {
+            s if s >= 4 => 4,
+            1 if !self.items[j].is_hot() => 3,
+            s => s + 1,
+        }
+    }
+
+    /// One step of a committed sample along the prior chain: from `stage`, item `j` moves on
+    /// with probability [`TaskPlan::leave`] (one draw from `rng`, none once assembled).
+    pub fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
+        use rand::RngExt;
+        if stage < 4 && rng.random::<f64>() < self.leave(j, stage, hands) {
+            self.next_stage(j, stage)
+        } else {
+            stage
+        }
+    }
+
     /// The probability of leaving `stage` in one step for item `j` (see [`TaskPlan::advance`]).
     pub fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
         if stage >= 4 {
@@ -387,19 +413,11 @@ impl TaskPlan {
     /// [`TaskPlan::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
     /// held, ready) are left `hands` times more slowly; cooking runs by itself.
     pub fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
-        let d = &self.items[j].durations;
-        let hot = self.items[j].is_hot();
         let mut w = vec![0.0; Stage::ALL.len()];
         for (s, &p) in belief.probs().iter().enumerate().take(Stage::ALL.len()) {
-            if s == 4 {
-                w[4] += p;
-                continue;
-            }
-            let slow = if s == 2 { 1.0 } else { hands.max(1.0) };
-            let leave = 1.0 / (d[s].max(1.0) * slow);
-            let next = if s == 1 && !hot { 3 } else { s + 1 };
+            let leave = self.leave(j, s, hands);
             w[s] += p * (1.0 - leave);
-            w[next] += p * leave;
+            w[self.next_stage(j, s)] += p * leave;
         }
         Categorical::from_weights(w).unwrap_or_else(|| belief.clone())
     }

@@ -36,7 +36,8 @@ use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{action_values, best_action, Ctx};
 use super::MAX_STEPS;
 use crate::error::KitchenError;
-use crate::eval::EpisodeRecord;
+pub use crate::eval::stable_hash;
+use crate::eval::{EpisodeRecord, UTTERANCE_COST};
 
 /// The methods of the Overcooked experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -196,11 +197,6 @@ impl Assistant {
     }
 }
 
-/// FNV-1a of a name: seeds follow the level, not its position in a list.
-pub fn stable_hash(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
-}
-
 /// Run one episode of `level` with `method`; the episode's seed follows the level's name and
 /// `run`, so every method meets the same human for the same level and run.
 pub fn run_episode(
@@ -307,7 +303,7 @@ pub fn run_episode_timed(
         seed: ep_seed,
         steps,
         utterances,
-        cost: f64::from(steps) + f64::from(utterances) + coldness,
+        cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances) + coldness,
         success,
         coldness: Some(coldness),
     };
