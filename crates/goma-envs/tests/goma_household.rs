@@ -121,21 +121,37 @@ fn class_marginal(a: &goma_envs::household::assistant::Assistant, class: &str) -
         .sum()
 }
 
-#[test]
-fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
+/// An assistant in the tiny kitchen that has heard the request for one fork on the table.
+fn assistant_asked_for_a_fork(
+    talk: goma_envs::household::assistant::Talk,
+) -> (goma_envs::household::SceneGraph, Layout, goma_envs::household::assistant::Assistant) {
     use goma_envs::household::agents::AgentConfig;
-    use goma_envs::household::assistant::{Assistant, Talk};
-    use goma_envs::household::goal::PlaceRelation;
-    use goma_envs::household::graph::HUMAN_ID;
-    use goma_envs::household::{execute, Message, Predicate, ScriptLine};
-
-    let ep = load_episode(&common::tiny_episode_path()).unwrap();
-    let mut graph = ep.graph.clone();
+    use goma_envs::household::assistant::Assistant;
+    use goma_envs::household::Message;
+    let graph = load_episode(&common::tiny_episode_path()).unwrap().graph;
     let layout = Layout::new(&graph, &goal_classes());
     let config = AgentConfig::default();
-    let mut a = Assistant::new(&layout, &graph, config.clone(), Talk::Goma, 7);
-    let fork = Predicate { relation: PlaceRelation::On, class: "cutleryfork".into(), target: 20, count: 1 };
-    a.hear(&layout, &graph, &Message::RequestHelp(vec![fork]), &config.goma);
+    let mut a = Assistant::new(&layout, &graph, config.clone(), talk, 7);
+    a.hear(&layout, &graph, &Message::RequestHelp(vec![fork_on_table(1)]), &config.goma);
+    (graph, layout, a)
+}
+
+fn on_table(class: &str, count: u32) -> goma_envs::household::Predicate {
+    use goma_envs::household::goal::PlaceRelation;
+    goma_envs::household::Predicate { relation: PlaceRelation::On, class: class.into(), target: 20, count }
+}
+
+fn fork_on_table(count: u32) -> goma_envs::household::Predicate {
+    on_table("cutleryfork", count)
+}
+
+#[test]
+fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
+    use goma_envs::household::assistant::Talk;
+    use goma_envs::household::graph::HUMAN_ID;
+    use goma_envs::household::{execute, ScriptLine};
+
+    let (mut graph, layout, mut a) = assistant_asked_for_a_fork(Talk::Goma);
     // The request is evidence: a human who names one predicate more likely wants one more thing
     // than three more, so each open class sits below the prior's conditional share.
     let before = class_marginal(&a, "plate");
@@ -197,20 +213,11 @@ fn planner_memo_tells_a_known_location_from_a_guessed_one() {
 
 #[test]
 fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wandering() {
-    use goma_envs::household::agents::AgentConfig;
-    use goma_envs::household::assistant::{Assistant, Talk};
-    use goma_envs::household::goal::PlaceRelation;
+    use goma_envs::household::assistant::Talk;
     use goma_envs::household::graph::{ASSISTANT_ID, HUMAN_ID};
-    use goma_envs::household::{execute, Message, Predicate, ScriptLine, Verb};
+    use goma_envs::household::{execute, ScriptLine, Verb};
 
-    let ep = load_episode(&common::tiny_episode_path()).unwrap();
-    let mut graph = ep.graph.clone();
-    let layout = Layout::new(&graph, &goal_classes());
-    let config = AgentConfig::default();
-    let mut a = Assistant::new(&layout, &graph, config.clone(), Talk::Silent, 7);
-    let on_table =
-        |class: &str, count| Predicate { relation: PlaceRelation::On, class: class.into(), target: 20, count };
-    a.hear(&layout, &graph, &Message::RequestHelp(vec![on_table("cutleryfork", 1)]), &config.goma);
+    let (mut graph, layout, mut a) = assistant_asked_for_a_fork(Talk::Silent);
     // The assistant puts the requested fork on the table and picks up the apple; the human holds
     // both plates.
     for (t, (who, line)) in [
@@ -240,8 +247,8 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
         a.perceive(&layout, &graph, Some(24).filter(|_| t >= 8), t);
     }
     // It believes the goal wants two plates (which only the human has) and, less likely, an apple.
-    let mut plates = vec![on_table("cutleryfork", 1), on_table("plate", 2)];
-    let mut apple = vec![on_table("cutleryfork", 1), on_table("apple", 1)];
+    let mut plates = vec![fork_on_table(1), on_table("plate", 2)];
+    let mut apple = vec![fork_on_table(1), on_table("apple", 1)];
     plates.sort();
     apple.sort();
     a.goal_space = GoalSpace { goals: vec![plates, apple], prior: vec![0.9, 0.1] };
