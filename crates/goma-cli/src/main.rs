@@ -115,23 +115,29 @@ struct GomaArgs {
 }
 
 impl GomaArgs {
-    fn config(&self) -> Result<AgentConfig> {
-        let mut c = AgentConfig::default();
+    /// GOMA's settings: the defaults with the flags given, checked.
+    fn goma_config(&self) -> Result<goma_core::GomaConfig> {
+        let mut g = goma_core::GomaConfig::default();
+        for (field, flag) in [
+            (&mut g.beta, self.beta),
+            (&mut g.epsilon, self.epsilon),
+            (&mut g.h_max, self.h_max),
+            (&mut g.comm_cost, self.comm_cost),
+        ] {
+            if let Some(v) = flag {
+                *field = v;
+            }
+        }
         if let Some(v) = self.particles {
-            c.goma.particles = v;
+            g.particles = v;
         }
-        if let Some(v) = self.beta {
-            c.goma.beta = v;
-        }
-        if let Some(v) = self.epsilon {
-            c.goma.epsilon = v;
-        }
-        if let Some(v) = self.h_max {
-            c.goma.h_max = v;
-        }
-        if let Some(v) = self.comm_cost {
-            c.goma.comm_cost = v;
-        }
+        g.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
+        Ok(g)
+    }
+
+    /// The household's settings.
+    fn config(&self) -> Result<AgentConfig> {
+        let mut c = AgentConfig { goma: self.goma_config()?, ..AgentConfig::default() };
         c.known_goal = self.known_goal;
         if let Some(v) = self.human_knows {
             c.human_p_known = v;
@@ -144,7 +150,6 @@ impl GomaArgs {
                 bail!("{name} must be a probability in [0, 1], got {v}");
             }
         }
-        c.goma.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
         Ok(c)
     }
 }
@@ -321,23 +326,7 @@ fn eval(args: &EvalArgs) -> Result<()> {
 type Evaluated = (Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>);
 
 fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
-    let mut c = OcConfig::default();
-    let g = &args.goma;
-    if let Some(v) = g.particles {
-        c.goma.particles = v;
-    }
-    if let Some(v) = g.beta {
-        c.goma.beta = v;
-    }
-    if let Some(v) = g.epsilon {
-        c.goma.epsilon = v;
-    }
-    if let Some(v) = g.h_max {
-        c.goma.h_max = v;
-    }
-    if let Some(v) = g.comm_cost {
-        c.goma.comm_cost = v;
-    }
+    let mut c = OcConfig { goma: args.goma.goma_config()?, ..OcConfig::default() };
     if let Some(v) = args.dawdle {
         if !(0.0..=1.0).contains(&v) {
             bail!("--dawdle must be a probability in [0, 1], got {v}");
@@ -347,7 +336,6 @@ fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
     if let Some(v) = args.ask_every {
         c.ask_every = v;
     }
-    c.goma.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
     Ok(c)
 }
 
@@ -368,84 +356,71 @@ fn load_levels(path: &Path) -> Result<Vec<Level>> {
     }
 }
 
-fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
-    let methods: Vec<OvercookedMethod> =
-        names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
+/// Every (scenario, method, run) episode of one domain, in parallel with a progress bar; `single`
+/// is added when missing (speedup needs it) and left out of the returned records again.
+fn run_batch<M>(
+    domain: &str,
+    scenarios: usize,
+    names: &[String],
+    single: M,
+    runs: u32,
+    episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord> + Sync,
+) -> Result<Evaluated>
+where
+    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = String>,
+{
+    let methods: Vec<M> = names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
     if methods.is_empty() {
         bail!("--methods: give at least one method");
     }
-    let levels: Vec<Level> = match &args.levels {
-        Some(p) => load_levels(p)?,
-        None => builtin_levels()?,
-    };
-    let mut all_methods = methods.clone();
-    if !all_methods.contains(&OvercookedMethod::Single) {
-        all_methods.insert(0, OvercookedMethod::Single);
+    let mut all_methods = methods;
+    if !all_methods.contains(&single) {
+        all_methods.insert(0, single);
     }
-    let runs = args.runs.unwrap_or(10);
-    let jobs: Vec<(usize, OvercookedMethod, u32)> = (0..levels.len())
-        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
-        .collect();
+    let jobs: Vec<(usize, M, u32)> =
+        (0..scenarios).flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r)))).collect();
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
     );
-    bar.set_prefix("overcooked");
-    let config = overcooked_config(args)?;
+    bar.set_prefix(domain.to_string());
     let start = Instant::now();
     let mut records: Vec<EpisodeRecord> = jobs
         .par_iter()
         .map(|&(s, m, r)| {
-            let out = run_overcooked(&levels[s], m, r, args.seed, &config).map(|(rec, _)| rec);
+            let out = episode(s, m, r);
             bar.inc(1);
-            out.with_context(|| format!("level {}", levels[s].name()))
+            out
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
-    eprintln!("overcooked: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
+    eprintln!("{domain}: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
     let table = summarize(&records, names);
     records.retain(|r| names.contains(&r.method));
     Ok((records, table))
 }
 
+fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
+    let levels: Vec<Level> = match &args.levels {
+        Some(p) => load_levels(p)?,
+        None => builtin_levels()?,
+    };
+    let config = overcooked_config(args)?;
+    run_batch("overcooked", levels.len(), names, OvercookedMethod::Single, args.runs.unwrap_or(10), |s, m, r| {
+        let out = run_overcooked(&levels[s], m, r, args.seed, &config).map(|(rec, _)| rec);
+        out.with_context(|| format!("level {}", levels[s].name()))
+    })
+}
+
 fn eval_household(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
-    let methods: Vec<HouseholdMethod> =
-        names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
-    if methods.is_empty() {
-        bail!("--methods: give at least one method");
-    }
     let episodes: Vec<Episode> = match &args.episodes {
         Some(p) => load_episodes(p)?,
         None => builtin_episodes()?,
     };
-    let runs = args.runs.unwrap_or(3);
-    let mut all_methods = methods.clone();
-    if !all_methods.contains(&HouseholdMethod::Single) {
-        all_methods.insert(0, HouseholdMethod::Single); // speedup needs the single-agent baseline
-    }
-    let jobs: Vec<(usize, HouseholdMethod, u32)> = (0..episodes.len())
-        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
-        .collect();
-    let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
-    );
-    bar.set_prefix("household");
     let config = args.goma.config()?;
-    let start = Instant::now();
-    let mut records: Vec<EpisodeRecord> = jobs
-        .par_iter()
-        .map(|&(s, m, r)| {
-            let (rec, _) = run_episode(&episodes[s], s, m, r, args.seed, &config);
-            bar.inc(1);
-            rec
-        })
-        .collect();
-    bar.finish_and_clear();
-    eprintln!("household: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
-    let table = summarize(&records, names);
-    records.retain(|r| names.contains(&r.method));
-    Ok((records, table))
+    run_batch("household", episodes.len(), names, HouseholdMethod::Single, args.runs.unwrap_or(3), |s, m, r| {
+        Ok(run_episode(&episodes[s], s, m, r, args.seed, &config).0)
+    })
 }
 
 fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
