@@ -517,29 +517,24 @@ fn bench_overcooked(args: &BenchArgs) -> Result<()> {
                 }
                 Ok(())
             })?;
-            let mut h = times.human_ms.clone();
-            let mut g = times.assistant_ms.clone();
+            let (mut h, mut g) = (times.human_ms, times.assistant_ms);
             h.sort_by(f64::total_cmp);
             g.sort_by(f64::total_cmp);
+            let [h50, h99, g50, g99] =
+                [percentile(&h, 0.5), percentile(&h, 0.99), percentile(&g, 0.5), percentile(&g, 0.99)];
             let rec = serde_json::json!({
                 "domain": "overcooked",
                 "particles": particles,
                 "threads": threads,
                 "steps": h.len(),
-                "human_p50_ms": percentile(&h, 0.5),
-                "human_p99_ms": percentile(&h, 0.99),
-                "goma_p50_ms": percentile(&g, 0.5),
-                "goma_p99_ms": percentile(&g, 0.99),
+                "human_p50_ms": h50,
+                "human_p99_ms": h99,
+                "goma_p50_ms": g50,
+                "goma_p99_ms": g99,
             });
             if !args.json {
                 println!(
-                    "particles {:>4}  threads {}  human p50 {:>7.3} ms  p99 {:>7.3} ms   goma p50 {:>8.3} ms  p99 {:>8.3} ms  ({} steps)",
-                    particles,
-                    threads,
-                    percentile(&h, 0.5),
-                    percentile(&h, 0.99),
-                    percentile(&g, 0.5),
-                    percentile(&g, 0.99),
+                    "particles {particles:>4}  threads {threads}  human p50 {h50:>7.3} ms  p99 {h99:>7.3} ms   goma p50 {g50:>8.3} ms  p99 {g99:>8.3} ms  ({} steps)",
                     h.len()
                 );
             }
