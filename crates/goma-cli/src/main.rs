@@ -39,6 +39,38 @@ enum Command {
         #[command(subcommand)]
         command: HouseholdCommand,
     },
+    /// Overcooked tools: run one episode with its step log.
+    Overcooked {
+        #[command(subcommand)]
+        command: OvercookedCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum OvercookedCommand {
+    /// Run one episode and print its step log (one JSON object a step) and its record.
+    Run {
+        /// A level file (default: the built-in recipe given by --recipe).
+        #[arg(long)]
+        level: Option<PathBuf>,
+        /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
+        #[arg(long, default_value = "burger")]
+        recipe: String,
+        /// Method.
+        #[arg(long, default_value = "no-comm")]
+        method: String,
+        /// Run index.
+        #[arg(long, default_value_t = 0)]
+        run: u32,
+        /// Base seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Probability per step that the simulated human dawdles (0.1).
+        #[arg(long)]
+        dawdle: Option<f64>,
+        #[command(flatten)]
+        goma: GomaArgs,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -217,6 +249,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Eval(args) => eval(&args),
         Command::Household { command } => household(command),
+        Command::Overcooked { command } => overcooked(command),
         Command::Bench(args) => bench(&args),
     };
     match result {
@@ -278,6 +311,33 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
     }
 }
 
+fn overcooked(cmd: OvercookedCommand) -> Result<()> {
+    let OvercookedCommand::Run { level, recipe, method, run, seed, dawdle, goma } = cmd;
+    let method: OvercookedMethod = method.parse().map_err(anyhow::Error::msg)?;
+    let level = match level {
+        Some(p) => Level::load(&p)?,
+        None => goma_envs::overcooked::builtin_level(&recipe).context("--recipe")?,
+    };
+    let config = OcConfig { goma: goma.goma_config()?, dawdle: checked_dawdle(dawdle)?, ..OcConfig::default() };
+    let (record, log) = run_overcooked(&level, method, run, seed, &config)?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    for step in &log {
+        writeln!(out, "{}", serde_json::to_string(step)?)?;
+    }
+    writeln!(out, "{}", serde_json::to_string(&record)?)?;
+    Ok(())
+}
+
+/// `--dawdle`, checked (the default when not given).
+fn checked_dawdle(v: Option<f64>) -> Result<f64> {
+    match v {
+        None => Ok(OcConfig::default().dawdle),
+        Some(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        Some(v) => bail!("--dawdle must be a probability in [0, 1], got {v}"),
+    }
+}
+
 const HOUSEHOLD_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
 const OVERCOOKED_METHODS: &str = "single,no-comm,heur-comm,goma";
 
@@ -326,13 +386,8 @@ fn eval(args: &EvalArgs) -> Result<()> {
 type Evaluated = (Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>);
 
 fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
-    let mut c = OcConfig { goma: args.goma.goma_config()?, ..OcConfig::default() };
-    if let Some(v) = args.dawdle {
-        if !(0.0..=1.0).contains(&v) {
-            bail!("--dawdle must be a probability in [0, 1], got {v}");
-        }
-        c.dawdle = v;
-    }
+    let mut c =
+        OcConfig { goma: args.goma.goma_config()?, dawdle: checked_dawdle(args.dawdle)?, ..OcConfig::default() };
     if let Some(v) = args.ask_every {
         c.ask_every = v;
     }

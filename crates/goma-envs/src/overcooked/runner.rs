@@ -50,11 +50,13 @@ pub enum OvercookedMethod {
     HeurComm,
     /// GOMA.
     Goma,
+    /// Reference bound, not a method: both agents see each other's progress every step, for free.
+    Oracle,
 }
 
 impl OvercookedMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 4] = [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma];
+    pub const ALL: [Self; 5] = [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::Oracle];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -63,6 +65,7 @@ impl OvercookedMethod {
             Self::NoComm => "no-comm",
             Self::HeurComm => "heur-comm",
             Self::Goma => "goma",
+            Self::Oracle => "oracle",
         }
     }
 }
@@ -235,7 +238,7 @@ pub fn run_episode_timed(
     let mut human = SimHuman::new(&plan, HUMAN, config, derive_seed(ep_seed, &[1]));
     let talk = match method {
         OvercookedMethod::Single => None,
-        OvercookedMethod::NoComm => Some(Talk::Silent),
+        OvercookedMethod::NoComm | OvercookedMethod::Oracle => Some(Talk::Silent),
         OvercookedMethod::HeurComm => Some(Talk::Heuristic),
         OvercookedMethod::Goma => Some(Talk::Goma),
     };
@@ -249,6 +252,12 @@ pub fn run_episode_timed(
         let mut messages = Vec::new();
         let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
+        if method == OvercookedMethod::Oracle {
+            let truth = plan.stages(&kitchen);
+            for (j, &s) in truth.iter().enumerate() {
+                human.belief.hear(j, s);
+            }
+        }
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
         if let Some(ts) = times.as_deref_mut() {
@@ -258,6 +267,11 @@ pub fn run_episode_timed(
         if let Some(a) = assistant.as_mut() {
             let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
+            if method == OvercookedMethod::Oracle {
+                for (j, &s) in plan.stages(&kitchen).iter().enumerate() {
+                    a.belief.hear(j, s);
+                }
+            }
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
             if let Some(ts) = times.as_deref_mut() {
