@@ -8,6 +8,7 @@ use goma_envs::overcooked::agents::{AgentConfig, Message, SimHuman};
 use goma_envs::overcooked::goma::KitchenDomain;
 use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use goma_envs::overcooked::planner::Ctx;
+use goma_envs::overcooked::ItemState;
 use goma_envs::overcooked::{builtin_level, builtin_levels, run_episode, Kitchen, OvercookedMethod};
 
 fn burger() -> (Kitchen, TaskPlan) {
@@ -39,10 +40,12 @@ fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
     }
     let before = human.belief.belief.factor(potato).clone();
     assert!(before.entropy() > 0.1, "without messages the belief spreads: {before:?}");
-    let eta_before = human.belief.other_eta(&plan);
     human.perceive(&plan, &k, &[Message::Share { item: potato, stage: Stage::Fresh }]);
     assert_eq!(human.belief.belief.factor(potato), &Categorical::delta(5, 0));
-    assert!(human.belief.other_eta(&plan) >= eta_before);
+    // Its picture of the assistant's room now has the potato where it starts, fresh.
+    let source = plan.items[potato].source;
+    let picture = human.belief.picture(&plan, &k);
+    assert_eq!(picture.object_at(source).and_then(|o| o.as_single()).map(|i| i.state), Some(ItemState::Fresh));
     let patty = item(&plan, "patty");
     human.perceive(&plan, &k, &[Message::Ask { item: patty }]);
     assert_eq!(human.answers(&plan, &k), vec![Message::Share { item: patty, stage: Stage::Fresh }]);
@@ -68,10 +71,12 @@ fn heur_comm_speaks_the_most() {
 }
 
 /// The human holds its patty at its stove and believes the assistant's potato already on the
-/// plate (so only the patty is awaited and it starts it); the potato is untouched. Everything
-/// else both agree on.
+/// plate, so that only the lettuce (fresh, both agree) is left on the assistant's side and its
+/// patty is what the dish waits for: it starts it. In truth the potato is untouched, so the
+/// assistant's side is the later one and the patty would only wait, cooling. Everything else
+/// both agree on.
 fn timing_state(comm_cost: f64) -> Utterance {
-    let (mut k, plan) = burger();
+    let (k, plan) = burger();
     let template = k.clone();
     let (tomato, lettuce, patty, potato) =
         (item(&plan, "tomato"), item(&plan, "lettuce"), item(&plan, "patty"), item(&plan, "potato"));
@@ -79,28 +84,15 @@ fn timing_state(comm_cost: f64) -> Utterance {
     let mut robot = vec![Categorical::delta(5, 0); 4];
     robot[tomato] = delta(Stage::Assembled);
     robot[patty] = delta(Stage::Held);
-    robot[lettuce] = delta(Stage::Assembled);
+    robot[lettuce] = delta(Stage::Fresh);
     robot[potato] = delta(Stage::Fresh);
     let mut human = robot.clone();
     human[potato] = delta(Stage::Assembled);
     let robot_belief = Belief::new(robot);
     let robot_sample: Vec<usize> = robot_belief.factors().iter().map(Categorical::argmax).collect();
-    // The assistant's room as the robot belief has it: lettuce chopped and on the plate.
-    let plate = k.objects().iter().find(|(_, o)| o.is_empty_plate()).map(|(p, _)| *p).unwrap();
-    let lettuce_at = plan.items[lettuce].source;
-    k.set_object(lettuce_at, None).unwrap();
-    let dish = goma_envs::overcooked::Object::new(
-        true,
-        &[goma_envs::overcooked::Item {
-            ingredient: goma_envs::overcooked::Ingredient::Lettuce,
-            state: goma_envs::overcooked::ItemState::Chopped,
-        }],
-    )
-    .unwrap();
-    k.set_object(plate, Some(dish)).unwrap();
     let config = GomaConfig { comm_cost, ..GomaConfig::default() };
     let mind = Mind::new(GoalPosterior::uniform(1), vec![Belief::new(human); 10], config, 5);
-    let domain = KitchenDomain { plan: &plan, kitchen: &k, template: &template, robot_ctx: Ctx::default() };
+    let domain = KitchenDomain::new(&plan, &k, &template, Ctx::default());
     mind.decide(&domain, &robot_belief, &robot_sample, 11).utterance
 }
 

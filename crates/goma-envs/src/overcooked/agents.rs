@@ -25,6 +25,7 @@ use rand::RngExt;
 use super::kitchen::{Action, Event, Kitchen};
 use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{action_values, best_action, Ctx};
+use super::rollout::picture;
 
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,6 +102,9 @@ pub struct ProgressBelief {
     pub belief: Belief,
     /// The committed stage of each item it plans on.
     pub sample: Vec<usize>,
+    /// Whether the believer sees the whole kitchen (the `oracle` reference): its picture is
+    /// then the kitchen itself.
+    pub sees_all: bool,
 }
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
@@ -113,7 +117,7 @@ impl ProgressBelief {
     /// At the start every item is fresh, and both agents know it.
     pub fn new(plan: &TaskPlan, seat: usize) -> Self {
         let n = plan.items.len();
-        Self { seat, belief: Belief::new(vec![Categorical::delta(5, 0); n]), sample: vec![0; n] }
+        Self { seat, belief: Belief::new(vec![Categorical::delta(5, 0); n]), sample: vec![0; n], sees_all: false }
     }
 
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
@@ -160,10 +164,13 @@ impl ProgressBelief {
         Stage::of_sample(&self.sample)
     }
 
-    /// Estimated steps until the other seat's items are all assembled, on the sample.
-    pub fn other_eta(&self, plan: &TaskPlan) -> f64 {
-        let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
-        plan.eta(other, &self.sampled_stages())
+    /// The believer's picture of `kitchen`: its room as it is, the other from the sample
+    /// ([`picture`]).
+    pub fn picture(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Kitchen {
+        if self.sees_all {
+            return kitchen.clone();
+        }
+        picture(kitchen, plan, self.seat, &self.sample)
     }
 }
 
@@ -235,13 +242,17 @@ impl SimHuman {
     }
 
     /// The planner's context for this agent now.
-    pub fn ctx(&self, plan: &TaskPlan) -> Ctx {
-        Ctx { other_eta: self.belief.other_eta(plan), plates_sent: self.plates_sent, order: self.order.clone() }
+    pub fn ctx(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Ctx {
+        Ctx {
+            world: Some(self.belief.picture(plan, kitchen)),
+            plates_sent: self.plates_sent,
+            order: self.order.clone(),
+        }
     }
 
     /// Its action: the planner's best, or a dawdle.
     pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
-        let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan)));
+        let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan, kitchen)));
         if self.rng.random::<f64>() < self.dawdle {
             Action::Stay
         } else {

@@ -5,18 +5,20 @@
 //! - **Goal**: the level's recipes, known to both agents — a goal space of one (condition 1 of
 //!   the paper).
 //! - **Actions**: the five grid actions. The assistant's costs-to-go come from the shared
-//!   [`super::planner`] on the real kitchen (it reads only its own room) with the
-//!   human's progress taken from the determinised sample. The human's come from the same planner
-//!   on a *hypothetical* kitchen built from the sample: the human's room at its start, each of
-//!   its items moved to where its sampled stage puts it (held next to its station, cooking on a
-//!   stove, ready in its hand, or on a pass-through counter), and its estimate of the
-//!   assistant's progress from the sample's assistant items. So a share of the assistant's
-//!   progress changes the human's predicted policy exactly where the human times a hot item
-//!   (put it on the stove or wait) or chooses hot before cold work — and nowhere else.
+//!   [`super::planner`] on the real kitchen (it reads only its own room), its picture of the
+//!   human's room built from the determinised sample ([`super::rollout::picture`]). The
+//!   human's come from the same planner on a *hypothetical* kitchen built wholly from the
+//!   sample ([`KitchenDomain::human_world`]): both rooms at their start, each item moved to
+//!   where its sampled stage puts it ([`imagine_room`]). So a share of the assistant's progress
+//!   changes the human's predicted policy exactly where the human times a hot item (the
+//!   rollouts of its gate see a different assistant room) — and nowhere else.
 //! - **Human observation**: its own room's items are certain; the assistant's follow the prior
 //!   progress model, and are seen once assembled on a pass-through counter when the human is the
 //!   assembler.
 //! - `relevant`: another seat's item matters to an agent only if that agent has a hot item to time.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 use goma_core::belief::{Belief, Categorical};
 use goma_core::goal::{GoalId, GoalPosterior};
@@ -26,10 +28,9 @@ use goma_core::{derive_seed, seeded_rng, Rng};
 
 use super::agents::{sees_assembled, Message, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
-use super::level::{CellKind, Pos};
-use super::object::{Item, ItemState, Object};
 use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{self, Ctx};
+use super::rollout::{imagine_room, picture};
 
 /// The kitchen as GOMA sees it at one step.
 pub struct KitchenDomain<'a> {
@@ -39,80 +40,24 @@ pub struct KitchenDomain<'a> {
     pub kitchen: &'a Kitchen,
     /// The kitchen at the start of the episode (hypothetical human rooms are built on it).
     pub template: &'a Kitchen,
-    /// The assistant's planner context (its progress estimate is replaced by the sample's).
+    /// The assistant's planner context (its picture of the human's room is the sample's).
     pub robot_ctx: Ctx,
+    /// The human's costs-to-go by determinised state (they depend on nothing else).
+    human_memo: Mutex<HashMap<Vec<usize>, Vec<(Action, f64)>>>,
 }
 
-fn prepared(item: &super::plan::TaskItem) -> Object {
-    let state = if item.is_hot() { ItemState::Cooked { since: 0 } } else { ItemState::Chopped };
-    Object::single(Item { ingredient: item.ingredient, state })
-}
-
-fn free_cell(k: &Kitchen, room: usize, kind: CellKind, shared: Option<bool>) -> Option<Pos> {
-    let rs = k.rooms();
-    k.layout()
-        .cells_of_kind(kind)
-        .iter()
-        .copied()
-        .filter(|&p| rs.in_room(p, room) && k.object_at(p).is_none())
-        .find(|&p| shared.is_none_or(|s| rs.is_shared(p) == s))
-}
-
-fn stand_next_to(k: &mut Kitchen, seat: usize, target: Pos) {
-    let room = k.rooms().room_of_floor(k.agents()[seat].pos);
-    if let Some(q) = target.neighbours().find(|&q| k.layout().is_walkable(q) && k.rooms().room_of_floor(q) == room) {
-        let _ = k.set_agent_pos(seat, q);
+impl<'a> KitchenDomain<'a> {
+    /// The domain at one step.
+    pub fn new(plan: &'a TaskPlan, kitchen: &'a Kitchen, template: &'a Kitchen, robot_ctx: Ctx) -> Self {
+        Self { plan, kitchen, template, robot_ctx, human_memo: Mutex::new(HashMap::new()) }
     }
-}
 
-impl KitchenDomain<'_> {
-    /// The human's room as the sample has it (see the module docs).
-    pub fn human_view(&self, sample: &[usize]) -> Kitchen {
-        let plan = self.plan;
+    /// The whole kitchen as a human holding the determinised state `sample` pictures it (see
+    /// the module docs): both rooms rebuilt from the sample on the start of the episode.
+    pub fn human_world(&self, sample: &[usize]) -> Kitchen {
         let mut k = self.template.clone();
-        let room = k.room_of_agent(HUMAN);
-        let mut held = false;
-        for j in plan.items_of(HUMAN) {
-            let it = &plan.items[j];
-            let stage = sample.get(j).copied().unwrap_or(0);
-            if stage == 0 {
-                continue;
-            }
-            let _ = k.set_object(it.source, None);
-            let station = if it.is_hot() { CellKind::Stove } else { CellKind::CuttingBoard };
-            match stage {
-                1 | 3 if !held => {
-                    held = true;
-                    let obj = if stage == 1 { Object::fresh(it.ingredient) } else { prepared(it) };
-                    let _ = k.set_holding(HUMAN, Some(obj));
-                    if let Some(s) = free_cell(&k, room, station, None) {
-                        stand_next_to(&mut k, HUMAN, s);
-                    }
-                }
-                1 => {
-                    let _ = k.set_object(it.source, Some(Object::fresh(it.ingredient)));
-                }
-                2 if it.is_hot() => {
-                    let cooking = Object::single(Item {
-                        ingredient: it.ingredient,
-                        state: ItemState::Cooking { left: (plan.cook_time / 2).max(1) },
-                    });
-                    if let Some(s) = free_cell(&k, room, CellKind::Stove, None) {
-                        let _ = k.set_object(s, Some(cooking));
-                    }
-                }
-                4 => {
-                    if let Some(c) = free_cell(&k, room, CellKind::Counter, Some(true)) {
-                        let _ = k.set_object(c, Some(prepared(it)));
-                    }
-                }
-                _ => {
-                    if let Some(c) = free_cell(&k, room, CellKind::Counter, Some(false)) {
-                        let _ = k.set_object(c, Some(prepared(it)));
-                    }
-                }
-            }
-        }
+        imagine_room(&mut k, self.plan, HUMAN, sample, true);
+        imagine_room(&mut k, self.plan, ASSISTANT, sample, false);
         k
     }
 
@@ -125,16 +70,23 @@ impl GomaDomain for KitchenDomain<'_> {
     type Action = Action;
 
     fn action_values(&self, agent: Agent, _belief: &Belief, sample: &[usize], _goal: GoalId) -> Vec<(Action, f64)> {
-        let stages = Stage::of_sample(sample);
         match agent {
             Agent::Robot => {
-                let ctx = Ctx { other_eta: self.plan.eta(HUMAN, &stages), ..self.robot_ctx.clone() };
+                let world = picture(self.kitchen, self.plan, ASSISTANT, sample);
+                let ctx = Ctx { world: Some(world), ..self.robot_ctx.clone() };
                 planner::action_values(self.kitchen, self.plan, ASSISTANT, &ctx)
             }
             Agent::Human => {
-                let view = self.human_view(sample);
-                let ctx = Ctx { other_eta: self.plan.eta(ASSISTANT, &stages), plates_sent: 0, order: Vec::new() };
-                planner::action_values(&view, self.plan, HUMAN, &ctx)
+                if let Some(q) = self.human_memo.lock().ok().and_then(|m| m.get(sample).cloned()) {
+                    return q;
+                }
+                let world = self.human_world(sample);
+                let ctx = Ctx { world: Some(world.clone()), plates_sent: 0, order: Vec::new() };
+                let q = planner::action_values(&world, self.plan, HUMAN, &ctx);
+                if let Ok(mut m) = self.human_memo.lock() {
+                    m.insert(sample.to_vec(), q.clone());
+                }
+                q
             }
         }
     }
@@ -198,7 +150,7 @@ impl GomaAssistant {
         ctx: &Ctx,
         t: u16,
     ) -> Option<Message> {
-        let domain = KitchenDomain { plan, kitchen, template: &self.template, robot_ctx: ctx.clone() };
+        let domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
         let said = std::mem::replace(&mut self.said, Utterance::None);
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
         for (l, sample) in self.mind.samples.iter_mut().enumerate() {

@@ -8,7 +8,8 @@
 //!   [`Layout`] is what stays fixed during an episode, [`Rooms`] the rooms that follow from it.
 //! - [`Kitchen::observe`] gives an agent's [`Observation`]: its own room only.
 //! - The agents and the experiment: [`plan`] (seats, work split, progress sub-states),
-//!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`agents`] (beliefs,
+//!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`rollout`]
+//!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs,
 //!   simulated human, messages), [`goma`] (the GOMA domain), [`runner`] (methods, episodes).
 //!
 //! ```
@@ -122,6 +123,7 @@ pub mod observation;
 pub mod plan;
 pub mod planner;
 pub mod recipe;
+pub mod rollout;
 pub mod rooms;
 pub mod runner;
 

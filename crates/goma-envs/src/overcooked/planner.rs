@@ -14,28 +14,24 @@
 //! it cooks while the agent works — then a cooked item blocking a needed stove, then plating.
 //!
 //! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
-//! so starting a hot item is gated, both when fetching it ([`Intent::Gate`]) and when putting it
-//! on the stove. The agent compares when the dish would be delivered if the other seat's items
-//! were the last ones with the same if its own were: each seat's estimated finish
-//! ([`Ctx::other_eta`], from its belief of the other room's progress, and [`TaskPlan::eta`] on
-//! its own items, the same formula the other agent applies to it) plus what still follows it
-//! before delivery ([`TaskPlan::finish`]): after the assembler's own items, its final round
-//! (fetch the plate, collect every item, deliver; [`TaskPlan::collect`]), after the other seat's,
-//! the pass-through pick-up and the walk to the window ([`TaskPlan::pass_tail`]). The difference
-//! is the *slack*, so a hot item is timed to be done when it will be collected, not merely when
-//! the other room finishes. Starting now
-//! costs the slack in coldness and waiting a step costs nothing while slack remains, so next to
-//! the stove `Q(put) = 1 + slack` and `Q(stay) = 2`: the agent waits with the item in hand until
-//! the slack is gone. With true beliefs the two agents never both wait (each waits only for a
-//! strictly later partner); a wrong belief shows up as coldness (started too early) or as lost
-//! steps (started too late), which is what messages can fix. The gate opens unconditionally
-//! after [`GATE_DEADLINE`] steps, so no belief can stall an episode. Alone there is no gate.
+//! so starting a hot item is gated, both when fetching it and when putting it on the stove
+//! ([`Intent::Gate`]). The agent plays the rest of the episode twice on its picture of the
+//! kitchen ([`Ctx::world`]: its own room as it is, the other room from its belief, see
+//! [`super::rollout`]), with both agents on the ungated planner: once going on now, once
+//! staying one step first. The difference of the two costs (steps + coldness) is the *gain* of
+//! waiting; while it is positive, `Q(stay)` is the best move's `Q` minus the gain, so the agent
+//! waits until starting the item no longer finishes it before it can be used. With a true
+//! picture the agents wait exactly as long as it pays; a wrong picture of the other room shows
+//! up as coldness (started too early) or as lost steps (started too late), which is what
+//! messages can fix. The gate opens unconditionally after [`GATE_DEADLINE`] steps, and without
+//! a picture (alone, or inside a rollout) there is no gate.
 
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::plan::{Stage, TaskPlan};
 use super::recipe::{Ingredient, Process};
+use super::rollout::{rollout_cost, rollout_steps, work_done};
 
 /// Step from which hot items are started without waiting.
 pub const GATE_DEADLINE: u16 = 60;
@@ -43,11 +39,12 @@ pub const GATE_DEADLINE: u16 = 60;
 /// Extra cost of an action that would interact with something other than the planned target.
 const HARM: f64 = 3.0;
 
-/// What the planner needs beyond the kitchen: the agent's estimate of the other room.
+/// What the planner needs beyond the kitchen: the agent's picture of the other room.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Ctx {
-    /// Estimated steps until the other seat's items are all assembled (0: no wait).
-    pub other_eta: f64,
+    /// The agent's picture of the whole kitchen ([`super::rollout::picture`]): its own room as
+    /// it is, the other from its belief. `None`: no timing gate (alone, or inside a rollout).
+    pub world: Option<Kitchen>,
     /// Plates this agent has passed so far.
     pub plates_sent: usize,
     /// Preference order of the agent's items (indices into [`TaskPlan::items`]); items not
@@ -71,13 +68,13 @@ pub enum Intent {
         /// The cell.
         cell: Pos,
     },
-    /// Fetching the hot item on `target` now would start it `slack` steps early: wait, or
-    /// fetch it at the cost of that coldness.
+    /// Fetching the hot item on `target` (or putting it on the stove `target`) now costs
+    /// `gain` more, in steps and coldness, than waiting a step first.
     Gate {
-        /// The cell holding the item.
+        /// The cell of the item or the stove.
         target: Pos,
-        /// Steps it would be early.
-        slack: f64,
+        /// Cost saved by waiting one step.
+        gain: f64,
     },
     /// Nothing useful to do now.
     Wait,
@@ -220,25 +217,29 @@ impl View<'_> {
     }
 }
 
-fn cook_slack(v: &View<'_>, ctx: &Ctx, ing: Ingredient) -> f64 {
-    // Alone there is no one to align with: hot items first, so they cook while it works.
+/// What waiting one step saves, in coldness: 1 when the agent's own remaining work is not what
+/// the dish waits for (on its picture of the kitchen, the dish comes no sooner if that work were
+/// done at once, [`super::rollout`]), else 0 (also without a picture, alone, or after
+/// [`GATE_DEADLINE`]).
+fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
+    let Some(world) = ctx.world.as_ref() else { return 0.0 };
     if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
         return 0.0;
     }
-    let stages = v.plan.stages(v.k);
-    // When this seat's items would all be assembled if it went on now, by the same formula the
-    // other agent uses for it ([`TaskPlan::eta`]), and no earlier than this item itself with
-    // the items queued behind it for the stoves. Both agents compare the same two numbers, so
-    // with true beliefs they never both wait.
-    let item = v
-        .plan
-        .items_of(v.seat)
-        .find(|&j| v.plan.items[j].ingredient == ing)
-        .map_or(0.0, |j| v.plan.remaining(j, stages[j]) + v.plan.queue_delay(v.seat, &stages, Some(j)));
-    let ready = v.plan.eta(v.seat, &stages).max(item);
-    // Compared as delivery times, each finish plus what follows it ([`TaskPlan::finish`]).
-    let other = usize::from(v.seat == 0);
-    v.plan.finish(other, ctx.other_eta) - v.plan.finish(v.seat, ready)
+    let mut plates = [0; 2];
+    plates[v.seat.min(1)] = ctx.plates_sent;
+    let order = (v.seat, ctx.order.as_slice());
+    let Some(go) = rollout_steps(world, v.plan, plates, order) else { return 0.0 };
+    let done = rollout_steps(&work_done(world, v.plan, v.seat), v.plan, plates, order);
+    if !done.is_some_and(|d| go <= d) {
+        return 0.0;
+    }
+    let go = rollout_cost(world, v.plan, None, plates, order);
+    let wait = rollout_cost(world, v.plan, Some(v.seat), plates, order);
+    match (go, wait) {
+        (Some(g), Some(w)) => (g - w).max(0.0),
+        _ => 0.0,
+    }
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
@@ -283,10 +284,12 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
                         Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
                         Process::Cook => match v.free(CellKind::Stove, None) {
                             Some(target) => {
-                                // In hand, only the other room is waited for: cold work of its
-                                // own was done first, or judged not worth waiting for.
-                                let slack = cook_slack(&v, ctx, item.ingredient);
-                                Intent::Interact { target, extra: slack.max(0.0) }
+                                let gain = delay_gain(&v, ctx);
+                                if gain > 0.0 {
+                                    Intent::Gate { target, gain }
+                                } else {
+                                    Intent::Interact { target, extra: 0.0 }
+                                }
                             }
                             // Every stove busy: park it if a cooked item waits on one.
                             None => {
@@ -352,11 +355,11 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
         let p = pick_fresh(&v, ctx, &fresh);
         // Timing starts at the fetch: a hot item is not even picked up while the other room is
         // far behind (the same slack as at the stove, from the item's fresh stage).
-        let hot = fresh.iter().find(|&&(q, _)| q == p).map(|&(_, i)| i).filter(|i| i.process() == Process::Cook);
-        if let Some(ing) = hot {
-            let slack = cook_slack(&v, ctx, ing);
-            if slack > 1.0 {
-                return Intent::Gate { target: p, slack };
+        let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
+        if hot {
+            let gain = delay_gain(&v, ctx);
+            if gain > 0.0 {
+                return Intent::Gate { target: p, gain };
             }
         }
         return go(Some(p));
@@ -471,17 +474,15 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
                 })
                 .collect()
         }
-        Intent::Gate { target, slack } => {
-            // Walking toward the item costs what being early costs; staying is free while slack remains.
-            let mut q = action_values(kitchen, plan, seat, &Ctx { other_eta: 0.0, ..ctx.clone() });
+        Intent::Gate { target: _, gain } => {
+            // Ungated values, with staying `gain` cheaper than the best move.
+            let mut q = action_values(kitchen, plan, seat, &Ctx { world: None, ..ctx.clone() });
+            let best = q.iter().map(|&(_, v)| v).fold(f64::INFINITY, f64::min);
             for (a, v) in &mut q {
                 if *a == Action::Stay {
-                    *v = 1.0;
-                } else {
-                    *v += slack;
+                    *v = best - gain;
                 }
             }
-            let _ = target;
             q
         }
         Intent::Interact { target, extra } => {

@@ -146,8 +146,8 @@ impl Assistant {
     }
 
     /// The planner's context.
-    pub fn ctx(&self, plan: &TaskPlan) -> Ctx {
-        Ctx { other_eta: self.belief.other_eta(plan), plates_sent: self.plates_sent, order: Vec::new() }
+    pub fn ctx(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Ctx {
+        Ctx { world: Some(self.belief.picture(plan, kitchen)), plates_sent: self.plates_sent, order: Vec::new() }
     }
 
     /// Observe and take in the human's messages.
@@ -185,7 +185,7 @@ impl Assistant {
             }
             Talk::Goma => {
                 if let Some(g) = self.goma.as_mut() {
-                    let ctx = Ctx { other_eta: 0.0, plates_sent: self.plates_sent, order: Vec::new() };
+                    let ctx = Ctx { world: None, plates_sent: self.plates_sent, order: Vec::new() };
                     out.extend(g.step(plan, kitchen, &self.belief, &ctx, t));
                 }
             }
@@ -196,7 +196,7 @@ impl Assistant {
 
     /// Its action.
     pub fn act(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
-        best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan)))
+        best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan, kitchen)))
     }
 }
 
@@ -253,10 +253,7 @@ pub fn run_episode_timed(
         let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
         if method == OvercookedMethod::Oracle {
-            let truth = plan.stages(&kitchen);
-            for (j, &s) in truth.iter().enumerate() {
-                human.belief.hear(j, s);
-            }
+            human.belief.sees_all = true;
         }
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
@@ -267,11 +264,7 @@ pub fn run_episode_timed(
         if let Some(a) = assistant.as_mut() {
             let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
-            if method == OvercookedMethod::Oracle {
-                for (j, &s) in plan.stages(&kitchen).iter().enumerate() {
-                    a.belief.hear(j, s);
-                }
-            }
+            a.belief.sees_all = method == OvercookedMethod::Oracle;
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
             if let Some(ts) = times.as_deref_mut() {

@@ -1,0 +1,239 @@
+//! Imagined kitchens and rollouts: how an agent judges *when* to start a hot item.
+//!
+//! An agent sees only its own room. Its picture of the whole kitchen ([`imagine_room`],
+//! [`picture`]) keeps what it sees and rebuilds the other seat's room from a determinised sample
+//! of its belief of that seat's progress ([`super::plan::Stage`] per item): the room as it was
+//! at the start, each item moved to where its sampled stage puts it (held in hand next to its
+//! station, cooking on a stove, ready in hand or on a counter, on a pass-through counter or on
+//! the dish), and whatever is missing from the dish (items already merged onto the plate out of
+//! sight) on the plate.
+//!
+//! [`rollout_steps`] plays the rest of the episode on such a picture with both agents following
+//! the *ungated* planner (no waiting for anyone) and returns when the dish is delivered. The
+//! planner's timing gate compares two rollouts: going on now, and the same with the agent's own
+//! remaining work done at once ([`work_done`]). When the dish comes no sooner even then, the
+//! agent's work is not what the dish waits for, so a hot item started now would only wait,
+//! cooling: the agent waits. (Comparing "go now" with "wait a step, then go" directly is
+//! fragile: a one-step shift sends the greedy continuation down another route, and both agents
+//! can then find waiting better for ever.) So a wrong picture of the other room (what messages
+//! fix) shows up as coldness (started too early) or as lost steps (started too late).
+
+use super::agents::plates_passed;
+use super::kitchen::{Action, Kitchen};
+use super::level::{CellKind, Pos};
+use super::object::{Item, ItemState, Object};
+use super::plan::{Stage, TaskPlan};
+use super::planner::{action_values, best_action, Ctx};
+use super::recipe::Ingredient;
+
+/// The prepared form of `ingredient`, done at step `now` if cooked.
+fn prepared(ingredient: Ingredient, hot: bool, now: u16) -> Object {
+    let state = if hot { ItemState::Cooked { since: now } } else { ItemState::Chopped };
+    Object::single(Item { ingredient, state })
+}
+
+/// A free cell of `kind` in `room` (shared or not, when `shared` says).
+fn free_cell(k: &Kitchen, room: usize, kind: CellKind, shared: Option<bool>) -> Option<Pos> {
+    let rs = k.rooms();
+    k.layout()
+        .cells_of_kind(kind)
+        .iter()
+        .copied()
+        .filter(|&p| rs.in_room(p, room) && k.object_at(p).is_none())
+        .find(|&p| shared.is_none_or(|s| rs.is_shared(p) == s))
+}
+
+fn stand_next_to(k: &mut Kitchen, seat: usize, target: Pos) {
+    let room = k.rooms().room_of_floor(k.agents()[seat].pos);
+    if let Some(q) = target.neighbours().find(|&q| {
+        k.layout().is_walkable(q) && k.rooms().room_of_floor(q) == room && k.agent_at(q).is_none_or(|a| a == seat)
+    }) {
+        let _ = k.set_agent_pos(seat, q);
+    }
+}
+
+/// Rebuild seat `seat`'s room of `k` from `sample` (one stage index per task item; only the
+/// seat's own items are read): its cells that are not pass-through counters as at the start,
+/// the seat's agent at its start with empty hands, then each of its items where its stage puts
+/// it. A non-assembler's assembled items go on a free pass-through counter when
+/// `place_passed` (else they are taken to be on the counters or the plate already). Last, when
+/// `seat` is the assembler, ingredients the pending dishes need that are nowhere in the kitchen
+/// are put on its plate.
+pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usize], place_passed: bool) {
+    let start = Kitchen::from_layout(std::sync::Arc::clone(k.layout_arc()));
+    let room = start.room_of_agent(seat);
+    let now = k.step_count();
+    let cells: Vec<Pos> = k
+        .rooms()
+        .cells(room)
+        .iter()
+        .copied()
+        .filter(|&p| !k.rooms().is_shared(p) && k.layout().kind(p).is_some_and(CellKind::holds_objects))
+        .collect();
+    for p in cells {
+        let _ = k.set_object(p, start.object_at(p).copied());
+    }
+    let _ = k.set_holding(seat, None);
+    if k.agent_at(start.agents()[seat].pos).is_none_or(|a| a == seat) {
+        let _ = k.set_agent_pos(seat, start.agents()[seat].pos);
+    }
+    let assembler = seat == plan.assembler;
+    let mut hands_free = true;
+    for j in plan.items_of(seat) {
+        let it = &plan.items[j];
+        let stage = Stage::from_index(sample.get(j).copied().unwrap_or(0)).unwrap_or(Stage::Assembled);
+        if stage == Stage::Fresh {
+            continue;
+        }
+        let _ = k.set_object(it.source, None);
+        let hot = it.is_hot();
+        let station = if hot { CellKind::Stove } else { CellKind::CuttingBoard };
+        match stage {
+            Stage::Held | Stage::Ready if hands_free && !(assembler && stage == Stage::Ready) => {
+                hands_free = false;
+                let obj =
+                    if stage == Stage::Held { Object::fresh(it.ingredient) } else { prepared(it.ingredient, hot, now) };
+                let _ = k.set_holding(seat, Some(obj));
+                if stage == Stage::Held {
+                    if let Some(s) = free_cell(k, room, station, None) {
+                        stand_next_to(k, seat, s);
+                    }
+                }
+            }
+            Stage::Held => {
+                let _ = k.set_object(it.source, Some(Object::fresh(it.ingredient)));
+            }
+            Stage::Cooking if hot => {
+                let left = (plan.cook_time / 2).max(1);
+                let cooking = Object::single(Item { ingredient: it.ingredient, state: ItemState::Cooking { left } });
+                match free_cell(k, room, CellKind::Stove, None) {
+                    Some(s) => {
+                        let _ = k.set_object(s, Some(cooking));
+                    }
+                    None => {
+                        let _ = k.set_object(it.source, Some(prepared(it.ingredient, hot, now)));
+                    }
+                }
+            }
+            Stage::Assembled if assembler || !place_passed => {}
+            Stage::Assembled => {
+                if let Some(c) = free_cell(k, room, CellKind::Counter, Some(true)) {
+                    let _ = k.set_object(c, Some(prepared(it.ingredient, hot, now)));
+                }
+            }
+            _ => {
+                let c = free_cell(k, room, CellKind::Counter, Some(false)).unwrap_or(it.source);
+                let _ = k.set_object(c, Some(prepared(it.ingredient, hot, now)));
+            }
+        }
+    }
+    if assembler {
+        fill_plate(k, plan, room, now);
+    }
+}
+
+/// Put on a plate of `room` every task item whose ingredient is nowhere in `k` (merged onto the
+/// dish out of the believer's sight).
+fn fill_plate(k: &mut Kitchen, plan: &TaskPlan, room: usize, now: u16) {
+    let mut present: Vec<Ingredient> =
+        k.all_objects().flat_map(|(_, o)| o.items().iter().map(|i| i.ingredient)).collect();
+    let delivered: Vec<usize> = k.delivered().iter().map(|d| d.index).collect();
+    for it in plan.items.iter().filter(|it| !delivered.contains(&it.dish)) {
+        if let Some(i) = present.iter().position(|&g| g == it.ingredient) {
+            present.remove(i);
+            continue;
+        }
+        let item = prepared(it.ingredient, it.is_hot(), now);
+        let plate = k
+            .objects()
+            .iter()
+            .find(|(p, o)| o.has_plate() && k.rooms().in_room(*p, room) && o.merged(&item).is_some())
+            .map(|(p, o)| (*p, o.merged(&item)));
+        match plate {
+            Some((p, merged)) => {
+                let _ = k.set_object(p, merged);
+            }
+            None => {
+                if let Some(c) = free_cell(k, room, CellKind::Counter, Some(false)) {
+                    let _ = k.set_object(c, Some(item));
+                }
+            }
+        }
+    }
+}
+
+/// Seat `believer`'s picture of `kitchen`: what it sees as it is, the other seat's room rebuilt
+/// from `sample` ([`imagine_room`]).
+pub fn picture(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[usize]) -> Kitchen {
+    let mut k = kitchen.clone();
+    if kitchen.num_agents() > 1 {
+        imagine_room(&mut k, plan, 1 - believer.min(1), sample, false);
+    }
+    k
+}
+
+/// `world` with seat `seat`'s remaining work done at once: its items prepared and assembled
+/// (on a pass-through counter, or on the assembler's plate), the agent where it stands with
+/// empty hands.
+pub fn work_done(world: &Kitchen, plan: &TaskPlan, seat: usize) -> Kitchen {
+    let mut k = world.clone();
+    let pos = k.agents()[seat].pos;
+    let done = vec![Stage::Assembled as usize; plan.items.len()];
+    imagine_room(&mut k, plan, seat, &done, true);
+    let _ = k.set_agent_pos(seat, pos);
+    k
+}
+
+/// Cost (steps + coldness) of playing `world` to its end with both agents on the ungated
+/// planner, seat `first_stay` (if any) staying in the first step; `None` if a dish is missing at
+/// the step limit. Arguments as for [`rollout_steps`].
+pub fn rollout_cost(
+    world: &Kitchen,
+    plan: &TaskPlan,
+    first_stay: Option<usize>,
+    plates: [usize; 2],
+    order: (usize, &[usize]),
+) -> Option<f64> {
+    let (k, start) = play(world, plan, first_stay, plates, order);
+    k.all_delivered().then(|| f64::from(k.step_count() - start) + f64::from(k.coldness()))
+}
+
+fn play(
+    world: &Kitchen,
+    plan: &TaskPlan,
+    first_stay: Option<usize>,
+    plates: [usize; 2],
+    order: (usize, &[usize]),
+) -> (Kitchen, u16) {
+    let mut k = world.clone();
+    let n = k.num_agents();
+    let mut sent = plates;
+    let start = k.step_count();
+    let mut actions = vec![Action::Stay; n];
+    let mut first = true;
+    while !k.is_done() {
+        for (s, a) in actions.iter_mut().enumerate() {
+            *a = if first && first_stay == Some(s) {
+                Action::Stay
+            } else {
+                let own = if s == order.0 { order.1.to_vec() } else { Vec::new() };
+                let ctx = Ctx { world: None, plates_sent: sent[s.min(1)], order: own };
+                best_action(&action_values(&k, plan, s, &ctx))
+            };
+        }
+        first = false;
+        let out = k.step(&actions);
+        for (s, count) in sent.iter_mut().enumerate().take(n) {
+            *count += plates_passed(&k, &out.events, s);
+        }
+    }
+    (k, start)
+}
+
+/// Steps until every dish of `world` is delivered with both agents on the ungated planner
+/// (`None` if not within the step limit). `plates` are the plates each seat passed so far,
+/// `order` a seat and its preference order of items (the other plays in index order).
+pub fn rollout_steps(world: &Kitchen, plan: &TaskPlan, plates: [usize; 2], order: (usize, &[usize])) -> Option<u16> {
+    let (k, start) = play(world, plan, None, plates, order);
+    k.all_delivered().then(|| k.step_count() - start)
+}
