@@ -45,7 +45,10 @@ fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
     // Its picture of the assistant's room now has the potato where it starts, fresh.
     let source = plan.items[potato].source;
     let picture = human.belief.picture(&plan, &k);
-    assert_eq!(picture.object_at(source).and_then(|o| o.as_single()).map(|i| i.state), Some(ItemState::Fresh));
+    assert_eq!(
+        picture.object_at(source).and_then(goma_envs::overcooked::Object::as_single).map(|i| i.state),
+        Some(ItemState::Fresh)
+    );
     let patty = item(&plan, "patty");
     human.perceive(&plan, &k, &[Message::Ask { item: patty }]);
     assert_eq!(human.answers(&plan, &k), vec![Message::Share { item: patty, stage: Stage::Fresh }]);

@@ -32,6 +32,9 @@ use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{self, Ctx};
 use super::rollout::{imagine_room, picture};
 
+/// Costs-to-go of the five actions.
+type ActionValues = Vec<(Action, f64)>;
+
 /// The kitchen as GOMA sees it at one step.
 pub struct KitchenDomain<'a> {
     /// The work split.
@@ -43,7 +46,7 @@ pub struct KitchenDomain<'a> {
     /// The assistant's planner context (its picture of the human's room is the sample's).
     pub robot_ctx: Ctx,
     /// The human's costs-to-go by determinised state (they depend on nothing else).
-    human_memo: Mutex<HashMap<Vec<usize>, Vec<(Action, f64)>>>,
+    human_memo: Mutex<HashMap<Vec<usize>, ActionValues>>,
 }
 
 impl<'a> KitchenDomain<'a> {

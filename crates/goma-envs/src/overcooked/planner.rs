@@ -15,12 +15,14 @@
 //!
 //! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
 //! so starting a hot item is gated, both when fetching it and when putting it on the stove
-//! ([`Intent::Gate`]). The agent plays the rest of the episode twice on its picture of the
-//! kitchen ([`Ctx::world`]: its own room as it is, the other room from its belief, see
-//! [`super::rollout`]), with both agents on the ungated planner: once going on now, once
-//! staying one step first. The difference of the two costs (steps + coldness) is the *gain* of
-//! waiting; while it is positive, `Q(stay)` is the best move's `Q` minus the gain, so the agent
-//! waits until starting the item no longer finishes it before it can be used. With a true
+//! ([`Intent::Gate`]). The agent plays the rest of the episode on its picture of the kitchen
+//! ([`Ctx::world`]: its own room as it is, the other room from its belief, see
+//! [`super::rollout`]) with both agents on the ungated planner. If the dish would come sooner
+//! were its own remaining work done at once, that work is what the dish waits for and it goes
+//! on. Otherwise it compares going on now with staying one step first; the difference of the
+//! two costs (steps + coldness) is the *gain* of waiting, and while it is positive `Q(stay)` is
+//! the best move's `Q` minus the gain, so the agent waits until starting the item no longer
+//! finishes it before it can be used. With a true
 //! picture the agents wait exactly as long as it pays; a wrong picture of the other room shows
 //! up as coldness (started too early) or as lost steps (started too late), which is what
 //! messages can fix. The gate opens unconditionally after [`GATE_DEADLINE`] steps, and without
@@ -217,10 +219,10 @@ impl View<'_> {
     }
 }
 
-/// What waiting one step saves, in coldness: 1 when the agent's own remaining work is not what
-/// the dish waits for (on its picture of the kitchen, the dish comes no sooner if that work were
-/// done at once, [`super::rollout`]), else 0 (also without a picture, alone, or after
-/// [`GATE_DEADLINE`]).
+/// What waiting one step saves, in steps + coldness, on the agent's picture of the kitchen
+/// ([`super::rollout`]): 0 when its own remaining work is what the dish waits for (the dish
+/// would come sooner were that work done at once), else the cost of going on now minus that of
+/// staying a step first, at least 0. Also 0 without a picture, alone, or after [`GATE_DEADLINE`].
 fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
     let Some(world) = ctx.world.as_ref() else { return 0.0 };
     if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
@@ -231,7 +233,7 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
     let order = (v.seat, ctx.order.as_slice());
     let Some(go) = rollout_steps(world, v.plan, plates, order) else { return 0.0 };
     let done = rollout_steps(&work_done(world, v.plan, v.seat), v.plan, plates, order);
-    if !done.is_some_and(|d| go <= d) {
+    if done.is_none_or(|d| go > d) {
         return 0.0;
     }
     let go = rollout_cost(world, v.plan, None, plates, order);

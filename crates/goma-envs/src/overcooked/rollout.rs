@@ -8,15 +8,16 @@
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
 //! sight) on the plate.
 //!
-//! [`rollout_steps`] plays the rest of the episode on such a picture with both agents following
-//! the *ungated* planner (no waiting for anyone) and returns when the dish is delivered. The
-//! planner's timing gate compares two rollouts: going on now, and the same with the agent's own
-//! remaining work done at once ([`work_done`]). When the dish comes no sooner even then, the
-//! agent's work is not what the dish waits for, so a hot item started now would only wait,
-//! cooling: the agent waits. (Comparing "go now" with "wait a step, then go" directly is
-//! fragile: a one-step shift sends the greedy continuation down another route, and both agents
-//! can then find waiting better for ever.) So a wrong picture of the other room (what messages
-//! fix) shows up as coldness (started too early) or as lost steps (started too late).
+//! [`rollout_steps`] and [`rollout_cost`] play the rest of the episode on such a picture with
+//! both agents following the *ungated* planner (no waiting for anyone) and return when the dish
+//! is delivered, or the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The planner's
+//! timing gate first asks whether the agent's work is what the dish waits for: is the dish
+//! sooner with the agent's own remaining work done at once ([`work_done`])? Only if not does it
+//! compare going on now with staying one step first, and waits while that lowers the cost.
+//! (The comparison alone is fragile: a one-step shift can send the greedy continuation down
+//! another route, and both agents could then find waiting better for ever.) A wrong picture of
+//! the other room (what messages fix) shows up as coldness (started too early) or as lost
+//! steps (started too late).
 
 use super::agents::plates_passed;
 use super::kitchen::{Action, Kitchen};
