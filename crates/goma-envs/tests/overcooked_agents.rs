@@ -71,3 +71,47 @@ fn debug_log() {
     }
     println!("{r:?}");
 }
+
+/// The timing gate uses what an agent knows of the other room: with the whole kitchen in view
+/// (the `oracle` reference) the team's total cost (steps + coldness) is lower than on prior
+/// beliefs alone (`no-comm`), recipe by recipe summed over runs.
+#[test]
+fn knowing_the_other_room_lowers_the_cost_of_timing() {
+    let cfg = AgentConfig::default();
+    let cost = |level: &Level, m: OvercookedMethod| -> f64 {
+        (0..4).map(|run| run_episode(level, m, run, 0, &cfg).unwrap().0.cost).sum()
+    };
+    let (mut blind, mut seeing) = (0.0, 0.0);
+    for level in builtin_levels().unwrap() {
+        blind += cost(&level, OvercookedMethod::NoComm);
+        seeing += cost(&level, OvercookedMethod::Oracle);
+    }
+    assert!(seeing < blind, "oracle {seeing} vs no-comm {blind}");
+}
+
+/// An agent's picture of an untouched other room is that room; with the other seat's work all
+/// assembled its items are on the pass-through counters or the dish, not at their sources.
+#[test]
+fn the_picture_of_the_other_room_follows_the_belief_sample() {
+    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+    use goma_envs::overcooked::rollout::{picture, work_done};
+    use goma_envs::overcooked::Kitchen;
+    for level in builtin_levels().unwrap() {
+        let k = Kitchen::new(&level, 2).unwrap();
+        let plan = TaskPlan::new(&k);
+        let fresh = vec![Stage::Fresh as usize; plan.items.len()];
+        assert_eq!(picture(&k, &plan, ASSISTANT, &fresh), k, "{}", level.name());
+        assert_eq!(picture(&k, &plan, HUMAN, &fresh), k, "{}", level.name());
+        let done = work_done(&k, &plan, HUMAN);
+        for j in plan.items_of(HUMAN) {
+            assert!(done.object_at(plan.items[j].source).is_none(), "{} item {j}", level.name());
+        }
+        let stages = plan.stages(&done);
+        for j in plan.items_of(HUMAN) {
+            assert_eq!(stages[j], Stage::Assembled, "{} item {j}", level.name());
+        }
+        for j in plan.items_of(ASSISTANT) {
+            assert_eq!(stages[j], Stage::Fresh, "{} item {j}", level.name());
+        }
+    }
+}

@@ -115,15 +115,6 @@ pub struct TaskPlan {
     pub plates_passed: bool,
     /// Per shared cell: the assembler's walk from it to the nearest delivery window.
     pub downstream: Vec<(Pos, f64)>,
-    /// Stoves in each seat's room.
-    pub stoves: Vec<usize>,
-    /// Nominal steps from the other seat's last item on a pass-through counter to delivery: the
-    /// assembler, waiting there with the plate, picks it up, walks to the window and delivers.
-    pub pass_tail: f64,
-    /// Nominal steps of the assembler's final round after its own items are handled: fetch
-    /// the plate (unless plates are passed), collect every item onto it, walk to the window and
-    /// deliver.
-    pub collect: f64,
 }
 
 fn station(kind_of: Process) -> CellKind {
@@ -215,46 +206,7 @@ impl TaskPlan {
             });
             downstream.push((p, d));
         }
-        let stoves = (0..n)
-            .map(|seat| layout.cells_of_kind(CellKind::Stove).iter().filter(|&&p| in_room(p, seat)).count())
-            .collect();
-        // The assembler's final round, from the layout: from beside the window to its plate and
-        // back toward the pass-through counters, one interaction per item, then the delivery.
-        let near = downstream.iter().map(|&(_, d)| d).fold(f64::INFINITY, f64::min);
-        let near = if near.is_finite() { near } else { 0.0 };
-        let plate_leg = if plates_passed {
-            0.0
-        } else {
-            let plates: Vec<Pos> = kitchen
-                .objects()
-                .iter()
-                .filter(|(p, o)| o.is_empty_plate() && in_room(*p, assembler))
-                .map(|(p, _)| *p)
-                .collect();
-            deliveries
-                .iter()
-                .filter(|&&d| in_room(d, assembler))
-                .filter_map(|&d| d.neighbours().find(|&q| layout.is_walkable(q)))
-                .filter_map(|q| {
-                    let dist = layout.distances(q);
-                    plates.iter().filter_map(|&p| reach(layout, &dist, p)).min()
-                })
-                .min()
-                .map_or(0.0, |d| f64::from(d) + 1.0)
-        };
-        let pass_tail = near + 2.0;
-        let collect = plate_leg + items.len() as f64 + near + 1.0;
-        TaskPlan {
-            items,
-            assembler,
-            rooms,
-            cook_time: layout.level().cook_time(),
-            plates_passed,
-            downstream,
-            stoves,
-            pass_tail,
-            collect,
-        }
+        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
     }
 
     /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
@@ -301,73 +253,6 @@ impl TaskPlan {
     /// Indices of the items seat `seat` processes.
     pub fn items_of(&self, seat: usize) -> impl Iterator<Item = usize> + '_ {
         self.items.iter().enumerate().filter(move |(_, it)| it.processor == seat).map(|(j, _)| j)
-    }
-
-    /// Nominal steps item `j` needs from `stage` until it is assembled.
-    ///
-    /// A hot item held fresh counts as standing at its stove (one step to put it on): an agent
-    /// holding one is either walking there or waiting there to time it, and counting the walk
-    /// would have two waiting agents each believe the other is the later one.
-    pub fn remaining(&self, j: usize, stage: Stage) -> f64 {
-        let d = &self.items[j].durations;
-        if stage == Stage::Held && self.items[j].is_hot() {
-            return 1.0 + d[2] + d[3];
-        }
-        d[(stage as usize).min(4)..].iter().sum()
-    }
-
-    /// Nominal steps of hands-on work (not cooking) item `j` needs from `stage`.
-    pub fn handling(&self, j: usize, stage: Stage) -> f64 {
-        let d = &self.items[j].durations;
-        let s = stage as usize;
-        (s..4).filter(|&k| k != 2).map(|k| d[k]).sum()
-    }
-
-    /// Estimated steps until every item of seat `seat` is assembled, when its items are at
-    /// `stages` (indexed like [`TaskPlan::items`]): the larger of its summed hands-on work and
-    /// the longest single item (cooking overlaps other work).
-    ///
-    /// Hot items not yet on a stove queue for the room's stoves: each full round of them adds a
-    /// cook time.
-    pub fn eta(&self, seat: usize, stages: &[Stage]) -> f64 {
-        let mut work = 0.0;
-        let mut longest: f64 = 0.0;
-        for j in self.items_of(seat) {
-            let s = stages.get(j).copied().unwrap_or(Stage::Assembled);
-            work += self.handling(j, s);
-            longest = longest.max(self.remaining(j, s));
-        }
-        work.max(longest + self.queue_delay(seat, stages, None))
-    }
-
-    /// Estimated steps until the dish is delivered if seat `seat`'s items, assembled in `eta`
-    /// steps ([`TaskPlan::eta`]), are the last ones: the assembler's final round
-    /// ([`TaskPlan::collect`]) after its own items, [`TaskPlan::pass_tail`] after the other
-    /// seat's. Alone, the same final round.
-    pub fn finish(&self, seat: usize, eta: f64) -> f64 {
-        if seat == self.assembler || self.rooms.len() == 1 {
-            if eta > 0.0 {
-                eta + self.collect
-            } else {
-                self.pass_tail
-            }
-        } else {
-            eta + self.pass_tail
-        }
-    }
-
-    /// Extra cooking rounds, in steps, that seat `seat`'s unstarted hot items (other than
-    /// `except`) need because its room has fewer stoves than them.
-    pub fn queue_delay(&self, seat: usize, stages: &[Stage], except: Option<usize>) -> f64 {
-        let waiting = self
-            .items_of(seat)
-            .filter(|&j| Some(j) != except && self.items[j].is_hot())
-            .filter(|&j| stages.get(j).is_some_and(|&s| s <= Stage::Held))
-            .count()
-            + usize::from(except.is_some());
-        let stoves = self.stoves.get(seat).copied().unwrap_or(1).max(1);
-        let rounds = waiting.div_ceil(stoves).saturating_sub(1);
-        rounds as f64 * f64::from(self.cook_time)
     }
 
     /// Expected number of seat `seat`'s items in a hands-on stage (fresh, held or ready) under
