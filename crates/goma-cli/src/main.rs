@@ -46,6 +46,33 @@ enum Command {
     },
 }
 
+/// Which episode `run` plays, and with what.
+#[derive(clap::Args)]
+struct EpisodeArgs {
+    /// Method.
+    #[arg(long, default_value = "no-comm")]
+    method: String,
+    /// Run index.
+    #[arg(long, default_value_t = 0)]
+    run: u32,
+    /// Base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[command(flatten)]
+    goma: GomaArgs,
+}
+
+/// Print a step log, one JSON object a line, then the episode's record.
+fn print_episode<S: serde::Serialize>(log: &[S], record: &EpisodeRecord) -> Result<()> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    for step in log {
+        writeln!(out, "{}", serde_json::to_string(step)?)?;
+    }
+    writeln!(out, "{}", serde_json::to_string(record)?)?;
+    Ok(())
+}
+
 #[derive(Subcommand)]
 enum OvercookedCommand {
     /// Run one episode and print its step log (one JSON object a step) and its record.
@@ -56,20 +83,11 @@ enum OvercookedCommand {
         /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
         #[arg(long, default_value = "burger")]
         recipe: String,
-        /// Method.
-        #[arg(long, default_value = "no-comm")]
-        method: String,
-        /// Run index.
-        #[arg(long, default_value_t = 0)]
-        run: u32,
-        /// Base seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
         /// Probability per step that the simulated human dawdles (0.1).
         #[arg(long)]
         dawdle: Option<f64>,
         #[command(flatten)]
-        goma: GomaArgs,
+        play: EpisodeArgs,
     },
 }
 
@@ -224,17 +242,8 @@ enum HouseholdCommand {
         /// Index of the built-in scenario (0-24) when no --episode is given.
         #[arg(long, default_value_t = 0)]
         scenario: usize,
-        /// Method.
-        #[arg(long, default_value = "no-comm")]
-        method: String,
-        /// Run index.
-        #[arg(long, default_value_t = 0)]
-        run: u32,
-        /// Base seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
         #[command(flatten)]
-        goma: GomaArgs,
+        play: EpisodeArgs,
     },
     /// Write the built-in scenarios as WAH episode files into a folder.
     Export {
@@ -276,7 +285,8 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             }
             Ok(())
         }
-        HouseholdCommand::Run { episode, scenario, method, run, seed, goma } => {
+        HouseholdCommand::Run { episode, scenario, play } => {
+            let EpisodeArgs { method, run, seed, goma } = play;
             let method: HouseholdMethod = method.parse().map_err(anyhow::Error::msg)?;
             let (ep, index) = match episode {
                 Some(p) => (load_episode(&p)?, 0),
@@ -291,13 +301,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
                 }
             };
             let (record, log) = run_episode(&ep, index, method, run, seed, &goma.config()?);
-            let stdout = std::io::stdout();
-            let mut out = stdout.lock();
-            for step in &log {
-                writeln!(out, "{}", serde_json::to_string(step)?)?;
-            }
-            writeln!(out, "{}", serde_json::to_string(&record)?)?;
-            Ok(())
+            print_episode(&log, &record)
         }
         HouseholdCommand::Export { out } => {
             fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
@@ -312,7 +316,8 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 }
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
-    let OvercookedCommand::Run { level, recipe, method, run, seed, dawdle, goma } = cmd;
+    let OvercookedCommand::Run { level, recipe, dawdle, play } = cmd;
+    let EpisodeArgs { method, run, seed, goma } = play;
     let method: OvercookedMethod = method.parse().map_err(anyhow::Error::msg)?;
     let level = match level {
         Some(p) => Level::load(&p)?,
@@ -320,13 +325,7 @@ fn overcooked(cmd: OvercookedCommand) -> Result<()> {
     };
     let config = OcConfig { goma: goma.goma_config()?, dawdle: checked_dawdle(dawdle)?, ..OcConfig::default() };
     let (record, log) = run_overcooked(&level, method, run, seed, &config)?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    for step in &log {
-        writeln!(out, "{}", serde_json::to_string(step)?)?;
-    }
-    writeln!(out, "{}", serde_json::to_string(&record)?)?;
-    Ok(())
+    print_episode(&log, &record)
 }
 
 /// `--dawdle`, checked (the default when not given).

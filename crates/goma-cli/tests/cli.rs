@@ -181,3 +181,37 @@ fn overcooked_bench_prints_json_records() {
         assert!(r.get(key).is_some(), "record lacks {key}: {r}");
     }
 }
+
+#[test]
+fn overcooked_run_prints_the_step_log_and_the_same_record_as_eval() {
+    let d = temp("ocrun");
+    let st = goma()
+        .args(["eval", "overcooked", "--methods", "goma", "--runs", "2", "--seed", "3", "--out"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let eval: Vec<serde_json::Value> = std::fs::read_to_string(d.join("episodes.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let expected =
+        eval.iter().find(|r| r["scenario"] == "ramen" && r["method"] == "goma" && r["run"] == 1).unwrap().clone();
+    let out = goma()
+        .args(["overcooked", "run", "--recipe", "ramen", "--method", "goma", "--run", "1", "--seed", "3"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8(out.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let (record, steps) = lines.split_last().unwrap();
+    assert_eq!(record, &expected);
+    assert_eq!(steps.len() as u64, record["steps"].as_u64().unwrap());
+    for key in ["t", "actions", "messages", "stages", "holding", "scores"] {
+        assert!(steps[0].get(key).is_some(), "step lacks {key}");
+    }
+    let bad = goma().args(["overcooked", "run", "--recipe", "soup"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("soup"));
+}
