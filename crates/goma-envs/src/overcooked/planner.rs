@@ -33,7 +33,7 @@ use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::plan::{Stage, TaskPlan};
 use super::recipe::{Ingredient, Process};
-use super::rollout::{rollout_cost, rollout_steps, work_done};
+use super::rollout::{rollout, work_done};
 
 /// Step from which hot items are started without waiting.
 pub const GATE_DEADLINE: u16 = 60;
@@ -231,17 +231,12 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
     let mut plates = [0; 2];
     plates[v.seat.min(1)] = ctx.plates_sent;
     let order = (v.seat, ctx.order.as_slice());
-    let Some(go) = rollout_steps(world, v.plan, plates, order) else { return 0.0 };
-    let done = rollout_steps(&work_done(world, v.plan, v.seat), v.plan, plates, order);
-    if done.is_none_or(|d| go > d) {
+    let Some(go) = rollout(world, v.plan, None, plates, order) else { return 0.0 };
+    let done = rollout(&work_done(world, v.plan, v.seat), v.plan, None, plates, order);
+    if done.is_none_or(|d| go.steps > d.steps) {
         return 0.0;
     }
-    let go = rollout_cost(world, v.plan, None, plates, order);
-    let wait = rollout_cost(world, v.plan, Some(v.seat), plates, order);
-    match (go, wait) {
-        (Some(g), Some(w)) => (g - w).max(0.0),
-        _ => 0.0,
-    }
+    rollout(world, v.plan, Some(v.seat), plates, order).map_or(0.0, |wait| (go.cost - wait.cost).max(0.0))
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).

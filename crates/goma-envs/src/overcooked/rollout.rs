@@ -8,9 +8,9 @@
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
 //! sight) on the plate.
 //!
-//! [`rollout_steps`] and [`rollout_cost`] play the rest of the episode on such a picture with
-//! both agents following the *ungated* planner (no waiting for anyone) and return when the dish
-//! is delivered, or the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The planner's
+//! [`rollout`] plays the rest of the episode on such a picture with
+//! both agents following the *ungated* planner (no waiting for anyone) and returns when the
+//! dish is delivered and the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The planner's
 //! timing gate first asks whether the agent's work is what the dish waits for: is the dish
 //! sooner with the agent's own remaining work done at once ([`work_done`])? Only if not does it
 //! compare going on now with staying one step first, and waits while that lowers the cost.
@@ -185,31 +185,37 @@ pub fn work_done(world: &Kitchen, plan: &TaskPlan, seat: usize) -> Kitchen {
     k
 }
 
-/// Cost (steps + coldness) of playing `world` to its end with both agents on the ungated
-/// planner, seat `first_stay` (if any) staying in the first step; `None` if a dish is missing at
-/// the step limit. Arguments as for [`rollout_steps`].
-pub fn rollout_cost(
-    world: &Kitchen,
-    plan: &TaskPlan,
-    first_stay: Option<usize>,
-    plates: [usize; 2],
-    order: (usize, &[usize]),
-) -> Option<f64> {
-    let (k, start) = play(world, plan, first_stay, plates, order);
-    k.all_delivered().then(|| f64::from(k.step_count() - start) + f64::from(k.coldness()))
+/// How a rollout ended: every dish delivered after `steps` more steps, with the paper's cost of
+/// those steps, `steps + coldness`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rollout {
+    /// Steps until the last dish was delivered.
+    pub steps: u16,
+    /// `steps` plus the delivered dishes' coldness.
+    pub cost: f64,
 }
 
-fn play(
+/// Play `world` to its end with both agents on the ungated planner, seat `first_stay` (if any)
+/// staying in the first step; `None` if a dish is missing at the step limit. `plates` are the
+/// plates each seat passed so far, `order` a seat and its preference order of items (the other
+/// plays in index order).
+pub fn rollout(
     world: &Kitchen,
     plan: &TaskPlan,
     first_stay: Option<usize>,
     plates: [usize; 2],
     order: (usize, &[usize]),
-) -> (Kitchen, u16) {
+) -> Option<Rollout> {
     let mut k = world.clone();
     let n = k.num_agents();
-    let mut sent = plates;
     let start = k.step_count();
+    let mut ctxs: Vec<Ctx> = (0..n)
+        .map(|s| Ctx {
+            world: None,
+            plates_sent: plates[s.min(1)],
+            order: if s == order.0 { order.1.to_vec() } else { Vec::new() },
+        })
+        .collect();
     let mut actions = vec![Action::Stay; n];
     let mut first = true;
     while !k.is_done() {
@@ -217,24 +223,17 @@ fn play(
             *a = if first && first_stay == Some(s) {
                 Action::Stay
             } else {
-                let own = if s == order.0 { order.1.to_vec() } else { Vec::new() };
-                let ctx = Ctx { world: None, plates_sent: sent[s.min(1)], order: own };
-                best_action(&action_values(&k, plan, s, &ctx))
+                best_action(&action_values(&k, plan, s, &ctxs[s]))
             };
         }
         first = false;
         let out = k.step(&actions);
-        for (s, count) in sent.iter_mut().enumerate().take(n) {
-            *count += plates_passed(&k, &out.events, s);
+        for (s, ctx) in ctxs.iter_mut().enumerate() {
+            ctx.plates_sent += plates_passed(&k, &out.events, s);
         }
     }
-    (k, start)
-}
-
-/// Steps until every dish of `world` is delivered with both agents on the ungated planner
-/// (`None` if not within the step limit). `plates` are the plates each seat passed so far,
-/// `order` a seat and its preference order of items (the other plays in index order).
-pub fn rollout_steps(world: &Kitchen, plan: &TaskPlan, plates: [usize; 2], order: (usize, &[usize])) -> Option<u16> {
-    let (k, start) = play(world, plan, None, plates, order);
-    k.all_delivered().then(|| k.step_count() - start)
+    k.all_delivered().then(|| {
+        let steps = k.step_count() - start;
+        Rollout { steps, cost: f64::from(steps) + f64::from(k.coldness()) }
+    })
 }
