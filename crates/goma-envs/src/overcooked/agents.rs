@@ -159,11 +159,6 @@ impl ProgressBelief {
         }
     }
 
-    /// The sampled stages.
-    pub fn sampled_stages(&self) -> Vec<Stage> {
-        Stage::of_sample(&self.sample)
-    }
-
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
     /// ([`picture`]).
     pub fn picture(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Kitchen {

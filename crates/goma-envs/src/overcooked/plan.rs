@@ -56,11 +56,6 @@ impl Stage {
         Self::ALL.get(i).copied()
     }
 
-    /// The stages of a determinised state (one index per item; out of range reads as assembled).
-    pub fn of_sample(sample: &[usize]) -> Vec<Stage> {
-        sample.iter().map(|&s| Self::from_index(s).unwrap_or(Stage::Assembled)).collect()
-    }
-
     /// Its name in messages.
     pub const fn name(self) -> &'static str {
         match self {

@@ -57,24 +57,19 @@ pub struct Ctx {
 /// What the agent is about to do.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Intent {
-    /// Walk next to `target` and interact with it; interacting now costs `extra` more
-    /// (the coldness of starting a hot item early).
+    /// Walk next to `target` and interact with it.
     Interact {
         /// The cell.
         target: Pos,
-        /// Extra cost of interacting now.
-        extra: f64,
     },
     /// Walk onto the floor cell `cell` and wait there.
     Stand {
         /// The cell.
         cell: Pos,
     },
-    /// Fetching the hot item on `target` (or putting it on the stove `target`) now costs
-    /// `gain` more, in steps and coldness, than waiting a step first.
+    /// Fetching a hot item (or putting it on the stove) now costs `gain` more, in steps and
+    /// coldness, than waiting a step first.
     Gate {
-        /// The cell of the item or the stove.
-        target: Pos,
         /// Cost saved by waiting one step.
         gain: f64,
     },
@@ -244,7 +239,7 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
     let me = kitchen.agents()[seat];
     let v =
         View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
-    let go = |p: Option<Pos>| p.map_or(Intent::Wait, |target| Intent::Interact { target, extra: 0.0 });
+    let go = |p: Option<Pos>| p.map_or(Intent::Wait, |target| Intent::Interact { target });
     let rs = kitchen.rooms();
     let fresh = v.fresh_work();
     if let Some(h) = me.holding {
@@ -283,9 +278,9 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
                             Some(target) => {
                                 let gain = delay_gain(&v, ctx);
                                 if gain > 0.0 {
-                                    Intent::Gate { target, gain }
+                                    Intent::Gate { gain }
                                 } else {
-                                    Intent::Interact { target, extra: 0.0 }
+                                    Intent::Interact { target }
                                 }
                             }
                             // Every stove busy: park it if a cooked item waits on one.
@@ -351,12 +346,12 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
     if !fresh.is_empty() {
         let p = pick_fresh(&v, ctx, &fresh);
         // Timing starts at the fetch: a hot item is not even picked up while the other room is
-        // far behind (the same slack as at the stove, from the item's fresh stage).
+        // far behind (the same gate as at the stove).
         let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
         if hot {
             let gain = delay_gain(&v, ctx);
             if gain > 0.0 {
-                return Intent::Gate { target: p, gain };
+                return Intent::Gate { gain };
             }
         }
         return go(Some(p));
@@ -471,7 +466,7 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
                 })
                 .collect()
         }
-        Intent::Gate { target: _, gain } => {
+        Intent::Gate { gain } => {
             // Ungated values, with staying `gain` cheaper than the best move.
             let mut q = action_values(kitchen, plan, seat, &Ctx { world: None, ..ctx.clone() });
             let best = q.iter().map(|&(_, v)| v).fold(f64::INFINITY, f64::min);
@@ -482,7 +477,7 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
             }
             q
         }
-        Intent::Interact { target, extra } => {
+        Intent::Interact { target } => {
             let togo = |from: Pos| -> f64 {
                 let d = layout.distances(from);
                 let r = target
@@ -497,7 +492,7 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
                 .iter()
                 .map(|&a| {
                     let q = match a.target(me.pos) {
-                        Some(p) if p == target && a != Action::Stay => 1.0 + extra,
+                        Some(p) if p == target && a != Action::Stay => 1.0,
                         Some(p) if p == me.pos => 1.0 + here,
                         Some(p) if layout.is_walkable(p) && !occupied(p) => 1.0 + togo(p),
                         Some(p) if layout.is_walkable(p) => 1.0 + here + 0.5,

@@ -243,6 +243,13 @@ pub fn run_episode_timed(
         OvercookedMethod::Goma => Some(Talk::Goma),
     };
     let mut assistant = talk.map(|t| Assistant::new(&plan, &kitchen, t, config, derive_seed(ep_seed, &[2])));
+    // The oracle reference: both agents see the whole kitchen.
+    if method == OvercookedMethod::Oracle {
+        human.belief.sees_all = true;
+        if let Some(a) = assistant.as_mut() {
+            a.belief.sees_all = true;
+        }
+    }
     let mut to_human: Vec<Message> = Vec::new();
     let mut to_assistant: Vec<Message> = Vec::new();
     let mut utterances = 0u32;
@@ -252,9 +259,6 @@ pub fn run_episode_timed(
         let mut messages = Vec::new();
         let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
-        if method == OvercookedMethod::Oracle {
-            human.belief.sees_all = true;
-        }
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
         if let Some(ts) = times.as_deref_mut() {
@@ -264,7 +268,6 @@ pub fn run_episode_timed(
         if let Some(a) = assistant.as_mut() {
             let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
-            a.belief.sees_all = method == OvercookedMethod::Oracle;
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
             if let Some(ts) = times.as_deref_mut() {
