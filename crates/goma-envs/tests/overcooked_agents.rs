@@ -94,7 +94,7 @@ fn knowing_the_other_room_lowers_the_cost_of_timing() {
 #[test]
 fn the_picture_of_the_other_room_follows_the_belief_sample() {
     use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
-    use goma_envs::overcooked::rollout::{picture, work_done};
+    use goma_envs::overcooked::rollout::{imagine_room, picture};
     use goma_envs::overcooked::Kitchen;
     for level in builtin_levels().unwrap() {
         let k = Kitchen::new(&level, 2).unwrap();
@@ -102,7 +102,8 @@ fn the_picture_of_the_other_room_follows_the_belief_sample() {
         let fresh = vec![Stage::Fresh as usize; plan.items.len()];
         assert_eq!(picture(&k, &plan, ASSISTANT, &fresh), k, "{}", level.name());
         assert_eq!(picture(&k, &plan, HUMAN, &fresh), k, "{}", level.name());
-        let done = work_done(&k, &plan, HUMAN);
+        let mut done = k.clone();
+        imagine_room(&mut done, &plan, HUMAN, &vec![Stage::Assembled as usize; plan.items.len()], true);
         for j in plan.items_of(HUMAN) {
             assert!(done.object_at(plan.items[j].source).is_none(), "{} item {j}", level.name());
         }

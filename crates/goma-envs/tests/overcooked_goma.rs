@@ -74,8 +74,8 @@ fn heur_comm_speaks_the_most() {
 }
 
 /// The human holds its patty at its stove and believes the assistant's potato already on the
-/// plate, so that only the lettuce (fresh, both agree) is left on the assistant's side and its
-/// patty is what the dish waits for: it starts it. In truth the potato is untouched, so the
+/// plate and its lettuce chopped (both agree on the lettuce), so the assistant is plating and
+/// the patty is what the dish waits for: it starts it. In truth the potato is untouched, so the
 /// assistant's side is the later one and the patty would only wait, cooling. Everything else
 /// both agree on.
 fn timing_state(comm_cost: f64) -> Utterance {
@@ -87,7 +87,7 @@ fn timing_state(comm_cost: f64) -> Utterance {
     let mut robot = vec![Categorical::delta(5, 0); 4];
     robot[tomato] = delta(Stage::Assembled);
     robot[patty] = delta(Stage::Held);
-    robot[lettuce] = delta(Stage::Fresh);
+    robot[lettuce] = delta(Stage::Ready);
     robot[potato] = delta(Stage::Fresh);
     let mut human = robot.clone();
     human[potato] = delta(Stage::Assembled);

@@ -17,15 +17,17 @@
 //! so starting a hot item is gated, both when fetching it and when putting it on the stove
 //! ([`Intent::Gate`]). The agent plays the rest of the episode on its picture of the kitchen
 //! ([`Ctx::world`]: its own room as it is, the other room from its belief, see
-//! [`super::rollout`]) with both agents on the ungated planner. If the dish would come sooner
-//! were its own remaining work done at once, that work is what the dish waits for and it goes
-//! on. Otherwise it compares going on now with staying one step first; the difference of the
-//! two costs (steps + coldness) is the *gain* of waiting, and while it is positive `Q(stay)` is
-//! the best move's `Q` minus the gain, so the agent waits until starting the item no longer
-//! finishes it before it can be used. With a true
-//! picture the agents wait exactly as long as it pays; a wrong picture of the other room shows
-//! up as coldness (started too early) or as lost steps (started too late), which is what
-//! messages can fix. The gate opens unconditionally after [`GATE_DEADLINE`] steps, and without
+//! [`super::rollout`]) with both agents on the ungated planner, twice: going on now, and
+//! staying one step first. If both deliver the dish at the same step, waiting is free and the
+//! coldness it saves is the *gain* of waiting; while that is positive `Q(stay)` is the best
+//! move's `Q` minus the gain, so the agent waits until starting the item no longer finishes it
+//! before it can be used. If waiting delays the dish the agent goes on — and it also goes on
+//! when the two continuations deliver at different steps for another reason (a one-step
+//! shift can send the greedy continuation down another route); counting such route artefacts
+//! as gains made both agents wait for each other. With a true picture the agents wait exactly
+//! as long as it pays; a wrong picture of the other room shows up as coldness (started too
+//! early) or as lost steps (started too late), which is what messages can fix. The gate opens
+//! unconditionally after [`GATE_DEADLINE`] steps, and without
 //! a picture (alone, or inside a rollout) there is no gate.
 
 use super::kitchen::{Action, Kitchen};
@@ -33,7 +35,7 @@ use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::plan::{Stage, TaskPlan};
 use super::recipe::{Ingredient, Process};
-use super::rollout::{rollout, work_done};
+use super::rollout::rollout;
 
 /// Step from which hot items are started without waiting.
 pub const GATE_DEADLINE: u16 = 60;
@@ -67,8 +69,8 @@ pub enum Intent {
         /// The cell.
         cell: Pos,
     },
-    /// Fetching a hot item (or putting it on the stove) now costs `gain` more, in steps and
-    /// coldness, than waiting a step first.
+    /// Fetching a hot item (or putting it on the stove) now costs `gain` more coldness than
+    /// waiting a step first, and waiting does not delay the dish.
     Gate {
         /// Cost saved by waiting one step.
         gain: f64,
@@ -214,10 +216,12 @@ impl View<'_> {
     }
 }
 
-/// What waiting one step saves, in steps + coldness, on the agent's picture of the kitchen
-/// ([`super::rollout`]): 0 when its own remaining work is what the dish waits for (the dish
-/// would come sooner were that work done at once), else the cost of going on now minus that of
-/// staying a step first, at least 0. Also 0 without a picture, alone, or after [`GATE_DEADLINE`].
+/// What waiting one step saves, in coldness, on the agent's picture of the kitchen
+/// ([`super::rollout`]): the rest of the episode is played twice, going on now and staying one
+/// step first. If the two deliver the dish at different steps, waiting is not free (it delays
+/// the dish, or the two continuations took different routes and say nothing about timing) and
+/// the gain is 0; otherwise it is the coldness saved, `cost(go) − cost(stay)`, at least 0. Also
+/// 0 without a picture, alone, or after [`GATE_DEADLINE`].
 fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
     let Some(world) = ctx.world.as_ref() else { return 0.0 };
     if v.k.step_count() >= GATE_DEADLINE || v.k.num_agents() == 1 {
@@ -227,11 +231,11 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
     plates[v.seat.min(1)] = ctx.plates_sent;
     let order = (v.seat, ctx.order.as_slice());
     let Some(go) = rollout(world, v.plan, None, plates, order) else { return 0.0 };
-    let done = rollout(&work_done(world, v.plan, v.seat), v.plan, None, plates, order);
-    if done.is_none_or(|d| go.steps > d.steps) {
+    let Some(wait) = rollout(world, v.plan, Some(v.seat), plates, order) else { return 0.0 };
+    if wait.steps != go.steps {
         return 0.0;
     }
-    rollout(world, v.plan, Some(v.seat), plates, order).map_or(0.0, |wait| (go.cost - wait.cost).max(0.0))
+    (go.cost - wait.cost).max(0.0)
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).

@@ -6,18 +6,16 @@
 //! at the start, each item moved to where its sampled stage puts it (held in hand next to its
 //! station, cooking on a stove, ready in hand or on a counter, on a pass-through counter or on
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
-//! sight) on the plate.
+//! sight) on the plate. An assembler whose own items are all prepared is pictured plating: the
+//! plate (with what is already on it) in its hand.
 //!
 //! [`rollout`] plays the rest of the episode on such a picture with
 //! both agents following the *ungated* planner (no waiting for anyone) and returns when the
-//! dish is delivered and the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The planner's
-//! timing gate first asks whether the agent's work is what the dish waits for: is the dish
-//! sooner with the agent's own remaining work done at once ([`work_done`])? Only if not does it
-//! compare going on now with staying one step first, and waits while that lowers the cost.
-//! (The comparison alone is fragile: a one-step shift can send the greedy continuation down
-//! another route, and both agents could then find waiting better for ever.) A wrong picture of
-//! the other room (what messages fix) shows up as coldness (started too early) or as lost
-//! steps (started too late).
+//! dish is delivered and the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The
+//! planner's timing gate plays it twice, going on now and staying one step first, and waits
+//! while the dish comes at the same step and the wait saves coldness ([`super::planner`]). A
+//! wrong picture of the other room (what messages fix) shows up as coldness (started too
+//! early) or as lost steps (started too late).
 
 use super::agents::plates_passed;
 use super::kitchen::{Action, Kitchen};
@@ -130,6 +128,21 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
     }
     if assembler {
         fill_plate(k, plan, room, now);
+        // Plating: with all its own items prepared, the assembler goes round with the plate in
+        // hand (as its planner does), so the plate is pictured there rather than at its source.
+        let plating = plan.items_of(seat).all(|j| sample.get(j).copied().unwrap_or(0) >= Stage::Ready as usize);
+        if plating && hands_free {
+            let rs = k.rooms();
+            let plate = k
+                .objects()
+                .iter()
+                .find(|(p, o)| o.has_plate() && rs.in_room(*p, room) && !rs.is_shared(*p))
+                .map(|&(p, o)| (p, o));
+            if let Some((p, o)) = plate {
+                let _ = k.set_object(p, None);
+                let _ = k.set_holding(seat, Some(o));
+            }
+        }
     }
 }
 
@@ -170,18 +183,6 @@ pub fn picture(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[us
     if kitchen.num_agents() > 1 {
         imagine_room(&mut k, plan, 1 - believer.min(1), sample, false);
     }
-    k
-}
-
-/// `world` with seat `seat`'s remaining work done at once: its items prepared and assembled
-/// (on a pass-through counter, or on the assembler's plate), the agent where it stands with
-/// empty hands.
-pub fn work_done(world: &Kitchen, plan: &TaskPlan, seat: usize) -> Kitchen {
-    let mut k = world.clone();
-    let pos = k.agents()[seat].pos;
-    let done = vec![Stage::Assembled as usize; plan.items.len()];
-    imagine_room(&mut k, plan, seat, &done, true);
-    let _ = k.set_agent_pos(seat, pos);
     k
 }
 
