@@ -116,3 +116,29 @@ fn the_picture_of_the_other_room_follows_the_belief_sample() {
         }
     }
 }
+
+/// A believer that has stood still for a few steps on an unchanged belief pictures the other
+/// room played on for that long (the other agent has walked off from its start), while its own
+/// room stays exactly as it is; with no waiting the picture is the plain one.
+#[test]
+fn a_waiting_believer_pictures_the_other_room_moving_on() {
+    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+    use goma_envs::overcooked::rollout::{picture, picture_after};
+    use goma_envs::overcooked::Kitchen;
+    for level in builtin_levels().unwrap() {
+        let k = Kitchen::new(&level, 2).unwrap();
+        let plan = TaskPlan::new(&k);
+        let fresh = vec![Stage::Fresh as usize; plan.items.len()];
+        assert_eq!(picture_after(&k, &plan, HUMAN, &fresh, 0), picture(&k, &plan, HUMAN, &fresh));
+        let moved = picture_after(&k, &plan, HUMAN, &fresh, 4);
+        assert_ne!(moved.agents()[ASSISTANT], k.agents()[ASSISTANT], "{}: the assistant stood still", level.name());
+        assert_eq!(moved.agents()[HUMAN], k.agents()[HUMAN], "{}", level.name());
+        assert_eq!(moved.step_count(), k.step_count(), "{}", level.name());
+        let human_room = k.room_of_agent(HUMAN);
+        for &p in k.rooms().cells(human_room) {
+            if !k.rooms().is_shared(p) {
+                assert_eq!(moved.object_at(p), k.object_at(p), "{} cell {p:?}", level.name());
+            }
+        }
+    }
+}

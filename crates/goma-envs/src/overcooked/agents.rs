@@ -25,7 +25,7 @@ use rand::RngExt;
 use super::kitchen::{Action, Event, Kitchen};
 use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{action_values, best_action, Ctx};
-use super::rollout::picture;
+use super::rollout::picture_after;
 
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,6 +105,9 @@ pub struct ProgressBelief {
     /// Whether the believer sees the whole kitchen (the `oracle` reference): its picture is
     /// then the kitchen itself.
     pub sees_all: bool,
+    /// Steps the believer has stood still while its sample of the other room stayed the same
+    /// (its picture plays the other room on for that long, [`picture_after`]).
+    pub waited: u16,
 }
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
@@ -117,13 +120,20 @@ impl ProgressBelief {
     /// At the start every item is fresh, and both agents know it.
     pub fn new(plan: &TaskPlan, seat: usize) -> Self {
         let n = plan.items.len();
-        Self { seat, belief: Belief::new(vec![Categorical::delta(5, 0); n]), sample: vec![0; n], sees_all: false }
+        Self {
+            seat,
+            belief: Belief::new(vec![Categorical::delta(5, 0); n]),
+            sample: vec![0; n],
+            sees_all: false,
+            waited: 0,
+        }
     }
 
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
     pub fn update(&mut self, plan: &TaskPlan, kitchen: &Kitchen, rng: &mut Rng) {
         let truth = plan.stages(kitchen);
+        let before = self.sample.clone();
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
         let hands = plan.hands(other, |j, s| self.belief.factor(j).prob(s));
         let sample_hands = plan.hands(other, |j, s| f64::from(u8::from(self.sample[j] == s)));
@@ -149,14 +159,25 @@ impl ProgressBelief {
             }
             self.belief.set_factor(j, f);
         }
+        if plan.items_of(other).any(|j| before[j] != self.sample[j]) {
+            self.waited = 0;
+        }
     }
 
     /// Take in a share: the item is at `stage`.
     pub fn hear(&mut self, item: usize, stage: Stage) {
         if item < self.sample.len() {
             self.belief.set_factor(item, Categorical::delta(5, stage as usize));
+            if self.sample[item] != stage as usize {
+                self.waited = 0;
+            }
             self.sample[item] = stage as usize;
         }
+    }
+
+    /// Count a step of standing still (`a` is the believer's action this step).
+    pub fn note_action(&mut self, a: Action) {
+        self.waited = if a == Action::Stay { self.waited.saturating_add(1) } else { 0 };
     }
 
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
@@ -165,7 +186,7 @@ impl ProgressBelief {
         if self.sees_all {
             return kitchen.clone();
         }
-        picture(kitchen, plan, self.seat, &self.sample)
+        picture_after(kitchen, plan, self.seat, &self.sample, self.waited)
     }
 }
 
@@ -248,10 +269,8 @@ impl SimHuman {
     /// Its action: the planner's best, or a dawdle.
     pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
         let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan, kitchen)));
-        if self.rng.random::<f64>() < self.dawdle {
-            Action::Stay
-        } else {
-            a
-        }
+        let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
+        self.belief.note_action(a);
+        a
     }
 }

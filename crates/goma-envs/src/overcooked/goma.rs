@@ -30,7 +30,7 @@ use super::agents::{sees_assembled, Message, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
 use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{self, Ctx};
-use super::rollout::{imagine_room, picture};
+use super::rollout::{imagine_room, picture_after};
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;
@@ -45,6 +45,9 @@ pub struct KitchenDomain<'a> {
     pub template: &'a Kitchen,
     /// The assistant's planner context (its picture of the human's room is the sample's).
     pub robot_ctx: Ctx,
+    /// Steps the assistant has stood still on an unchanged belief (see
+    /// [`super::rollout::picture_after`]); 0 from [`KitchenDomain::new`].
+    pub robot_waited: u16,
     /// The human's costs-to-go by determinised state (they depend on nothing else).
     human_memo: Mutex<HashMap<Vec<usize>, ActionValues>>,
 }
@@ -52,7 +55,7 @@ pub struct KitchenDomain<'a> {
 impl<'a> KitchenDomain<'a> {
     /// The domain at one step.
     pub fn new(plan: &'a TaskPlan, kitchen: &'a Kitchen, template: &'a Kitchen, robot_ctx: Ctx) -> Self {
-        Self { plan, kitchen, template, robot_ctx, human_memo: Mutex::new(HashMap::new()) }
+        Self { plan, kitchen, template, robot_ctx, robot_waited: 0, human_memo: Mutex::new(HashMap::new()) }
     }
 
     /// The whole kitchen as a human holding the determinised state `sample` pictures it (see
@@ -75,7 +78,7 @@ impl GomaDomain for KitchenDomain<'_> {
     fn action_values(&self, agent: Agent, _belief: &Belief, sample: &[usize], _goal: GoalId) -> Vec<(Action, f64)> {
         match agent {
             Agent::Robot => {
-                let world = picture(self.kitchen, self.plan, ASSISTANT, sample);
+                let world = picture_after(self.kitchen, self.plan, ASSISTANT, sample, self.robot_waited);
                 let ctx = Ctx { world: Some(world), ..self.robot_ctx.clone() };
                 planner::action_values(self.kitchen, self.plan, ASSISTANT, &ctx)
             }
@@ -153,7 +156,8 @@ impl GomaAssistant {
         ctx: &Ctx,
         t: u16,
     ) -> Option<Message> {
-        let domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
+        let mut domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
+        domain.robot_waited = belief.waited;
         let said = std::mem::replace(&mut self.said, Utterance::None);
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
         for (l, sample) in self.mind.samples.iter_mut().enumerate() {

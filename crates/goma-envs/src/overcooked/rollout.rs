@@ -7,7 +7,10 @@
 //! station, cooking on a stove, ready in hand or on a counter, on a pass-through counter or on
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
 //! sight) on the plate. An assembler whose own items are all prepared is pictured plating: the
-//! plate (with what is already on it) in its hand.
+//! plate (with what is already on it) in its hand. A believer that has stood still for `w` steps
+//! on an unchanged sample pictures the other room played on for `w` steps ([`picture_after`]):
+//! the stage sample says nothing about progress *within* a stage, and a picture frozen between
+//! stage changes made one more step of waiting look free for ever.
 //!
 //! [`rollout`] plays the rest of the episode on such a picture with
 //! both agents following the *ungated* planner (no waiting for anyone) and returns when the
@@ -179,11 +182,55 @@ fn fill_plate(k: &mut Kitchen, plan: &TaskPlan, room: usize, now: u16) {
 /// Seat `believer`'s picture of `kitchen`: what it sees as it is, the other seat's room rebuilt
 /// from `sample` ([`imagine_room`]).
 pub fn picture(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[usize]) -> Kitchen {
+    picture_after(kitchen, plan, believer, sample, 0)
+}
+
+/// [`picture`] with the other seat's room played on for `waited` steps: the believer has been
+/// waiting that long on an unchanged belief, and the other agent has not stood still meanwhile
+/// (without this, a believer waiting on a picture that does not change would find one more
+/// step of waiting free for ever).
+pub fn picture_after(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[usize], waited: u16) -> Kitchen {
     let mut k = kitchen.clone();
     if kitchen.num_agents() > 1 {
-        imagine_room(&mut k, plan, 1 - believer.min(1), sample, false);
+        let other = 1 - believer.min(1);
+        imagine_room(&mut k, plan, other, sample, false);
+        if waited > 0 {
+            fast_forward(&mut k, plan, other, waited);
+        }
     }
     k
+}
+
+/// Play seat `seat` alone (the other standing still) for `steps` steps on a copy of `k`, and
+/// put what that did to the seat's room (its cells that are not pass-through counters, its
+/// position and hands) into `k`; everything else of `k` is left as it is.
+fn fast_forward(k: &mut Kitchen, plan: &TaskPlan, seat: usize, steps: u16) {
+    let mut sim = k.clone();
+    let ctx = Ctx { world: None, plates_sent: 0, order: Vec::new() };
+    let mut actions = vec![Action::Stay; sim.num_agents()];
+    for _ in 0..steps {
+        if sim.is_done() {
+            break;
+        }
+        actions[seat] = best_action(&action_values(&sim, plan, seat, &ctx));
+        sim.step(&actions);
+    }
+    let room = k.room_of_agent(seat);
+    let rs = k.rooms().clone();
+    let cells: Vec<Pos> = rs
+        .cells(room)
+        .iter()
+        .copied()
+        .filter(|&p| !rs.is_shared(p) && k.layout().kind(p).is_some_and(CellKind::holds_objects))
+        .collect();
+    for p in cells {
+        let _ = k.set_object(p, sim.object_at(p).copied());
+    }
+    let me = sim.agents()[seat];
+    let _ = k.set_holding(seat, me.holding);
+    if k.agent_at(me.pos).is_none_or(|a| a == seat) {
+        let _ = k.set_agent_pos(seat, me.pos);
+    }
 }
 
 /// How a rollout ended: every dish delivered after `steps` more steps, with the paper's cost of

@@ -195,8 +195,10 @@ impl Assistant {
     }
 
     /// Its action.
-    pub fn act(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
-        best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan, kitchen)))
+    pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
+        let a = best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan, kitchen)));
+        self.belief.note_action(a);
+        a
     }
 }
 
