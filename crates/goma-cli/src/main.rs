@@ -104,7 +104,8 @@ struct EvalArgs {
     /// Domain to evaluate (all domains when omitted).
     domain: Option<Domain>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
-    /// single,no-comm,heur-comm,goma; both also take `oracle`, a reference bound not run by default).
+    /// single,no-comm,heur-comm,goma; both also take `oracle`, and overcooked `stage-oracle`:
+    /// reference bounds not run by default).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).

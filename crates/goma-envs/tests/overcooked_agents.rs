@@ -142,3 +142,47 @@ fn a_waiting_believer_pictures_the_other_room_moving_on() {
         }
     }
 }
+
+/// Being told the other room's true stages every step (the `stage-oracle` reference) lowers the
+/// coldness of the hot items against silence, summed over every recipe and 4 runs: stage
+/// messages carry timing information, which is what GOMA's shares can use.
+#[test]
+fn knowing_the_other_rooms_stages_lowers_the_coldness() {
+    let cfg = AgentConfig::default();
+    let cold = |level: &Level, m: OvercookedMethod| -> f64 {
+        (0..4).map(|run| run_episode(level, m, run, 0, &cfg).unwrap().0.coldness.unwrap()).sum()
+    };
+    let (mut blind, mut told) = (0.0, 0.0);
+    for level in builtin_levels().unwrap() {
+        blind += cold(&level, OvercookedMethod::NoComm);
+        told += cold(&level, OvercookedMethod::StageOracle);
+    }
+    assert!(told < blind, "stage-oracle coldness {told} vs no-comm {blind}");
+}
+
+/// Once the other seat's work has begun and its hands are free, it is pictured next to the
+/// source of its next fresh item, cold (chopped) ones first.
+#[test]
+fn an_idle_other_agent_is_pictured_at_its_next_item() {
+    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
+    use goma_envs::overcooked::rollout::picture;
+    use goma_envs::overcooked::Kitchen;
+    let mut checked = 0;
+    for level in builtin_levels().unwrap() {
+        let k = Kitchen::new(&level, 2).unwrap();
+        let plan = TaskPlan::new(&k);
+        let theirs: Vec<usize> = plan.items_of(ASSISTANT).collect();
+        if theirs.len() < 2 {
+            continue;
+        }
+        // The first of its items is done; the next is the first fresh one, cold before hot.
+        let mut sample = vec![Stage::Fresh as usize; plan.items.len()];
+        sample[theirs[0]] = Stage::Assembled as usize;
+        let next = theirs[1..].iter().copied().min_by_key(|&j| (plan.items[j].is_hot(), j)).unwrap();
+        let p = picture(&k, &plan, HUMAN, &sample);
+        let at = p.agents()[ASSISTANT].pos;
+        assert_eq!(at.manhattan(plan.items[next].source), 1, "{}: assistant at {at:?}", level.name());
+        checked += 1;
+    }
+    assert!(checked >= 2);
+}

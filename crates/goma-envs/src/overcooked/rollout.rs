@@ -6,9 +6,11 @@
 //! at the start, each item moved to where its sampled stage puts it (held in hand next to its
 //! station, cooking on a stove, ready in hand or on a counter, on a pass-through counter or on
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
-//! sight) on the plate. An assembler whose own items are all prepared is pictured plating: the
-//! plate (with what is already on it) in its hand. A believer that has stood still for `w` steps
-//! on an unchanged sample pictures the other room played on for `w` steps ([`picture_after`]):
+//! sight) on the plate. An agent with empty hands whose work has begun is pictured next to its
+//! next fresh item (cold ones first), about to fetch it; an assembler whose own items are all
+//! prepared is pictured plating, the plate (with what is already on it) in its hand. A believer
+//! that has stood still for `w` steps on an unchanged sample pictures the other room played on
+//! for `w` steps ([`picture_after`]):
 //! the stage sample says nothing about progress *within* a stage, and a picture frozen between
 //! stage changes made one more step of waiting look free for ever.
 //!
@@ -127,6 +129,17 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
                 let c = free_cell(k, room, CellKind::Counter, Some(false)).unwrap_or(it.source);
                 let _ = k.set_object(c, Some(prepared(it.ingredient, hot, now)));
             }
+        }
+    }
+    // Hands free but work begun: it is about to fetch its next fresh item (cold ones first).
+    let begun = plan.items_of(seat).any(|j| sample.get(j).copied().unwrap_or(0) > 0);
+    if hands_free && begun {
+        let next = plan
+            .items_of(seat)
+            .filter(|&j| sample.get(j).copied().unwrap_or(0) == 0)
+            .min_by_key(|&j| (plan.items[j].is_hot(), j));
+        if let Some(j) = next {
+            stand_next_to(k, seat, plan.items[j].source);
         }
     }
     if assembler {

@@ -13,7 +13,10 @@
 //!   completed sub-goal) and asks about one of the human's unassembled items (round robin) every
 //!   [`AgentConfig::ask_every`] steps;
 //! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step
-//!   (L = 10 particles, C = 0.5 by default).
+//!   (L = 10 particles, C = 0.5 by default);
+//! - references, not methods: `oracle` (both agents see the whole kitchen every step) and
+//!   `stage-oracle` (both are told the true stage of each other's items every step, for free:
+//!   the most any speaker of progress stages can convey, without paying for it).
 //!
 //! Seeds: the episode seed is derived from the base seed, the level's name and the run
 //! ([`goma_core::derive_seed`]); the human, the assistant and GOMA draw from seeds derived from
@@ -52,11 +55,15 @@ pub enum OvercookedMethod {
     Goma,
     /// Reference bound, not a method: both agents see each other's progress every step, for free.
     Oracle,
+    /// Reference bound, not a method: both agents are told the true stage of each other's items
+    /// every step, for free — the most that any speaker of progress stages can convey.
+    StageOracle,
 }
 
 impl OvercookedMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 5] = [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::Oracle];
+    pub const ALL: [Self; 6] =
+        [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::Oracle, Self::StageOracle];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -66,6 +73,7 @@ impl OvercookedMethod {
             Self::HeurComm => "heur-comm",
             Self::Goma => "goma",
             Self::Oracle => "oracle",
+            Self::StageOracle => "stage-oracle",
         }
     }
 }
@@ -240,7 +248,7 @@ pub fn run_episode_timed(
     let mut human = SimHuman::new(&plan, HUMAN, config, derive_seed(ep_seed, &[1]));
     let talk = match method {
         OvercookedMethod::Single => None,
-        OvercookedMethod::NoComm | OvercookedMethod::Oracle => Some(Talk::Silent),
+        OvercookedMethod::NoComm | OvercookedMethod::Oracle | OvercookedMethod::StageOracle => Some(Talk::Silent),
         OvercookedMethod::HeurComm => Some(Talk::Heuristic),
         OvercookedMethod::Goma => Some(Talk::Goma),
     };
@@ -261,6 +269,12 @@ pub fn run_episode_timed(
         let mut messages = Vec::new();
         let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
+        if method == OvercookedMethod::StageOracle {
+            let truth = plan.stages(&kitchen);
+            for j in plan.items_of(ASSISTANT) {
+                human.belief.hear(j, truth[j]);
+            }
+        }
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
         if let Some(ts) = times.as_deref_mut() {
@@ -270,6 +284,12 @@ pub fn run_episode_timed(
         if let Some(a) = assistant.as_mut() {
             let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
+            if method == OvercookedMethod::StageOracle {
+                let truth = plan.stages(&kitchen);
+                for j in plan.items_of(HUMAN) {
+                    a.belief.hear(j, truth[j]);
+                }
+            }
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
             if let Some(ts) = times.as_deref_mut() {
