@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use goma_envs::eval::{summarize, EpisodeRecord, MethodSummary};
+use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
 use goma_envs::household::agents::AgentConfig;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
@@ -18,7 +18,6 @@ use goma_envs::overcooked::{
     OvercookedMethod,
 };
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
@@ -353,37 +352,29 @@ fn eval(args: &EvalArgs) -> Result<()> {
         .num_threads(args.jobs.unwrap_or(0))
         .build()
         .context("cannot start worker threads")?;
-    let mut all_records = Vec::new();
-    let mut summary = serde_json::Map::new();
+    let mut batches = Vec::new();
     for domain in domains {
-        match domain {
+        let (methods, batch) = match domain {
             Domain::Household => {
                 let methods = args.methods_or(HOUSEHOLD_METHODS);
-                let (records, table) = pool.install(|| eval_household(args, &methods))?;
-                let tests = goma_envs::eval::paired_tests(&records, &methods);
-                print_table("household", &table, &methods);
-                print_tests(&tests);
-                summary.insert("household".into(), serde_json::json!({ "methods": table, "tests": tests }));
-                all_records.extend(records);
+                let batch = pool.install(|| eval_household(args, &methods))?;
+                (methods, batch)
             }
             Domain::Overcooked => {
                 let methods = args.methods_or(OVERCOOKED_METHODS);
-                let (records, table) = pool.install(|| eval_overcooked(args, &methods))?;
-                let tests = goma_envs::eval::paired_tests(&records, &methods);
-                print_table("overcooked", &table, &methods);
-                print_tests(&tests);
-                summary.insert("overcooked".into(), serde_json::json!({ "methods": table, "tests": tests }));
-                all_records.extend(records);
+                let batch = pool.install(|| eval_overcooked(args, &methods))?;
+                (methods, batch)
             }
-        }
+        };
+        print_table(&batch.domain, &batch.table, &methods);
+        print_tests(&batch.tests);
+        batches.push(batch);
     }
     if let Some(dir) = &args.out {
-        write_outputs(dir, &all_records, &summary)?;
+        write_outputs(dir, &batches)?;
     }
     Ok(())
 }
-
-type Evaluated = (Vec<EpisodeRecord>, std::collections::BTreeMap<String, MethodSummary>);
 
 fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
     let mut c =
@@ -394,87 +385,60 @@ fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
     Ok(c)
 }
 
-fn load_levels(path: &Path) -> Result<Vec<Level>> {
-    if path.is_dir() {
-        let mut files: Vec<PathBuf> = fs::read_dir(path)
-            .with_context(|| format!("{}: cannot read folder", path.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_file())
-            .collect();
-        files.sort();
-        if files.is_empty() {
-            bail!("{}: no level files in this folder", path.display());
-        }
-        files.iter().map(|f| Level::load(f).map_err(anyhow::Error::from)).collect()
-    } else {
-        Ok(vec![Level::load(path)?])
-    }
-}
-
-/// Every (scenario, method, run) episode of one domain, in parallel with a progress bar; `single`
-/// is added when missing (speedup needs it) and left out of the returned records again.
-fn run_batch<M>(
-    domain: &str,
-    scenarios: usize,
-    names: &[String],
-    single: M,
-    runs: u32,
-    episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord> + Sync,
-) -> Result<Evaluated>
-where
-    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = String>,
-{
-    let methods: Vec<M> = names.iter().map(|m| m.parse().map_err(anyhow::Error::msg)).collect::<Result<_>>()?;
-    if methods.is_empty() {
-        bail!("--methods: give at least one method");
-    }
-    let mut all_methods = methods;
-    if !all_methods.contains(&single) {
-        all_methods.insert(0, single);
-    }
-    let jobs: Vec<(usize, M, u32)> =
-        (0..scenarios).flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r)))).collect();
-    let bar = ProgressBar::new(jobs.len() as u64);
+/// A progress bar on stderr for `total` episodes of `domain` (silent without a terminal).
+fn episode_bar(domain: &str, total: usize) -> ProgressBar {
+    let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} episodes, {elapsed}").expect("valid template"),
     );
     bar.set_prefix(domain.to_string());
-    let start = Instant::now();
-    let mut records: Vec<EpisodeRecord> = jobs
-        .par_iter()
-        .map(|&(s, m, r)| {
-            let out = episode(s, m, r);
-            bar.inc(1);
-            out
-        })
-        .collect::<Result<_>>()?;
-    bar.finish_and_clear();
-    eprintln!("{domain}: {} episodes in {:.2} s", jobs.len(), start.elapsed().as_secs_f64());
-    let table = summarize(&records, names);
-    records.retain(|r| names.contains(&r.method));
-    Ok((records, table))
+    bar
 }
 
-fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
+/// Run one domain's batch with a progress bar and a closing timing line on stderr.
+fn with_progress(
+    domain: &str,
+    total: usize,
+    run: impl FnOnce(&(dyn Fn() + Sync)) -> Result<Batch, goma_envs::eval::BatchError>,
+) -> Result<Batch> {
+    let bar = episode_bar(domain, total);
+    let start = Instant::now();
+    let batch = run(&|| bar.inc(1)).map_err(|e| match e {
+        goma_envs::eval::BatchError::NoMethods => anyhow::anyhow!("--methods: give at least one method"),
+        other => anyhow::anyhow!("{other}"),
+    })?;
+    bar.finish_and_clear();
+    eprintln!("{domain}: {} episodes in {:.2} s", bar.position(), start.elapsed().as_secs_f64());
+    Ok(batch)
+}
+
+/// Episodes one batch runs: `single` is added when missing.
+fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
+    let methods = names.len() + usize::from(!names.iter().any(|m| m == "single"));
+    scenarios * methods * runs as usize
+}
+
+fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Batch> {
     let levels: Vec<Level> = match &args.levels {
-        Some(p) => load_levels(p)?,
+        Some(p) => Level::load_all(p)?,
         None => builtin_levels()?,
     };
     let config = overcooked_config(args)?;
-    run_batch("overcooked", levels.len(), names, OvercookedMethod::Single, args.runs.unwrap_or(10), |s, m, r| {
-        let out = run_overcooked(&levels[s], m, r, args.seed, &config).map(|(rec, _)| rec);
-        out.with_context(|| format!("level {}", levels[s].name()))
+    let runs = args.runs.unwrap_or(10);
+    with_progress("overcooked", batch_size(levels.len(), names, runs), |progress| {
+        goma_envs::overcooked::evaluate(&levels, names, runs, args.seed, &config, progress)
     })
 }
 
-fn eval_household(args: &EvalArgs, names: &[String]) -> Result<Evaluated> {
+fn eval_household(args: &EvalArgs, names: &[String]) -> Result<Batch> {
     let episodes: Vec<Episode> = match &args.episodes {
         Some(p) => load_episodes(p)?,
         None => builtin_episodes()?,
     };
     let config = args.goma.config()?;
-    run_batch("household", episodes.len(), names, HouseholdMethod::Single, args.runs.unwrap_or(3), |s, m, r| {
-        Ok(run_episode(&episodes[s], s, m, r, args.seed, &config).0)
+    let runs = args.runs.unwrap_or(3);
+    with_progress("household", batch_size(episodes.len(), names, runs), |progress| {
+        goma_envs::household::evaluate(&episodes, names, runs, args.seed, &config, progress)
     })
 }
 
@@ -520,21 +484,14 @@ fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::Paire
     }
 }
 
-fn write_outputs(
-    dir: &Path,
-    records: &[EpisodeRecord],
-    summary: &serde_json::Map<String, serde_json::Value>,
-) -> Result<()> {
+fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-    let mut lines = String::new();
-    for r in records {
-        lines.push_str(&serde_json::to_string(r)?);
-        lines.push('\n');
-    }
+    let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
     let p = dir.join("episodes.jsonl");
-    fs::write(&p, lines).with_context(|| format!("{}: cannot write", p.display()))?;
+    fs::write(&p, goma_envs::eval::episodes_jsonl(&records))
+        .with_context(|| format!("{}: cannot write", p.display()))?;
     let p = dir.join("summary.json");
-    let doc = serde_json::json!({ "domains": summary });
+    let doc = goma_envs::eval::summary_json(batches);
     fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
         .with_context(|| format!("{}: cannot write", p.display()))?;
     Ok(())

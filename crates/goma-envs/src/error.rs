@@ -68,6 +68,12 @@ pub enum LevelError {
         /// What is wrong.
         msg: String,
     },
+    /// A folder with no level files.
+    #[error("{}: no level files in this folder", path.display())]
+    Empty {
+        /// The folder.
+        path: PathBuf,
+    },
     /// No built-in level of that name.
     #[error("no built-in level `{name}` (known: {known})")]
     UnknownBuiltin {

@@ -156,3 +156,103 @@ pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<S
     }
     out
 }
+
+/// One domain's evaluation: its records, the per-method table and GOMA's paired tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Batch {
+    /// The domain (`household` or `overcooked`).
+    pub domain: String,
+    /// Every episode of the requested methods, by scenario, method, run.
+    pub records: Vec<EpisodeRecord>,
+    /// Per requested method.
+    pub table: BTreeMap<String, MethodSummary>,
+    /// `goma_vs_<method>`, when `goma` was requested.
+    pub tests: BTreeMap<String, PairedTest>,
+}
+
+impl Batch {
+    /// This domain's entry of `summary.json`: `{"methods": table, "tests": tests}`.
+    pub fn summary_json(&self) -> serde_json::Value {
+        serde_json::json!({ "methods": self.table, "tests": self.tests })
+    }
+}
+
+/// `summary.json` of some domains' batches: `{"domains": {<domain>: {methods, tests}}}`.
+pub fn summary_json(batches: &[Batch]) -> serde_json::Value {
+    let domains: serde_json::Map<String, serde_json::Value> =
+        batches.iter().map(|b| (b.domain.clone(), b.summary_json())).collect();
+    serde_json::json!({ "domains": domains })
+}
+
+/// `episodes.jsonl`: one record a line.
+pub fn episodes_jsonl(records: &[EpisodeRecord]) -> String {
+    let mut out = String::new();
+    for r in records {
+        out.push_str(&serde_json::to_string(r).unwrap_or_default());
+        out.push('\n');
+    }
+    out
+}
+
+/// Why a batch could not be run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BatchError {
+    /// A method name was not one of the domain's.
+    #[error("{0}")]
+    UnknownMethod(String),
+    /// No method was given.
+    #[error("give at least one method")]
+    NoMethods,
+    /// An episode failed (a malformed scenario).
+    #[error("{scenario}: {message}")]
+    Episode {
+        /// The scenario's name.
+        scenario: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Every (scenario, method, run) episode of one domain, in parallel on the current rayon pool.
+/// `single` is run too when missing (speedup needs it) and left out of the records again.
+/// `progress` is called once per finished episode (from worker threads). Records come out in
+/// (scenario, method, run) order whatever the number of threads.
+pub fn run_batch<M>(
+    domain: &str,
+    scenarios: &[String],
+    names: &[String],
+    single: M,
+    runs: u32,
+    progress: &(dyn Fn() + Sync),
+    episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, String> + Sync,
+) -> Result<Batch, BatchError>
+where
+    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = String>,
+{
+    use rayon::prelude::*;
+    let methods: Vec<M> =
+        names.iter().map(|m| m.parse().map_err(BatchError::UnknownMethod)).collect::<Result<_, _>>()?;
+    if methods.is_empty() {
+        return Err(BatchError::NoMethods);
+    }
+    let mut all_methods = methods;
+    if !all_methods.contains(&single) {
+        all_methods.insert(0, single);
+    }
+    let jobs: Vec<(usize, M, u32)> = (0..scenarios.len())
+        .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
+        .collect();
+    let mut records: Vec<EpisodeRecord> = jobs
+        .par_iter()
+        .map(|&(s, m, r)| {
+            let out =
+                episode(s, m, r).map_err(|message| BatchError::Episode { scenario: scenarios[s].clone(), message });
+            progress();
+            out
+        })
+        .collect::<Result<_, _>>()?;
+    let table = summarize(&records, names);
+    records.retain(|r| names.contains(&r.method));
+    let tests = paired_tests(&records, names);
+    Ok(Batch { domain: domain.to_string(), records, table, tests })
+}

@@ -24,4 +24,4 @@ pub use executor::{execute, ScriptLine, Verb};
 pub use goal::{Goal, Predicate};
 pub use graph::{NodeId, Relation, SceneGraph};
 pub use message::Message;
-pub use runner::{run_episode, HouseholdMethod};
+pub use runner::{evaluate, run_episode, HouseholdMethod};

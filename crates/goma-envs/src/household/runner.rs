@@ -289,3 +289,19 @@ pub fn benchmark_states() -> Result<Vec<super::assistant::DecisionSnapshot>, cra
     }
     Ok(states)
 }
+
+/// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
+/// pool — what `goma eval household` runs. `progress` is called after every episode.
+pub fn evaluate(
+    episodes: &[Episode],
+    methods: &[String],
+    runs: u32,
+    seed: u64,
+    config: &AgentConfig,
+    progress: &(dyn Fn() + Sync),
+) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
+    crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, progress, |s, m, r| {
+        Ok(run_episode(&episodes[s], s, m, r, seed, config).0)
+    })
+}

@@ -157,6 +157,22 @@ impl Level {
         parse(&text, &name, &path.display().to_string())
     }
 
+    /// Every level of `path`: the file itself, or each file of the folder in name order.
+    pub fn load_all(path: impl AsRef<Path>) -> Result<Vec<Level>, LevelError> {
+        let path = path.as_ref();
+        if !path.is_dir() {
+            return Ok(vec![Level::load(path)?]);
+        }
+        let io = |source| LevelError::Io { path: path.to_path_buf(), source };
+        let mut files: Vec<std::path::PathBuf> =
+            fs::read_dir(path).map_err(io)?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(LevelError::Empty { path: path.to_path_buf() });
+        }
+        files.iter().map(Level::load).collect()
+    }
+
     /// Parse level text with an explicit name and origin (what errors cite, e.g. a path).
     pub fn parse_with_origin(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
         parse(text, name, origin)

@@ -136,7 +136,7 @@ pub use object::{Item, ItemState, Object, MAX_ITEMS};
 pub use observation::Observation;
 pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
-pub use runner::{run_episode, run_episode_timed, DecisionTimes, OvercookedMethod};
+pub use runner::{evaluate, run_episode, run_episode_timed, DecisionTimes, OvercookedMethod};
 
 pub use crate::error::{KitchenError, LevelError};
 

@@ -341,3 +341,19 @@ pub fn run_episode_timed(
     };
     Ok((record, log))
 }
+
+/// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
+/// pool — what `goma eval overcooked` runs. `progress` is called after every episode.
+pub fn evaluate(
+    levels: &[Level],
+    methods: &[String],
+    runs: u32,
+    seed: u64,
+    config: &AgentConfig,
+    progress: &(dyn Fn() + Sync),
+) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
+    crate::eval::run_batch("overcooked", &names, methods, OvercookedMethod::Single, runs, progress, |s, m, r| {
+        run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec).map_err(|e| e.to_string())
+    })
+}
