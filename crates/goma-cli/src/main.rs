@@ -17,6 +17,7 @@ use goma_envs::overcooked::{
     builtin_levels, run_episode as run_overcooked, run_episode_timed as run_overcooked_timed, DecisionTimes, Level,
     OvercookedMethod,
 };
+use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -165,42 +166,30 @@ struct GomaArgs {
 }
 
 impl GomaArgs {
-    /// GOMA's settings: the defaults with the flags given, checked.
-    fn goma_config(&self) -> Result<goma_core::GomaConfig> {
-        let mut g = goma_core::GomaConfig::default();
-        for (field, flag) in [
-            (&mut g.beta, self.beta),
-            (&mut g.epsilon, self.epsilon),
-            (&mut g.h_max, self.h_max),
-            (&mut g.comm_cost, self.comm_cost),
-        ] {
-            if let Some(v) = flag {
-                *field = v;
-            }
+    /// The flags as library settings (`dawdle` and `ask_every` come from the command).
+    fn settings(&self, dawdle: Option<f64>, ask_every: Option<u32>) -> Settings {
+        Settings {
+            particles: self.particles,
+            beta: self.beta,
+            epsilon: self.epsilon,
+            h_max: self.h_max,
+            comm_cost: self.comm_cost,
+            human_knows: self.human_knows,
+            assistant_knows: self.assistant_knows,
+            known_goal: self.known_goal,
+            dawdle,
+            ask_every,
         }
-        if let Some(v) = self.particles {
-            g.particles = v;
-        }
-        g.validate().map_err(|e| anyhow::anyhow!("GOMA settings: {e}"))?;
-        Ok(g)
     }
 
-    /// The household's settings.
+    /// The household's settings, checked.
     fn config(&self) -> Result<AgentConfig> {
-        let mut c = AgentConfig { goma: self.goma_config()?, ..AgentConfig::default() };
-        c.known_goal = self.known_goal;
-        if let Some(v) = self.human_knows {
-            c.human_p_known = v;
-        }
-        if let Some(v) = self.assistant_knows {
-            c.assistant_p_known = v;
-        }
-        for (name, v) in [("--human-knows", c.human_p_known), ("--assistant-knows", c.assistant_p_known)] {
-            if !(0.0..=1.0).contains(&v) {
-                bail!("{name} must be a probability in [0, 1], got {v}");
-            }
-        }
-        Ok(c)
+        self.settings(None, None).household().map_err(anyhow::Error::msg)
+    }
+
+    /// The Overcooked settings, checked.
+    fn overcooked(&self, dawdle: Option<f64>, ask_every: Option<u32>) -> Result<OcConfig> {
+        self.settings(dawdle, ask_every).overcooked().map_err(anyhow::Error::msg)
     }
 }
 
@@ -323,18 +312,9 @@ fn overcooked(cmd: OvercookedCommand) -> Result<()> {
         Some(p) => Level::load(&p)?,
         None => goma_envs::overcooked::builtin_level(&recipe).context("--recipe")?,
     };
-    let config = OcConfig { goma: goma.goma_config()?, dawdle: checked_dawdle(dawdle)?, ..OcConfig::default() };
+    let config = goma.overcooked(dawdle, None)?;
     let (record, log) = run_overcooked(&level, method, run, seed, &config)?;
     print_episode(&log, &record)
-}
-
-/// `--dawdle`, checked (the default when not given).
-fn checked_dawdle(v: Option<f64>) -> Result<f64> {
-    match v {
-        None => Ok(OcConfig::default().dawdle),
-        Some(v) if (0.0..=1.0).contains(&v) => Ok(v),
-        Some(v) => bail!("--dawdle must be a probability in [0, 1], got {v}"),
-    }
 }
 
 const HOUSEHOLD_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
@@ -376,15 +356,6 @@ fn eval(args: &EvalArgs) -> Result<()> {
     Ok(())
 }
 
-fn overcooked_config(args: &EvalArgs) -> Result<OcConfig> {
-    let mut c =
-        OcConfig { goma: args.goma.goma_config()?, dawdle: checked_dawdle(args.dawdle)?, ..OcConfig::default() };
-    if let Some(v) = args.ask_every {
-        c.ask_every = v;
-    }
-    Ok(c)
-}
-
 /// A progress bar on stderr for `total` episodes of `domain` (silent without a terminal).
 fn episode_bar(domain: &str, total: usize) -> ProgressBar {
     let bar = ProgressBar::new(total as u64);
@@ -423,7 +394,7 @@ fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Batch> {
         Some(p) => Level::load_all(p)?,
         None => builtin_levels()?,
     };
-    let config = overcooked_config(args)?;
+    let config = args.goma.overcooked(args.dawdle, args.ask_every)?;
     let runs = args.runs.unwrap_or(10);
     with_progress("overcooked", batch_size(levels.len(), names, runs), |progress| {
         goma_envs::overcooked::evaluate(&levels, names, runs, args.seed, &config, progress)

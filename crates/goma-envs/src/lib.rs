@@ -9,6 +9,7 @@ pub mod error;
 pub mod eval;
 pub mod household;
 pub mod overcooked;
+pub mod settings;
 pub mod stats;
 
 pub use error::{HouseholdError, KitchenError, LevelError};

@@ -1,0 +1,166 @@
+//! The settings a user may change, by name, as the CLI flags and the Python keyword arguments
+//! give them: every field is optional (the library's default when absent) and checked when the
+//! domain's configuration is built, with an error naming the setting.
+
+use crate::{household, overcooked};
+
+/// Optional overrides of GOMA's and the domains' settings.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Settings {
+    /// Particles L of the human's belief (10).
+    pub particles: Option<usize>,
+    /// Boltzmann rationality β of policies (2).
+    pub beta: Option<f64>,
+    /// ε smoothing of policies before KL (0.05).
+    pub epsilon: Option<f64>,
+    /// Entropy threshold H_max of knowledge, nats (0.1).
+    pub h_max: Option<f64>,
+    /// Communication cost C subtracted from utterance rewards (0.5).
+    pub comm_cost: Option<f64>,
+    /// Household: probability the human knows an object's location at the start (0.15).
+    pub human_knows: Option<f64>,
+    /// Household: probability the assistant knows an object's location at the start (0.85).
+    pub assistant_knows: Option<f64>,
+    /// Household: tell the assistant the human's whole goal (condition 1) instead of inferring it.
+    pub known_goal: bool,
+    /// Overcooked: probability a step that the simulated human dawdles (0.1).
+    pub dawdle: Option<f64>,
+    /// Overcooked: `heur-comm` asks every this many steps (5).
+    pub ask_every: Option<u32>,
+}
+
+/// The names [`Settings::set`] takes.
+pub const SETTING_NAMES: [&str; 10] = [
+    "particles",
+    "beta",
+    "epsilon",
+    "h_max",
+    "comm_cost",
+    "human_knows",
+    "assistant_knows",
+    "known_goal",
+    "dawdle",
+    "ask_every",
+];
+
+/// A value given for a setting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SettingValue {
+    /// A number.
+    Number(f64),
+    /// A truth value.
+    Bool(bool),
+}
+
+fn probability(name: &str, v: f64) -> Result<f64, String> {
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{name} must be a probability in [0, 1], got {v}"))
+    }
+}
+
+impl Settings {
+    /// Set the setting called `name` (one of [`SETTING_NAMES`]).
+    pub fn set(&mut self, name: &str, value: SettingValue) -> Result<(), String> {
+        let number = || match value {
+            SettingValue::Number(v) => Ok(v),
+            SettingValue::Bool(_) => Err(format!("{name} takes a number, not a truth value")),
+        };
+        let count = |v: f64| -> Result<u64, String> {
+            if v.fract() == 0.0 && (0.0..=1e9).contains(&v) {
+                Ok(v as u64)
+            } else {
+                Err(format!("{name} takes a whole number, got {v}"))
+            }
+        };
+        match name {
+            "particles" => self.particles = Some(count(number()?)? as usize),
+            "ask_every" => self.ask_every = Some(count(number()?)? as u32),
+            "beta" => self.beta = Some(number()?),
+            "epsilon" => self.epsilon = Some(number()?),
+            "h_max" => self.h_max = Some(number()?),
+            "comm_cost" => self.comm_cost = Some(number()?),
+            "human_knows" => self.human_knows = Some(number()?),
+            "assistant_knows" => self.assistant_knows = Some(number()?),
+            "dawdle" => self.dawdle = Some(number()?),
+            "known_goal" => match value {
+                SettingValue::Bool(b) => self.known_goal = b,
+                SettingValue::Number(_) => return Err("known_goal takes a truth value".into()),
+            },
+            other => {
+                return Err(format!("unknown setting `{other}` (known: {})", SETTING_NAMES.join(", ")));
+            }
+        }
+        Ok(())
+    }
+
+    /// GOMA's settings: the defaults with these overrides, checked.
+    pub fn goma(&self) -> Result<goma_core::GomaConfig, String> {
+        let mut g = goma_core::GomaConfig::default();
+        for (field, v) in [
+            (&mut g.beta, self.beta),
+            (&mut g.epsilon, self.epsilon),
+            (&mut g.h_max, self.h_max),
+            (&mut g.comm_cost, self.comm_cost),
+        ] {
+            if let Some(v) = v {
+                *field = v;
+            }
+        }
+        if let Some(v) = self.particles {
+            g.particles = v;
+        }
+        g.validate().map_err(|e| format!("GOMA settings: {e}"))?;
+        Ok(g)
+    }
+
+    /// The household's settings.
+    pub fn household(&self) -> Result<household::agents::AgentConfig, String> {
+        let mut c = household::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
+        c.known_goal = self.known_goal;
+        if let Some(v) = self.human_knows {
+            c.human_p_known = probability("human_knows", v)?;
+        }
+        if let Some(v) = self.assistant_knows {
+            c.assistant_p_known = probability("assistant_knows", v)?;
+        }
+        Ok(c)
+    }
+
+    /// The Overcooked settings.
+    pub fn overcooked(&self) -> Result<overcooked::agents::AgentConfig, String> {
+        let mut c = overcooked::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
+        if let Some(v) = self.dawdle {
+            c.dawdle = probability("dawdle", v)?;
+        }
+        if let Some(v) = self.ask_every {
+            c.ask_every = v;
+        }
+        Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_by_name_reach_the_configs_and_bad_ones_are_named() {
+        let mut s = Settings::default();
+        s.set("particles", SettingValue::Number(20.0)).unwrap();
+        s.set("dawdle", SettingValue::Number(0.3)).unwrap();
+        s.set("known_goal", SettingValue::Bool(true)).unwrap();
+        assert_eq!(s.overcooked().unwrap().goma.particles, 20);
+        assert!((s.overcooked().unwrap().dawdle - 0.3).abs() < 1e-12);
+        assert!(s.household().unwrap().known_goal);
+        let e = s.set("particels", SettingValue::Number(1.0)).unwrap_err();
+        assert!(e.contains("unknown setting `particels`"), "{e}");
+        assert!(s.set("particles", SettingValue::Number(2.5)).unwrap_err().contains("whole number"));
+        s.set("beta", SettingValue::Number(-1.0)).unwrap();
+        assert!(s.goma().unwrap_err().contains("beta"));
+        let mut t = Settings::default();
+        t.set("human_knows", SettingValue::Number(1.5)).unwrap();
+        assert!(t.household().unwrap_err().contains("human_knows"));
+    }
+}
