@@ -22,7 +22,8 @@ if [ -f pyproject.toml ]; then
   .venv/bin/python -m pip install --quiet --upgrade pip
   .venv/bin/python -m pip install --quiet maturin pytest
   .venv/bin/python -m pip install --quiet ".[test]"
-  .venv/bin/python -m pytest tests -q 2>&1 | tee -a "$log"
+  # The CLI the parity tests compare with: the one just built by `cargo test` above.
+  GOMA_BIN="$PWD/target/debug/goma" .venv/bin/python -m pytest tests -q 2>&1 | tee -a "$log"
 fi
 
 # One closing line over every runner above.

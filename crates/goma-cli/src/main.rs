@@ -317,8 +317,8 @@ fn overcooked(cmd: OvercookedCommand) -> Result<()> {
     print_episode(&log, &record)
 }
 
-const HOUSEHOLD_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
-const OVERCOOKED_METHODS: &str = "single,no-comm,heur-comm,goma";
+const HOUSEHOLD_METHODS: &str = goma_envs::household::runner::DEFAULT_METHODS;
+const OVERCOOKED_METHODS: &str = goma_envs::overcooked::runner::DEFAULT_METHODS;
 
 impl EvalArgs {
     fn methods_or(&self, default: &str) -> Vec<String> {

@@ -1,7 +1,30 @@
-//! `goma._goma`: the Python extension module. For now it only reports its version; the
-//! environments and the assistant are bound in the Python-module work.
+//! `goma._goma`: the Python extension module, a thin layer over `goma-envs`.
+//!
+//! It runs episodes and whole evaluations of both domains with the same code as the `goma`
+//! CLI (so the same seed gives the same records), releasing the GIL while they run, and turns
+//! every error into an exception of one hierarchy rooted at `goma.GomaError` that names what
+//! was wrong. Records and summaries cross as JSON text parsed by Python's `json`, so they are
+//! exactly what `goma eval` writes to `episodes.jsonl` and `summary.json`.
 
+use std::path::PathBuf;
+
+use goma_envs::eval::{Batch, BatchError, EpisodeRecord};
+use goma_envs::household::{self, Episode, HouseholdMethod};
+use goma_envs::overcooked::{self, Level, OvercookedMethod};
+use goma_envs::settings::{SettingValue, Settings};
+use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict};
+
+pyo3::create_exception!(goma, GomaError, PyException, "Base of every error goma raises.");
+pyo3::create_exception!(goma, LevelError, GomaError, "An Overcooked level that is missing or malformed.");
+pyo3::create_exception!(
+    goma,
+    EpisodeError,
+    GomaError,
+    "A household episode or scene graph that is missing or malformed."
+);
+pyo3::create_exception!(goma, SettingsError, GomaError, "A bad argument: unknown method, domain, scenario or setting.");
 
 /// The goma version string.
 #[pyfunction]
@@ -9,10 +32,234 @@ fn version() -> &'static str {
     env!("CARGO_PKG_VERSION")
 }
 
+/// The two domains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Domain {
+    Household,
+    Overcooked,
+}
+
+impl Domain {
+    fn parse(name: &str) -> PyResult<Domain> {
+        match name {
+            "household" => Ok(Domain::Household),
+            "overcooked" => Ok(Domain::Overcooked),
+            other => {
+                Err(SettingsError::new_err(format!("unknown domain `{other}` (expected household or overcooked)")))
+            }
+        }
+    }
+}
+
+/// Settings from a Python dict of keyword values (`None`: the defaults).
+fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
+    let mut s = Settings::default();
+    let Some(dict) = dict else { return Ok(s) };
+    for (key, value) in dict.iter() {
+        let name: String = key.extract().map_err(|_| SettingsError::new_err("setting names must be strings"))?;
+        let v = if value.is_instance_of::<PyBool>() {
+            SettingValue::Bool(value.extract::<bool>()?)
+        } else {
+            let n: f64 = value.extract().map_err(|_| {
+                SettingsError::new_err(format!("setting `{name}`: expected a number, got {}", type_name(&value)))
+            })?;
+            SettingValue::Number(n)
+        };
+        s.set(&name, v).map_err(SettingsError::new_err)?;
+    }
+    Ok(s)
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())
+}
+
+/// The levels to run: `path` (a file or folder), else the built-in named `scenario`, else all
+/// built-ins.
+fn levels(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Vec<Level>> {
+    let out = match (path, scenario) {
+        (Some(p), _) => Level::load_all(&p),
+        (None, Some(name)) => overcooked::builtin_level(name).map(|l| vec![l]),
+        (None, None) => overcooked::builtin_levels(),
+    };
+    out.map_err(|e| LevelError::new_err(e.to_string()))
+}
+
+/// The household episodes to run, the same way.
+fn episodes(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Vec<Episode>> {
+    let all = match path {
+        Some(p) => household::load_episodes(&p).map_err(|e| EpisodeError::new_err(e.to_string()))?,
+        None => household::builtin_episodes().map_err(|e| EpisodeError::new_err(e.to_string()))?,
+    };
+    match scenario {
+        None => Ok(all),
+        Some(name) => {
+            let names: Vec<String> = all.iter().map(|e| e.name.clone()).collect();
+            let found: Vec<Episode> = all.into_iter().filter(|e| e.name == name).collect();
+            if found.is_empty() {
+                return Err(SettingsError::new_err(format!(
+                    "no household scenario `{name}` (known: {})",
+                    names.join(", ")
+                )));
+            }
+            Ok(found)
+        }
+    }
+}
+
+/// Parse JSON text into Python objects with the standard library.
+fn from_json(py: Python<'_>, text: &str) -> PyResult<Py<PyAny>> {
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+}
+
+fn record_json(record: &EpisodeRecord) -> String {
+    serde_json::to_string(record).unwrap_or_default()
+}
+
+/// The names of the built-in scenarios of `domain` (recipes, or household scenarios).
+#[pyfunction]
+fn builtin_scenarios(domain: &str) -> PyResult<Vec<String>> {
+    Ok(match Domain::parse(domain)? {
+        Domain::Overcooked => overcooked::BUILTIN_LEVELS.iter().map(|s| (*s).to_string()).collect(),
+        Domain::Household => episodes(None, None)?.into_iter().map(|e| e.name).collect(),
+    })
+}
+
+/// Run one episode and return its record (a dict, as one line of `episodes.jsonl`); with
+/// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints.
+#[pyfunction]
+#[pyo3(signature = (domain, method = "goma", *, scenario = None, path = None, run = 0, seed = 0, settings = None, log = false))]
+#[allow(clippy::too_many_arguments, clippy::needless_pass_by_value)] // pyo3 hands over owned arguments
+fn run_episode(
+    py: Python<'_>,
+    domain: &str,
+    method: &str,
+    scenario: Option<String>,
+    path: Option<PathBuf>,
+    run: u32,
+    seed: u64,
+    settings: Option<&Bound<'_, PyDict>>,
+    log: bool,
+) -> PyResult<Py<PyAny>> {
+    let domain = Domain::parse(domain)?;
+    let s = self::settings(settings)?;
+    let text = match domain {
+        Domain::Overcooked => {
+            let m: OvercookedMethod = method.parse().map_err(SettingsError::new_err)?;
+            let config = s.overcooked().map_err(SettingsError::new_err)?;
+            let level =
+                levels(scenario.as_deref(), path)?.into_iter().next().ok_or_else(|| LevelError::new_err("no level"))?;
+            let out = py.detach(|| overcooked::run_episode(&level, m, run, seed, &config));
+            let (record, steps) = out.map_err(|e| LevelError::new_err(format!("level `{}`: {e}", level.name())))?;
+            with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
+        }
+        Domain::Household => {
+            let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
+            let config = s.household().map_err(SettingsError::new_err)?;
+            let ep = episodes(scenario.as_deref(), path)?
+                .into_iter()
+                .next()
+                .ok_or_else(|| EpisodeError::new_err("no episode"))?;
+            let (record, steps) = py.detach(|| household::run_episode(&ep, 0, m, run, seed, &config));
+            with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
+        }
+    };
+    from_json(py, &text)
+}
+
+fn with_log(record: &EpisodeRecord, log: Option<serde_json::Value>) -> String {
+    match log {
+        None => record_json(record),
+        Some(steps) => {
+            let mut v = serde_json::to_value(record).unwrap_or_default();
+            if let Some(map) = v.as_object_mut() {
+                map.insert("log".into(), steps);
+            }
+            v.to_string()
+        }
+    }
+}
+
+fn batch_error(e: BatchError, domain: Domain) -> PyErr {
+    match e {
+        BatchError::UnknownMethod(m) => SettingsError::new_err(m),
+        BatchError::NoMethods => SettingsError::new_err("methods: give at least one method"),
+        BatchError::Episode { .. } if domain == Domain::Overcooked => LevelError::new_err(e.to_string()),
+        BatchError::Episode { .. } => EpisodeError::new_err(e.to_string()),
+    }
+}
+
+/// Evaluate methods on a domain's scenarios (both domains when `domain` is None), as `goma
+/// eval` does: returns `{"records": [...], "summary": {...}}`, the records of `episodes.jsonl`
+/// and the document of `summary.json`.
+#[pyfunction]
+#[pyo3(signature = (domain = None, methods = None, *, runs = None, seed = 0, path = None, jobs = None, settings = None))]
+#[allow(clippy::too_many_arguments, clippy::needless_pass_by_value)] // pyo3 hands over owned arguments
+fn evaluate(
+    py: Python<'_>,
+    domain: Option<&str>,
+    methods: Option<Vec<String>>,
+    runs: Option<u32>,
+    seed: u64,
+    path: Option<PathBuf>,
+    jobs: Option<usize>,
+    settings: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyAny>> {
+    let domains = match domain {
+        Some(d) => vec![Domain::parse(d)?],
+        None if path.is_some() => {
+            return Err(SettingsError::new_err("path: name the domain it holds scenarios of"));
+        }
+        None => vec![Domain::Household, Domain::Overcooked],
+    };
+    let s = self::settings(settings)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| GomaError::new_err(format!("cannot start worker threads: {e}")))?;
+    let mut batches: Vec<Batch> = Vec::new();
+    for d in domains {
+        let batch = match d {
+            Domain::Overcooked => {
+                let names = methods.clone().unwrap_or_else(|| split(overcooked::runner::DEFAULT_METHODS));
+                let config = s.overcooked().map_err(SettingsError::new_err)?;
+                let levels = levels(None, path.clone())?;
+                py.detach(|| {
+                    pool.install(|| overcooked::evaluate(&levels, &names, runs.unwrap_or(10), seed, &config, &|| {}))
+                })
+            }
+            Domain::Household => {
+                let names = methods.clone().unwrap_or_else(|| split(household::runner::DEFAULT_METHODS));
+                let config = s.household().map_err(SettingsError::new_err)?;
+                let episodes = episodes(None, path.clone())?;
+                py.detach(|| {
+                    pool.install(|| household::evaluate(&episodes, &names, runs.unwrap_or(3), seed, &config, &|| {}))
+                })
+            }
+        };
+        batches.push(batch.map_err(|e| batch_error(e, d))?);
+    }
+    let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
+    let doc = serde_json::json!({ "records": records, "summary": goma_envs::eval::summary_json(&batches) });
+    from_json(py, &doc.to_string())
+}
+
+fn split(list: &str) -> Vec<String> {
+    list.split(',').map(str::to_string).collect()
+}
+
 /// The native module.
 #[pymodule]
 fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(run_episode, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add("GomaError", py.get_type::<GomaError>())?;
+    m.add("LevelError", py.get_type::<LevelError>())?;
+    m.add("EpisodeError", py.get_type::<EpisodeError>())?;
+    m.add("SettingsError", py.get_type::<SettingsError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

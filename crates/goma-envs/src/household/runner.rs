@@ -290,6 +290,9 @@ pub fn benchmark_states() -> Result<Vec<super::assistant::DecisionSnapshot>, cra
     Ok(states)
 }
 
+/// The methods an evaluation runs when none are named (the household references are left out).
+pub const DEFAULT_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
+
 /// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
 /// pool — what `goma eval household` runs. `progress` is called after every episode.
 pub fn evaluate(

@@ -342,6 +342,9 @@ pub fn run_episode_timed(
     Ok((record, log))
 }
 
+/// The methods an evaluation runs when none are named (the Overcooked references are left out).
+pub const DEFAULT_METHODS: &str = "single,no-comm,heur-comm,goma";
+
 /// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
 /// pool — what `goma eval overcooked` runs. `progress` is called after every episode.
 pub fn evaluate(

@@ -1,0 +1,100 @@
+"""goma: an embodied assistant that decides when to speak, what to share and what to ask.
+
+Goal-Oriented Mental Alignment (GOMA) on two domains — a VirtualHome-style household and a
+two-room Overcooked kitchen with cooling dishes — with the paper's baselines. This package runs
+episodes and whole evaluations with the same engine as the ``goma`` command line tool, so the
+same seed gives the same records::
+
+    import goma
+    record = goma.run_episode("overcooked", "goma", scenario="burger")
+    result = goma.evaluate("overcooked", ["single", "no-comm", "goma"], runs=2)
+    result["summary"]["domains"]["overcooked"]["methods"]["goma"]["cost_mean"]
+
+GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
+(household: ``human_knows``, ``assistant_knows``, ``known_goal``; Overcooked: ``dawdle``,
+``ask_every``) are keyword arguments. Every error is a :class:`GomaError`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Sequence, Union
+import os
+
+from . import _goma
+from ._goma import EpisodeError, GomaError, LevelError, SettingsError, builtin_scenarios
+
+__version__: str = _goma.__version__
+
+__all__ = [
+    "EpisodeError",
+    "GomaError",
+    "LevelError",
+    "SettingsError",
+    "builtin_scenarios",
+    "evaluate",
+    "run_episode",
+    "__version__",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def run_episode(
+    domain: str,
+    method: str = "goma",
+    *,
+    scenario: Optional[str] = None,
+    path: Optional[PathLike] = None,
+    run: int = 0,
+    seed: int = 0,
+    log: bool = False,
+    **settings: Union[float, int, bool],
+) -> Dict[str, Any]:
+    """Run one episode and return its record, as one line of ``episodes.jsonl``.
+
+    ``domain`` is ``"household"`` or ``"overcooked"``. The scenario is a built-in one by name
+    (``scenario``; see :func:`builtin_scenarios`), or the first of a level / episode file or
+    folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
+    ``goma overcooked run`` / ``goma household run`` print.
+    """
+    return _goma.run_episode(
+        domain,
+        method,
+        scenario=scenario,
+        path=None if path is None else os.fspath(path),
+        run=run,
+        seed=seed,
+        settings=settings,
+        log=log,
+    )
+
+
+def evaluate(
+    domain: Optional[str] = None,
+    methods: Optional[Sequence[str]] = None,
+    *,
+    runs: Optional[int] = None,
+    seed: int = 0,
+    path: Optional[PathLike] = None,
+    jobs: Optional[int] = None,
+    **settings: Union[float, int, bool],
+) -> Dict[str, Any]:
+    """Evaluate methods as ``goma eval`` does and return ``{"records": [...], "summary": {...}}``.
+
+    ``records`` are the lines of ``episodes.jsonl`` and ``summary`` the document of
+    ``summary.json`` (per-method table and GOMA's paired tests). Both domains when ``domain`` is
+    None; ``methods`` default to the domain's methods, ``runs`` to 3 (household) or 10
+    (Overcooked); ``path`` is a level or episode file or folder; ``jobs`` threads (all cores
+    when None — the records do not depend on it).
+    """
+    return _goma.evaluate(
+        domain,
+        None if methods is None else list(methods),
+        runs=runs,
+        seed=seed,
+        path=None if path is None else os.fspath(path),
+        jobs=jobs,
+        settings=settings,
+    )
+
+
