@@ -22,6 +22,16 @@ if [ -f pyproject.toml ]; then
   .venv/bin/python -m pip install --quiet --upgrade pip
   .venv/bin/python -m pip install --quiet maturin pytest
   .venv/bin/python -m pip install --quiet ".[test]"
+  # The stubs match the native module, and the package and its tests type-check.
+  .venv/bin/python -m mypy.stubtest goma._goma
+  .venv/bin/python -m mypy --strict python/goma tests/python
+  # The wheel maturin builds installs and runs in a venv of its own.
+  wheels=$(mktemp -d)
+  .venv/bin/maturin build --release --quiet --out "$wheels" >/dev/null
+  python3 -m venv "$wheels/venv"
+  "$wheels/venv/bin/python" -m pip install --quiet "$wheels"/goma-*.whl
+  (cd "$wheels" && "$wheels/venv/bin/python" -c "import goma; assert goma.run_episode('overcooked', 'no-comm', scenario='burger')['success']")
+  rm -rf "$wheels"
   # The CLI the parity tests compare with: the one just built by `cargo test` above.
   GOMA_BIN="$PWD/target/debug/goma" .venv/bin/python -m pytest tests -q 2>&1 | tee -a "$log"
 fi

@@ -2,6 +2,17 @@
 
 from typing import Any, Dict, List, Optional, Union
 
+__all__ = [
+    "EpisodeError",
+    "GomaError",
+    "LevelError",
+    "SettingsError",
+    "__version__",
+    "builtin_scenarios",
+    "evaluate",
+    "run_episode",
+    "version",
+]
 __version__: str
 
 class GomaError(Exception): ...

@@ -5,13 +5,14 @@ from __future__ import annotations
 import json
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 import goma
 
 
-def cli(goma_bin: Path, *args: str) -> subprocess.CompletedProcess:
+def cli(goma_bin: Path, *args: str) -> "subprocess.CompletedProcess[str]":
     return subprocess.run([str(goma_bin), *args], capture_output=True, text=True, check=False)
 
 
@@ -103,7 +104,7 @@ def test_other_python_threads_run_while_episodes_are_played() -> None:
     import threading
 
     finished = threading.Event()
-    result: dict = {}
+    result: dict[str, Any] = {}
 
     def work() -> None:
         result["r"] = goma.evaluate("overcooked", ["no-comm", "goma"], runs=3, jobs=1)
