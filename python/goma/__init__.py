@@ -12,7 +12,8 @@ same seed gives the same records::
 
 GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
 (household: ``human_knows``, ``assistant_knows``, ``known_goal``; Overcooked: ``dawdle``,
-``ask_every``) are keyword arguments. Every error is a :class:`GomaError`.
+``ask_every``) are keyword arguments. Every error is a :class:`GomaError`. PettingZoo
+environments are in :mod:`goma.envs` (``pip install goma[envs]``).
 """
 
 from __future__ import annotations
@@ -21,11 +22,12 @@ from typing import Any, Dict, Optional, Sequence, Union
 import os
 
 from . import _goma
-from ._goma import EpisodeError, GomaError, LevelError, SettingsError, builtin_scenarios
+from ._goma import ActionError, EpisodeError, GomaError, LevelError, SettingsError, builtin_scenarios
 
 __version__: str = _goma.__version__
 
 __all__ = [
+    "ActionError",
     "EpisodeError",
     "GomaError",
     "LevelError",

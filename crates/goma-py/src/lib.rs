@@ -6,6 +6,11 @@
 //! was wrong. Records and summaries cross as JSON text parsed by Python's `json`, so they are
 //! exactly what `goma eval` writes to `episodes.jsonl` and `summary.json`.
 
+// pyo3 extracts the arguments of Python-facing functions as owned values.
+#![allow(clippy::needless_pass_by_value)]
+// Getters are methods for Python even when the value is the same for every kitchen.
+#![allow(clippy::unused_self)]
+
 use std::path::PathBuf;
 
 use goma_envs::eval::{Batch, BatchError, EpisodeRecord};
@@ -25,6 +30,7 @@ pyo3::create_exception!(
     "A household episode or scene graph that is missing or malformed."
 );
 pyo3::create_exception!(goma, SettingsError, GomaError, "A bad argument: unknown method, domain, scenario or setting.");
+pyo3::create_exception!(goma, ActionError, GomaError, "An action that is not one of the environment's.");
 
 /// The goma version string.
 #[pyfunction]
@@ -129,7 +135,7 @@ fn builtin_scenarios(domain: &str) -> PyResult<Vec<String>> {
 /// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints.
 #[pyfunction]
 #[pyo3(signature = (domain, method = "goma", *, scenario = None, path = None, run = 0, seed = 0, settings = None, log = false))]
-#[allow(clippy::too_many_arguments, clippy::needless_pass_by_value)] // pyo3 hands over owned arguments
+#[allow(clippy::too_many_arguments)]
 fn run_episode(
     py: Python<'_>,
     domain: &str,
@@ -194,7 +200,7 @@ fn batch_error(e: BatchError, domain: Domain) -> PyErr {
 /// and the document of `summary.json`.
 #[pyfunction]
 #[pyo3(signature = (domain = None, methods = None, *, runs = None, seed = 0, path = None, jobs = None, settings = None))]
-#[allow(clippy::too_many_arguments, clippy::needless_pass_by_value)] // pyo3 hands over owned arguments
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
     domain: Option<&str>,
@@ -248,6 +254,157 @@ fn split(list: &str) -> Vec<String> {
     list.split(',').map(str::to_string).collect()
 }
 
+/// A two-room Overcooked kitchen played step by step (seat 0 the human's room, seat 1 the
+/// assistant's): the state behind `goma.envs.OvercookedEnv`.
+#[pyclass(module = "goma._goma")]
+struct OvercookedKitchen {
+    level: Level,
+    kitchen: overcooked::Kitchen,
+}
+
+impl OvercookedKitchen {
+    fn start(level: &Level) -> PyResult<overcooked::Kitchen> {
+        overcooked::Kitchen::new(level, 2).map_err(|e| LevelError::new_err(format!("level `{}`: {e}", level.name())))
+    }
+}
+
+#[pymethods]
+impl OvercookedKitchen {
+    /// The built-in recipe `scenario`, or the first level of `path`, or Burger.
+    #[new]
+    #[pyo3(signature = (scenario = None, path = None))]
+    fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
+        let level = levels(scenario.as_deref().or(Some("burger")).filter(|_| path.is_none()), path)?
+            .into_iter()
+            .next()
+            .ok_or_else(|| LevelError::new_err("no level"))?;
+        let kitchen = Self::start(&level)?;
+        Ok(Self { level, kitchen })
+    }
+
+    /// Back to the start of the level.
+    fn reset(&mut self) -> PyResult<()> {
+        self.kitchen = Self::start(&self.level)?;
+        Ok(())
+    }
+
+    /// Step both seats (`actions[i]` an index into up, down, left, right, stay); returns
+    /// whether the episode is over. A bad action changes nothing.
+    fn step(&mut self, actions: Vec<i64>) -> PyResult<bool> {
+        if actions.len() != 2 {
+            return Err(ActionError::new_err(format!("give one action per seat (2), got {}", actions.len())));
+        }
+        let mut acts = Vec::with_capacity(2);
+        for (seat, &a) in actions.iter().enumerate() {
+            let act =
+                usize::try_from(a).ok().and_then(|i| overcooked::Action::ALL.get(i).copied()).ok_or_else(|| {
+                    ActionError::new_err(format!(
+                        "seat {seat}: action {a} is not one of 0..5 (up, down, left, right, stay)"
+                    ))
+                })?;
+            acts.push(act);
+        }
+        Ok(self.kitchen.step(&acts).done)
+    }
+
+    /// Seat `seat`'s view: `height * width * channels` codes, row-major (see the Rust docs of
+    /// `Kitchen::view_grid`).
+    fn view(&self, seat: usize) -> PyResult<Vec<i64>> {
+        if seat >= 2 {
+            return Err(ActionError::new_err(format!("no seat {seat}: the kitchen has 2")));
+        }
+        Ok(self.kitchen.view_grid(seat))
+    }
+
+    /// The level's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.level.name().to_string()
+    }
+    /// Grid width.
+    #[getter]
+    fn width(&self) -> u16 {
+        self.level.width()
+    }
+    /// Grid height.
+    #[getter]
+    fn height(&self) -> u16 {
+        self.level.height()
+    }
+    /// Channels of a view.
+    #[getter]
+    fn channels(&self) -> usize {
+        overcooked::VIEW_CHANNELS
+    }
+    /// One more than the largest code in a view.
+    #[getter]
+    fn code_limit(&self) -> i64 {
+        overcooked::VIEW_CODE_LIMIT
+    }
+    /// Steps taken.
+    #[getter]
+    fn step_count(&self) -> u16 {
+        self.kitchen.step_count()
+    }
+    /// The step limit.
+    #[getter]
+    fn max_steps(&self) -> u16 {
+        overcooked::MAX_STEPS
+    }
+    /// Summed coldness of the dishes delivered so far.
+    #[getter]
+    fn coldness(&self) -> u32 {
+        self.kitchen.coldness()
+    }
+    /// Whether every recipe is delivered.
+    #[getter]
+    fn all_delivered(&self) -> bool {
+        self.kitchen.all_delivered()
+    }
+    /// Whether the episode is over (delivered, or the step limit).
+    #[getter]
+    fn is_done(&self) -> bool {
+        self.kitchen.is_done()
+    }
+    /// The kitchen drawn as text.
+    fn __str__(&self) -> String {
+        self.kitchen.to_string()
+    }
+}
+
+/// The simulated human (the shared planner on its belief of the other room) as a policy for
+/// either seat of an [`OvercookedKitchen`].
+#[pyclass(module = "goma._goma")]
+struct OvercookedHuman {
+    plan: overcooked::plan::TaskPlan,
+    human: overcooked::agents::SimHuman,
+}
+
+#[pymethods]
+impl OvercookedHuman {
+    /// A human on `seat` of `kitchen` (at its start), with its own seed and dawdling rate.
+    #[new]
+    #[pyo3(signature = (kitchen, seat = 0, seed = 0, dawdle = 0.1))]
+    fn new(kitchen: &OvercookedKitchen, seat: usize, seed: u64, dawdle: f64) -> PyResult<Self> {
+        if seat >= 2 {
+            return Err(SettingsError::new_err(format!("no seat {seat}: the kitchen has 2")));
+        }
+        let mut s = Settings::default();
+        s.set("dawdle", SettingValue::Number(dawdle)).map_err(SettingsError::new_err)?;
+        let config = s.overcooked().map_err(SettingsError::new_err)?;
+        let plan = overcooked::plan::TaskPlan::new(&kitchen.kitchen);
+        let human = overcooked::agents::SimHuman::new(&plan, seat, &config, seed);
+        Ok(Self { plan, human })
+    }
+
+    /// Observe `kitchen` (its own room) and choose an action index (0..5).
+    fn act(&mut self, kitchen: &OvercookedKitchen) -> usize {
+        self.human.perceive(&self.plan, &kitchen.kitchen, &[]);
+        let a = self.human.act(&self.plan, &kitchen.kitchen);
+        overcooked::Action::ALL.iter().position(|&x| x == a).unwrap_or(4)
+    }
+}
+
 /// The native module.
 #[pymodule]
 fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -260,6 +417,9 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LevelError", py.get_type::<LevelError>())?;
     m.add("EpisodeError", py.get_type::<EpisodeError>())?;
     m.add("SettingsError", py.get_type::<SettingsError>())?;
+    m.add("ActionError", py.get_type::<ActionError>())?;
+    m.add_class::<OvercookedKitchen>()?;
+    m.add_class::<OvercookedHuman>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

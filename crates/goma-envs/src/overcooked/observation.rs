@@ -3,8 +3,9 @@
 //! they hold. Nothing of another room is visible: its progress must be told.
 
 use super::kitchen::{Agent, Kitchen};
-use super::level::Pos;
-use super::object::Object;
+use super::level::{CellKind, Pos};
+use super::object::{ItemState, Object};
+use super::recipe::Ingredient;
 
 /// One agent's view of the kitchen at one step.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -63,5 +64,95 @@ impl Kitchen {
             .map(|(i, a)| (i, *a))
             .collect();
         Observation { agent, step: self.step_count(), room, cells, objects, agents }
+    }
+}
+
+/// Channels of [`Kitchen::view_grid`].
+pub const VIEW_CHANNELS: usize = 4;
+
+/// One more than the largest code of [`Kitchen::view_grid`] in any channel (object codes are
+/// bit sets below `2^(1 + 4 · ingredients)`).
+pub const VIEW_CODE_LIMIT: i64 = 1 << (1 + 4 * Ingredient::ALL.len());
+
+/// An object as a bit set: bit 0 a plate, bit `1 + 4·i + s` ingredient `i` of
+/// [`Ingredient::ALL`] in state `s` (0 fresh, 1 chopped, 2 cooking, 3 cooked); 0 for nothing.
+pub fn object_code(object: Option<&Object>) -> i64 {
+    let Some(o) = object else { return 0 };
+    let mut code = i64::from(o.has_plate());
+    for item in o.items() {
+        let i = Ingredient::ALL.iter().position(|&g| g == item.ingredient).unwrap_or(0);
+        let s = match item.state {
+            ItemState::Fresh => 0,
+            ItemState::Chopped => 1,
+            ItemState::Cooking { .. } => 2,
+            ItemState::Cooked { .. } => 3,
+        };
+        code |= 1 << (1 + 4 * i + s);
+    }
+    code
+}
+
+impl Kitchen {
+    /// Agent `agent`'s view as a `height × width ×` [`VIEW_CHANNELS`] array of codes, row-major:
+    /// channel 0 the cell's kind (0 not visible, else 1 + its index in [`CellKind::ALL`]),
+    /// channel 1 who stands there (0 nobody or not visible, 1 the observer, 2 another agent),
+    /// channel 2 the object on the cell and channel 3 what the agent standing there holds (both
+    /// [`object_code`]). Only the observer's own room is visible ([`Kitchen::observe`]).
+    ///
+    /// # Panics
+    /// If there is no such agent.
+    pub fn view_grid(&self, agent: usize) -> Vec<i64> {
+        let obs = self.observe(agent);
+        let (w, h) = (usize::from(self.level().width()), usize::from(self.level().height()));
+        let mut grid = vec![0i64; w * h * VIEW_CHANNELS];
+        for &p in &obs.cells {
+            let at = (usize::from(p.y) * w + usize::from(p.x)) * VIEW_CHANNELS;
+            let kind =
+                self.layout().kind(p).and_then(|k| CellKind::ALL.iter().position(|&c| c == k)).map_or(0, |i| i + 1);
+            grid[at] = kind as i64;
+            grid[at + 2] = object_code(obs.object_at(p));
+        }
+        for (i, a) in &obs.agents {
+            let at = (usize::from(a.pos.y) * w + usize::from(a.pos.x)) * VIEW_CHANNELS;
+            grid[at + 1] = if *i == agent { 1 } else { 2 };
+            grid[at + 3] = object_code(a.holding.as_ref());
+        }
+        grid
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::builtin_level;
+
+    #[test]
+    fn the_view_grid_shows_the_own_room_only_with_codes_of_objects_and_agents() {
+        let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let (w, h) = (usize::from(k.level().width()), usize::from(k.level().height()));
+        let at = |p: Pos| (usize::from(p.y) * w + usize::from(p.x)) * VIEW_CHANNELS;
+        let g = k.view_grid(0);
+        assert_eq!(g.len(), w * h * VIEW_CHANNELS);
+        let obs = k.observe(0);
+        for y in 0..h {
+            for x in 0..w {
+                let p = Pos { x: x as u16, y: y as u16 };
+                assert_eq!(g[at(p)] != 0, obs.sees(p), "cell {p:?}");
+                assert_eq!(g[at(p) + 2], object_code(obs.object_at(p)));
+                assert!(g[at(p) + 2] < VIEW_CODE_LIMIT && g[at(p) + 3] < VIEW_CODE_LIMIT);
+            }
+        }
+        let me = k.agents()[0].pos;
+        assert_eq!(g[at(me) + 1], 1);
+        assert_eq!(
+            g.iter().skip(1).step_by(VIEW_CHANNELS).filter(|&&c| c == 2).count(),
+            0,
+            "the other room's agent is hidden"
+        );
+        // The patty on its counter: fresh patty bit, no plate bit.
+        let patty =
+            obs.objects.iter().find(|(_, o)| o.items().iter().any(|i| i.ingredient == Ingredient::Patty)).unwrap();
+        let i = Ingredient::ALL.iter().position(|&g| g == Ingredient::Patty).unwrap();
+        assert_eq!(g[at(patty.0) + 2], 1 << (1 + 4 * i));
     }
 }

@@ -1,0 +1,134 @@
+"""PettingZoo environments of goma's domains (needs ``pip install goma[envs]``).
+
+:class:`OvercookedEnv` is the two-room Overcooked kitchen with cooling dishes as a PettingZoo
+``ParallelEnv``: agents ``"human"`` (seat 0) and ``"assistant"`` (seat 1), one per room. Each
+observes only its own room (pass-through counters included) as a ``height × width × 4`` array of
+codes — cell kind, who stands there, the object on the cell, what that agent holds (objects as bit
+sets; see ``Kitchen::view_grid`` in the Rust docs) — and acts with ``Discrete(5)``: up, down,
+left, right, stay (moving into a counter, board, stove or the delivery window interacts with it).
+Both agents get the team's reward: ``-1`` a step, and at the end minus the dishes' coldness, so an
+episode's return is ``-(steps + coldness)``, the paper's cost without utterances. The episode
+terminates when every recipe is delivered and is truncated at the step limit (100).
+
+:class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
+
+from . import _goma
+
+AGENTS = ["human", "assistant"]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
+    """The Overcooked kitchen of a built-in recipe (``scenario``) or a level file (``path``)."""
+
+    metadata = {"name": "goma_overcooked_v0", "render_modes": ["ansi"], "is_parallelizable": True}
+
+    def __init__(
+        self,
+        scenario: Optional[str] = None,
+        path: Optional[PathLike] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        if render_mode not in (None, "ansi"):
+            raise _goma.SettingsError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        self.kitchen = _goma.OvercookedKitchen(scenario, None if path is None else os.fspath(path))
+        self.render_mode = render_mode
+        self.possible_agents: List[str] = list(AGENTS)
+        self.agents: List[str] = []
+        self._shape = (self.kitchen.height, self.kitchen.width, self.kitchen.channels)
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str) -> spaces.Box:
+        return spaces.Box(low=0, high=self.kitchen.code_limit - 1, shape=self._shape, dtype=np.int64)
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return spaces.Discrete(5)
+
+    def _observe(self) -> Dict[str, np.ndarray]:
+        return {
+            agent: np.asarray(self.kitchen.view(AGENTS.index(agent)), dtype=np.int64).reshape(self._shape)
+            for agent in self.agents
+        }
+
+    def _infos(self) -> Dict[str, Dict[str, Any]]:
+        info = {"step": self.kitchen.step_count, "coldness": self.kitchen.coldness}
+        return {agent: dict(info) for agent in self.agents}
+
+    def reset(
+        self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[Dict[str, np.ndarray], Dict[str, Dict[str, Any]]]:
+        """Back to the level's start (the kitchen has no randomness of its own; ``seed`` is accepted
+        for the API and seeds nothing)."""
+        self.kitchen.reset()
+        self.agents = list(AGENTS)
+        return self._observe(), self._infos()
+
+    def step(
+        self, actions: Dict[str, int]
+    ) -> Tuple[
+        Dict[str, np.ndarray],
+        Dict[str, float],
+        Dict[str, bool],
+        Dict[str, bool],
+        Dict[str, Dict[str, Any]],
+    ]:
+        """Both agents act at once; an agent missing from ``actions`` stays."""
+        if not self.agents:
+            raise _goma.ActionError("the episode is over: call reset()")
+        unknown = set(actions) - set(self.agents)
+        if unknown:
+            raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
+        indices = [int(actions.get(agent, 4)) for agent in AGENTS]
+        before = self.kitchen.coldness
+        done = self.kitchen.step(indices)
+        reward = -1.0 - float(self.kitchen.coldness - before)
+        terminated = self.kitchen.all_delivered
+        truncated = done and not terminated
+        observations = self._observe()
+        rewards = {agent: reward for agent in self.agents}
+        terminations = {agent: terminated for agent in self.agents}
+        truncations = {agent: truncated for agent in self.agents}
+        infos = self._infos()
+        if done:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self) -> Optional[str]:
+        if self.render_mode == "ansi":
+            return str(self.kitchen)
+        return None
+
+    def close(self) -> None:
+        pass
+
+
+class OvercookedHumanPolicy:
+    """goma's simulated human playing ``agent`` (``"human"`` or ``"assistant"``) of ``env``.
+
+    Call :meth:`reset` after each ``env.reset()``, then ``policy(env)`` for the agent's action.
+    """
+
+    def __init__(self, env: OvercookedEnv, agent: str = "human", seed: int = 0, dawdle: float = 0.1) -> None:
+        if agent not in AGENTS:
+            raise _goma.SettingsError(f"agent must be one of {AGENTS}, got {agent!r}")
+        self.env, self.agent, self.seed, self.dawdle = env, agent, seed, dawdle
+        self.reset()
+
+    def reset(self) -> None:
+        self._human = _goma.OvercookedHuman(self.env.kitchen, AGENTS.index(self.agent), self.seed, self.dawdle)
+
+    def __call__(self, env: Optional[OvercookedEnv] = None) -> int:
+        return int(self._human.act((env or self.env).kitchen))
