@@ -77,16 +77,20 @@ fn debug_log() {
 /// beliefs alone (`no-comm`), recipe by recipe summed over runs.
 #[test]
 fn knowing_the_other_room_lowers_the_cost_of_timing() {
-    let cfg = AgentConfig::default();
-    let cost = |level: &Level, m: OvercookedMethod| -> f64 {
-        (0..4).map(|run| run_episode(level, m, run, 0, &cfg).unwrap().0.cost).sum()
-    };
-    let (mut blind, mut seeing) = (0.0, 0.0);
-    for level in builtin_levels().unwrap() {
-        blind += cost(&level, OvercookedMethod::NoComm);
-        seeing += cost(&level, OvercookedMethod::Oracle);
-    }
+    let blind = summed(OvercookedMethod::NoComm, |r| r.cost);
+    let seeing = summed(OvercookedMethod::Oracle, |r| r.cost);
     assert!(seeing < blind, "oracle {seeing} vs no-comm {blind}");
+}
+
+/// `metric` of `method`'s episodes summed over every built-in recipe and runs 0..4.
+fn summed(method: OvercookedMethod, metric: impl Fn(&goma_envs::EpisodeRecord) -> f64) -> f64 {
+    let cfg = AgentConfig::default();
+    builtin_levels()
+        .unwrap()
+        .iter()
+        .flat_map(|level| (0..4).map(move |run| (level, run)))
+        .map(|(level, run)| metric(&run_episode(level, method, run, 0, &cfg).unwrap().0))
+        .sum()
 }
 
 /// An agent's picture of an untouched other room is that room; with the other seat's work all
@@ -148,15 +152,8 @@ fn a_waiting_believer_pictures_the_other_room_moving_on() {
 /// messages carry timing information, which is what GOMA's shares can use.
 #[test]
 fn knowing_the_other_rooms_stages_lowers_the_coldness() {
-    let cfg = AgentConfig::default();
-    let cold = |level: &Level, m: OvercookedMethod| -> f64 {
-        (0..4).map(|run| run_episode(level, m, run, 0, &cfg).unwrap().0.coldness.unwrap()).sum()
-    };
-    let (mut blind, mut told) = (0.0, 0.0);
-    for level in builtin_levels().unwrap() {
-        blind += cold(&level, OvercookedMethod::NoComm);
-        told += cold(&level, OvercookedMethod::StageOracle);
-    }
+    let blind = summed(OvercookedMethod::NoComm, |r| r.coldness.unwrap());
+    let told = summed(OvercookedMethod::StageOracle, |r| r.coldness.unwrap());
     assert!(told < blind, "stage-oracle coldness {told} vs no-comm {blind}");
 }
 
