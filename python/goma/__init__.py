@@ -22,7 +22,18 @@ from typing import Any, Dict, Optional, Sequence, Union
 import os
 
 from . import _goma
-from ._goma import ActionError, EpisodeError, GomaError, LevelError, SettingsError, builtin_scenarios
+from ._goma import (
+    ActionError,
+    EpisodeError,
+    GomaError,
+    LevelError,
+    MessageError,
+    OvercookedAssistant,
+    OvercookedHuman,
+    OvercookedKitchen,
+    SettingsError,
+    builtin_scenarios,
+)
 
 __version__: str = _goma.__version__
 
@@ -31,6 +42,10 @@ __all__ = [
     "EpisodeError",
     "GomaError",
     "LevelError",
+    "MessageError",
+    "OvercookedAssistant",
+    "OvercookedHuman",
+    "OvercookedKitchen",
     "SettingsError",
     "builtin_scenarios",
     "evaluate",

@@ -1,6 +1,6 @@
 """The native module built from ``crates/goma-py`` (see :mod:`goma` for the documented API)."""
 
-from typing import Any, Dict, List, Optional, Union, final
+from typing import Any, Dict, List, Optional, Tuple, Union, final
 
 __all__ = [
     "EpisodeError",
@@ -8,6 +8,8 @@ __all__ = [
     "LevelError",
     "SettingsError",
     "ActionError",
+    "MessageError",
+    "OvercookedAssistant",
     "OvercookedKitchen",
     "OvercookedHuman",
     "__version__",
@@ -23,6 +25,7 @@ class LevelError(GomaError): ...
 class EpisodeError(GomaError): ...
 class SettingsError(GomaError): ...
 class ActionError(GomaError): ...
+class MessageError(GomaError): ...
 
 @final
 class OvercookedKitchen:
@@ -54,9 +57,32 @@ class OvercookedKitchen:
 @final
 class OvercookedHuman:
     def __new__(
-        cls, kitchen: OvercookedKitchen, seat: int = 0, seed: int = 0, dawdle: float = 0.1
+        cls,
+        kitchen: OvercookedKitchen,
+        seat: int = 0,
+        *,
+        run: int = 0,
+        seed: int = 0,
+        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
     ) -> "OvercookedHuman": ...
+    def step(self, kitchen: OvercookedKitchen, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
     def act(self, kitchen: OvercookedKitchen) -> int: ...
+
+@final
+class OvercookedAssistant:
+    def __new__(
+        cls,
+        kitchen: OvercookedKitchen,
+        method: str = "goma",
+        *,
+        run: int = 0,
+        seed: int = 0,
+        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+    ) -> "OvercookedAssistant": ...
+    def step(self, kitchen: OvercookedKitchen, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
+    @property
+    def method(self) -> str: ...
+    def mind(self) -> Dict[str, Any]: ...
 
 def version() -> str: ...
 def builtin_scenarios(domain: str) -> List[str]: ...

@@ -121,14 +121,18 @@ class OvercookedHumanPolicy:
     Call :meth:`reset` after each ``env.reset()``, then ``policy(env)`` for the agent's action.
     """
 
-    def __init__(self, env: OvercookedEnv, agent: str = "human", seed: int = 0, dawdle: float = 0.1) -> None:
+    def __init__(
+        self, env: OvercookedEnv, agent: str = "human", seed: int = 0, run: int = 0, dawdle: float = 0.1
+    ) -> None:
         if agent not in AGENTS:
             raise _goma.SettingsError(f"agent must be one of {AGENTS}, got {agent!r}")
-        self.env, self.agent, self.seed, self.dawdle = env, agent, seed, dawdle
+        self.env, self.agent, self.seed, self.run, self.dawdle = env, agent, seed, run, dawdle
         self.reset()
 
     def reset(self) -> None:
-        self._human = _goma.OvercookedHuman(self.env.kitchen, AGENTS.index(self.agent), self.seed, self.dawdle)
+        self._human = _goma.OvercookedHuman(
+            self.env.kitchen, AGENTS.index(self.agent), run=self.run, seed=self.seed, settings={"dawdle": self.dawdle}
+        )
 
     def __call__(self, env: Optional[OvercookedEnv] = None) -> int:
         return int(self._human.act((env or self.env).kitchen))

@@ -59,3 +59,53 @@ def test_bad_actions_and_agents_are_goma_errors_and_the_env_goes_on() -> None:
     with pytest.raises(goma.LevelError, match="no built-in level `soup`"):
         OvercookedEnv("soup")
     assert np.asarray(obs["human"]).dtype == np.int64
+
+
+def drive(scenario: str, method: str, run: int) -> dict[str, object]:
+    """Play one episode step by step from Python: goma's human, the assistant, messages."""
+    kitchen = goma.OvercookedKitchen(scenario)
+    human = goma.OvercookedHuman(kitchen, 0, run=run)
+    assistant = goma.OvercookedAssistant(kitchen, method, run=run)
+    to_human: list[str] = []
+    to_assistant: list[str] = []
+    utterances = 0
+    while not kitchen.is_done:
+        h, human_says = human.step(kitchen, to_human)
+        a, assistant_says = assistant.step(kitchen, to_assistant)
+        kitchen.step([h, a])
+        utterances += len(assistant_says)
+        to_human, to_assistant = assistant_says, human_says
+    steps = kitchen.step_count if kitchen.all_delivered else kitchen.max_steps
+    return {"steps": steps, "utterances": utterances, "coldness": float(kitchen.coldness)}
+
+
+@pytest.mark.parametrize("method", ["goma", "heur-comm", "no-comm"])
+def test_a_python_loop_of_human_and_assistant_reproduces_the_batch_runner(method: str) -> None:
+    for scenario, run in (("burger", 0), ("steak_fries", 2)):
+        record = goma.run_episode("overcooked", method, scenario=scenario, run=run)
+        got = drive(scenario, method, run)
+        assert got == {k: record[k] for k in ("steps", "utterances", "coldness")}, (scenario, run)
+
+
+def test_the_assistants_mind_is_plain_data() -> None:
+    kitchen = goma.OvercookedKitchen("burger")
+    assistant = goma.OvercookedAssistant(kitchen, "goma", settings={"particles": 5})
+    assistant.step(kitchen, [])
+    mind = assistant.mind()
+    assert mind["particles"] == 5
+    assert set(mind["belief"]) == {"tomato", "lettuce", "patty", "potato"}
+    assert all(abs(sum(p) - 1.0) < 1e-9 for p in mind["belief"].values())
+    assert "lettuce" in mind["knowledge"] and mind["scores"][0][0] == "none"
+
+
+def test_bad_messages_name_themselves_and_the_assistant_goes_on() -> None:
+    kitchen = goma.OvercookedKitchen("burger")
+    assistant = goma.OvercookedAssistant(kitchen, "heur-comm")
+    with pytest.raises(goma.MessageError, match="no item `soup`"):
+        assistant.step(kitchen, ["ask_info soup"])
+    with pytest.raises(goma.MessageError, match="unknown kind `shout`"):
+        assistant.step(kitchen, ["shout patty"])
+    action, said = assistant.step(kitchen, ["share_info patty_cooking"])
+    assert 0 <= action < 5 and isinstance(said, list)
+    with pytest.raises(goma.SettingsError, match="not an assistant one can drive"):
+        goma.OvercookedAssistant(kitchen, "oracle")

@@ -31,6 +31,7 @@ pyo3::create_exception!(
 );
 pyo3::create_exception!(goma, SettingsError, GomaError, "A bad argument: unknown method, domain, scenario or setting.");
 pyo3::create_exception!(goma, ActionError, GomaError, "An action that is not one of the environment's.");
+pyo3::create_exception!(goma, MessageError, GomaError, "A message that is not one of the domain's (symbolic form).");
 
 /// The goma version string.
 #[pyfunction]
@@ -260,6 +261,8 @@ fn split(list: &str) -> Vec<String> {
 struct OvercookedKitchen {
     level: Level,
     kitchen: overcooked::Kitchen,
+    /// What the last step did (plates passed are counted from it).
+    last_events: Vec<overcooked::Event>,
 }
 
 impl OvercookedKitchen {
@@ -279,12 +282,13 @@ impl OvercookedKitchen {
             .next()
             .ok_or_else(|| LevelError::new_err("no level"))?;
         let kitchen = Self::start(&level)?;
-        Ok(Self { level, kitchen })
+        Ok(Self { level, kitchen, last_events: Vec::new() })
     }
 
     /// Back to the start of the level.
     fn reset(&mut self) -> PyResult<()> {
         self.kitchen = Self::start(&self.level)?;
+        self.last_events.clear();
         Ok(())
     }
 
@@ -304,7 +308,9 @@ impl OvercookedKitchen {
                 })?;
             acts.push(act);
         }
-        Ok(self.kitchen.step(&acts).done)
+        let out = self.kitchen.step(&acts);
+        self.last_events = out.events;
+        Ok(out.done)
     }
 
     /// Seat `seat`'s view: `height * width * channels` codes, row-major (see the Rust docs of
@@ -372,36 +378,186 @@ impl OvercookedKitchen {
     }
 }
 
+/// Parse symbolic messages for `plan`, naming the first that is not understood.
+fn parse_messages(heard: &[String], plan: &overcooked::plan::TaskPlan) -> PyResult<Vec<overcooked::agents::Message>> {
+    heard.iter().map(|m| overcooked::agents::Message::parse(m, plan).map_err(MessageError::new_err)).collect()
+}
+
+fn symbolic(messages: &[overcooked::agents::Message], plan: &overcooked::plan::TaskPlan) -> Vec<String> {
+    messages.iter().map(|m| m.symbolic(plan)).collect()
+}
+
+fn seat_checked(seat: usize) -> PyResult<usize> {
+    if seat < 2 {
+        Ok(seat)
+    } else {
+        Err(SettingsError::new_err(format!("no seat {seat}: the kitchen has 2")))
+    }
+}
+
 /// The simulated human (the shared planner on its belief of the other room) as a policy for
 /// either seat of an [`OvercookedKitchen`].
 #[pyclass(module = "goma._goma")]
 struct OvercookedHuman {
     plan: overcooked::plan::TaskPlan,
     human: overcooked::agents::SimHuman,
+    steps_seen: Option<u16>,
 }
 
 #[pymethods]
 impl OvercookedHuman {
-    /// A human on `seat` of `kitchen` (at its start), with its own seed and dawdling rate.
+    /// A human on `seat` of `kitchen` (at its start). Its seed is that of the seat in episode
+    /// `run` of the batch runner with base seed `seed`, so a loop that drives it reproduces
+    /// `goma.run_episode`.
     #[new]
-    #[pyo3(signature = (kitchen, seat = 0, seed = 0, dawdle = 0.1))]
-    fn new(kitchen: &OvercookedKitchen, seat: usize, seed: u64, dawdle: f64) -> PyResult<Self> {
-        if seat >= 2 {
-            return Err(SettingsError::new_err(format!("no seat {seat}: the kitchen has 2")));
-        }
-        let mut s = Settings::default();
-        s.set("dawdle", SettingValue::Number(dawdle)).map_err(SettingsError::new_err)?;
-        let config = s.overcooked().map_err(SettingsError::new_err)?;
+    #[pyo3(signature = (kitchen, seat = 0, *, run = 0, seed = 0, settings = None))]
+    fn new(
+        kitchen: &OvercookedKitchen,
+        seat: usize,
+        run: u32,
+        seed: u64,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let seat = seat_checked(seat)?;
+        let config = self::settings(settings)?.overcooked().map_err(SettingsError::new_err)?;
         let plan = overcooked::plan::TaskPlan::new(&kitchen.kitchen);
-        let human = overcooked::agents::SimHuman::new(&plan, seat, &config, seed);
-        Ok(Self { plan, human })
+        let ep = overcooked::runner::episode_seed(&kitchen.level, run, seed);
+        let human = overcooked::agents::SimHuman::new(&plan, seat, &config, overcooked::runner::seat_seed(ep, seat));
+        Ok(Self { plan, human, steps_seen: None })
     }
 
-    /// Observe `kitchen` (its own room) and choose an action index (0..5).
-    fn act(&mut self, kitchen: &OvercookedKitchen) -> usize {
-        self.human.perceive(&self.plan, &kitchen.kitchen, &[]);
+    /// Observe `kitchen` (its own room), take in `heard` (the other seat's messages of the last
+    /// step, symbolic), and return its action index (0..5) and its messages (answers to last
+    /// step's questions).
+    #[pyo3(signature = (kitchen, heard = Vec::new()))]
+    fn step(&mut self, kitchen: &OvercookedKitchen, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
+        let heard = parse_messages(&heard, &self.plan)?;
+        let t = kitchen.kitchen.step_count();
+        if self.steps_seen.is_some_and(|s| s < t) {
+            self.human.plates_sent +=
+                overcooked::agents::plates_passed(&kitchen.kitchen, &kitchen.last_events, self.human.seat);
+        }
+        self.steps_seen = Some(t);
+        self.human.perceive(&self.plan, &kitchen.kitchen, &heard);
+        let says = self.human.answers(&self.plan, &kitchen.kitchen);
         let a = self.human.act(&self.plan, &kitchen.kitchen);
-        overcooked::Action::ALL.iter().position(|&x| x == a).unwrap_or(4)
+        Ok((action_index(a), symbolic(&says, &self.plan)))
+    }
+
+    /// [`OvercookedHuman::step`] without messages, returning only the action.
+    fn act(&mut self, kitchen: &OvercookedKitchen) -> PyResult<usize> {
+        Ok(self.step(kitchen, Vec::new())?.0)
+    }
+}
+
+fn action_index(a: overcooked::Action) -> usize {
+    overcooked::Action::ALL.iter().position(|&x| x == a).unwrap_or(4)
+}
+
+/// The assistant on seat 1 of an [`OvercookedKitchen`], driven step by step: `goma`, or the
+/// `no-comm` / `heur-comm` baselines (all share its action planner).
+#[pyclass(module = "goma._goma")]
+struct OvercookedAssistant {
+    plan: overcooked::plan::TaskPlan,
+    assistant: overcooked::runner::Assistant,
+    method: String,
+    ask_every: u32,
+    steps_seen: Option<u16>,
+}
+
+#[pymethods]
+impl OvercookedAssistant {
+    /// An assistant with `method` for `kitchen` (at its start); seeds as for
+    /// [`OvercookedHuman::new`].
+    #[new]
+    #[pyo3(signature = (kitchen, method = "goma", *, run = 0, seed = 0, settings = None))]
+    fn new(
+        kitchen: &OvercookedKitchen,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let m: OvercookedMethod = method.parse().map_err(SettingsError::new_err)?;
+        let talk = match m {
+            OvercookedMethod::NoComm => overcooked::runner::Talk::Silent,
+            OvercookedMethod::HeurComm => overcooked::runner::Talk::Heuristic,
+            OvercookedMethod::Goma => overcooked::runner::Talk::Goma,
+            other => {
+                return Err(SettingsError::new_err(format!(
+                    "`{other}` is not an assistant one can drive (expected goma, no-comm or heur-comm)"
+                )))
+            }
+        };
+        let config = self::settings(settings)?.overcooked().map_err(SettingsError::new_err)?;
+        let plan = overcooked::plan::TaskPlan::new(&kitchen.kitchen);
+        let ep = overcooked::runner::episode_seed(&kitchen.level, run, seed);
+        let seat = overcooked::plan::ASSISTANT;
+        let assistant = overcooked::runner::Assistant::new(
+            &plan,
+            &kitchen.kitchen,
+            talk,
+            &config,
+            overcooked::runner::seat_seed(ep, seat),
+        );
+        Ok(Self { plan, assistant, method: m.name().to_string(), ask_every: config.ask_every, steps_seen: None })
+    }
+
+    /// Observe `kitchen` (its own room), take in the human's messages `heard` (symbolic),
+    /// decide what to say and do: returns the action index (0..5) and the messages (at most
+    /// one for GOMA). The GIL is released while GOMA plans.
+    #[pyo3(signature = (kitchen, heard = Vec::new()))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        kitchen: &OvercookedKitchen,
+        heard: Vec<String>,
+    ) -> PyResult<(usize, Vec<String>)> {
+        let heard = parse_messages(&heard, &self.plan)?;
+        let t = kitchen.kitchen.step_count();
+        if self.steps_seen.is_some_and(|s| s < t) {
+            self.assistant.plates_sent +=
+                overcooked::agents::plates_passed(&kitchen.kitchen, &kitchen.last_events, overcooked::plan::ASSISTANT);
+        }
+        self.steps_seen = Some(t);
+        let (plan, k, ask_every) = (&self.plan, &kitchen.kitchen, self.ask_every);
+        let assistant = &mut self.assistant;
+        let (says, a) = py.detach(|| {
+            assistant.perceive(plan, k, &heard);
+            let says = assistant.speak(plan, k, t, ask_every);
+            let a = assistant.act(plan, k);
+            (says, a)
+        });
+        Ok((action_index(a), symbolic(&says, &self.plan)))
+    }
+
+    /// The method's name.
+    #[getter]
+    fn method(&self) -> String {
+        self.method.clone()
+    }
+
+    /// The assistant's mind as plain data: `belief` (per item, the probability of each stage
+    /// fresh, held, cooking, ready, assembled), `knowledge` (items it is certain of) and, for
+    /// GOMA, `scores` (its last decision's best candidate utterances with `KL − C`) and
+    /// `particles`.
+    fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let b = &self.assistant.belief.belief;
+        let belief: serde_json::Map<String, serde_json::Value> = self
+            .plan
+            .items
+            .iter()
+            .enumerate()
+            .map(|(j, it)| (it.name.clone(), serde_json::json!(b.factor(j).probs())))
+            .collect();
+        let knowledge: Vec<String> =
+            b.knowledge(0.1).into_iter().filter_map(|j| self.plan.items.get(j).map(|it| it.name.clone())).collect();
+        let mut doc = serde_json::json!({ "belief": belief, "knowledge": knowledge });
+        if let Some(g) = &self.assistant.goma {
+            doc["scores"] = serde_json::json!(g.last_scores);
+            doc["particles"] = serde_json::json!(g.mind.particles.len());
+        }
+        from_json(py, &doc.to_string())
     }
 }
 
@@ -418,6 +574,8 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("EpisodeError", py.get_type::<EpisodeError>())?;
     m.add("SettingsError", py.get_type::<SettingsError>())?;
     m.add("ActionError", py.get_type::<ActionError>())?;
+    m.add("MessageError", py.get_type::<MessageError>())?;
+    m.add_class::<OvercookedAssistant>()?;
     m.add_class::<OvercookedKitchen>()?;
     m.add_class::<OvercookedHuman>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

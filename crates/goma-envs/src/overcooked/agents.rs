@@ -71,6 +71,35 @@ impl Message {
     }
 }
 
+impl Message {
+    /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
+    /// `ask_info tomato`; the error names what was not understood.
+    pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, String> {
+        let t = text.trim();
+        let (verb, arg) = t
+            .split_once(' ')
+            .ok_or_else(|| format!("message `{t}`: expected `share_info <item>_<stage>` or `ask_info <item>`"))?;
+        let items = || plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
+        match verb {
+            "share_info" => {
+                let (item, value) = plan.parse_value(arg.trim()).ok_or_else(|| {
+                    format!(
+                        "message `{t}`: `{}` is not <item>_<stage> (items: {}; stages: fresh, held, cooking, ready, assembled)",
+                        arg.trim(),
+                        items()
+                    )
+                })?;
+                Ok(Message::Share { item, stage: Stage::from_index(value).unwrap_or(Stage::Fresh) })
+            }
+            "ask_info" => plan
+                .parse_factor(arg.trim())
+                .map(|item| Message::Ask { item })
+                .ok_or_else(|| format!("message `{t}`: no item `{}` (items: {})", arg.trim(), items())),
+            other => Err(format!("message `{t}`: unknown kind `{other}` (expected share_info or ask_info)")),
+        }
+    }
+}
+
 impl Vocabulary for TaskPlan {
     fn factor_name(&self, factor: usize) -> String {
         self.items.get(factor).map_or_else(|| format!("item{factor}"), |it| it.name.clone())

@@ -210,6 +210,17 @@ impl Assistant {
     }
 }
 
+/// The seed of episode `run` of `level` from base seed `seed` (it follows the level's name, not
+/// its place in a list).
+pub fn episode_seed(level: &Level, run: u32, seed: u64) -> u64 {
+    derive_seed(seed, &[stable_hash(level.name()), u64::from(run)])
+}
+
+/// The seed of the agent on `seat` in an episode with seed `episode`.
+pub fn seat_seed(episode: u64, seat: usize) -> u64 {
+    derive_seed(episode, &[seat as u64 + 1])
+}
+
 /// Run one episode of `level` with `method`; the episode's seed follows the level's name and
 /// `run`, so every method meets the same human for the same level and run.
 pub fn run_episode(
@@ -241,18 +252,18 @@ pub fn run_episode_timed(
     config: &AgentConfig,
     mut times: Option<&mut DecisionTimes>,
 ) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
-    let ep_seed = derive_seed(seed, &[stable_hash(level.name()), u64::from(run)]);
+    let ep_seed = episode_seed(level, run, seed);
     let team = method != OvercookedMethod::Single;
     let mut kitchen = Kitchen::from_layout(Arc::new(Layout::new(level.clone(), if team { 2 } else { 1 })?));
     let plan = TaskPlan::new(&kitchen);
-    let mut human = SimHuman::new(&plan, HUMAN, config, derive_seed(ep_seed, &[1]));
+    let mut human = SimHuman::new(&plan, HUMAN, config, seat_seed(ep_seed, HUMAN));
     let talk = match method {
         OvercookedMethod::Single => None,
         OvercookedMethod::NoComm | OvercookedMethod::Oracle | OvercookedMethod::StageOracle => Some(Talk::Silent),
         OvercookedMethod::HeurComm => Some(Talk::Heuristic),
         OvercookedMethod::Goma => Some(Talk::Goma),
     };
-    let mut assistant = talk.map(|t| Assistant::new(&plan, &kitchen, t, config, derive_seed(ep_seed, &[2])));
+    let mut assistant = talk.map(|t| Assistant::new(&plan, &kitchen, t, config, seat_seed(ep_seed, ASSISTANT)));
     // The oracle reference: both agents see the whole kitchen.
     if method == OvercookedMethod::Oracle {
         human.belief.sees_all = true;
