@@ -13,7 +13,8 @@ same seed gives the same records::
 GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
 (household: ``human_knows``, ``assistant_knows``, ``known_goal``; Overcooked: ``dawdle``,
 ``ask_every``) are keyword arguments. Every error is a :class:`GomaError`. PettingZoo
-environments are in :mod:`goma.envs` (``pip install goma[envs]``).
+environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
+natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """
 
 from __future__ import annotations
@@ -35,10 +36,13 @@ from ._goma import (
     builtin_scenarios,
 )
 
+from .llm import CallbackError
+
 __version__: str = _goma.__version__
 
 __all__ = [
     "ActionError",
+    "CallbackError",
     "EpisodeError",
     "GomaError",
     "LevelError",

@@ -1,0 +1,201 @@
+"""Natural language around goma's symbolic messages: translators and an LLM chat adapter.
+
+GOMA plans on symbolic messages (Overcooked: ``share_info <item>_<stage>``, ``ask_info <item>``).
+A *translator* turns them into text for people and text back into symbolic messages. Any object
+with the two methods of :class:`Translator` will do — a deterministic
+:class:`TemplateTranslator` is the default, :class:`OpenAIChatTranslator` asks an
+OpenAI-compatible chat model (``pip install goma[openai]``). :class:`Translated` puts one
+around an agent that speaks symbolically (``goma.OvercookedAssistant`` or
+``goma.OvercookedHuman``), so it hears and says text.
+
+A translator that raises, returns something other than text, or text that does not parse raises
+:class:`goma.CallbackError` naming the callback; the agent is left as it was (when the outgoing
+translation fails, the step's action and symbolic messages ride on the error as ``.action`` and
+``.messages``), so the next step works.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Sequence, Tuple, runtime_checkable
+
+from . import _goma
+
+__all__ = [
+    "CallbackError",
+    "MessageLikelihood",
+    "OpenAIChatTranslator",
+    "TemplateTranslator",
+    "Translated",
+    "Translator",
+]
+
+Context = Mapping[str, Any]
+
+
+class CallbackError(_goma.GomaError):
+    """A user callback (translator, likelihood) raised or returned something unusable."""
+
+    def __init__(self, callback: str, message: str, *, action: Optional[int] = None,
+                 messages: Optional[List[str]] = None) -> None:
+        super().__init__(f"{callback}: {message}")
+        self.callback = callback
+        self.action = action
+        self.messages = messages
+
+
+@runtime_checkable
+class Translator(Protocol):
+    """Symbolic messages to text and back."""
+
+    def to_text(self, message: str, context: Context) -> str:
+        """The text of one symbolic message (``context``: domain, speaker, items, stages)."""
+        ...
+
+    def from_text(self, text: str, context: Context) -> List[str]:
+        """The symbolic messages a text says (none when it says nothing goma understands)."""
+        ...
+
+
+class MessageLikelihood(Protocol):
+    """``P(u | g)`` of a message under each goal of a goal space (for goal inference)."""
+
+    def __call__(self, message: str, goals: Sequence[str], context: Context) -> List[float]:
+        ...
+
+
+STAGE_WORDS = {
+    "fresh": "is still fresh (not started)",
+    "held": "is in hand, about to go on",
+    "cooking": "is cooking",
+    "ready": "is ready",
+    "assembled": "is on the plate",
+}
+
+
+class TemplateTranslator:
+    """Fixed English sentences, parsed back exactly: ``share_info potato_cooking`` ⇄
+    "My potato is cooking.", ``ask_info tomato`` ⇄ "How far is your tomato?"."""
+
+    def to_text(self, message: str, context: Context) -> str:
+        kind, _, arg = message.partition(" ")
+        if kind == "share_info":
+            item, _, stage = arg.rpartition("_")
+            if stage in STAGE_WORDS and item:
+                return f"My {item} {STAGE_WORDS[stage]}."
+        if kind == "ask_info" and arg:
+            return f"How far is your {arg}?"
+        raise ValueError(f"not a symbolic message: {message!r}")
+
+    def from_text(self, text: str, context: Context) -> List[str]:
+        out: List[str] = []
+        for sentence in re.split(r"(?<=[.?!])\s+", text.strip()):
+            m = re.fullmatch(r"How far is your (\S+)\?", sentence)
+            if m:
+                out.append(f"ask_info {m.group(1)}")
+                continue
+            for stage, words in STAGE_WORDS.items():
+                m = re.fullmatch(rf"My (\S+) {re.escape(words)}\.", sentence)
+                if m:
+                    out.append(f"share_info {m.group(1)}_{stage}")
+                    break
+        return out
+
+
+def _call(callback: str, fn: Callable[..., Any], *args: Any) -> Any:
+    try:
+        return fn(*args)
+    except Exception as e:  # a user callback: anything it raises is reported, nothing is lost
+        raise CallbackError(callback, f"raised {type(e).__name__}: {e}") from e
+
+
+class Translated:
+    """An agent that hears and says text: ``step(kitchen, heard_texts) -> (action, texts)``.
+
+    ``agent`` is anything with ``step(kitchen, heard: list[str]) -> (action, list[str])`` on
+    symbolic messages (``goma.OvercookedAssistant``, ``goma.OvercookedHuman``).
+    """
+
+    def __init__(self, agent: Any, translator: Optional[Translator] = None, speaker: str = "assistant",
+                 items: Sequence[str] = ()) -> None:
+        self.agent = agent
+        self.translator: Translator = translator if translator is not None else TemplateTranslator()
+        self.context: Dict[str, Any] = {"domain": "overcooked", "speaker": speaker, "items": list(items),
+                                        "stages": list(STAGE_WORDS)}
+
+    def hear(self, texts: Sequence[str]) -> List[str]:
+        """The symbolic messages of ``texts`` (validated by the next :meth:`step`)."""
+        out: List[str] = []
+        for text in texts:
+            parsed = _call("translator.from_text", self.translator.from_text, text, self.context)
+            if not isinstance(parsed, list) or not all(isinstance(m, str) for m in parsed):
+                raise CallbackError("translator.from_text",
+                                    f"returned {type(parsed).__name__}, expected a list of str, for {text!r}")
+            out.extend(parsed)
+        return out
+
+    def step(self, kitchen: Any, heard: Sequence[str] = ()) -> Tuple[int, List[str]]:
+        symbolic = self.hear(heard)
+        try:
+            action, says = self.agent.step(kitchen, symbolic)
+        except _goma.MessageError as e:
+            raise CallbackError("translator.from_text", f"gave a message goma does not understand: {e}") from e
+        texts: List[str] = []
+        for message in says:
+            try:
+                text = _call("translator.to_text", self.translator.to_text, message, self.context)
+            except CallbackError as e:
+                e.action, e.messages = action, list(says)
+                raise
+            if not isinstance(text, str):
+                raise CallbackError("translator.to_text", f"returned {type(text).__name__}, expected str",
+                                    action=action, messages=list(says))
+            texts.append(text)
+        return action, texts
+
+
+class OpenAIChatTranslator:
+    """A translator that asks an OpenAI-compatible chat model (``pip install goma[openai]``).
+
+    Few-shot prompts ground the messages in the level's item names; the model's answer to
+    ``from_text`` must be symbolic messages, one a line (or ``none``), and is checked by goma.
+    """
+
+    SYSTEM = (
+        "You translate between a cooking assistant's symbolic messages and short English sentences. "
+        "Symbolic messages are `share_info <item>_<stage>` (stages: fresh, held, cooking, ready, assembled) "
+        "and `ask_info <item>`. Use only these item names: {items}."
+    )
+    TO_TEXT = [("share_info potato_cooking", "My potato is cooking."), ("ask_info tomato", "How far is your tomato?")]
+    FROM_TEXT = [("My patty is on the stove now.", "share_info patty_cooking"), ("Nothing to report.", "none")]
+
+    def __init__(self, base_url: str, model: str, api_key: str = "none", timeout: float = 30.0,
+                 client: Any = None) -> None:
+        if client is None:
+            try:
+                import openai  # imported lazily: an optional extra
+            except ImportError as e:  # pragma: no cover - depends on the install
+                raise _goma.GomaError("OpenAIChatTranslator needs the openai package: pip install goma[openai]") from e
+            client = openai.OpenAI(base_url=base_url, api_key=api_key, timeout=timeout, max_retries=0)
+        self.client = client
+        self.model = model
+
+    def _ask(self, context: Context, shots: List[Tuple[str, str]], text: str) -> str:
+        items = ", ".join(context.get("items", [])) or "the level's items"
+        messages: List[Dict[str, str]] = [{"role": "system", "content": self.SYSTEM.format(items=items)}]
+        for q, a in shots:
+            messages += [{"role": "user", "content": q}, {"role": "assistant", "content": a}]
+        messages.append({"role": "user", "content": text})
+        reply = self.client.chat.completions.create(model=self.model, messages=messages, temperature=0)
+        content = reply.choices[0].message.content
+        if not isinstance(content, str):
+            raise ValueError("the model returned no text")
+        return content.strip()
+
+    def to_text(self, message: str, context: Context) -> str:
+        return self._ask(context, self.TO_TEXT, message)
+
+    def from_text(self, text: str, context: Context) -> List[str]:
+        answer = self._ask(context, self.FROM_TEXT, text)
+        lines = [line.strip().strip("`") for line in answer.splitlines() if line.strip()]
+        return [line for line in lines if line.lower() != "none"]

@@ -1,0 +1,167 @@
+"""Translators between goma's symbolic messages and text, callbacks that fail, and the OpenAI
+chat adapter against a small local server that speaks the chat-completions protocol."""
+
+from __future__ import annotations
+
+import json
+import threading
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from typing import Any, Iterator, List
+
+import pytest
+
+import goma
+from goma.llm import CallbackError, OpenAIChatTranslator, TemplateTranslator, Translated
+
+ITEMS = ["tomato", "lettuce", "patty", "potato"]
+STAGES = ["fresh", "held", "cooking", "ready", "assembled"]
+CONTEXT = {"domain": "overcooked", "speaker": "assistant", "items": ITEMS, "stages": STAGES}
+
+
+def test_the_template_translator_round_trips_every_message() -> None:
+    t = TemplateTranslator()
+    messages = [f"share_info {i}_{s}" for i in ITEMS for s in STAGES] + [f"ask_info {i}" for i in ITEMS]
+    for m in messages:
+        text = t.to_text(m, CONTEXT)
+        assert text and "_" not in text, text
+        assert t.from_text(text, CONTEXT) == [m]
+    both = t.to_text(messages[0], CONTEXT) + " " + t.to_text(messages[-1], CONTEXT)
+    assert t.from_text(both, CONTEXT) == [messages[0], messages[-1]]
+    assert t.from_text("Lovely weather.", CONTEXT) == []
+
+
+def test_agents_talking_through_templates_play_the_same_episode() -> None:
+    kitchen = goma.OvercookedKitchen("steak_fries")
+    human = Translated(goma.OvercookedHuman(kitchen, 0, run=1), speaker="human")
+    assistant = Translated(goma.OvercookedAssistant(kitchen, "heur-comm", run=1))
+    to_human: List[str] = []
+    to_assistant: List[str] = []
+    said = 0
+    while not kitchen.is_done:
+        h, human_says = human.step(kitchen, to_human)
+        a, assistant_says = assistant.step(kitchen, to_assistant)
+        kitchen.step([h, a])
+        said += len(assistant_says)
+        assert all(" " in t and "_" not in t for t in assistant_says + human_says)
+        to_human, to_assistant = assistant_says, human_says
+    record = goma.run_episode("overcooked", "heur-comm", scenario="steak_fries", run=1)
+    assert (kitchen.step_count, said, kitchen.coldness) == (record["steps"], record["utterances"], record["coldness"])
+
+
+class Raises:
+    def to_text(self, message: str, context: Any) -> str:
+        raise RuntimeError("model offline")
+
+    def from_text(self, text: str, context: Any) -> List[str]:
+        raise RuntimeError("model offline")
+
+
+class Garbage(TemplateTranslator):
+    def __init__(self, out: Any = 42, parsed: Any = None) -> None:
+        self.out, self.parsed = out, parsed
+
+    def to_text(self, message: str, context: Any) -> Any:
+        return self.out
+
+    def from_text(self, text: str, context: Any) -> Any:
+        return self.parsed if self.parsed is not None else super().from_text(text, context)
+
+
+def test_failing_callbacks_are_named_and_the_next_step_works() -> None:
+    kitchen = goma.OvercookedKitchen("burger")
+    agent = goma.OvercookedAssistant(kitchen, "heur-comm")
+    raising = Translated(agent, Raises())
+    with pytest.raises(CallbackError, match=r"translator\.from_text: raised RuntimeError: model offline"):
+        raising.step(kitchen, ["My patty is cooking."])
+    assert issubclass(CallbackError, goma.GomaError)
+    # heur-comm speaks at its first completed sub-goal: step until it does, through a translator
+    # that raises on the way out; the action and the symbolic messages ride on the error.
+    caught = None
+    for _ in range(30):
+        try:
+            a, _ = raising.step(kitchen, [])
+        except CallbackError as e:
+            caught = e
+            break
+        kitchen.step([4, a])
+    assert caught is not None and caught.callback == "translator.to_text"
+    assert caught.action is not None and caught.messages and caught.messages[0].startswith("share_info")
+    kitchen.step([4, caught.action])
+    # Garbage out, garbage in, unparsable in: each named; then a good translator goes on.
+    with pytest.raises(CallbackError, match="returned list, expected a list of str|returned int, expected a list"):
+        Translated(agent, Garbage(parsed=7)).step(kitchen, ["hello"])
+    with pytest.raises(CallbackError, match="does not understand: message `share_info soup_hot`"):
+        Translated(agent, Garbage(parsed=["share_info soup_hot"])).step(kitchen, ["hello"])
+    action, texts = Translated(agent).step(kitchen, ["How far is your potato?"])
+    assert 0 <= action < 5 and all(isinstance(t, str) for t in texts)
+
+
+class ChatServer:
+    """A local server answering POST /v1/chat/completions from a list of canned replies."""
+
+    def __init__(self, replies: List[Any]) -> None:
+        self.replies = list(replies)
+        self.requests: List[dict[str, Any]] = []
+        outer = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def do_POST(self) -> None:  # noqa: N802 - the http.server API
+                body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
+                outer.requests.append({"path": self.path, "body": body, "auth": self.headers.get("Authorization")})
+                reply = outer.replies.pop(0)
+                if isinstance(reply, int):
+                    self.send_response(reply)
+                    self.end_headers()
+                    return
+                doc = {
+                    "id": "chatcmpl-1",
+                    "object": "chat.completion",
+                    "created": 0,
+                    "model": body["model"],
+                    "choices": [{"index": 0, "message": {"role": "assistant", "content": reply}, "finish_reason": "stop"}],
+                    "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
+                }
+                data = json.dumps(doc).encode()
+                self.send_response(200)
+                self.send_header("Content-Type", "application/json")
+                self.send_header("Content-Length", str(len(data)))
+                self.end_headers()
+                self.wfile.write(data)
+
+            def log_message(self, *args: Any) -> None:
+                pass
+
+        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
+        self.thread.start()
+        self.url = f"http://127.0.0.1:{self.server.server_address[1]}/v1"
+
+    def close(self) -> None:
+        self.server.shutdown()
+        self.server.server_close()
+
+
+@pytest.fixture
+def chat() -> Iterator[ChatServer]:
+    server = ChatServer(["My potato is cooking.", "share_info patty_cooking", "none", 500])
+    yield server
+    server.close()
+
+
+def test_the_openai_adapter_speaks_the_chat_protocol(chat: ChatServer) -> None:
+    t = OpenAIChatTranslator(chat.url, "local-model", api_key="secret")
+    assert t.to_text("share_info potato_cooking", CONTEXT) == "My potato is cooking."
+    assert t.from_text("I just put the patty on.", CONTEXT) == ["share_info patty_cooking"]
+    assert t.from_text("Nothing new.", CONTEXT) == []
+    first = chat.requests[0]
+    assert first["path"] == "/v1/chat/completions" and first["auth"] == "Bearer secret"
+    body = first["body"]
+    assert body["model"] == "local-model"
+    assert body["messages"][0]["role"] == "system" and "patty" in body["messages"][0]["content"]
+    assert body["messages"][-1] == {"role": "user", "content": "share_info potato_cooking"}
+    assert len(body["messages"]) == 2 + 2 * len(OpenAIChatTranslator.TO_TEXT)
+    # A server error surfaces as a goma error naming the callback.
+    kitchen = goma.OvercookedKitchen("burger")
+    agent = Translated(goma.OvercookedAssistant(kitchen, "no-comm"), t)
+    with pytest.raises(CallbackError, match=r"translator\.from_text: raised"):
+        agent.step(kitchen, ["Hello?"])
