@@ -11,6 +11,16 @@ episode's return is ``-(steps + coldness)``, the paper's cost without utterances
 terminates when every recipe is delivered and is truncated at the step limit (100).
 
 :class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat.
+
+:class:`HouseholdEnv` is a VirtualHome-style household episode (built-in scenario or a
+Watch-And-Help episode file) as a ``ParallelEnv`` with the same two agents. Actions are a fixed
+numbered list of script lines per episode (``env.world.action_names()``; 0 does nothing): walk to
+any node, open/close, grab, put on a surface or in a container, switch on/off; one that cannot be
+done now fails (the executor's message is in ``infos[agent]["error"]``) and changes nothing.
+Each agent observes one row of 4 codes per node (``env.world.node_ids``): seen, held by (1 the
+agent, 2 the other), openness (1 closed, 2 open) and the room it is in. Reward ``-1`` a step;
+the episode terminates when the goal holds and is truncated at 100 steps.
+:class:`HouseholdHumanPolicy` is the simulated human (seat ``"human"``), pursuing its goal.
 """
 
 from __future__ import annotations
@@ -113,6 +123,94 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
 
     def close(self) -> None:
         pass
+
+
+class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
+    """A household episode: a built-in scenario (``scenario``) or an episode file (``path``)."""
+
+    metadata = {"name": "goma_household_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(self, scenario: Optional[str] = None, path: Optional[PathLike] = None) -> None:
+        self.world = _goma.HouseholdWorld(scenario, None if path is None else os.fspath(path))
+        self.possible_agents: List[str] = list(AGENTS)
+        self.agents: List[str] = []
+        self._rows = len(self.world.node_ids)
+        self._actions = len(self.world.action_names()) + 1
+        self._errors: List[Optional[str]] = [None, None]
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str) -> spaces.Box:
+        return spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64)
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return spaces.Discrete(self._actions)
+
+    def _observe(self) -> Dict[str, np.ndarray]:
+        return {
+            agent: np.asarray(self.world.view(AGENTS.index(agent)), dtype=np.int64).reshape(self._rows, 4)
+            for agent in self.agents
+        }
+
+    def _infos(self) -> Dict[str, Dict[str, Any]]:
+        return {
+            agent: {"step": self.world.step_count, "error": self._errors[AGENTS.index(agent)]}
+            for agent in self.agents
+        }
+
+    def reset(
+        self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[Dict[str, np.ndarray], Dict[str, Dict[str, Any]]]:
+        """Back to the episode's start (deterministic; ``seed`` seeds nothing)."""
+        self.world.reset()
+        self.agents = list(AGENTS)
+        self._errors = [None, None]
+        return self._observe(), self._infos()
+
+    def step(
+        self, actions: Dict[str, int]
+    ) -> Tuple[
+        Dict[str, np.ndarray],
+        Dict[str, float],
+        Dict[str, bool],
+        Dict[str, bool],
+        Dict[str, Dict[str, Any]],
+    ]:
+        """Both agents act, the human first; an agent missing from ``actions`` does nothing."""
+        if not self.agents:
+            raise _goma.ActionError("the episode is over: call reset()")
+        unknown = set(actions) - set(self.agents)
+        if unknown:
+            raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
+        self._errors = self.world.step([int(actions.get(agent, 0)) for agent in AGENTS])
+        terminated = self.world.goal_satisfied
+        truncated = self.world.is_done and not terminated
+        observations = self._observe()
+        rewards = {agent: -1.0 for agent in self.agents}
+        terminations = {agent: terminated for agent in self.agents}
+        truncations = {agent: truncated for agent in self.agents}
+        infos = self._infos()
+        if self.world.is_done:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def close(self) -> None:
+        pass
+
+
+class HouseholdHumanPolicy:
+    """goma's simulated household human (seat ``"human"``) of ``env``; call :meth:`reset` after
+    each ``env.reset()``, then ``policy()`` for its action index."""
+
+    def __init__(self, env: HouseholdEnv, seed: int = 0, run: int = 0) -> None:
+        self.env, self.seed, self.run = env, seed, run
+        self.reset()
+
+    def reset(self) -> None:
+        self._human = _goma.HouseholdHuman(self.env.world, run=self.run, seed=self.seed)
+
+    def __call__(self, env: Optional[HouseholdEnv] = None) -> int:
+        return int(self._human.act((env or self.env).world))
 
 
 class OvercookedHumanPolicy:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test  # type: ignore[import-untyped]
@@ -109,3 +112,46 @@ def test_bad_messages_name_themselves_and_the_assistant_goes_on() -> None:
     assert 0 <= action < 5 and isinstance(said, list)
     with pytest.raises(goma.SettingsError, match="not an assistant one can drive"):
         goma.OvercookedAssistant(kitchen, "oracle")
+
+
+def test_household_passes_the_pettingzoo_api_and_seed_tests() -> None:
+    from goma.envs import HouseholdEnv
+
+    parallel_api_test(HouseholdEnv(), num_cycles=60)
+    parallel_seed_test(lambda: HouseholdEnv(goma.builtin_scenarios("household")[3]))
+
+
+def test_the_household_human_alone_replays_the_single_method(tmp_path: Path, goma_bin: Path) -> None:
+    from goma.envs import HouseholdEnv, HouseholdHumanPolicy
+
+    name = goma.builtin_scenarios("household")[2]
+    env = HouseholdEnv(name)
+    env.reset()
+    human = HouseholdHumanPolicy(env, seed=0, run=1)
+    steps = 0
+    while env.agents:
+        _, rewards, terms, _, infos = env.step({"human": human(), "assistant": 0})
+        steps += 1
+        assert infos["human"]["error"] is None, infos["human"]["error"]
+    assert terms["human"]
+    record = goma.run_episode("household", "single", scenario=name, run=1)
+    assert steps == record["steps"]
+    # An exported episode file gives the same world as its built-in scenario.
+    subprocess.run([str(goma_bin), "household", "export", "--out", str(tmp_path)], check=True, capture_output=True)
+    from_file = HouseholdEnv(path=tmp_path)
+    built_in = HouseholdEnv(from_file.world.name)
+    assert from_file.world.action_names() == built_in.world.action_names()
+    assert (from_file.reset()[0]["human"] == built_in.reset()[0]["human"]).all()
+
+
+def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> None:
+    from goma.envs import HouseholdEnv
+
+    env = HouseholdEnv()
+    obs, _ = env.reset()
+    n = int(env.action_space("human").n)
+    with pytest.raises(goma.ActionError, match=f"action {n} is not one of 0..{n}"):
+        env.step({"human": n})
+    grab = next(i for i, a in enumerate(env.world.action_names(), 1) if a.startswith("[grab]"))
+    obs2, _, _, _, infos = env.step({"human": grab, "assistant": 0})
+    assert infos["human"]["error"] and (obs2["human"][:, 1] == obs["human"][:, 1]).all()

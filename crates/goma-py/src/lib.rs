@@ -561,6 +561,116 @@ impl OvercookedAssistant {
     }
 }
 
+/// A household episode played step by step: the state behind `goma.envs.HouseholdEnv`.
+#[pyclass(module = "goma._goma")]
+struct HouseholdWorld {
+    world: household::env::World,
+}
+
+#[pymethods]
+impl HouseholdWorld {
+    /// The built-in scenario `scenario`, or the first episode of `path`, or the first built-in.
+    #[new]
+    #[pyo3(signature = (scenario = None, path = None))]
+    fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
+        let ep = episodes(scenario.as_deref(), path)?
+            .into_iter()
+            .next()
+            .ok_or_else(|| EpisodeError::new_err("no episode"))?;
+        Ok(Self { world: household::env::World::new(ep) })
+    }
+
+    /// Back to the start of the episode.
+    fn reset(&mut self) {
+        self.world.reset();
+    }
+
+    /// Do `actions[i]` (an index into `action_names()`, 0 nothing) for the human (0) and the
+    /// assistant (1); returns each seat's failure message (None: done). A failed action changes
+    /// nothing; an index out of range is an `ActionError` and nothing is done.
+    fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
+        if actions.len() != 2 {
+            return Err(ActionError::new_err(format!("give one action per seat (2), got {}", actions.len())));
+        }
+        let mut idx = [0usize; 2];
+        for (seat, &a) in actions.iter().enumerate() {
+            idx[seat] =
+                usize::try_from(a).map_err(|_| ActionError::new_err(format!("seat {seat}: action {a} is negative")))?;
+        }
+        self.world.step(idx).map(Vec::from).map_err(ActionError::new_err)
+    }
+
+    /// Seat `seat`'s view: `len(node_ids) * 4` codes (seen, held by, openness, room).
+    fn view(&self, seat: usize) -> PyResult<Vec<i64>> {
+        Ok(self.world.view(seat_checked(seat)?))
+    }
+
+    /// The actions, as VirtualHome script lines (index i + 1 of a step; 0 does nothing).
+    fn action_names(&self) -> Vec<String> {
+        self.world.actions.iter().map(ToString::to_string).collect()
+    }
+
+    /// The node ids, in the order of view rows.
+    #[getter]
+    fn node_ids(&self) -> Vec<u32> {
+        self.world.nodes.clone()
+    }
+    /// The episode's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.world.episode.name.clone()
+    }
+    /// The goal predicates, in VirtualHome's form.
+    #[getter]
+    fn goal(&self) -> Vec<String> {
+        self.world.episode.goal.iter().map(ToString::to_string).collect()
+    }
+    /// Steps taken.
+    #[getter]
+    fn step_count(&self) -> u32 {
+        self.world.t
+    }
+    /// The step limit.
+    #[getter]
+    fn max_steps(&self) -> u32 {
+        household::runner::MAX_STEPS
+    }
+    /// Whether the goal holds.
+    #[getter]
+    fn goal_satisfied(&self) -> bool {
+        self.world.goal_satisfied()
+    }
+    /// Whether the episode is over (goal, or step limit).
+    #[getter]
+    fn is_done(&self) -> bool {
+        self.world.is_done()
+    }
+}
+
+/// The household's simulated human (its goal, its belief, its planner) as a policy for seat 0
+/// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`.
+#[pyclass(module = "goma._goma")]
+struct HouseholdHuman {
+    policy: household::env::HumanPolicy,
+}
+
+#[pymethods]
+impl HouseholdHuman {
+    #[new]
+    #[pyo3(signature = (world, *, run = 0, seed = 0, settings = None))]
+    fn new(world: &HouseholdWorld, run: u32, seed: u64, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
+        let ep_seed =
+            goma_core::derive_seed(seed, &[goma_envs::eval::stable_hash(&world.world.episode.name), u64::from(run)]);
+        Ok(Self { policy: household::env::HumanPolicy::new(&world.world, &config, ep_seed) })
+    }
+
+    /// Its next action index in `world`.
+    fn act(&mut self, world: &HouseholdWorld) -> usize {
+        self.policy.act(&world.world)
+    }
+}
+
 /// The native module.
 #[pymodule]
 fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -576,6 +686,8 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ActionError", py.get_type::<ActionError>())?;
     m.add("MessageError", py.get_type::<MessageError>())?;
     m.add_class::<OvercookedAssistant>()?;
+    m.add_class::<HouseholdWorld>()?;
+    m.add_class::<HouseholdHuman>()?;
     m.add_class::<OvercookedKitchen>()?;
     m.add_class::<OvercookedHuman>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -5,6 +5,7 @@ pub mod agents;
 pub mod assistant;
 pub mod belief;
 pub mod builtin;
+pub mod env;
 pub mod episode;
 pub mod executor;
 pub mod goal;

@@ -1,0 +1,265 @@
+//! The household stepped from outside, for environment wrappers (the Python PettingZoo env):
+//! a fixed numbered action list per episode, per-agent views as arrays of codes, and the
+//! simulated human as a policy over that list.
+//!
+//! **Actions.** Index 0 does nothing; then, over the nodes in id order: walk to every node that
+//! is not a character, open and close every node that can be opened, grab every grabbable node,
+//! put every grabbable node on every surface and in every container, switch every switchable
+//! node on and off. An action that cannot be done now fails and changes nothing (VirtualHome's
+//! executor decides, with its message).
+//!
+//! **Views.** One row of [`VIEW_FIELDS`] codes per node, in id order: whether the agent sees it
+//! (rooms always; furniture in its room; objects in its room outside closed containers, and what
+//! it holds), who holds it (0 nobody, 1 the agent, 2 the other), its openness (0 cannot open, 1
+//! closed, 2 open) and the 1-based index (in id order) of the room it is in (0 when unseen).
+
+use super::agents::{AgentConfig, SimHuman};
+use super::episode::Episode;
+use super::executor::{execute, ScriptLine, ScriptObject, Verb};
+use super::goal::goal_satisfied;
+use super::goals::goal_classes;
+use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
+use super::world::{hidden, Layout};
+
+/// Codes per node in a view.
+pub const VIEW_FIELDS: usize = 4;
+
+/// The character node of each seat (0 the human, 1 the assistant).
+pub const SEATS: [NodeId; 2] = [HUMAN_ID, ASSISTANT_ID];
+
+fn line(verb: Verb, args: &[(&str, NodeId)]) -> ScriptLine {
+    ScriptLine { verb, args: args.iter().map(|&(class, id)| ScriptObject { class: class.to_string(), id }).collect() }
+}
+
+/// The numbered actions of an episode starting from `graph` (index `i + 1` of the environment
+/// is `lines[i]`; 0 does nothing).
+pub fn action_list(graph: &SceneGraph) -> Vec<ScriptLine> {
+    let mut nodes: Vec<_> = graph.nodes().iter().collect();
+    nodes.sort_by_key(|n| n.id);
+    let mut out = Vec::new();
+    for n in nodes.iter().filter(|n| !n.is_character()) {
+        out.push(line(Verb::Walk, &[(&n.class_name, n.id)]));
+    }
+    for n in nodes.iter().filter(|n| n.can_open()) {
+        out.push(line(Verb::Open, &[(&n.class_name, n.id)]));
+        out.push(line(Verb::Close, &[(&n.class_name, n.id)]));
+    }
+    let grabbable: Vec<_> = nodes.iter().filter(|n| n.is_grabbable()).collect();
+    for n in &grabbable {
+        out.push(line(Verb::Grab, &[(&n.class_name, n.id)]));
+    }
+    for (verb, property) in [(Verb::PutBack, "SURFACES"), (Verb::PutIn, "CONTAINERS")] {
+        for o in &grabbable {
+            for t in nodes.iter().filter(|t| t.has(property) && t.id != o.id) {
+                out.push(line(verb, &[(&o.class_name, o.id), (&t.class_name, t.id)]));
+            }
+        }
+    }
+    for n in nodes.iter().filter(|n| n.has("HAS_SWITCH")) {
+        out.push(line(Verb::SwitchOn, &[(&n.class_name, n.id)]));
+        out.push(line(Verb::SwitchOff, &[(&n.class_name, n.id)]));
+    }
+    out
+}
+
+/// An episode played step by step: the graph, its action list and step count.
+#[derive(Debug, Clone)]
+pub struct World {
+    /// The episode (start graph and goal).
+    pub episode: Episode,
+    /// The graph now.
+    pub graph: SceneGraph,
+    /// The numbered actions (see the module docs).
+    pub actions: Vec<ScriptLine>,
+    /// The node ids, in the order of view rows.
+    pub nodes: Vec<NodeId>,
+    /// Steps taken.
+    pub t: u32,
+    /// Each seat's last action and whether it succeeded.
+    pub last: [(Option<ScriptLine>, bool); 2],
+}
+
+impl World {
+    /// The episode at its start.
+    pub fn new(episode: Episode) -> World {
+        let graph = episode.graph.clone();
+        let actions = action_list(&graph);
+        let mut nodes: Vec<NodeId> = graph.nodes().iter().map(|n| n.id).collect();
+        nodes.sort_unstable();
+        World { episode, graph, actions, nodes, t: 0, last: [(None, false), (None, false)] }
+    }
+
+    /// Back to the start.
+    pub fn reset(&mut self) {
+        *self = World::new(self.episode.clone());
+    }
+
+    /// The layout agents plan on (rooms, furniture and the classes goals can name).
+    pub fn layout(&self) -> Layout {
+        let mut classes = goal_classes();
+        classes.extend(self.episode.goal.iter().map(|p| p.class.clone()));
+        classes.sort();
+        classes.dedup();
+        Layout::new(&self.episode.graph, &classes)
+    }
+
+    /// Do action index `actions[seat]` for each seat, the human first; returns each seat's
+    /// failure message (`None`: it did it, or did nothing). Out-of-range indices are errors of
+    /// the caller, reported as `Err` with nothing done.
+    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], String> {
+        for (seat, &a) in actions.iter().enumerate() {
+            if a > self.actions.len() {
+                return Err(format!("seat {seat}: action {a} is not one of 0..{}", self.actions.len() + 1));
+            }
+        }
+        let mut errors = [None, None];
+        for seat in 0..2 {
+            let chosen = actions[seat].checked_sub(1).map(|i| self.actions[i].clone());
+            let ok = match &chosen {
+                Some(l) => match execute(&mut self.graph, SEATS[seat], l) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        errors[seat] = Some(e.0);
+                        false
+                    }
+                },
+                None => true,
+            };
+            self.last[seat] = (chosen, ok);
+        }
+        self.t += 1;
+        Ok(errors)
+    }
+
+    /// Whether the goal holds.
+    pub fn goal_satisfied(&self) -> bool {
+        goal_satisfied(&self.episode.goal, &self.graph)
+    }
+
+    /// Whether the episode is over: the goal holds or the step limit is reached.
+    pub fn is_done(&self) -> bool {
+        self.goal_satisfied() || self.t >= super::runner::MAX_STEPS
+    }
+
+    /// Seat `seat`'s view (see the module docs), `nodes.len() ×` [`VIEW_FIELDS`] codes.
+    pub fn view(&self, seat: usize) -> Vec<i64> {
+        let me = SEATS[seat.min(1)];
+        let other = SEATS[1 - seat.min(1)];
+        let room = self.graph.room_of(me);
+        let rooms: Vec<NodeId> = self
+            .nodes
+            .iter()
+            .copied()
+            .filter(|&id| self.graph.node(id).is_some_and(super::graph::Node::is_room))
+            .collect();
+        let mut out = Vec::with_capacity(self.nodes.len() * VIEW_FIELDS);
+        for &id in &self.nodes {
+            let Some(n) = self.graph.node(id) else {
+                out.extend([0; VIEW_FIELDS]);
+                continue;
+            };
+            let holder = self.graph.holder_of(id);
+            let seen = n.is_room()
+                || holder == Some(me)
+                || (self.graph.room_of(id) == room && !(n.is_grabbable() && hidden(&self.graph, id)));
+            let held = match holder {
+                Some(h) if h == me => 1,
+                Some(h) if h == other => 2,
+                _ => 0,
+            };
+            let open = if !n.can_open() {
+                0
+            } else if n.is_closed() {
+                1
+            } else {
+                2
+            };
+            let in_room = self.graph.room_of(id).and_then(|r| rooms.iter().position(|&x| x == r)).map_or(0, |i| i + 1);
+            if seen {
+                out.extend([1, held, open, in_room as i64]);
+            } else {
+                out.extend([0; VIEW_FIELDS]);
+            }
+        }
+        out
+    }
+
+    /// The index of `line` in the action list (0 for none, or one the list lacks).
+    pub fn index_of(&self, line: Option<&ScriptLine>) -> usize {
+        line.and_then(|l| self.actions.iter().position(|a| a == l)).map_or(0, |i| i + 1)
+    }
+}
+
+/// The simulated human as a policy for seat 0 of a [`World`] (it plans its own goal; no
+/// messages).
+#[derive(Debug)]
+pub struct HumanPolicy {
+    layout: Layout,
+    human: SimHuman,
+    seen_step: Option<u32>,
+}
+
+impl HumanPolicy {
+    /// The human of `world`'s episode with `config`, seeded with `seed`.
+    pub fn new(world: &World, config: &AgentConfig, seed: u64) -> HumanPolicy {
+        let layout = world.layout();
+        let human = SimHuman::new(&layout, &world.graph, world.episode.goal.clone(), config.clone(), seed);
+        HumanPolicy { layout, human, seen_step: None }
+    }
+
+    /// Its next action index in `world`.
+    pub fn act(&mut self, world: &World) -> usize {
+        if self.seen_step.is_some_and(|s| s < world.t) {
+            if let (Some(l), true) = &world.last[0] {
+                self.human.body.moved(l);
+            }
+        }
+        self.seen_step = Some(world.t);
+        self.human.body.perceive(&self.layout, &world.graph);
+        let line = self.human.act(&self.layout, &world.graph);
+        world.index_of(line.as_ref())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::stable_hash;
+    use crate::household::{builtin_episodes, run_episode, HouseholdMethod};
+
+    #[test]
+    fn the_human_policy_alone_replays_the_single_method() {
+        let config = AgentConfig::default();
+        for ep in builtin_episodes().unwrap().into_iter().take(5) {
+            let (record, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 0, &config);
+            let seed = goma_core::derive_seed(0, &[stable_hash(&ep.name), 0]);
+            let mut world = World::new(ep.clone());
+            let mut human = HumanPolicy::new(&world, &config, seed);
+            while !world.is_done() {
+                let a = human.act(&world);
+                world.step([a, 0]).unwrap();
+            }
+            assert!(world.goal_satisfied(), "{}", ep.name);
+            assert_eq!(world.t, record.steps, "{}", ep.name);
+        }
+    }
+
+    #[test]
+    fn views_show_rooms_and_the_own_room_and_bad_actions_change_nothing() {
+        let ep = builtin_episodes().unwrap().remove(0);
+        let mut world = World::new(ep);
+        let v = world.view(0);
+        assert_eq!(v.len(), world.nodes.len() * VIEW_FIELDS);
+        let seen = v.chunks(VIEW_FIELDS).filter(|r| r[0] == 1).count();
+        assert!(seen > 0 && seen < world.nodes.len());
+        assert!(world.step([world.actions.len() + 1, 0]).is_err());
+        assert_eq!(world.t, 0);
+        // Grabbing something far away fails with the executor's message, and the graph stays.
+        let grab = world.actions.iter().position(|l| l.verb == Verb::Grab).unwrap() + 1;
+        let before = world.graph.clone();
+        let errors = world.step([grab, 0]).unwrap();
+        assert!(errors[0].is_some());
+        assert_eq!(world.graph, before);
+        assert_eq!(world.t, 1);
+    }
+}
