@@ -24,7 +24,7 @@ if [ -f pyproject.toml ]; then
   .venv/bin/python -m pip install --quiet ".[test]"
   # The stubs match the native module, and the package and its tests type-check.
   .venv/bin/python -m mypy.stubtest goma._goma
-  .venv/bin/python -m mypy --strict python/goma tests/python
+  .venv/bin/python -m mypy --strict python/goma python/examples tests/python
   # The wheel maturin builds installs and runs in a venv of its own.
   wheels=$(mktemp -d)
   .venv/bin/maturin build --release --quiet --out "$wheels" >/dev/null

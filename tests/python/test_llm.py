@@ -165,3 +165,19 @@ def test_the_openai_adapter_speaks_the_chat_protocol(chat: ChatServer) -> None:
     agent = Translated(goma.OvercookedAssistant(kitchen, "no-comm"), t)
     with pytest.raises(CallbackError, match=r"translator\.from_text: raised"):
         agent.step(kitchen, ["Hello?"])
+
+
+def test_the_example_prints_each_message_and_plays_the_batch_episode() -> None:
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "python" / "examples" / "translated_episode.py"
+    out = subprocess.run([sys.executable, str(script), "steak_fries", "0"], capture_output=True, text=True, check=True)
+    lines = out.stdout.strip().splitlines()
+    said = [line for line in lines if line.startswith("step")]
+    record = goma.run_episode("overcooked", "goma", scenario="steak_fries", run=0)
+    assert said, "nobody spoke"
+    assert sum(" assistant: " in line for line in said) == record["utterances"]
+    assert all("[share_info " in line or "[ask_info " in line for line in said)
+    assert lines[-1].startswith("steak_fries: ") and f"'steps': {record['steps']}" in lines[-1]

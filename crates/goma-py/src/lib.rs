@@ -114,6 +114,18 @@ fn episodes(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Vec<Episo
     }
 }
 
+/// Run `f`, turning a Rust panic (a bug) into a `GomaError` instead of letting it reach Python.
+fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(ToString::to_string)
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        Err(GomaError::new_err(format!("internal error in goma (please report it): {what}")))
+    })
+}
+
 /// Parse JSON text into Python objects with the standard library.
 fn from_json(py: Python<'_>, text: &str) -> PyResult<Py<PyAny>> {
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
@@ -148,30 +160,34 @@ fn run_episode(
     settings: Option<&Bound<'_, PyDict>>,
     log: bool,
 ) -> PyResult<Py<PyAny>> {
-    let domain = Domain::parse(domain)?;
-    let s = self::settings(settings)?;
-    let text = match domain {
-        Domain::Overcooked => {
-            let m: OvercookedMethod = method.parse().map_err(SettingsError::new_err)?;
-            let config = s.overcooked().map_err(SettingsError::new_err)?;
-            let level =
-                levels(scenario.as_deref(), path)?.into_iter().next().ok_or_else(|| LevelError::new_err("no level"))?;
-            let out = py.detach(|| overcooked::run_episode(&level, m, run, seed, &config));
-            let (record, steps) = out.map_err(|e| LevelError::new_err(format!("level `{}`: {e}", level.name())))?;
-            with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
-        }
-        Domain::Household => {
-            let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
-            let config = s.household().map_err(SettingsError::new_err)?;
-            let ep = episodes(scenario.as_deref(), path)?
-                .into_iter()
-                .next()
-                .ok_or_else(|| EpisodeError::new_err("no episode"))?;
-            let (record, steps) = py.detach(|| household::run_episode(&ep, 0, m, run, seed, &config));
-            with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
-        }
-    };
-    from_json(py, &text)
+    guarded(|| {
+        let domain = Domain::parse(domain)?;
+        let s = self::settings(settings)?;
+        let text = match domain {
+            Domain::Overcooked => {
+                let m: OvercookedMethod = method.parse().map_err(SettingsError::new_err)?;
+                let config = s.overcooked().map_err(SettingsError::new_err)?;
+                let level = levels(scenario.as_deref(), path)?
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| LevelError::new_err("no level"))?;
+                let out = py.detach(|| overcooked::run_episode(&level, m, run, seed, &config));
+                let (record, steps) = out.map_err(|e| LevelError::new_err(format!("level `{}`: {e}", level.name())))?;
+                with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
+            }
+            Domain::Household => {
+                let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
+                let config = s.household().map_err(SettingsError::new_err)?;
+                let ep = episodes(scenario.as_deref(), path)?
+                    .into_iter()
+                    .next()
+                    .ok_or_else(|| EpisodeError::new_err("no episode"))?;
+                let (record, steps) = py.detach(|| household::run_episode(&ep, 0, m, run, seed, &config));
+                with_log(&record, log.then(|| serde_json::to_value(&steps).unwrap_or_default()))
+            }
+        };
+        from_json(py, &text)
+    })
 }
 
 fn with_log(record: &EpisodeRecord, log: Option<serde_json::Value>) -> String {
@@ -212,43 +228,49 @@ fn evaluate(
     jobs: Option<usize>,
     settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyAny>> {
-    let domains = match domain {
-        Some(d) => vec![Domain::parse(d)?],
-        None if path.is_some() => {
-            return Err(SettingsError::new_err("path: name the domain it holds scenarios of"));
-        }
-        None => vec![Domain::Household, Domain::Overcooked],
-    };
-    let s = self::settings(settings)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| GomaError::new_err(format!("cannot start worker threads: {e}")))?;
-    let mut batches: Vec<Batch> = Vec::new();
-    for d in domains {
-        let batch = match d {
-            Domain::Overcooked => {
-                let names = methods.clone().unwrap_or_else(|| split(overcooked::runner::DEFAULT_METHODS));
-                let config = s.overcooked().map_err(SettingsError::new_err)?;
-                let levels = levels(None, path.clone())?;
-                py.detach(|| {
-                    pool.install(|| overcooked::evaluate(&levels, &names, runs.unwrap_or(10), seed, &config, &|| {}))
-                })
+    guarded(|| {
+        let domains = match domain {
+            Some(d) => vec![Domain::parse(d)?],
+            None if path.is_some() => {
+                return Err(SettingsError::new_err("path: name the domain it holds scenarios of"));
             }
-            Domain::Household => {
-                let names = methods.clone().unwrap_or_else(|| split(household::runner::DEFAULT_METHODS));
-                let config = s.household().map_err(SettingsError::new_err)?;
-                let episodes = episodes(None, path.clone())?;
-                py.detach(|| {
-                    pool.install(|| household::evaluate(&episodes, &names, runs.unwrap_or(3), seed, &config, &|| {}))
-                })
-            }
+            None => vec![Domain::Household, Domain::Overcooked],
         };
-        batches.push(batch.map_err(|e| batch_error(e, d))?);
-    }
-    let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
-    let doc = serde_json::json!({ "records": records, "summary": goma_envs::eval::summary_json(&batches) });
-    from_json(py, &doc.to_string())
+        let s = self::settings(settings)?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.unwrap_or(0))
+            .build()
+            .map_err(|e| GomaError::new_err(format!("cannot start worker threads: {e}")))?;
+        let mut batches: Vec<Batch> = Vec::new();
+        for d in domains {
+            let batch = match d {
+                Domain::Overcooked => {
+                    let names = methods.clone().unwrap_or_else(|| split(overcooked::runner::DEFAULT_METHODS));
+                    let config = s.overcooked().map_err(SettingsError::new_err)?;
+                    let levels = levels(None, path.clone())?;
+                    py.detach(|| {
+                        pool.install(|| {
+                            overcooked::evaluate(&levels, &names, runs.unwrap_or(10), seed, &config, &|| {})
+                        })
+                    })
+                }
+                Domain::Household => {
+                    let names = methods.clone().unwrap_or_else(|| split(household::runner::DEFAULT_METHODS));
+                    let config = s.household().map_err(SettingsError::new_err)?;
+                    let episodes = episodes(None, path.clone())?;
+                    py.detach(|| {
+                        pool.install(|| {
+                            household::evaluate(&episodes, &names, runs.unwrap_or(3), seed, &config, &|| {})
+                        })
+                    })
+                }
+            };
+            batches.push(batch.map_err(|e| batch_error(e, d))?);
+        }
+        let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
+        let doc = serde_json::json!({ "records": records, "summary": goma_envs::eval::summary_json(&batches) });
+        from_json(py, &doc.to_string())
+    })
 }
 
 fn split(list: &str) -> Vec<String> {
@@ -513,22 +535,27 @@ impl OvercookedAssistant {
         kitchen: &OvercookedKitchen,
         heard: Vec<String>,
     ) -> PyResult<(usize, Vec<String>)> {
-        let heard = parse_messages(&heard, &self.plan)?;
-        let t = kitchen.kitchen.step_count();
-        if self.steps_seen.is_some_and(|s| s < t) {
-            self.assistant.plates_sent +=
-                overcooked::agents::plates_passed(&kitchen.kitchen, &kitchen.last_events, overcooked::plan::ASSISTANT);
-        }
-        self.steps_seen = Some(t);
-        let (plan, k, ask_every) = (&self.plan, &kitchen.kitchen, self.ask_every);
-        let assistant = &mut self.assistant;
-        let (says, a) = py.detach(|| {
-            assistant.perceive(plan, k, &heard);
-            let says = assistant.speak(plan, k, t, ask_every);
-            let a = assistant.act(plan, k);
-            (says, a)
-        });
-        Ok((action_index(a), symbolic(&says, &self.plan)))
+        guarded(|| {
+            let heard = parse_messages(&heard, &self.plan)?;
+            let t = kitchen.kitchen.step_count();
+            if self.steps_seen.is_some_and(|s| s < t) {
+                self.assistant.plates_sent += overcooked::agents::plates_passed(
+                    &kitchen.kitchen,
+                    &kitchen.last_events,
+                    overcooked::plan::ASSISTANT,
+                );
+            }
+            self.steps_seen = Some(t);
+            let (plan, k, ask_every) = (&self.plan, &kitchen.kitchen, self.ask_every);
+            let assistant = &mut self.assistant;
+            let (says, a) = py.detach(|| {
+                assistant.perceive(plan, k, &heard);
+                let says = assistant.speak(plan, k, t, ask_every);
+                let a = assistant.act(plan, k);
+                (says, a)
+            });
+            Ok((action_index(a), symbolic(&says, &self.plan)))
+        })
     }
 
     /// The method's name.
