@@ -14,6 +14,7 @@ __all__ = [
     "OvercookedHuman",
     "HouseholdWorld",
     "HouseholdHuman",
+    "HouseholdAssistant",
     "__version__",
     "builtin_scenarios",
     "evaluate",
@@ -116,9 +117,29 @@ class HouseholdHuman:
         *,
         run: int = 0,
         seed: int = 0,
+        asks_for_help: bool = False,
         settings: Optional[Dict[str, Union[float, int, bool]]] = None,
     ) -> "HouseholdHuman": ...
     def act(self, world: HouseholdWorld) -> int: ...
+    def step(self, world: HouseholdWorld, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
+
+@final
+class HouseholdAssistant:
+    def __new__(
+        cls,
+        world: HouseholdWorld,
+        method: str = "goma",
+        *,
+        run: int = 0,
+        seed: int = 0,
+        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+    ) -> "HouseholdAssistant": ...
+    def step(
+        self, world: HouseholdWorld, heard: List[str] = ..., human_action: int = 0
+    ) -> Tuple[int, List[str]]: ...
+    @property
+    def method(self) -> str: ...
+    def mind(self) -> Dict[str, Any]: ...
 
 def version() -> str: ...
 def builtin_scenarios(domain: str) -> List[str]: ...

@@ -155,3 +155,41 @@ def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> No
     grab = next(i for i, a in enumerate(env.world.action_names(), 1) if a.startswith("[grab]"))
     obs2, _, _, _, infos = env.step({"human": grab, "assistant": 0})
     assert infos["human"]["error"] and (obs2["human"][:, 1] == obs["human"][:, 1]).all()
+
+
+@pytest.mark.parametrize("method", ["goma", "coela", "goal-agnostic", "no-comm"])
+def test_a_python_household_loop_reproduces_the_batch_runner(method: str) -> None:
+    for name in goma.builtin_scenarios("household")[:2]:
+        world = goma.HouseholdWorld(name)
+        human = goma.HouseholdHuman(world, run=1, asks_for_help=True)
+        assistant = goma.HouseholdAssistant(world, method, run=1)
+        to_human: list[str] = []
+        to_assistant: list[str] = []
+        said = 0
+        while not world.is_done:
+            h, human_says = human.step(world, to_human)
+            a, assistant_says = assistant.step(world, to_assistant, h)
+            world.step([h, a])
+            said += len(assistant_says)
+            to_human, to_assistant = assistant_says, human_says
+        record = goma.run_episode("household", method, scenario=name, run=1)
+        assert (world.step_count, said, world.goal_satisfied) == (record["steps"], record["utterances"], record["success"])
+
+
+def test_the_household_assistants_mind_and_bad_messages() -> None:
+    world = goma.HouseholdWorld()
+    human = goma.HouseholdHuman(world, asks_for_help=True)
+    assistant = goma.HouseholdAssistant(world, "goma")
+    h, request = human.step(world, [])
+    assert request and request[0].startswith("request_help")
+    world.step([h, 0])
+    assistant.step(world, request, 0)
+    mind = assistant.mind()
+    assert mind["request"] and mind["goal_posterior"]
+    assert abs(sum(g["p"] for g in mind["goal_posterior"])) <= 1.0 + 1e-9
+    with pytest.raises(goma.MessageError, match="message `share_info nothing`"):
+        assistant.step(world, ["share_info nothing"], 0)
+    with pytest.raises(goma.SettingsError, match="reference, not an assistant"):
+        goma.HouseholdAssistant(world, "oracle")
+    a, _ = assistant.step(world, [], 0)
+    assert 0 <= a <= len(world.action_names())

@@ -674,8 +674,24 @@ impl HouseholdWorld {
     }
 }
 
+/// Parse household messages against `world`'s graph, naming the first not understood.
+fn household_messages(heard: &[String], world: &household::env::World) -> PyResult<Vec<household::Message>> {
+    heard
+        .iter()
+        .map(|m| {
+            household::Message::parse(m, |id| world.graph.node(id).map(|n| n.class_name.clone()))
+                .map_err(|e| MessageError::new_err(format!("message `{m}`: {e}")))
+        })
+        .collect()
+}
+
+fn household_episode_seed(world: &household::env::World, run: u32, seed: u64) -> u64 {
+    goma_core::derive_seed(seed, &[goma_envs::eval::stable_hash(&world.episode.name), u64::from(run)])
+}
+
 /// The household's simulated human (its goal, its belief, its planner) as a policy for seat 0
-/// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`.
+/// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`. With
+/// `asks_for_help` it asks the assistant for help at the first step, as in a team episode.
 #[pyclass(module = "goma._goma")]
 struct HouseholdHuman {
     policy: household::env::HumanPolicy,
@@ -684,17 +700,116 @@ struct HouseholdHuman {
 #[pymethods]
 impl HouseholdHuman {
     #[new]
-    #[pyo3(signature = (world, *, run = 0, seed = 0, settings = None))]
-    fn new(world: &HouseholdWorld, run: u32, seed: u64, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    #[pyo3(signature = (world, *, run = 0, seed = 0, asks_for_help = false, settings = None))]
+    fn new(
+        world: &HouseholdWorld,
+        run: u32,
+        seed: u64,
+        asks_for_help: bool,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
-        let ep_seed =
-            goma_core::derive_seed(seed, &[goma_envs::eval::stable_hash(&world.world.episode.name), u64::from(run)]);
-        Ok(Self { policy: household::env::HumanPolicy::new(&world.world, &config, ep_seed) })
+        let ep_seed = household_episode_seed(&world.world, run, seed);
+        let policy = if asks_for_help {
+            household::env::HumanPolicy::with_assistant(&world.world, &config, ep_seed)
+        } else {
+            household::env::HumanPolicy::new(&world.world, &config, ep_seed)
+        };
+        Ok(Self { policy })
     }
 
-    /// Its next action index in `world`.
+    /// Its next action index in `world` (no messages).
     fn act(&mut self, world: &HouseholdWorld) -> usize {
         self.policy.act(&world.world)
+    }
+
+    /// Take in `heard` (the assistant's messages of the last step, symbolic), and return its
+    /// action index and what it says (the request at the first step, answers).
+    #[pyo3(signature = (world, heard = Vec::new()))]
+    fn step(&mut self, world: &HouseholdWorld, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
+        let heard = household_messages(&heard, &world.world)?;
+        guarded(|| {
+            let (a, says) = self.policy.step(&world.world, &heard);
+            Ok((a, says.iter().map(household::Message::symbolic).collect()))
+        })
+    }
+}
+
+/// The household assistant (`goma`, `no-comm`, `goal-agnostic`, `coela`) driven step by step
+/// on a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`.
+#[pyclass(module = "goma._goma")]
+struct HouseholdAssistant {
+    policy: household::env::AssistantPolicy,
+    method: String,
+}
+
+#[pymethods]
+impl HouseholdAssistant {
+    #[new]
+    #[pyo3(signature = (world, method = "goma", *, run = 0, seed = 0, settings = None))]
+    fn new(
+        world: &HouseholdWorld,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
+        let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
+        let ep_seed = household_episode_seed(&world.world, run, seed);
+        let policy =
+            household::env::AssistantPolicy::new(&world.world, m, &config, ep_seed).map_err(SettingsError::new_err)?;
+        Ok(Self { policy, method: m.name().to_string() })
+    }
+
+    /// Take in the human's messages `heard` (symbolic), perceive, speak and act; `human_action`
+    /// is the action index the human chose this step (goal inference watches it). Returns the
+    /// action index and the messages. The GIL is released while it plans.
+    #[pyo3(signature = (world, heard = Vec::new(), human_action = 0))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        world: &HouseholdWorld,
+        heard: Vec<String>,
+        human_action: usize,
+    ) -> PyResult<(usize, Vec<String>)> {
+        let heard = household_messages(&heard, &world.world)?;
+        let policy = &mut self.policy;
+        let w = &world.world;
+        guarded(|| {
+            let (a, says) = py.detach(|| policy.step(w, &heard, human_action));
+            Ok((a, says.iter().map(household::Message::symbolic).collect()))
+        })
+    }
+
+    /// The method's name.
+    #[getter]
+    fn method(&self) -> String {
+        self.method.clone()
+    }
+
+    /// The assistant's mind as plain data: `request` (the predicates asked for), `inferred`
+    /// (what it believes the goal holds beyond them), `goal_posterior` (the ten likeliest goals
+    /// with their probabilities), `scores` (its last decision's best candidate utterances with
+    /// `KL − C`).
+    fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let a = &self.policy.assistant;
+        let preds = |v: &[household::Predicate]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
+        let posterior: Vec<serde_json::Value> = a
+            .goal_posterior()
+            .into_iter()
+            .take(10)
+            .map(|(g, p)| serde_json::json!({ "goal": preds(&g), "p": p }))
+            .collect();
+        let mut scores = a.last_scores.clone();
+        scores.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+        let doc = serde_json::json!({
+            "request": preds(&a.request),
+            "inferred": preds(&a.inferred_extra()),
+            "goal_posterior": posterior,
+            "scores": scores,
+        });
+        from_json(py, &doc.to_string())
     }
 }
 
@@ -715,6 +830,7 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<OvercookedAssistant>()?;
     m.add_class::<HouseholdWorld>()?;
     m.add_class::<HouseholdHuman>()?;
+    m.add_class::<HouseholdAssistant>()?;
     m.add_class::<OvercookedKitchen>()?;
     m.add_class::<OvercookedHuman>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -14,11 +14,14 @@
 //! closed, 2 open) and the 1-based index (in id order) of the room it is in (0 when unseen).
 
 use super::agents::{AgentConfig, SimHuman};
+use super::assistant::Assistant;
 use super::episode::Episode;
 use super::executor::{execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
 use super::goals::goal_classes;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
+use super::message::Message;
+use super::runner::HouseholdMethod;
 use super::world::{hidden, Layout};
 
 /// Codes per node in a view.
@@ -190,25 +193,38 @@ impl World {
     }
 }
 
-/// The simulated human as a policy for seat 0 of a [`World`] (it plans its own goal; no
-/// messages).
+/// The simulated human as a policy for seat 0 of a [`World`]: it pursues its goal, asks for
+/// help at the first step when `asks` (there is an assistant), answers questions and takes in
+/// what it is told.
 #[derive(Debug)]
 pub struct HumanPolicy {
     layout: Layout,
     human: SimHuman,
     seen_step: Option<u32>,
+    asks: bool,
 }
 
 impl HumanPolicy {
-    /// The human of `world`'s episode with `config`, seeded with `seed`.
+    /// The human of `world`'s episode with `config`, seeded with `seed` (the episode's seed).
     pub fn new(world: &World, config: &AgentConfig, seed: u64) -> HumanPolicy {
         let layout = world.layout();
         let human = SimHuman::new(&layout, &world.graph, world.episode.goal.clone(), config.clone(), seed);
-        HumanPolicy { layout, human, seen_step: None }
+        HumanPolicy { layout, human, seen_step: None, asks: false }
     }
 
-    /// Its next action index in `world`.
+    /// The same, asking for help at the first step (playing with an assistant).
+    pub fn with_assistant(world: &World, config: &AgentConfig, seed: u64) -> HumanPolicy {
+        HumanPolicy { asks: true, ..HumanPolicy::new(world, config, seed) }
+    }
+
+    /// Its next action index in `world`, without messages.
     pub fn act(&mut self, world: &World) -> usize {
+        self.step(world, &[]).0
+    }
+
+    /// Perceive, take in `heard` (the assistant's messages of the last step), and return its
+    /// action index and what it says (the request at the first step, answers to questions).
+    pub fn step(&mut self, world: &World, heard: &[Message]) -> (usize, Vec<Message>) {
         if self.seen_step.is_some_and(|s| s < world.t) {
             if let (Some(l), true) = &world.last[0] {
                 self.human.body.moved(l);
@@ -216,8 +232,96 @@ impl HumanPolicy {
         }
         self.seen_step = Some(world.t);
         self.human.body.perceive(&self.layout, &world.graph);
+        for m in heard {
+            self.human.hear(&self.layout, m);
+        }
+        let mut says = Vec::new();
+        if world.t == 0 && self.asks {
+            says.push(self.human.request_help());
+        }
+        says.extend(self.human.answers(&self.layout, &world.graph));
         let line = self.human.act(&self.layout, &world.graph);
-        world.index_of(line.as_ref())
+        (world.index_of(line.as_ref()), says)
+    }
+}
+
+/// The assistant (seat 1) of a [`World`] with one of the household methods that speak or
+/// stay silent (`goma`, `no-comm`, `goal-agnostic`, `coela`), stepped as in the episode runner.
+#[derive(Debug)]
+pub struct AssistantPolicy {
+    layout: Layout,
+    /// The assistant itself (its mind, belief, goal posterior).
+    pub assistant: Assistant,
+    config: AgentConfig,
+    seen_step: Option<u32>,
+    human_at: Option<NodeId>,
+    saved_goals: Option<goma_core::goal::GoalPosterior>,
+}
+
+impl AssistantPolicy {
+    /// The assistant with `method` for `world`'s episode, seeded with the episode's `seed`.
+    pub fn new(
+        world: &World,
+        method: HouseholdMethod,
+        config: &AgentConfig,
+        seed: u64,
+    ) -> Result<AssistantPolicy, String> {
+        if method == HouseholdMethod::Oracle {
+            return Err(
+                "`oracle` reads the simulated human's mind: it is a reference, not an assistant to drive".into()
+            );
+        }
+        let talk = method.talk().ok_or_else(|| format!("`{method}` has no assistant"))?;
+        let layout = world.layout();
+        let assistant = Assistant::new(&layout, &world.graph, config.clone(), talk, seed);
+        Ok(AssistantPolicy {
+            layout,
+            assistant,
+            config: config.clone(),
+            seen_step: None,
+            human_at: None,
+            saved_goals: None,
+        })
+    }
+
+    /// Take in `heard` (the human's messages of the last step), perceive, speak and choose an
+    /// action; `human_action` is the action index the human chose this step (the assistant
+    /// infers the goal from what it sees of it). Returns its action index and messages.
+    pub fn step(&mut self, world: &World, heard: &[Message], human_action: usize) -> (usize, Vec<Message>) {
+        if self.seen_step.is_some_and(|s| s < world.t) {
+            match &world.last[0] {
+                (Some(l), true) if l.verb == Verb::Walk => self.human_at = Some(l.args[0].id),
+                (Some(_), false) => {
+                    if let (Some(goals), Some(mind)) = (self.saved_goals.take(), self.assistant.mind.as_mut()) {
+                        mind.goals = goals;
+                    }
+                }
+                _ => {}
+            }
+            if let (Some(l), true) = &world.last[1] {
+                self.assistant.acted(&self.layout, &world.graph, l);
+            }
+        }
+        self.saved_goals = None;
+        self.seen_step = Some(world.t);
+        let (layout, graph, t) = (&self.layout, &world.graph, world.t);
+        for m in heard {
+            self.assistant.hear(layout, graph, m, &self.config.goma);
+            if self.config.known_goal && matches!(m, Message::RequestHelp(_)) {
+                self.assistant.know_goal(&world.episode.goal);
+            }
+        }
+        self.assistant.perceive(layout, graph, self.human_at, t);
+        let says = self.assistant.speak(layout, graph, self.human_at, t);
+        let line = self.assistant.act(layout, graph);
+        let human_line = human_action.checked_sub(1).and_then(|i| world.actions.get(i));
+        if let Some(h) = human_line {
+            if h.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
+                self.saved_goals = self.assistant.mind.as_ref().map(|m| m.goals.clone());
+                self.assistant.see_human_act(layout, graph, self.human_at, h, t);
+            }
+        }
+        (world.index_of(line.as_ref()), says)
     }
 }
 
@@ -241,6 +345,32 @@ mod tests {
             }
             assert!(world.goal_satisfied(), "{}", ep.name);
             assert_eq!(world.t, record.steps, "{}", ep.name);
+        }
+    }
+
+    #[test]
+    fn a_loop_of_human_and_assistant_policies_replays_the_runner() {
+        let config = AgentConfig::default();
+        for method in
+            [HouseholdMethod::Goma, HouseholdMethod::NoComm, HouseholdMethod::GoalAgnostic, HouseholdMethod::Coela]
+        {
+            for ep in builtin_episodes().unwrap().into_iter().take(3) {
+                let (record, _) = run_episode(&ep, 0, method, 1, 0, &config);
+                let seed = goma_core::derive_seed(0, &[stable_hash(&ep.name), 1]);
+                let mut world = World::new(ep.clone());
+                let mut human = HumanPolicy::with_assistant(&world, &config, seed);
+                let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();
+                let (mut to_h, mut to_a, mut said) = (Vec::new(), Vec::new(), 0u32);
+                while !world.is_done() {
+                    let (h, h_says) = human.step(&world, &to_h);
+                    let (a, a_says) = assistant.step(&world, &to_a, h);
+                    world.step([h, a]).unwrap();
+                    said += a_says.len() as u32;
+                    to_h = a_says;
+                    to_a = h_says;
+                }
+                assert_eq!((world.t, said), (record.steps, record.utterances), "{method} {}", ep.name);
+            }
         }
     }
 
