@@ -1,6 +1,6 @@
 """The native module built from ``crates/goma-py`` (see :mod:`goma` for the documented API)."""
 
-from typing import Any, Dict, List, Optional, Tuple, Union, final
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union, final
 
 __all__ = [
     "EpisodeError",
@@ -133,6 +133,7 @@ class HouseholdAssistant:
         run: int = 0,
         seed: int = 0,
         settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+        message_likelihood: Optional[Callable[[str, List[List[str]]], Optional[List[float]]]] = None,
     ) -> "HouseholdAssistant": ...
     def step(
         self, world: HouseholdWorld, heard: List[str] = ..., human_action: int = 0

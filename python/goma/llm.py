@@ -58,9 +58,12 @@ class Translator(Protocol):
 
 
 class MessageLikelihood(Protocol):
-    """``P(u | g)`` of a message under each goal of a goal space (for goal inference)."""
+    """``P(u | g)`` of the human's request under each goal hypothesis, for goal inference: pass
+    one as ``goma.HouseholdAssistant(..., message_likelihood=...)``. ``goals`` are the hypotheses,
+    each a list of predicates such as ``"on_plate_kitchentable(231): 2"``; return one weight per
+    goal (any scale), or None to keep goma's built-in likelihood."""
 
-    def __call__(self, message: str, goals: Sequence[str], context: Context) -> List[float]:
+    def __call__(self, message: str, goals: List[List[str]]) -> Optional[List[float]]:
         ...
 
 

@@ -181,3 +181,59 @@ def test_the_example_prints_each_message_and_plays_the_batch_episode() -> None:
     assert sum(" assistant: " in line for line in said) == record["utterances"]
     assert all("[share_info " in line or "[ask_info " in line for line in said)
     assert lines[-1].startswith("steak_fries: ") and f"'steps': {record['steps']}" in lines[-1]
+
+
+def first_request(world: goma.HouseholdWorld) -> tuple[int, list[str]]:
+    human = goma.HouseholdHuman(world, asks_for_help=True)
+    h, said = human.step(world, [])
+    world.step([h, 0])
+    return h, said
+
+
+def test_a_message_likelihood_hook_replaces_p_u_given_g() -> None:
+    world = goma.HouseholdWorld()
+    _, request = first_request(world)
+    seen: dict[str, Any] = {}
+
+    def likes_the_largest(message: str, goals: List[List[str]]) -> List[float]:
+        seen["message"], seen["goals"] = message, goals
+        most = max(len(g) for g in goals)
+        return [1.0 if len(g) == most else 0.0 for g in goals]
+
+    hooked = goma.HouseholdAssistant(world, "goma", message_likelihood=likes_the_largest)
+    hooked.step(world, request, 0)
+    assert seen["message"] == request[0] and len(seen["goals"]) > 1
+    top = hooked.mind()["goal_posterior"][0]
+    assert len(top["goal"]) == max(len(g) for g in seen["goals"])
+    # None keeps the built-in likelihood: the same posterior as no hook at all.
+    world2 = goma.HouseholdWorld()
+    first_request(world2)
+    plain = goma.HouseholdAssistant(world2, "goma")
+    plain.step(world2, request, 0)
+    world3 = goma.HouseholdWorld()
+    first_request(world3)
+    none = goma.HouseholdAssistant(world3, "goma", message_likelihood=lambda m, g: None)
+    none.step(world3, request, 0)
+    assert plain.mind()["goal_posterior"] == none.mind()["goal_posterior"] != hooked.mind()["goal_posterior"]
+
+
+@pytest.mark.parametrize(
+    "hook, pattern",
+    [
+        (lambda m, g: 1 / 0, r"message_likelihood: raised ZeroDivisionError"),
+        (lambda m, g: [1.0], r"message_likelihood: returned 1 weights for \d+ goals"),
+        (lambda m, g: "high", r"message_likelihood: returned str, expected a list of numbers"),
+        (lambda m, g: [-1.0] * len(g), r"message_likelihood: returned -1: weights must be finite"),
+    ],
+)
+def test_a_failing_likelihood_hook_is_named_and_the_assistant_goes_on(hook: Any, pattern: str) -> None:
+    world = goma.HouseholdWorld()
+    _, request = first_request(world)
+    assistant = goma.HouseholdAssistant(world, "goma", message_likelihood=hook)
+    with pytest.raises(CallbackError, match=pattern) as caught:
+        assistant.step(world, request, 0)
+    assert caught.value.action is not None and caught.value.messages is not None
+    assert assistant.mind()["request"], "the request was taken in with the built-in likelihood"
+    world.step([0, caught.value.action])
+    action, _ = assistant.step(world, [], 0)
+    assert 0 <= action <= len(world.action_names())

@@ -741,25 +741,30 @@ impl HouseholdHuman {
 struct HouseholdAssistant {
     policy: household::env::AssistantPolicy,
     method: String,
+    message_likelihood: Option<Py<PyAny>>,
 }
 
 #[pymethods]
 impl HouseholdAssistant {
+    /// `message_likelihood(message, goals) -> list[float] | None`, when given, replaces the
+    /// built-in `P(u | g)` of the human's request (one weight per goal hypothesis, each a list
+    /// of predicate strings; None keeps the built-in one) — the hook for an LLM.
     #[new]
-    #[pyo3(signature = (world, method = "goma", *, run = 0, seed = 0, settings = None))]
+    #[pyo3(signature = (world, method = "goma", *, run = 0, seed = 0, settings = None, message_likelihood = None))]
     fn new(
         world: &HouseholdWorld,
         method: &str,
         run: u32,
         seed: u64,
         settings: Option<&Bound<'_, PyDict>>,
+        message_likelihood: Option<Py<PyAny>>,
     ) -> PyResult<Self> {
         let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
         let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
         let ep_seed = household_episode_seed(&world.world, run, seed);
         let policy =
             household::env::AssistantPolicy::new(&world.world, m, &config, ep_seed).map_err(SettingsError::new_err)?;
-        Ok(Self { policy, method: m.name().to_string() })
+        Ok(Self { policy, method: m.name().to_string(), message_likelihood })
     }
 
     /// Take in the human's messages `heard` (symbolic), perceive, speak and act; `human_action`
@@ -774,12 +779,36 @@ impl HouseholdAssistant {
         human_action: usize,
     ) -> PyResult<(usize, Vec<String>)> {
         let heard = household_messages(&heard, &world.world)?;
+        let cb = self.message_likelihood.as_ref().map(|c| c.clone_ref(py));
+        let mut hook = |m: &household::Message,
+                        goals: &[Vec<household::Predicate>]|
+         -> Result<Option<Vec<f64>>, String> {
+            let Some(cb) = &cb else { return Ok(None) };
+            let goals: Vec<Vec<String>> = goals.iter().map(|g| g.iter().map(ToString::to_string).collect()).collect();
+            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| format!("raised {e}"))?;
+            if r.is_none() {
+                return Ok(None);
+            }
+            r.extract::<Vec<f64>>()
+                .map(Some)
+                .map_err(|_| format!("returned {}, expected a list of numbers or None", type_name(&r)))
+        };
         let policy = &mut self.policy;
         let w = &world.world;
-        guarded(|| {
-            let (a, says) = py.detach(|| policy.step(w, &heard, human_action));
-            Ok((a, says.iter().map(household::Message::symbolic).collect()))
-        })
+        let (heard_ok, (a, says)) = guarded(|| {
+            let heard_ok = policy.hear(w, &heard, &mut hook);
+            Ok((heard_ok, py.detach(|| policy.decide(w, human_action))))
+        })?;
+        let says: Vec<String> = says.iter().map(household::Message::symbolic).collect();
+        if let Err(e) = heard_ok {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("action", a)?;
+            kwargs.set_item("messages", says)?;
+            let err =
+                py.import("goma.llm")?.getattr("CallbackError")?.call(("message_likelihood", e), Some(&kwargs))?;
+            return Err(PyErr::from_value(err));
+        }
+        Ok((a, says))
     }
 
     /// The method's name.

@@ -18,11 +18,13 @@ use super::assistant::Assistant;
 use super::episode::Episode;
 use super::executor::{execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
+use super::goal::Predicate;
 use super::goals::goal_classes;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
 use super::runner::HouseholdMethod;
 use super::world::{hidden, Layout};
+use goma_core::goal::GoalPosterior;
 
 /// Codes per node in a view.
 pub const VIEW_FIELDS: usize = 4;
@@ -288,6 +290,23 @@ impl AssistantPolicy {
     /// action; `human_action` is the action index the human chose this step (the assistant
     /// infers the goal from what it sees of it). Returns its action index and messages.
     pub fn step(&mut self, world: &World, heard: &[Message], human_action: usize) -> (usize, Vec<Message>) {
+        // The built-in likelihood only: the hook never fails.
+        let _ = self.hear(world, heard, &mut |_, _| Ok(None));
+        self.decide(world, human_action)
+    }
+
+    /// The first half of [`AssistantPolicy::step`]: last step's outcomes, then the messages.
+    /// `likelihood` may replace the built-in message likelihood `P(u | g)` of a request: given
+    /// the request and the goal hypotheses it returns one weight per hypothesis (or `None` to
+    /// keep the built-in one), and the goal posterior becomes prior × weights. A hook that
+    /// fails, or weights that are not one finite non-negative number per goal with one above
+    /// zero, is an `Err` naming what was wrong; the built-in posterior is kept then.
+    pub fn hear(
+        &mut self,
+        world: &World,
+        heard: &[Message],
+        likelihood: &mut MessageLikelihood<'_>,
+    ) -> Result<(), String> {
         if self.seen_step.is_some_and(|s| s < world.t) {
             match &world.last[0] {
                 (Some(l), true) if l.verb == Verb::Walk => self.human_at = Some(l.args[0].id),
@@ -304,13 +323,45 @@ impl AssistantPolicy {
         }
         self.saved_goals = None;
         self.seen_step = Some(world.t);
-        let (layout, graph, t) = (&self.layout, &world.graph, world.t);
+        let mut outcome = Ok(());
         for m in heard {
-            self.assistant.hear(layout, graph, m, &self.config.goma);
+            self.assistant.hear(&self.layout, &world.graph, m, &self.config.goma);
             if self.config.known_goal && matches!(m, Message::RequestHelp(_)) {
                 self.assistant.know_goal(&world.episode.goal);
             }
+            if matches!(m, Message::RequestHelp(_)) {
+                if let Err(e) = self.replace_likelihood(m, likelihood) {
+                    outcome = Err(e);
+                }
+            }
         }
+        outcome
+    }
+
+    fn replace_likelihood(&mut self, m: &Message, likelihood: &mut MessageLikelihood<'_>) -> Result<(), String> {
+        let space = &self.assistant.goal_space;
+        let Some(w) = likelihood(m, &space.goals)? else { return Ok(()) };
+        if w.len() != space.goals.len() {
+            return Err(format!("returned {} weights for {} goals", w.len(), space.goals.len()));
+        }
+        if let Some(bad) = w.iter().find(|v| !v.is_finite() || **v < 0.0) {
+            return Err(format!("returned {bad}: weights must be finite and non-negative"));
+        }
+        let mut posterior = GoalPosterior::from_weights(&space.prior)
+            .unwrap_or_else(|| GoalPosterior::uniform(space.goals.len().max(1)));
+        if !posterior.update(|g| w[g]) {
+            return Err("gave every goal of positive prior a weight of zero".into());
+        }
+        if let Some(mind) = self.assistant.mind.as_mut() {
+            mind.goals = posterior;
+        }
+        Ok(())
+    }
+
+    /// The second half of [`AssistantPolicy::step`]: perceive, speak, act, and watch the
+    /// human's action for goal inference.
+    pub fn decide(&mut self, world: &World, human_action: usize) -> (usize, Vec<Message>) {
+        let (layout, graph, t) = (&self.layout, &world.graph, world.t);
         self.assistant.perceive(layout, graph, self.human_at, t);
         let says = self.assistant.speak(layout, graph, self.human_at, t);
         let line = self.assistant.act(layout, graph);
@@ -324,6 +375,10 @@ impl AssistantPolicy {
         (world.index_of(line.as_ref()), says)
     }
 }
+
+/// A replacement of the message likelihood `P(u | g)`: the message and the goal hypotheses in,
+/// one weight per hypothesis out (`None`: keep the built-in likelihood).
+pub type MessageLikelihood<'a> = dyn FnMut(&Message, &[Vec<Predicate>]) -> Result<Option<Vec<f64>>, String> + 'a;
 
 #[cfg(test)]
 mod tests {
