@@ -23,6 +23,7 @@ from . import _goma
 
 __all__ = [
     "CallbackError",
+    "HouseholdTemplateTranslator",
     "MessageLikelihood",
     "OpenAIChatTranslator",
     "TemplateTranslator",
@@ -105,6 +106,63 @@ class TemplateTranslator:
         return out
 
 
+class HouseholdTemplateTranslator:
+    """Fixed English sentences for the household's messages, parsed back exactly, naming objects
+    by class and id as VirtualHome does: ``share_info inside_plate_459_306`` ⇄ "plate(459) is
+    inside fridge(306).", ``ask_info plate_459`` ⇄ "Where is plate(459)?", ``request_help
+    on_plate_231:2`` ⇄ "Help me with putting 2 plate on kitchentable(231).", ``dont_know
+    plate_459`` ⇄ "Sorry, I don't know where plate(459) is." ``classes`` maps node ids to class
+    names (``goma.HouseholdWorld.node_classes``)."""
+
+    def __init__(self, classes: Mapping[int, str]) -> None:
+        self.classes = dict(classes)
+
+    def _place(self, node: str) -> str:
+        return f"{self.classes.get(int(node), 'node')}({node})"
+
+    def to_text(self, message: str, context: Context) -> str:
+        kind, _, arg = message.partition(" ")
+        if kind == "request_help":
+            parts = []
+            for pred in arg.split():
+                key, _, count = pred.rpartition(":")
+                rel, _, rest = key.partition("_")
+                cls, _, target = rest.rpartition("_")
+                parts.append(f"putting {count} {cls} {rel} {self._place(target)}")
+            return "Help me with " + " and ".join(parts) + "."
+        if kind in ("ask_info", "dont_know"):
+            cls, _, node = arg.rpartition("_")
+            return f"Where is {cls}({node})?" if kind == "ask_info" else f"Sorry, I don't know where {cls}({node}) is."
+        if kind == "share_info":
+            rel, _, rest = arg.partition("_")
+            obj, _, place = rest.rpartition("_")
+            cls, _, node = obj.rpartition("_")
+            return f"{cls}({node}) is {rel} {self._place(place)}."
+        raise ValueError(f"not a household message: {message!r}")
+
+    def from_text(self, text: str, context: Context) -> List[str]:
+        t = text.strip()
+        m = re.fullmatch(r"Help me with (.+)\.", t)
+        if m:
+            preds = []
+            for part in m.group(1).split(" and "):
+                p = re.fullmatch(r"putting (\d+) (\S+) (on|inside) \S+\((\d+)\)", part)
+                if not p:
+                    return []
+                preds.append(f"{p.group(3)}_{p.group(2)}_{p.group(4)}:{p.group(1)}")
+            return ["request_help " + " ".join(preds)]
+        m = re.fullmatch(r"Where is (\S+)\((\d+)\)\?", t)
+        if m:
+            return [f"ask_info {m.group(1)}_{m.group(2)}"]
+        m = re.fullmatch(r"Sorry, I don't know where (\S+)\((\d+)\) is\.", t)
+        if m:
+            return [f"dont_know {m.group(1)}_{m.group(2)}"]
+        m = re.fullmatch(r"(\S+)\((\d+)\) is (on|inside) \S+\((\d+)\)\.", t)
+        if m:
+            return [f"share_info {m.group(3)}_{m.group(1)}_{m.group(2)}_{m.group(4)}"]
+        return []
+
+
 def _call(callback: str, fn: Callable[..., Any], *args: Any) -> Any:
     try:
         return fn(*args)
@@ -113,18 +171,20 @@ def _call(callback: str, fn: Callable[..., Any], *args: Any) -> Any:
 
 
 class Translated:
-    """An agent that hears and says text: ``step(kitchen, heard_texts) -> (action, texts)``.
+    """An agent that hears and says text: ``step(state, heard_texts, *more) -> (action, texts)``.
 
-    ``agent`` is anything with ``step(kitchen, heard: list[str]) -> (action, list[str])`` on
-    symbolic messages (``goma.OvercookedAssistant``, ``goma.OvercookedHuman``).
+    ``agent`` is anything with ``step(state, heard: list[str], *more) -> (action, list[str])`` on
+    symbolic messages (``goma.OvercookedAssistant`` / ``OvercookedHuman`` on a kitchen,
+    ``goma.HouseholdAssistant`` / ``HouseholdHuman`` on a world). ``items`` name what the
+    messages may mention (item names, or ``class(id)`` objects) for the translator's prompts.
     """
 
     def __init__(self, agent: Any, translator: Optional[Translator] = None, speaker: str = "assistant",
-                 items: Sequence[str] = ()) -> None:
+                 items: Sequence[str] = (), domain: str = "overcooked") -> None:
         self.agent = agent
         self.translator: Translator = translator if translator is not None else TemplateTranslator()
-        self.context: Dict[str, Any] = {"domain": "overcooked", "speaker": speaker, "items": list(items),
-                                        "stages": list(STAGE_WORDS)}
+        self.context: Dict[str, Any] = {"domain": domain, "speaker": speaker, "items": list(items),
+                                        "stages": list(STAGE_WORDS) if domain == "overcooked" else []}
 
     def hear(self, texts: Sequence[str]) -> List[str]:
         """The symbolic messages of ``texts`` (validated by the next :meth:`step`)."""
@@ -137,10 +197,10 @@ class Translated:
             out.extend(parsed)
         return out
 
-    def step(self, kitchen: Any, heard: Sequence[str] = ()) -> Tuple[int, List[str]]:
+    def step(self, state: Any, heard: Sequence[str] = (), *more: Any) -> Tuple[int, List[str]]:
         symbolic = self.hear(heard)
         try:
-            action, says = self.agent.step(kitchen, symbolic)
+            action, says = self.agent.step(state, symbolic, *more)
         except _goma.MessageError as e:
             raise CallbackError("translator.from_text", f"gave a message goma does not understand: {e}") from e
         texts: List[str] = []
@@ -160,17 +220,37 @@ class Translated:
 class OpenAIChatTranslator:
     """A translator that asks an OpenAI-compatible chat model (``pip install goma[openai]``).
 
-    Few-shot prompts ground the messages in the level's item names; the model's answer to
-    ``from_text`` must be symbolic messages, one a line (or ``none``), and is checked by goma.
+    Few-shot prompts per domain ground the messages in the scenario's names — Overcooked item
+    names, household objects as ``class(id)`` (``Translated(..., items=...)``) — and the model's
+    answer to ``from_text`` must be symbolic messages, one a line (or ``none``), checked by goma.
+    With ``goma.HouseholdAssistant(world, "coela")`` this runs CoELA's messages through a real LLM.
     """
 
-    SYSTEM = (
-        "You translate between a cooking assistant's symbolic messages and short English sentences. "
-        "Symbolic messages are `share_info <item>_<stage>` (stages: fresh, held, cooking, ready, assembled) "
-        "and `ask_info <item>`. Use only these item names: {items}."
-    )
-    TO_TEXT = [("share_info potato_cooking", "My potato is cooking."), ("ask_info tomato", "How far is your tomato?")]
-    FROM_TEXT = [("My patty is on the stove now.", "share_info patty_cooking"), ("Nothing to report.", "none")]
+    SYSTEM = {
+        "overcooked": (
+            "You translate between a cooking assistant's symbolic messages and short English sentences. "
+            "Symbolic messages are `share_info <item>_<stage>` (stages: fresh, held, cooking, ready, "
+            "assembled) and `ask_info <item>`. Use only these item names: {items}."
+        ),
+        "household": (
+            "You translate between a household assistant's symbolic messages and short English sentences. "
+            "Objects are named <class>_<id> in symbolic messages and <class>(<id>) in English; keep every id. "
+            "Symbolic messages are `request_help <on|inside>_<class>_<target id>:<count> ...`, "
+            "`ask_info <class>_<id>`, `share_info <on|inside>_<class>_<id>_<place id>` and "
+            "`dont_know <class>_<id>`. Objects you may name: {items}."
+        ),
+    }
+    TO_TEXT = {
+        "overcooked": [("share_info potato_cooking", "My potato is cooking."),
+                       ("ask_info tomato", "How far is your tomato?")],
+        "household": [("share_info inside_plate_459_306", "plate(459) is inside fridge(306)."),
+                      ("ask_info wineglass_12", "Where is wineglass(12)?")],
+    }
+    FROM_TEXT = {
+        "overcooked": [("My patty is on the stove now.", "share_info patty_cooking"), ("Nothing to report.", "none")],
+        "household": [("The plate 459 is in the fridge 306.", "share_info inside_plate_459_306"),
+                      ("Nothing to report.", "none")],
+    }
 
     def __init__(self, base_url: str, model: str, api_key: str = "none", timeout: float = 30.0,
                  client: Any = None) -> None:
@@ -183,10 +263,11 @@ class OpenAIChatTranslator:
         self.client = client
         self.model = model
 
-    def _ask(self, context: Context, shots: List[Tuple[str, str]], text: str) -> str:
-        items = ", ".join(context.get("items", [])) or "the level's items"
-        messages: List[Dict[str, str]] = [{"role": "system", "content": self.SYSTEM.format(items=items)}]
-        for q, a in shots:
+    def _ask(self, context: Context, shots: Dict[str, List[Tuple[str, str]]], text: str) -> str:
+        domain = "household" if context.get("domain") == "household" else "overcooked"
+        items = ", ".join(context.get("items", [])) or "the scenario's objects"
+        messages: List[Dict[str, str]] = [{"role": "system", "content": self.SYSTEM[domain].format(items=items)}]
+        for q, a in shots[domain]:
             messages += [{"role": "user", "content": q}, {"role": "assistant", "content": a}]
         messages.append({"role": "user", "content": text})
         reply = self.client.chat.completions.create(model=self.model, messages=messages, temperature=0)

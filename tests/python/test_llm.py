@@ -143,7 +143,8 @@ class ChatServer:
 
 @pytest.fixture
 def chat() -> Iterator[ChatServer]:
-    server = ChatServer(["My potato is cooking.", "share_info patty_cooking", "none", 500])
+    server = ChatServer(["My potato is cooking.", "share_info patty_cooking", "none", 500,
+                         "share_info inside_plate_459_306"])
     yield server
     server.close()
 
@@ -159,12 +160,17 @@ def test_the_openai_adapter_speaks_the_chat_protocol(chat: ChatServer) -> None:
     assert body["model"] == "local-model"
     assert body["messages"][0]["role"] == "system" and "patty" in body["messages"][0]["content"]
     assert body["messages"][-1] == {"role": "user", "content": "share_info potato_cooking"}
-    assert len(body["messages"]) == 2 + 2 * len(OpenAIChatTranslator.TO_TEXT)
+    assert len(body["messages"]) == 2 + 2 * len(OpenAIChatTranslator.TO_TEXT["overcooked"])
     # A server error surfaces as a goma error naming the callback.
     kitchen = goma.OvercookedKitchen("burger")
     agent = Translated(goma.OvercookedAssistant(kitchen, "no-comm"), t)
     with pytest.raises(CallbackError, match=r"translator\.from_text: raised"):
         agent.step(kitchen, ["Hello?"])
+    # The household prompt names objects by class and id.
+    household = {"domain": "household", "items": ["plate(459)", "fridge(306)"]}
+    assert t.from_text("The plate is in the fridge.", household) == ["share_info inside_plate_459_306"]
+    system = chat.requests[-1]["body"]["messages"][0]["content"]
+    assert "household" in system and "plate(459)" in system and "<class>(<id>)" in system
 
 
 def test_the_example_prints_each_message_and_plays_the_batch_episode() -> None:
@@ -237,3 +243,45 @@ def test_a_failing_likelihood_hook_is_named_and_the_assistant_goes_on(hook: Any,
     world.step([0, caught.value.action])
     action, _ = assistant.step(world, [], 0)
     assert 0 <= action <= len(world.action_names())
+
+
+@pytest.mark.parametrize("method", ["coela", "goma"])
+def test_household_agents_talking_through_templates_play_the_batch_episode(method: str) -> None:
+    from goma.llm import HouseholdTemplateTranslator
+
+    name = goma.builtin_scenarios("household")[1]
+    world = goma.HouseholdWorld(name)
+    t = HouseholdTemplateTranslator(world.node_classes)
+    human = Translated(goma.HouseholdHuman(world, run=2, asks_for_help=True), t, "human", domain="household")
+    assistant = Translated(goma.HouseholdAssistant(world, method, run=2), t, domain="household")
+    to_human: List[str] = []
+    to_assistant: List[str] = []
+    said = 0
+    texts: List[str] = []
+    while not world.is_done:
+        h, human_says = human.step(world, to_human)
+        a, assistant_says = assistant.step(world, to_assistant, h)
+        world.step([h, a])
+        said += len(assistant_says)
+        texts += human_says + assistant_says
+        to_human, to_assistant = assistant_says, human_says
+    record = goma.run_episode("household", method, scenario=name, run=2)
+    assert (world.step_count, said) == (record["steps"], record["utterances"])
+    assert texts and texts[0].startswith("Help me with putting ")
+    assert all("_" not in x for x in texts)
+
+
+def test_the_household_templates_round_trip() -> None:
+    from goma.llm import HouseholdTemplateTranslator
+
+    t = HouseholdTemplateTranslator({231: "kitchentable", 306: "fridge", 459: "plate"})
+    for m in [
+        "request_help on_plate_231:2 inside_cutleryfork_306:1",
+        "ask_info plate_459",
+        "dont_know plate_459",
+        "share_info inside_plate_459_306",
+        "share_info on_plate_459_231",
+    ]:
+        text = t.to_text(m, {})
+        assert t.from_text(text, {}) == [m], text
+    assert t.to_text("share_info inside_plate_459_306", {}) == "plate(459) is inside fridge(306)."

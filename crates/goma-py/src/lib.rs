@@ -642,6 +642,11 @@ impl HouseholdWorld {
     fn node_ids(&self) -> Vec<u32> {
         self.world.nodes.clone()
     }
+    /// Each node's class name, by id.
+    #[getter]
+    fn node_classes(&self) -> std::collections::BTreeMap<u32, String> {
+        self.world.graph.nodes().iter().map(|n| (n.id, n.class_name.clone())).collect()
+    }
     /// The episode's name.
     #[getter]
     fn name(&self) -> String {
