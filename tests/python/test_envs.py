@@ -186,6 +186,7 @@ def test_the_household_assistants_mind_and_bad_messages() -> None:
     assistant.step(world, request, 0)
     mind = assistant.mind()
     assert mind["request"] and mind["goal_posterior"]
+    assert mind["knowledge"] and all(k.endswith(")") and "(" in k for k in mind["knowledge"])
     assert abs(sum(g["p"] for g in mind["goal_posterior"])) <= 1.0 + 1e-9
     with pytest.raises(goma.MessageError, match="message `share_info nothing`"):
         assistant.step(world, ["share_info nothing"], 0)

@@ -822,7 +822,8 @@ impl HouseholdAssistant {
         self.method.clone()
     }
 
-    /// The assistant's mind as plain data: `request` (the predicates asked for), `inferred`
+    /// The assistant's mind as plain data: `knowledge` (the objects whose location it knows, as
+    /// `class(id)`), `request` (the predicates asked for), `inferred`
     /// (what it believes the goal holds beyond them), `goal_posterior` (the ten likeliest goals
     /// with their probabilities), `scores` (its last decision's best candidate utterances with
     /// `KL − C`).
@@ -837,7 +838,10 @@ impl HouseholdAssistant {
             .collect();
         let mut scores = a.last_scores.clone();
         scores.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+        let knowledge: Vec<String> =
+            self.policy.knowledge().into_iter().map(|(class, id)| format!("{class}({id})")).collect();
         let doc = serde_json::json!({
+            "knowledge": knowledge,
             "request": preds(&a.request),
             "inferred": preds(&a.inferred_extra()),
             "goal_posterior": posterior,

@@ -358,6 +358,16 @@ impl AssistantPolicy {
         Ok(())
     }
 
+    /// The objects whose location the assistant knows (belief entropy below its `h_max`), as
+    /// `(class, id)`.
+    pub fn knowledge(&self) -> Vec<(String, NodeId)> {
+        let belief = &self.assistant.body.belief;
+        (0..self.layout.objects.len())
+            .filter(|&i| belief.knows(i, self.config.h_max))
+            .map(|i| (self.layout.object_class[i].clone(), self.layout.objects[i]))
+            .collect()
+    }
+
     /// The second half of [`AssistantPolicy::step`]: perceive, speak, act, and watch the
     /// human's action for goal inference.
     pub fn decide(&mut self, world: &World, human_action: usize) -> (usize, Vec<Message>) {
