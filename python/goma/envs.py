@@ -37,6 +37,40 @@ from . import _goma
 
 AGENTS = ["human", "assistant"]
 
+StepResult = Tuple[
+    Dict[str, np.ndarray],
+    Dict[str, float],
+    Dict[str, bool],
+    Dict[str, bool],
+    Dict[str, Dict[str, Any]],
+]
+
+
+def _indices(env: Any, actions: Dict[str, int], idle: int) -> List[int]:
+    """Both seats' action indices (``idle`` for an agent not in ``actions``), checked."""
+    if not env.agents:
+        raise _goma.ActionError("the episode is over: call reset()")
+    unknown = set(actions) - set(env.agents)
+    if unknown:
+        raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
+    return [int(actions.get(agent, idle)) for agent in AGENTS]
+
+
+def _result(env: Any, reward: float, terminated: bool, done: bool) -> StepResult:
+    """The five dicts of a step for the agents in play; the agents leave when it is ``done``."""
+    observations = env._observe()
+    infos = env._infos()
+    agents = list(env.agents)
+    if done:
+        env.agents = []
+    return (
+        observations,
+        {a: reward for a in agents},
+        {a: terminated for a in agents},
+        {a: done and not terminated for a in agents},
+        infos,
+    )
+
 PathLike = Union[str, "os.PathLike[str]"]
 
 
@@ -86,35 +120,13 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         self.agents = list(AGENTS)
         return self._observe(), self._infos()
 
-    def step(
-        self, actions: Dict[str, int]
-    ) -> Tuple[
-        Dict[str, np.ndarray],
-        Dict[str, float],
-        Dict[str, bool],
-        Dict[str, bool],
-        Dict[str, Dict[str, Any]],
-    ]:
+    def step(self, actions: Dict[str, int]) -> StepResult:
         """Both agents act at once; an agent missing from ``actions`` stays."""
-        if not self.agents:
-            raise _goma.ActionError("the episode is over: call reset()")
-        unknown = set(actions) - set(self.agents)
-        if unknown:
-            raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
-        indices = [int(actions.get(agent, 4)) for agent in AGENTS]
+        indices = _indices(self, actions, idle=4)
         before = self.kitchen.coldness
         done = self.kitchen.step(indices)
         reward = -1.0 - float(self.kitchen.coldness - before)
-        terminated = self.kitchen.all_delivered
-        truncated = done and not terminated
-        observations = self._observe()
-        rewards = {agent: reward for agent in self.agents}
-        terminations = {agent: terminated for agent in self.agents}
-        truncations = {agent: truncated for agent in self.agents}
-        infos = self._infos()
-        if done:
-            self.agents = []
-        return observations, rewards, terminations, truncations, infos
+        return _result(self, reward, self.kitchen.all_delivered, done)
 
     def render(self) -> Optional[str]:
         if self.render_mode == "ansi":
@@ -167,32 +179,10 @@ class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
         self._errors = [None, None]
         return self._observe(), self._infos()
 
-    def step(
-        self, actions: Dict[str, int]
-    ) -> Tuple[
-        Dict[str, np.ndarray],
-        Dict[str, float],
-        Dict[str, bool],
-        Dict[str, bool],
-        Dict[str, Dict[str, Any]],
-    ]:
+    def step(self, actions: Dict[str, int]) -> StepResult:
         """Both agents act, the human first; an agent missing from ``actions`` does nothing."""
-        if not self.agents:
-            raise _goma.ActionError("the episode is over: call reset()")
-        unknown = set(actions) - set(self.agents)
-        if unknown:
-            raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
-        self._errors = self.world.step([int(actions.get(agent, 0)) for agent in AGENTS])
-        terminated = self.world.goal_satisfied
-        truncated = self.world.is_done and not terminated
-        observations = self._observe()
-        rewards = {agent: -1.0 for agent in self.agents}
-        terminations = {agent: terminated for agent in self.agents}
-        truncations = {agent: truncated for agent in self.agents}
-        infos = self._infos()
-        if self.world.is_done:
-            self.agents = []
-        return observations, rewards, terminations, truncations, infos
+        self._errors = self.world.step(_indices(self, actions, idle=0))
+        return _result(self, -1.0, self.world.goal_satisfied, self.world.is_done)
 
     def close(self) -> None:
         pass
