@@ -69,9 +69,7 @@ impl Message {
             Message::Ask { item } => format!("ask_info {}", plan.factor_name(item)),
         }
     }
-}
 
-impl Message {
     /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
     /// `ask_info tomato`; the error names what was not understood.
     pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, String> {
@@ -201,6 +199,15 @@ impl ProgressBelief {
                 self.waited = 0;
             }
             self.sample[item] = stage as usize;
+        }
+    }
+
+    /// Take in the true stage of every item of the other seat (the `stage-oracle` reference).
+    pub fn hear_truth(&mut self, plan: &TaskPlan, kitchen: &Kitchen) {
+        let truth = plan.stages(kitchen);
+        let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
+        for j in plan.items_of(other) {
+            self.hear(j, truth[j]);
         }
     }
 

@@ -56,6 +56,17 @@ fn stand_next_to(k: &mut Kitchen, seat: usize, target: Pos) {
     }
 }
 
+/// The cells of `room` that hold objects and are not pass-through counters (what only the
+/// room's agent sees).
+fn private_cells(k: &Kitchen, room: usize) -> Vec<Pos> {
+    let rs = k.rooms();
+    rs.cells(room)
+        .iter()
+        .copied()
+        .filter(|&p| !rs.is_shared(p) && k.layout().kind(p).is_some_and(CellKind::holds_objects))
+        .collect()
+}
+
 /// Rebuild seat `seat`'s room of `k` from `sample` (one stage index per task item; only the
 /// seat's own items are read): its cells that are not pass-through counters as at the start,
 /// the seat's agent at its start with empty hands, then each of its items where its stage puts
@@ -67,14 +78,7 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
     let start = Kitchen::from_layout(std::sync::Arc::clone(k.layout_arc()));
     let room = start.room_of_agent(seat);
     let now = k.step_count();
-    let cells: Vec<Pos> = k
-        .rooms()
-        .cells(room)
-        .iter()
-        .copied()
-        .filter(|&p| !k.rooms().is_shared(p) && k.layout().kind(p).is_some_and(CellKind::holds_objects))
-        .collect();
-    for p in cells {
+    for p in private_cells(k, room) {
         let _ = k.set_object(p, start.object_at(p).copied());
     }
     let _ = k.set_holding(seat, None);
@@ -82,10 +86,11 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
         let _ = k.set_agent_pos(seat, start.agents()[seat].pos);
     }
     let assembler = seat == plan.assembler;
+    let stage_of = |j: usize| sample.get(j).copied().unwrap_or(0);
     let mut hands_free = true;
     for j in plan.items_of(seat) {
         let it = &plan.items[j];
-        let stage = Stage::from_index(sample.get(j).copied().unwrap_or(0)).unwrap_or(Stage::Assembled);
+        let stage = Stage::from_index(stage_of(j)).unwrap_or(Stage::Assembled);
         if stage == Stage::Fresh {
             continue;
         }
@@ -132,12 +137,9 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
         }
     }
     // Hands free but work begun: it is about to fetch its next fresh item (cold ones first).
-    let begun = plan.items_of(seat).any(|j| sample.get(j).copied().unwrap_or(0) > 0);
+    let begun = plan.items_of(seat).any(|j| stage_of(j) > 0);
     if hands_free && begun {
-        let next = plan
-            .items_of(seat)
-            .filter(|&j| sample.get(j).copied().unwrap_or(0) == 0)
-            .min_by_key(|&j| (plan.items[j].is_hot(), j));
+        let next = plan.items_of(seat).filter(|&j| stage_of(j) == 0).min_by_key(|&j| (plan.items[j].is_hot(), j));
         if let Some(j) = next {
             stand_next_to(k, seat, plan.items[j].source);
         }
@@ -146,14 +148,11 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
         fill_plate(k, plan, room, now);
         // Plating: with all its own items prepared, the assembler goes round with the plate in
         // hand (as its planner does), so the plate is pictured there rather than at its source.
-        let plating = plan.items_of(seat).all(|j| sample.get(j).copied().unwrap_or(0) >= Stage::Ready as usize);
+        let plating = plan.items_of(seat).all(|j| stage_of(j) >= Stage::Ready as usize);
         if plating && hands_free {
             let rs = k.rooms();
-            let plate = k
-                .objects()
-                .iter()
-                .find(|(p, o)| o.has_plate() && rs.in_room(*p, room) && !rs.is_shared(*p))
-                .map(|&(p, o)| (p, o));
+            let plate =
+                k.objects().iter().find(|(p, o)| o.has_plate() && rs.in_room(*p, room) && !rs.is_shared(*p)).copied();
             if let Some((p, o)) = plate {
                 let _ = k.set_object(p, None);
                 let _ = k.set_holding(seat, Some(o));
@@ -228,15 +227,7 @@ fn fast_forward(k: &mut Kitchen, plan: &TaskPlan, seat: usize, steps: u16) {
         actions[seat] = best_action(&action_values(&sim, plan, seat, &ctx));
         sim.step(&actions);
     }
-    let room = k.room_of_agent(seat);
-    let rs = k.rooms().clone();
-    let cells: Vec<Pos> = rs
-        .cells(room)
-        .iter()
-        .copied()
-        .filter(|&p| !rs.is_shared(p) && k.layout().kind(p).is_some_and(CellKind::holds_objects))
-        .collect();
-    for p in cells {
+    for p in private_cells(k, k.room_of_agent(seat)) {
         let _ = k.set_object(p, sim.object_at(p).copied());
     }
     let me = sim.agents()[seat];

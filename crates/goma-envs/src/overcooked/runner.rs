@@ -281,10 +281,7 @@ pub fn run_episode_timed(
         let clock = std::time::Instant::now();
         human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
         if method == OvercookedMethod::StageOracle {
-            let truth = plan.stages(&kitchen);
-            for j in plan.items_of(ASSISTANT) {
-                human.belief.hear(j, truth[j]);
-            }
+            human.belief.hear_truth(&plan, &kitchen);
         }
         let human_says = human.answers(&plan, &kitchen);
         let mut actions = vec![human.act(&plan, &kitchen)];
@@ -296,10 +293,7 @@ pub fn run_episode_timed(
             let clock = std::time::Instant::now();
             a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
             if method == OvercookedMethod::StageOracle {
-                let truth = plan.stages(&kitchen);
-                for j in plan.items_of(HUMAN) {
-                    a.belief.hear(j, truth[j]);
-                }
+                a.belief.hear_truth(&plan, &kitchen);
             }
             assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
             actions.push(a.act(&plan, &kitchen));
