@@ -690,10 +690,6 @@ fn household_messages(heard: &[String], world: &household::env::World) -> PyResu
         .collect()
 }
 
-fn household_episode_seed(world: &household::env::World, run: u32, seed: u64) -> u64 {
-    goma_core::derive_seed(seed, &[goma_envs::eval::stable_hash(&world.episode.name), u64::from(run)])
-}
-
 /// The household's simulated human (its goal, its belief, its planner) as a policy for seat 0
 /// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`. With
 /// `asks_for_help` it asks the assistant for help at the first step, as in a team episode.
@@ -714,7 +710,7 @@ impl HouseholdHuman {
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
-        let ep_seed = household_episode_seed(&world.world, run, seed);
+        let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
         let policy = if asks_for_help {
             household::env::HumanPolicy::with_assistant(&world.world, &config, ep_seed)
         } else {
@@ -766,7 +762,7 @@ impl HouseholdAssistant {
     ) -> PyResult<Self> {
         let m: HouseholdMethod = method.parse().map_err(SettingsError::new_err)?;
         let config = self::settings(settings)?.household().map_err(SettingsError::new_err)?;
-        let ep_seed = household_episode_seed(&world.world, run, seed);
+        let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
         let policy =
             household::env::AssistantPolicy::new(&world.world, m, &config, ep_seed).map_err(SettingsError::new_err)?;
         Ok(Self { policy, method: m.name().to_string(), message_likelihood })

@@ -13,13 +13,14 @@
 //! it holds), who holds it (0 nobody, 1 the agent, 2 the other), its openness (0 cannot open, 1
 //! closed, 2 open) and the 1-based index (in id order) of the room it is in (0 when unseen).
 
+use std::collections::HashMap;
+
 use super::agents::{AgentConfig, SimHuman};
 use super::assistant::Assistant;
 use super::episode::Episode;
 use super::executor::{execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
 use super::goal::Predicate;
-use super::goals::goal_classes;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
 use super::runner::HouseholdMethod;
@@ -78,6 +79,10 @@ pub struct World {
     pub actions: Vec<ScriptLine>,
     /// The node ids, in the order of view rows.
     pub nodes: Vec<NodeId>,
+    /// The room nodes, in id order (a view's room code is 1 + an index here).
+    rooms: Vec<NodeId>,
+    /// Index of each action line in `actions`.
+    index: HashMap<ScriptLine, usize>,
     /// Steps taken.
     pub t: u32,
     /// Each seat's last action and whether it succeeded.
@@ -91,21 +96,23 @@ impl World {
         let actions = action_list(&graph);
         let mut nodes: Vec<NodeId> = graph.nodes().iter().map(|n| n.id).collect();
         nodes.sort_unstable();
-        World { episode, graph, actions, nodes, t: 0, last: [(None, false), (None, false)] }
+        let rooms =
+            nodes.iter().copied().filter(|&id| graph.node(id).is_some_and(super::graph::Node::is_room)).collect();
+        let index = actions.iter().enumerate().map(|(i, l)| (l.clone(), i)).collect();
+        World { episode, graph, actions, nodes, rooms, index, t: 0, last: [(None, false), (None, false)] }
     }
 
-    /// Back to the start.
+    /// Back to the start (the action list and views stay what they are: they follow the
+    /// episode's start graph).
     pub fn reset(&mut self) {
-        *self = World::new(self.episode.clone());
+        self.graph = self.episode.graph.clone();
+        self.t = 0;
+        self.last = [(None, false), (None, false)];
     }
 
-    /// The layout agents plan on (rooms, furniture and the classes goals can name).
+    /// The layout agents plan on ([`super::runner::episode_layout`]).
     pub fn layout(&self) -> Layout {
-        let mut classes = goal_classes();
-        classes.extend(self.episode.goal.iter().map(|p| p.class.clone()));
-        classes.sort();
-        classes.dedup();
-        Layout::new(&self.episode.graph, &classes)
+        super::runner::episode_layout(&self.episode)
     }
 
     /// Do action index `actions[seat]` for each seat, the human first; returns each seat's
@@ -151,12 +158,6 @@ impl World {
         let me = SEATS[seat.min(1)];
         let other = SEATS[1 - seat.min(1)];
         let room = self.graph.room_of(me);
-        let rooms: Vec<NodeId> = self
-            .nodes
-            .iter()
-            .copied()
-            .filter(|&id| self.graph.node(id).is_some_and(super::graph::Node::is_room))
-            .collect();
         let mut out = Vec::with_capacity(self.nodes.len() * VIEW_FIELDS);
         for &id in &self.nodes {
             let Some(n) = self.graph.node(id) else {
@@ -179,7 +180,8 @@ impl World {
             } else {
                 2
             };
-            let in_room = self.graph.room_of(id).and_then(|r| rooms.iter().position(|&x| x == r)).map_or(0, |i| i + 1);
+            let in_room =
+                self.graph.room_of(id).and_then(|r| self.rooms.iter().position(|&x| x == r)).map_or(0, |i| i + 1);
             if seen {
                 out.extend([1, held, open, in_room as i64]);
             } else {
@@ -191,7 +193,7 @@ impl World {
 
     /// The index of `line` in the action list (0 for none, or one the list lacks).
     pub fn index_of(&self, line: Option<&ScriptLine>) -> usize {
-        line.and_then(|l| self.actions.iter().position(|a| a == l)).map_or(0, |i| i + 1)
+        line.and_then(|l| self.index.get(l)).map_or(0, |i| i + 1)
     }
 }
 
@@ -393,7 +395,6 @@ pub type MessageLikelihood<'a> = dyn FnMut(&Message, &[Vec<Predicate>]) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eval::stable_hash;
     use crate::household::{builtin_episodes, run_episode, HouseholdMethod};
 
     #[test]
@@ -401,7 +402,7 @@ mod tests {
         let config = AgentConfig::default();
         for ep in builtin_episodes().unwrap().into_iter().take(5) {
             let (record, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 0, &config);
-            let seed = goma_core::derive_seed(0, &[stable_hash(&ep.name), 0]);
+            let seed = super::super::runner::episode_seed(&ep, 0, 0);
             let mut world = World::new(ep.clone());
             let mut human = HumanPolicy::new(&world, &config, seed);
             while !world.is_done() {
@@ -421,7 +422,7 @@ mod tests {
         {
             for ep in builtin_episodes().unwrap().into_iter().take(3) {
                 let (record, _) = run_episode(&ep, 0, method, 1, 0, &config);
-                let seed = goma_core::derive_seed(0, &[stable_hash(&ep.name), 1]);
+                let seed = super::super::runner::episode_seed(&ep, 1, 0);
                 let mut world = World::new(ep.clone());
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();

@@ -138,13 +138,9 @@ pub fn run_episode_with(
     config: &AgentConfig,
     hook: &mut AssistantHook<'_>,
 ) -> (EpisodeRecord, Vec<StepLog>) {
-    let ep_seed = derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)]);
+    let ep_seed = episode_seed(episode, run, seed);
     let mut graph = episode.graph.clone();
-    let mut classes = goal_classes();
-    classes.extend(episode.goal.iter().map(|p| p.class.clone()));
-    classes.sort();
-    classes.dedup();
-    let layout = Layout::new(&graph, &classes);
+    let layout = episode_layout(episode);
     let mut human = SimHuman::new(&layout, &graph, episode.goal.clone(), config.clone(), ep_seed);
     let mut assistant = method.talk().map(|talk| Assistant::new(&layout, &graph, config.clone(), talk, ep_seed));
 
@@ -288,6 +284,22 @@ pub fn benchmark_states() -> Result<Vec<super::assistant::DecisionSnapshot>, cra
         run_episode_with(ep, HouseholdMethod::Goma, 0, 0, &config, &mut hook);
     }
     Ok(states)
+}
+
+/// The seed of run `run` of `episode` from base seed `seed` (it follows the episode's name, not
+/// its place in a list); the human and the assistant both draw from it.
+pub fn episode_seed(episode: &Episode, run: u32, seed: u64) -> u64 {
+    derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)])
+}
+
+/// The layout the agents of `episode` plan on: its start graph's rooms and furniture, and the
+/// classes goals can name (the goal types' and the episode's own).
+pub fn episode_layout(episode: &Episode) -> Layout {
+    let mut classes = goal_classes();
+    classes.extend(episode.goal.iter().map(|p| p.class.clone()));
+    classes.sort();
+    classes.dedup();
+    Layout::new(&episode.graph, &classes)
 }
 
 /// The methods an evaluation runs when none are named (the household references are left out).
