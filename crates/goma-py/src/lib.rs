@@ -288,6 +288,19 @@ struct OvercookedKitchen {
 }
 
 impl OvercookedKitchen {
+    /// Plates `seat` passed in the last step, if it is a step the caller (which last looked at
+    /// step `*seen`) has not counted yet; marks the current step seen.
+    fn plates_since(&self, seen: &mut Option<u16>, seat: usize) -> usize {
+        let t = self.kitchen.step_count();
+        let new = seen.is_some_and(|s| s < t);
+        *seen = Some(t);
+        if new {
+            overcooked::agents::plates_passed(&self.kitchen, &self.last_events, seat)
+        } else {
+            0
+        }
+    }
+
     fn start(level: &Level) -> PyResult<overcooked::Kitchen> {
         overcooked::Kitchen::new(level, 2).map_err(|e| LevelError::new_err(format!("level `{}`: {e}", level.name())))
     }
@@ -454,12 +467,7 @@ impl OvercookedHuman {
     #[pyo3(signature = (kitchen, heard = Vec::new()))]
     fn step(&mut self, kitchen: &OvercookedKitchen, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
         let heard = parse_messages(&heard, &self.plan)?;
-        let t = kitchen.kitchen.step_count();
-        if self.steps_seen.is_some_and(|s| s < t) {
-            self.human.plates_sent +=
-                overcooked::agents::plates_passed(&kitchen.kitchen, &kitchen.last_events, self.human.seat);
-        }
-        self.steps_seen = Some(t);
+        self.human.plates_sent += kitchen.plates_since(&mut self.steps_seen, self.human.seat);
         self.human.perceive(&self.plan, &kitchen.kitchen, &heard);
         let says = self.human.answers(&self.plan, &kitchen.kitchen);
         let a = self.human.act(&self.plan, &kitchen.kitchen);
@@ -538,14 +546,7 @@ impl OvercookedAssistant {
         guarded(|| {
             let heard = parse_messages(&heard, &self.plan)?;
             let t = kitchen.kitchen.step_count();
-            if self.steps_seen.is_some_and(|s| s < t) {
-                self.assistant.plates_sent += overcooked::agents::plates_passed(
-                    &kitchen.kitchen,
-                    &kitchen.last_events,
-                    overcooked::plan::ASSISTANT,
-                );
-            }
-            self.steps_seen = Some(t);
+            self.assistant.plates_sent += kitchen.plates_since(&mut self.steps_seen, overcooked::plan::ASSISTANT);
             let (plan, k, ask_every) = (&self.plan, &kitchen.kitchen, self.ask_every);
             let assistant = &mut self.assistant;
             let (says, a) = py.detach(|| {
