@@ -86,7 +86,7 @@ def test_errors_name_what_was_wrong_and_the_next_call_still_works(tmp_path: Path
         goma.run_episode("household", "goma", particels=5)
     with pytest.raises(goma.SettingsError, match="dawdle must be a probability"):
         goma.evaluate("overcooked", dawdle=1.5)
-    with pytest.raises(goma.SettingsError, match="no household scenario `nowhere`"):
+    with pytest.raises(goma.SettingsError, match="unknown household scenario `nowhere`"):
         goma.run_episode("household", scenario="nowhere")
     bad = tmp_path / "bad.txt"
     bad.write_text("-----\n-  x-\n-----\n\nSalad\n\n1 1\n")

@@ -258,7 +258,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
     let mut mind = Mind::new(prior, vec![human_belief.clone(); config.particles], config, SEED);
     if talk {
         let names = |k: Vec<usize>| k.into_iter().map(|n| Names.factor_name(n)).collect::<Vec<_>>().join(", ");
-        let h_max = mind.config.h_max;
+        let h_max = mind.config().h_max;
         println!(
             "robot knows {}; human knows {}",
             names(robot_belief.knowledge(h_max)),
@@ -273,7 +273,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
         let decision = mind.decide(&world, &robot_belief, &robot_sample, seed);
         let said = if talk { decision.utterance.clone() } else { Utterance::None };
         if talk && step == 0 {
-            println!("step 0 candidates (reward = KL - C, C = {}):", mind.config.comm_cost);
+            println!("step 0 candidates (reward = KL - C, C = {}):", mind.config().comm_cost);
             for s in &decision.scores {
                 println!("  {:<28} {:+.3}", s.utterance.symbolic(&Names), s.reward);
             }
@@ -289,7 +289,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
         // Goal inference, before the world moves on: how likely is this action under each goal,
         // given the particles (with what was just said) and a determinisation of each?
         let heard: Vec<Belief> = mind
-            .particles
+            .particles()
             .iter()
             .map(|p| match &said {
                 Utterance::Share { factor, value } => {
@@ -302,7 +302,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
             .collect();
         let mut rng = seeded_rng(derive_seed(seed, &[2]));
         let samples: Vec<(&Belief, Vec<usize>)> = heard.iter().map(|p| (p, p.sample(&mut rng))).collect();
-        let config = mind.config.clone();
+        let config = mind.config().clone();
         mind.update_goals(&BoltzmannActions::new(&world, samples, &config), &action);
 
         world.act(action, &TRUTH);
@@ -315,7 +315,7 @@ fn episode(talk: bool) -> (u64, Utterance) {
                 format!("{action:?}"),
                 world.human,
                 world.carrying,
-                mind.goals.prob(HUMAN_GOAL)
+                mind.goals().prob(HUMAN_GOAL)
             );
         }
         step += 1;

@@ -40,7 +40,9 @@ pub mod utterance;
 pub use astar::{astar, astar_limited, Cost, SearchLimit};
 pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
-pub use mind::{Agent, BoltzmannActions, Decision, GoalLikelihood, GomaConfig, GomaDomain, Mind, Scored};
+pub use mind::{
+    Agent, BoltzmannActions, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig, GomaDomain, Mind, Scored,
+};
 pub use policy::{kl, Policy};
 pub use seed::{derive_seed, seeded_rng, Rng};
 pub use utterance::{Utterance, Vocabulary};

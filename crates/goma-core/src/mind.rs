@@ -10,7 +10,7 @@ use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::belief::Belief;
+use crate::belief::{Belief, Categorical};
 use crate::goal::{GoalId, GoalPosterior};
 use crate::policy::{kl, Policy};
 use crate::seed::{derive_seed, seeded_rng, Rng};
@@ -85,10 +85,20 @@ pub trait GomaDomain: Sync {
         goal as u64
     }
 
-    /// Whether sub-state `factor` can change `agent`'s plan toward `goal`. Returning `false`
-    /// must be safe: GOMA then takes the merged plan to equal the plain one. Default: always.
+    /// Whether sub-state `factor` can change `agent`'s plan toward `goal`: a pruning hint only.
+    /// Returning `false` must be safe: GOMA then takes the merged plan to equal the plain one
+    /// without asking the planner. Speaking rules belong in [`GomaDomain::may_say`]. Default:
+    /// always.
     fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
         let _ = (agent, factor, goal);
+        true
+    }
+
+    /// Whether the robot may say `utterance` now (the domain's speaking rules, e.g. "nothing is
+    /// said twice"). An utterance it may not say is neither planned for nor scored. Default:
+    /// everything may be said.
+    fn may_say(&self, utterance: &Utterance) -> bool {
+        let _ = utterance;
         true
     }
 
@@ -154,14 +164,19 @@ impl<D: GomaDomain> GoalLikelihood<D::Action> for BoltzmannActions<'_, D> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mind {
     /// `b(g_H)`.
-    pub goals: GoalPosterior,
+    goals: GoalPosterior,
     /// `{b_{H,0}^{(l)}}`.
-    pub particles: Vec<Belief>,
+    particles: Vec<Belief>,
     /// The determinised state each particle's human plans on (one value per sub-state).
-    pub samples: Vec<Vec<usize>>,
+    samples: Vec<Vec<usize>>,
     /// Settings.
-    pub config: GomaConfig,
+    config: GomaConfig,
 }
+
+/// The goal posterior at one moment, to go back to when the evidence since turns out void
+/// (e.g. a human action that then failed): see [`Mind::checkpoint`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalCheckpoint(GoalPosterior);
 
 /// The score of one candidate utterance.
 #[derive(Debug, Clone, PartialEq)]
@@ -187,11 +202,6 @@ pub struct Decision<A> {
     pub planner_calls: usize,
 }
 
-enum Job {
-    Human { l: usize, merged: Option<usize> },
-    Robot { key_goal: GoalId, merged: Option<(usize, usize)> },
-}
-
 impl Mind {
     /// A mind with a goal prior and initial particles (`config.particles` is set to their
     /// number); `seed` draws each particle's determinisation from its belief.
@@ -203,6 +213,85 @@ impl Mind {
             .map(|(l, p)| p.sample(&mut seeded_rng(derive_seed(seed, &[l as u64]))))
             .collect();
         Self { goals, particles, samples, config }
+    }
+
+    /// `b(g_H)`, the goal posterior.
+    pub fn goals(&self) -> &GoalPosterior {
+        &self.goals
+    }
+
+    /// The particles `{b_{H,0}^{(l)}}` of the human's belief.
+    pub fn particles(&self) -> &[Belief] {
+        &self.particles
+    }
+
+    /// The determinised state each particle's human plans on (one value per sub-state).
+    pub fn samples(&self) -> &[Vec<usize>] {
+        &self.samples
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &GomaConfig {
+        &self.config
+    }
+
+    /// Replace the goal posterior (e.g. the goal was told, or an outside likelihood replaced
+    /// the built-in one).
+    pub fn replace_goals(&mut self, goals: GoalPosterior) {
+        self.goals = goals;
+    }
+
+    /// The goal posterior now, to [`Mind::restore`] later.
+    pub fn checkpoint(&self) -> GoalCheckpoint {
+        GoalCheckpoint(self.goals.clone())
+    }
+
+    /// Go back to the goal posterior of `checkpoint`.
+    pub fn restore(&mut self, checkpoint: GoalCheckpoint) {
+        self.goals = checkpoint.0;
+    }
+
+    /// The human is known to believe sub-state `factor` has `value` (it said so): every
+    /// particle observes it.
+    pub fn tell(&mut self, factor: usize, value: usize) {
+        for b in &mut self.particles {
+            b.factor_mut(factor).observe(value);
+        }
+    }
+
+    /// The human is known not to know sub-state `factor` (it said so): every particle that was
+    /// certain of it (entropy below `h_max`) goes back to `prior` for it.
+    pub fn forget(&mut self, factor: usize, prior: &Categorical, h_max: f64) {
+        for b in &mut self.particles {
+            if b.entropy(factor) < h_max {
+                b.set_factor(factor, prior.clone());
+            }
+        }
+    }
+
+    /// Let each particle's human move its determinisation on: `propose(l, sample)` returns
+    /// `(factor, value)` moves for particle `l` (computed from its sample before any move);
+    /// a move is kept only where the particle's belief allows the value.
+    pub fn move_samples(&mut self, mut propose: impl FnMut(usize, &[usize]) -> Vec<(usize, usize)>) {
+        for (l, sample) in self.samples.iter_mut().enumerate() {
+            for (factor, value) in propose(l, sample) {
+                if self.particles[l].factor(factor).prob(value) > 1e-9 {
+                    sample[factor] = value;
+                }
+            }
+        }
+    }
+
+    /// This mind with `particles` particles, cycling the ones it has (for benchmarks that vary L).
+    #[must_use]
+    pub fn with_particle_count(&self, particles: usize) -> Mind {
+        let mut mind = self.clone();
+        if particles != mind.particles.len() && !mind.particles.is_empty() {
+            mind.particles = (0..particles).map(|l| self.particles[l % self.particles.len()].clone()).collect();
+            mind.samples = (0..particles).map(|l| self.samples[l % self.samples.len()].clone()).collect();
+            mind.config.particles = particles;
+        }
+        mind
     }
 
     /// Particle `l`'s determinisation made consistent with its belief: a value the belief rules
@@ -296,142 +385,283 @@ impl Mind {
         robot_sample: &[usize],
         seed: u64,
     ) -> Decision<D::Action> {
-        let cfg = &self.config;
+        let draws = self.draw(seed);
+        let robot = RobotState { belief: robot_belief, sample: robot_sample };
+        let k_r = robot_belief.knowledge(self.config.h_max);
+        let table = JobTable::build(self, domain, &robot, &k_r, &draws.goals);
+        let policies = table.run(self, domain, &robot, &draws);
+        let plans = BasePlans::new(self, domain, &table, &policies, &draws.goals);
+        let mut scores = vec![Scored { utterance: Utterance::None, reward: 0.0 }];
+        scores.extend(self.score_shares(&table, &policies, &plans, &robot, &k_r));
+        scores.extend(self.score_requests(domain, &table, &policies, &plans, &draws.goals));
+        let best = best_score(&scores);
+        Decision {
+            utterance: scores[best].utterance.clone(),
+            scores,
+            robot_policy: plans.robot_policy,
+            human_policy: plans.human_policy,
+            planner_calls: table.jobs.len(),
+        }
+    }
+
+    /// Per particle: a goal and a determinised human state for this step.
+    fn draw(&self, seed: u64) -> Draws {
         let l_count = self.particles.len();
-        // Per particle: a goal and a determinised human state.
-        let mut goals = Vec::with_capacity(l_count);
-        let mut human_samples = Vec::with_capacity(l_count);
+        let mut draws = Draws { goals: Vec::with_capacity(l_count), human_samples: Vec::with_capacity(l_count) };
         for l in 0..l_count {
             let mut rng = seeded_rng(derive_seed(seed, &[l as u64, 1]));
-            goals.push(sample_goal(&self.goals, &mut rng));
-            human_samples.push(self.consistent_sample(l, derive_seed(seed, &[l as u64, 2])));
+            draws.goals.push(sample_goal(&self.goals, &mut rng));
+            draws.human_samples.push(self.consistent_sample(l, derive_seed(seed, &[l as u64, 2])));
         }
-        let k_r = robot_belief.knowledge(cfg.h_max);
+        draws
+    }
 
-        // Jobs: human base + merged per relevant robot knowledge; robot base + merged per
-        // relevant human knowledge, deduplicated by goal key and merged value.
-        let mut jobs: Vec<Job> = Vec::new();
-        let mut human_job = BTreeMap::new();
-        for l in 0..l_count {
-            human_job.insert((l, None), jobs.len());
-            jobs.push(Job::Human { l, merged: None });
-            for &n in &k_r {
-                if self.particles[l].factor(n) == robot_belief.factor(n) || !domain.relevant(Agent::Human, n, goals[l])
-                {
-                    continue;
-                }
-                human_job.insert((l, Some(n)), jobs.len());
-                jobs.push(Job::Human { l, merged: Some(n) });
+    /// The reward of sharing each sub-state the robot knows: the KL between the human's
+    /// plans with and without it, less C (Eq. 3).
+    fn score_shares<A: Clone + Eq + Hash>(
+        &self,
+        table: &JobTable,
+        policies: &[Policy<A>],
+        plans: &BasePlans<A>,
+        robot: &RobotState<'_>,
+        k_r: &[usize],
+    ) -> Vec<Scored> {
+        let l_count = self.particles.len();
+        let mut scores = Vec::new();
+        for &n in k_r {
+            if (0..l_count).all(|l| !table.human.contains_key(&(l, Some(n)))) {
+                continue; // no particle's plan can change (or it may not be said): KL would be 0
             }
-        }
-        let mut robot_job: BTreeMap<(u64, Option<(usize, usize)>), usize> = BTreeMap::new();
-        let mut request_candidates: Vec<usize> = Vec::new();
-        for l in 0..l_count {
-            let key = domain.goal_key(Agent::Robot, goals[l]);
-            robot_job.entry((key, None)).or_insert_with(|| {
-                jobs.push(Job::Robot { key_goal: goals[l], merged: None });
-                jobs.len() - 1
-            });
-            // Requests are for what the robot does not know: merging a human's belief into a
-            // sub-state the robot is certain of could only make it wrong.
-            for n in self.particles[l].knowledge(cfg.h_max).into_iter().filter(|n| !k_r.contains(n)) {
-                if !request_candidates.contains(&n) {
-                    request_candidates.push(n);
-                }
-                let v = self.particles[l].factor(n).argmax();
-                if robot_belief.factor(n) == self.particles[l].factor(n) || !domain.relevant(Agent::Robot, n, goals[l])
-                {
-                    continue;
-                }
-                robot_job.entry((key, Some((n, v)))).or_insert_with(|| {
-                    jobs.push(Job::Robot { key_goal: goals[l], merged: Some((n, v)) });
-                    jobs.len() - 1
-                });
-            }
-        }
-        request_candidates.sort_unstable();
-
-        let policies: Vec<Policy<D::Action>> = jobs
-            .par_iter()
-            .map(|job| match *job {
-                Job::Human { l, merged } => {
-                    let (belief, sample) = match merged {
-                        None => (self.particles[l].clone(), human_samples[l].clone()),
-                        Some(n) => {
-                            let mut s = human_samples[l].clone();
-                            s[n] = robot_sample[n];
-                            (self.particles[l].merge(n, robot_belief), s)
-                        }
-                    };
-                    Policy::boltzmann(&domain.action_values(Agent::Human, &belief, &sample, goals[l]), cfg.beta)
-                }
-                Job::Robot { key_goal, merged } => {
-                    let (belief, sample) = match merged {
-                        None => (robot_belief.clone(), robot_sample.to_vec()),
-                        Some((n, v)) => {
-                            let mut b = robot_belief.clone();
-                            b.set_factor(n, crate::belief::Categorical::delta(b.factor(n).len(), v));
-                            let mut s = robot_sample.to_vec();
-                            s[n] = v;
-                            (b, s)
-                        }
-                    };
-                    Policy::boltzmann(&domain.action_values(Agent::Robot, &belief, &sample, key_goal), cfg.beta)
-                }
-            })
-            .collect();
-
-        let human_base: Vec<Policy<D::Action>> =
-            (0..l_count).map(|l| policies[human_job[&(l, None)]].clone()).collect();
-        let robot_base: Vec<Policy<D::Action>> = (0..l_count)
-            .map(|l| policies[robot_job[&(domain.goal_key(Agent::Robot, goals[l]), None)]].clone())
-            .collect();
-        let human_policy = Policy::mixture(&human_base);
-        let robot_policy = Policy::mixture(&robot_base);
-
-        let mut scores = vec![Scored { utterance: Utterance::None, reward: 0.0 }];
-        for &n in &k_r {
-            if (0..l_count).all(|l| !human_job.contains_key(&(l, Some(n)))) {
-                continue; // no particle's plan can change: KL would be 0
-            }
-            let merged: Vec<Policy<D::Action>> = (0..l_count)
-                .map(|l| human_job.get(&(l, Some(n))).map_or_else(|| human_base[l].clone(), |&j| policies[j].clone()))
+            let merged: Vec<Policy<A>> = (0..l_count)
+                .map(|l| {
+                    table.human.get(&(l, Some(n))).map_or_else(|| plans.human_base[l].clone(), |&j| policies[j].clone())
+                })
                 .collect();
-            let reward = kl(&Policy::mixture(&merged), &human_policy, cfg.epsilon) - cfg.comm_cost;
-            scores.push(Scored {
-                utterance: Utterance::Share { factor: n, value: robot_belief.factor(n).clone() },
-                reward,
-            });
+            let reward =
+                kl(&Policy::mixture(&merged), &plans.human_policy, self.config.epsilon) - self.config.comm_cost;
+            scores.push(Scored { utterance: share(n, robot.belief), reward });
         }
-        for &n in &request_candidates {
-            let merged: Vec<Policy<D::Action>> = (0..l_count)
+        scores
+    }
+
+    /// The reward of asking about each sub-state some particle's human knows and the robot
+    /// does not: the KL between the robot's plans with and without the answer, less C (Eq. 4).
+    fn score_requests<D: GomaDomain>(
+        &self,
+        domain: &D,
+        table: &JobTable,
+        policies: &[Policy<D::Action>],
+        plans: &BasePlans<D::Action>,
+        goals: &[GoalId],
+    ) -> Vec<Scored> {
+        let cfg = &self.config;
+        let mut scores = Vec::new();
+        for &n in &table.request_candidates {
+            let merged: Vec<Policy<D::Action>> = (0..self.particles.len())
                 .map(|l| {
                     let key = domain.goal_key(Agent::Robot, goals[l]);
                     let known = self.particles[l].entropy(n) < cfg.h_max;
                     let v = self.particles[l].factor(n).argmax();
-                    match robot_job.get(&(key, Some((n, v)))) {
+                    match table.robot.get(&(key, Some((n, v)))) {
                         Some(&j) if known => policies[j].clone(),
-                        _ => robot_base[l].clone(),
+                        _ => plans.robot_base[l].clone(),
                     }
                 })
                 .collect();
-            let reward = kl(&Policy::mixture(&merged), &robot_policy, cfg.epsilon) - cfg.comm_cost;
+            let reward = kl(&Policy::mixture(&merged), &plans.robot_policy, cfg.epsilon) - cfg.comm_cost;
             scores.push(Scored { utterance: Utterance::Request { factor: n }, reward });
         }
-        let mut best = 0;
-        for (i, s) in scores.iter().enumerate() {
-            if s.reward > scores[best].reward + 1e-12 {
-                best = i;
-            }
+        scores
+    }
+}
+
+/// The robot's own belief and determinisation, as GOMA plans for it.
+struct RobotState<'a> {
+    belief: &'a Belief,
+    sample: &'a [usize],
+}
+
+/// What one decision draws per particle.
+struct Draws {
+    goals: Vec<GoalId>,
+    human_samples: Vec<Vec<usize>>,
+}
+
+fn share(factor: usize, robot_belief: &Belief) -> Utterance {
+    Utterance::Share { factor, value: robot_belief.factor(factor).clone() }
+}
+
+/// One planner call of a decision.
+enum Job {
+    Human { l: usize, merged: Option<usize> },
+    Robot { key_goal: GoalId, merged: Option<(usize, usize)> },
+}
+
+/// The planner calls of one decision: the human's base plan per particle and one per relevant
+/// robot knowledge merged into it; the robot's base plan per goal key and one per relevant
+/// human knowledge merged into it, deduplicated by goal key and merged value.
+struct JobTable {
+    jobs: Vec<Job>,
+    human: BTreeMap<(usize, Option<usize>), usize>,
+    robot: BTreeMap<(u64, Option<(usize, usize)>), usize>,
+    request_candidates: Vec<usize>,
+}
+
+impl JobTable {
+    fn build<D: GomaDomain>(mind: &Mind, domain: &D, robot: &RobotState<'_>, k_r: &[usize], goals: &[GoalId]) -> Self {
+        let mut table = JobTable {
+            jobs: Vec::new(),
+            human: BTreeMap::new(),
+            robot: BTreeMap::new(),
+            request_candidates: Vec::new(),
+        };
+        for l in 0..mind.particles.len() {
+            table.add_human_jobs(mind, domain, robot, k_r, l, goals[l]);
         }
-        Decision {
-            utterance: scores[best].utterance.clone(),
-            scores,
-            robot_policy,
-            human_policy,
-            planner_calls: jobs.len(),
+        for l in 0..mind.particles.len() {
+            table.add_robot_jobs(mind, domain, robot, k_r, l, goals[l]);
+        }
+        table.request_candidates.sort_unstable();
+        table
+    }
+
+    fn add_human_jobs<D: GomaDomain>(
+        &mut self,
+        mind: &Mind,
+        domain: &D,
+        robot: &RobotState<'_>,
+        k_r: &[usize],
+        l: usize,
+        goal: GoalId,
+    ) {
+        self.human.insert((l, None), self.jobs.len());
+        self.jobs.push(Job::Human { l, merged: None });
+        for &n in k_r {
+            if mind.particles[l].factor(n) == robot.belief.factor(n)
+                || !domain.relevant(Agent::Human, n, goal)
+                || !domain.may_say(&share(n, robot.belief))
+            {
+                continue;
+            }
+            self.human.insert((l, Some(n)), self.jobs.len());
+            self.jobs.push(Job::Human { l, merged: Some(n) });
         }
     }
+
+    fn add_robot_jobs<D: GomaDomain>(
+        &mut self,
+        mind: &Mind,
+        domain: &D,
+        robot: &RobotState<'_>,
+        k_r: &[usize],
+        l: usize,
+        goal: GoalId,
+    ) {
+        let key = domain.goal_key(Agent::Robot, goal);
+        let jobs = &mut self.jobs;
+        self.robot.entry((key, None)).or_insert_with(|| {
+            jobs.push(Job::Robot { key_goal: goal, merged: None });
+            jobs.len() - 1
+        });
+        // Requests are for what the robot does not know: merging a human's belief into a
+        // sub-state the robot is certain of could only make it wrong.
+        let particle = &mind.particles[l];
+        for n in particle.knowledge(mind.config.h_max).into_iter().filter(|n| !k_r.contains(n)) {
+            if !domain.may_say(&Utterance::Request { factor: n }) {
+                continue;
+            }
+            if !self.request_candidates.contains(&n) {
+                self.request_candidates.push(n);
+            }
+            let v = particle.factor(n).argmax();
+            if robot.belief.factor(n) == particle.factor(n) || !domain.relevant(Agent::Robot, n, goal) {
+                continue;
+            }
+            let jobs = &mut self.jobs;
+            self.robot.entry((key, Some((n, v)))).or_insert_with(|| {
+                jobs.push(Job::Robot { key_goal: goal, merged: Some((n, v)) });
+                jobs.len() - 1
+            });
+        }
+    }
+
+    /// Every planner call, in parallel; one policy per job.
+    fn run<D: GomaDomain>(
+        &self,
+        mind: &Mind,
+        domain: &D,
+        robot: &RobotState<'_>,
+        draws: &Draws,
+    ) -> Vec<Policy<D::Action>> {
+        let beta = mind.config.beta;
+        self.jobs
+            .par_iter()
+            .map(|job| match *job {
+                Job::Human { l, merged } => {
+                    let (belief, sample) = match merged {
+                        None => (mind.particles[l].clone(), draws.human_samples[l].clone()),
+                        Some(n) => {
+                            let mut s = draws.human_samples[l].clone();
+                            s[n] = robot.sample[n];
+                            (mind.particles[l].merge(n, robot.belief), s)
+                        }
+                    };
+                    Policy::boltzmann(&domain.action_values(Agent::Human, &belief, &sample, draws.goals[l]), beta)
+                }
+                Job::Robot { key_goal, merged } => {
+                    let (belief, sample) = match merged {
+                        None => (robot.belief.clone(), robot.sample.to_vec()),
+                        Some((n, v)) => {
+                            let mut b = robot.belief.clone();
+                            b.set_factor(n, Categorical::delta(b.factor(n).len(), v));
+                            let mut s = robot.sample.to_vec();
+                            s[n] = v;
+                            (b, s)
+                        }
+                    };
+                    Policy::boltzmann(&domain.action_values(Agent::Robot, &belief, &sample, key_goal), beta)
+                }
+            })
+            .collect()
+    }
+}
+
+/// The plain (unmerged) plans of a decision and their particle mixtures.
+struct BasePlans<A> {
+    human_base: Vec<Policy<A>>,
+    robot_base: Vec<Policy<A>>,
+    human_policy: Policy<A>,
+    robot_policy: Policy<A>,
+}
+
+impl<A: Clone + Eq + Hash> BasePlans<A> {
+    fn new<D: GomaDomain<Action = A>>(
+        mind: &Mind,
+        domain: &D,
+        table: &JobTable,
+        policies: &[Policy<A>],
+        goals: &[GoalId],
+    ) -> Self {
+        let l_count = mind.particles.len();
+        let human_base: Vec<Policy<A>> = (0..l_count).map(|l| policies[table.human[&(l, None)]].clone()).collect();
+        let robot_base: Vec<Policy<A>> = (0..l_count)
+            .map(|l| policies[table.robot[&(domain.goal_key(Agent::Robot, goals[l]), None)]].clone())
+            .collect();
+        let human_policy = Policy::mixture(&human_base);
+        let robot_policy = Policy::mixture(&robot_base);
+        BasePlans { human_base, robot_base, human_policy, robot_policy }
+    }
+}
+
+/// The index of the best score (the first of equals; `None`, at 0, unless something beats it).
+fn best_score(scores: &[Scored]) -> usize {
+    let mut best = 0;
+    for (i, s) in scores.iter().enumerate() {
+        if s.reward > scores[best].reward + 1e-12 {
+            best = i;
+        }
+    }
+    best
 }
 
 fn sample_goal(post: &GoalPosterior, rng: &mut Rng) -> GoalId {

@@ -118,3 +118,142 @@ pub enum KitchenError {
         msg: String,
     },
 }
+
+/// A name that is not one of the known ones: a method, domain, scenario or setting.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} `{name}` (expected one of: {known})")]
+pub struct UnknownName {
+    /// What kind of name, e.g. `household method`.
+    pub what: String,
+    /// The name given.
+    pub name: String,
+    /// The known names, comma-separated.
+    pub known: String,
+}
+
+impl UnknownName {
+    /// `name` is not one of `known` names of `what`.
+    pub fn new<S: AsRef<str>>(what: &str, name: &str, known: impl IntoIterator<Item = S>) -> Self {
+        let known: Vec<String> = known.into_iter().map(|s| s.as_ref().to_string()).collect();
+        Self { what: what.to_string(), name: name.to_string(), known: known.join(", ") }
+    }
+}
+
+/// A setting with a bad value, or one a domain does not take; the message names the setting.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SettingsError {
+    /// No setting of that name.
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
+    /// A value out of range or of the wrong kind.
+    #[error("{message}")]
+    Value {
+        /// The setting's name.
+        name: String,
+        /// What is wrong, naming the setting.
+        message: String,
+    },
+}
+
+impl SettingsError {
+    /// Setting `name` has a bad value: `message` says what is wrong (and names it).
+    pub fn value(name: &str, message: impl Into<String>) -> Self {
+        Self::Value { name: name.to_string(), message: message.into() }
+    }
+}
+
+/// An action that is not one of the environment's, or given to a seat that is not there.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ActionError {
+    /// Not one action per seat.
+    #[error("give one action per seat ({expected}), got {got}")]
+    SeatCount {
+        /// Seats in play.
+        expected: usize,
+        /// Actions given.
+        got: usize,
+    },
+    /// An index past the action list (or negative).
+    #[error("seat {seat}: action {action} is not one of 0..{count}{names}")]
+    OutOfRange {
+        /// The seat.
+        seat: usize,
+        /// The index given.
+        action: i64,
+        /// How many actions there are.
+        count: usize,
+        /// The actions' names, e.g. ` (up, down, left, right, stay)`, or empty.
+        names: String,
+    },
+    /// A seat the environment does not have.
+    #[error("no seat {seat}: the {world} has {seats}")]
+    NoSeat {
+        /// The seat asked for.
+        seat: usize,
+        /// What has the seats, e.g. `kitchen`.
+        world: String,
+        /// Its number of seats.
+        seats: usize,
+    },
+}
+
+/// A message (in its symbolic form) that is not one of the domain's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("message `{text}`: {reason}")]
+pub struct MessageError {
+    /// The message as given.
+    pub text: String,
+    /// What was not understood.
+    pub reason: String,
+}
+
+impl MessageError {
+    /// `text` is not understood because of `reason`.
+    pub fn new(text: &str, reason: impl Into<String>) -> Self {
+        Self { text: text.trim().to_string(), reason: reason.into() }
+    }
+}
+
+/// Every error of goma-envs, for callers that handle them in one place (the Python module
+/// maps each variant to its exception class).
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A household episode or scene graph.
+    #[error(transparent)]
+    Household(#[from] HouseholdError),
+    /// An Overcooked level file.
+    #[error(transparent)]
+    Level(#[from] LevelError),
+    /// An Overcooked kitchen that cannot be set up.
+    #[error(transparent)]
+    Kitchen(#[from] KitchenError),
+    /// A bad setting.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    /// An unknown method, domain or scenario.
+    #[error(transparent)]
+    UnknownName(#[from] UnknownName),
+    /// A bad action.
+    #[error(transparent)]
+    Action(#[from] ActionError),
+    /// A message not understood.
+    #[error(transparent)]
+    Message(#[from] MessageError),
+    /// A method that cannot be driven as an assistant (e.g. a reference, or `single`).
+    #[error("`{method}` {reason}")]
+    NotAnAssistant {
+        /// The method's name.
+        method: String,
+        /// Why not, e.g. `is not an assistant one can drive (expected goma, no-comm or heur-comm)`.
+        reason: String,
+    },
+    /// A batch that could not run.
+    #[error(transparent)]
+    Batch(#[from] crate::eval::BatchError),
+}
+
+impl From<std::convert::Infallible> for Error {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
+}

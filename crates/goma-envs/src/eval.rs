@@ -195,21 +195,21 @@ pub fn episodes_jsonl(records: &[EpisodeRecord]) -> String {
 }
 
 /// Why a batch could not be run.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum BatchError {
     /// A method name was not one of the domain's.
-    #[error("{0}")]
-    UnknownMethod(String),
+    #[error(transparent)]
+    UnknownMethod(#[from] crate::error::UnknownName),
     /// No method was given.
     #[error("give at least one method")]
     NoMethods,
     /// An episode failed (a malformed scenario).
-    #[error("{scenario}: {message}")]
+    #[error("{scenario}: {source}")]
     Episode {
         /// The scenario's name.
         scenario: String,
         /// What went wrong.
-        message: String,
+        source: Box<crate::error::Error>,
     },
 }
 
@@ -217,17 +217,18 @@ pub enum BatchError {
 /// `single` is run too when missing (speedup needs it) and left out of the records again.
 /// `progress` is called once per finished episode (from worker threads). Records come out in
 /// (scenario, method, run) order whatever the number of threads.
-pub fn run_batch<M>(
+pub fn run_batch<M, E>(
     domain: &str,
     scenarios: &[String],
     names: &[String],
     single: M,
     runs: u32,
     progress: &(dyn Fn() + Sync),
-    episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, String> + Sync,
+    episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, E> + Sync,
 ) -> Result<Batch, BatchError>
 where
-    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = String>,
+    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = crate::error::UnknownName>,
+    E: Into<crate::error::Error>,
 {
     use rayon::prelude::*;
     let methods: Vec<M> =
@@ -245,8 +246,8 @@ where
     let mut records: Vec<EpisodeRecord> = jobs
         .par_iter()
         .map(|&(s, m, r)| {
-            let out =
-                episode(s, m, r).map_err(|message| BatchError::Episode { scenario: scenarios[s].clone(), message });
+            let out = episode(s, m, r)
+                .map_err(|e| BatchError::Episode { scenario: scenarios[s].clone(), source: Box::new(e.into()) });
             progress();
             out
         })

@@ -5,6 +5,7 @@
 //! paper's baselines, the episode runner and the paper's metrics; and a two-room, partially
 //! observable Overcooked kitchen with cooking and cooling ([`overcooked`]).
 
+pub mod domain;
 pub mod error;
 pub mod eval;
 pub mod household;
@@ -12,5 +13,7 @@ pub mod overcooked;
 pub mod settings;
 pub mod stats;
 
-pub use error::{HouseholdError, KitchenError, LevelError};
+pub use error::{
+    ActionError, Error, HouseholdError, KitchenError, LevelError, MessageError, SettingsError, UnknownName,
+};
 pub use eval::{EpisodeRecord, MethodSummary};

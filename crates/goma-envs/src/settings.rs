@@ -2,6 +2,7 @@
 //! give them: every field is optional (the library's default when absent) and checked when the
 //! domain's configuration is built, with an error naming the setting.
 
+use crate::error::{SettingsError, UnknownName};
 use crate::{household, overcooked};
 
 /// Optional overrides of GOMA's and the domains' settings.
@@ -52,26 +53,28 @@ pub enum SettingValue {
     Bool(bool),
 }
 
-fn probability(name: &str, v: f64) -> Result<f64, String> {
+fn probability(name: &str, v: f64) -> Result<f64, SettingsError> {
     if (0.0..=1.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("{name} must be a probability in [0, 1], got {v}"))
+        Err(SettingsError::value(name, format!("{name} must be a probability in [0, 1], got {v}")))
     }
 }
 
 impl Settings {
     /// Set the setting called `name` (one of [`SETTING_NAMES`]).
-    pub fn set(&mut self, name: &str, value: SettingValue) -> Result<(), String> {
+    pub fn set(&mut self, name: &str, value: SettingValue) -> Result<(), SettingsError> {
         let number = || match value {
             SettingValue::Number(v) => Ok(v),
-            SettingValue::Bool(_) => Err(format!("{name} takes a number, not a truth value")),
+            SettingValue::Bool(_) => {
+                Err(SettingsError::value(name, format!("{name} takes a number, not a truth value")))
+            }
         };
-        let count = |v: f64| -> Result<u64, String> {
+        let count = |v: f64| -> Result<u64, SettingsError> {
             if v.fract() == 0.0 && (0.0..=1e9).contains(&v) {
                 Ok(v as u64)
             } else {
-                Err(format!("{name} takes a whole number, got {v}"))
+                Err(SettingsError::value(name, format!("{name} takes a whole number, got {v}")))
             }
         };
         match name {
@@ -86,17 +89,17 @@ impl Settings {
             "dawdle" => self.dawdle = Some(number()?),
             "known_goal" => match value {
                 SettingValue::Bool(b) => self.known_goal = b,
-                SettingValue::Number(_) => return Err("known_goal takes a truth value".into()),
+                SettingValue::Number(_) => {
+                    return Err(SettingsError::value(name, "known_goal takes a truth value"));
+                }
             },
-            other => {
-                return Err(format!("unknown setting `{other}` (known: {})", SETTING_NAMES.join(", ")));
-            }
+            other => return Err(UnknownName::new("setting", other, SETTING_NAMES).into()),
         }
         Ok(())
     }
 
     /// GOMA's settings: the defaults with these overrides, checked.
-    pub fn goma(&self) -> Result<goma_core::GomaConfig, String> {
+    pub fn goma(&self) -> Result<goma_core::GomaConfig, SettingsError> {
         let mut g = goma_core::GomaConfig::default();
         for (field, v) in [
             (&mut g.beta, self.beta),
@@ -111,12 +114,12 @@ impl Settings {
         if let Some(v) = self.particles {
             g.particles = v;
         }
-        g.validate().map_err(|e| format!("GOMA settings: {e}"))?;
+        g.validate().map_err(|e| SettingsError::value("goma", format!("GOMA settings: {e}")))?;
         Ok(g)
     }
 
     /// The household's settings.
-    pub fn household(&self) -> Result<household::agents::AgentConfig, String> {
+    pub fn household(&self) -> Result<household::agents::AgentConfig, SettingsError> {
         let mut c = household::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
         c.known_goal = self.known_goal;
         if let Some(v) = self.human_knows {
@@ -129,7 +132,7 @@ impl Settings {
     }
 
     /// The Overcooked settings.
-    pub fn overcooked(&self) -> Result<overcooked::agents::AgentConfig, String> {
+    pub fn overcooked(&self) -> Result<overcooked::agents::AgentConfig, SettingsError> {
         let mut c = overcooked::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
         if let Some(v) = self.dawdle {
             c.dawdle = probability("dawdle", v)?;
@@ -154,13 +157,13 @@ mod tests {
         assert_eq!(s.overcooked().unwrap().goma.particles, 20);
         assert!((s.overcooked().unwrap().dawdle - 0.3).abs() < 1e-12);
         assert!(s.household().unwrap().known_goal);
-        let e = s.set("particels", SettingValue::Number(1.0)).unwrap_err();
+        let e = s.set("particels", SettingValue::Number(1.0)).unwrap_err().to_string();
         assert!(e.contains("unknown setting `particels`"), "{e}");
-        assert!(s.set("particles", SettingValue::Number(2.5)).unwrap_err().contains("whole number"));
+        assert!(s.set("particles", SettingValue::Number(2.5)).unwrap_err().to_string().contains("whole number"));
         s.set("beta", SettingValue::Number(-1.0)).unwrap();
-        assert!(s.goma().unwrap_err().contains("beta"));
+        assert!(s.goma().unwrap_err().to_string().contains("beta"));
         let mut t = Settings::default();
         t.set("human_knows", SettingValue::Number(1.5)).unwrap();
-        assert!(t.household().unwrap_err().contains("human_knows"));
+        assert!(t.household().unwrap_err().to_string().contains("human_knows"));
     }
 }

@@ -45,7 +45,8 @@ fn shares_the_one_missing_relevant_location_and_nothing_else() {
         at_next_walk: false,
     };
     let particles: Vec<Belief> = vec![human; config.particles];
-    let mind = Mind::new(GoalPosterior::uniform(1), particles, config, 0);
+    let pricey_config = goma_core::GomaConfig { comm_cost: 50.0, ..config.clone() };
+    let mind = Mind::new(GoalPosterior::uniform(1), particles.clone(), config, 0);
     let sample: Vec<usize> = robot.belief.factors().iter().map(goma_core::Categorical::argmax).collect();
     let d = mind.decide(&view, &robot.belief, &sample, 1);
     match &d.utterance {
@@ -59,16 +60,13 @@ fn shares_the_one_missing_relevant_location_and_nothing_else() {
         }
     }
     // When nothing is worth its cost, the optimizer says nothing.
-    let mut pricey = mind.clone();
-    pricey.config.comm_cost = 50.0;
+    let pricey = Mind::new(GoalPosterior::uniform(1), particles, pricey_config, 0);
     let quiet = pricey.decide(&view, &robot.belief, &sample, 1);
     assert_eq!(quiet.utterance, Utterance::None);
     assert!(quiet.scores.iter().skip(1).all(|s| s.reward < 0.0));
     // Once the location is shared (the particles know it), GOMA goes quiet.
     let mut told = mind.clone();
-    for p in &mut told.particles {
-        p.set_factor(plate, robot.belief.factor(plate).clone());
-    }
+    told.tell(plate, robot.belief.factor(plate).argmax());
     assert_eq!(told.decide(&view, &robot.belief, &sample, 2).utterance, Utterance::None);
 }
 
@@ -115,7 +113,7 @@ fn class_marginal(a: &goma_envs::household::assistant::Assistant, class: &str) -
     a.goal_space
         .goals
         .iter()
-        .zip(mind.goals.probs())
+        .zip(mind.goals().probs())
         .filter(|(g, _)| g.iter().any(|p| p.class == class))
         .map(|(_, p)| p)
         .sum()
@@ -164,7 +162,7 @@ fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
     a.see_human_act(&layout, &graph, Some(21), &grab, 3);
     let after = class_marginal(&a, "plate");
     assert!(after > before + 0.05, "a seen grab of a plate raises its marginal: {before} -> {after}");
-    let post: f64 = a.mind.as_ref().unwrap().goals.probs().iter().sum();
+    let post: f64 = a.mind.as_ref().unwrap().goals().probs().iter().sum();
     assert!((post - 1.0).abs() < 1e-9);
 }
 
@@ -252,7 +250,7 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
     plates.sort();
     apple.sort();
     a.goal_space = GoalSpace { goals: vec![plates, apple], prior: vec![0.9, 0.1] };
-    a.mind.as_mut().unwrap().goals = GoalPosterior::from_weights(&[0.9, 0.1]).unwrap();
+    a.mind.as_mut().unwrap().replace_goals(GoalPosterior::from_weights(&[0.9, 0.1]).unwrap());
     let action = a.act(&layout, &graph).expect("it has something to do");
     assert_eq!(action.verb, Verb::Walk);
     assert_eq!(action.args[0].id, 20, "it should take the apple to the table, not search: {action}");

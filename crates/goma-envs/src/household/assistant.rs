@@ -179,7 +179,7 @@ impl Assistant {
         g.sort();
         self.goal_space = GoalSpace { goals: vec![g], prior: vec![1.0] };
         if let Some(m) = self.mind.as_mut() {
-            m.goals = GoalPosterior::uniform(1);
+            m.replace_goals(GoalPosterior::uniform(1));
         }
     }
 
@@ -214,18 +214,12 @@ impl Assistant {
                 if let (Some(i), Some(p), Some(mind)) =
                     (layout.object_of_node(*object), layout.place_of_node(*place), self.mind.as_mut())
                 {
-                    for b in &mut mind.particles {
-                        b.factor_mut(i).observe(p);
-                    }
+                    mind.tell(i, p);
                 }
             }
             Message::DontKnow { object, .. } => {
                 if let (Some(i), Some(mind)) = (layout.object_of_node(*object), self.mind.as_mut()) {
-                    for b in &mut mind.particles {
-                        if b.entropy(i) < self.config.h_max {
-                            b.set_factor(i, self.prior.clone());
-                        }
-                    }
+                    mind.forget(i, &self.prior, self.config.h_max);
                 }
             }
             Message::AskInfo { .. } => {}
@@ -303,7 +297,7 @@ impl Assistant {
     /// the posterior mean given the class is wanted, rounded up).
     pub fn inferred_extra(&self) -> Vec<Predicate> {
         let Some(mind) = &self.mind else { return Vec::new() };
-        let post = &mind.goals;
+        let post = mind.goals();
         let mut keys: Vec<(PlaceRelation, String, NodeId)> = Vec::new();
         for g in &self.goal_space.goals {
             for p in g {
@@ -516,7 +510,7 @@ impl Assistant {
     pub fn goal_posterior(&self) -> Vec<(Vec<Predicate>, f64)> {
         let Some(mind) = &self.mind else { return Vec::new() };
         let mut v: Vec<(Vec<Predicate>, f64)> =
-            self.goal_space.goals.iter().cloned().zip(mind.goals.probs().iter().copied()).collect();
+            self.goal_space.goals.iter().cloned().zip(mind.goals().probs().iter().copied()).collect();
         v.sort_by(|a, b| b.1.total_cmp(&a.1));
         v
     }
@@ -559,13 +553,7 @@ impl DecisionSnapshot {
             memo: super::goma::PlanMemo::default(),
             at_next_walk: self.config.score_at_next_walk,
         };
-        let mut mind = self.mind.clone();
-        if particles != mind.particles.len() && !mind.particles.is_empty() {
-            let (base, samples) = (mind.particles.clone(), mind.samples.clone());
-            mind.particles = (0..particles).map(|l| base[l % base.len()].clone()).collect();
-            mind.samples = (0..particles).map(|l| samples[l % samples.len()].clone()).collect();
-            mind.config.particles = particles;
-        }
+        let mut mind = self.mind.with_particle_count(particles);
         mind.propagate(&view, &self.robot_belief, &Utterance::None, self.seed);
         let d = mind.decide(&view, &self.robot_belief, &self.robot_sample, self.seed);
         (d.utterance, d.planner_calls)

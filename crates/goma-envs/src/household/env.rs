@@ -118,10 +118,15 @@ impl World {
     /// Do action index `actions[seat]` for each seat, the human first; returns each seat's
     /// failure message (`None`: it did it, or did nothing). Out-of-range indices are errors of
     /// the caller, reported as `Err` with nothing done.
-    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], String> {
+    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::error::ActionError> {
         for (seat, &a) in actions.iter().enumerate() {
             if a > self.actions.len() {
-                return Err(format!("seat {seat}: action {a} is not one of 0..{}", self.actions.len() + 1));
+                return Err(crate::error::ActionError::OutOfRange {
+                    seat,
+                    action: i64::try_from(a).unwrap_or(i64::MAX),
+                    count: self.actions.len() + 1,
+                    names: String::new(),
+                });
             }
         }
         let mut errors = [None, None];
@@ -259,7 +264,7 @@ pub struct AssistantPolicy {
     config: AgentConfig,
     seen_step: Option<u32>,
     human_at: Option<NodeId>,
-    saved_goals: Option<goma_core::goal::GoalPosterior>,
+    saved_goals: Option<goma_core::GoalCheckpoint>,
 }
 
 impl AssistantPolicy {
@@ -269,13 +274,15 @@ impl AssistantPolicy {
         method: HouseholdMethod,
         config: &AgentConfig,
         seed: u64,
-    ) -> Result<AssistantPolicy, String> {
+    ) -> Result<AssistantPolicy, crate::error::Error> {
+        let not_an_assistant =
+            |reason: &str| crate::error::Error::NotAnAssistant { method: method.to_string(), reason: reason.into() };
         if method == HouseholdMethod::Oracle {
-            return Err(
-                "`oracle` reads the simulated human's mind: it is a reference, not an assistant to drive".into()
-            );
+            return Err(not_an_assistant(
+                "reads the simulated human's mind: it is a reference, not an assistant to drive",
+            ));
         }
-        let talk = method.talk().ok_or_else(|| format!("`{method}` has no assistant"))?;
+        let talk = method.talk().ok_or_else(|| not_an_assistant("has no assistant"))?;
         let layout = world.layout();
         let assistant = Assistant::new(&layout, &world.graph, config.clone(), talk, seed);
         Ok(AssistantPolicy {
@@ -314,7 +321,7 @@ impl AssistantPolicy {
                 (Some(l), true) if l.verb == Verb::Walk => self.human_at = Some(l.args[0].id),
                 (Some(_), false) => {
                     if let (Some(goals), Some(mind)) = (self.saved_goals.take(), self.assistant.mind.as_mut()) {
-                        mind.goals = goals;
+                        mind.restore(goals);
                     }
                 }
                 _ => {}
@@ -355,7 +362,7 @@ impl AssistantPolicy {
             return Err("gave every goal of positive prior a weight of zero".into());
         }
         if let Some(mind) = self.assistant.mind.as_mut() {
-            mind.goals = posterior;
+            mind.replace_goals(posterior);
         }
         Ok(())
     }
@@ -380,7 +387,7 @@ impl AssistantPolicy {
         let human_line = human_action.checked_sub(1).and_then(|i| world.actions.get(i));
         if let Some(h) = human_line {
             if h.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
-                self.saved_goals = self.assistant.mind.as_ref().map(|m| m.goals.clone());
+                self.saved_goals = self.assistant.mind.as_ref().map(goma_core::Mind::checkpoint);
                 self.assistant.see_human_act(layout, graph, self.human_at, h, t);
             }
         }

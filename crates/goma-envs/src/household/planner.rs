@@ -111,6 +111,7 @@ pub fn action_values(input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
     plan_impl(input, true).1
 }
 
+#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine, f64)>) {
     let layout = input.layout;
     let mut containers: Vec<NodeId> = Vec::new();

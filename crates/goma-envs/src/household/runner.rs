@@ -83,12 +83,13 @@ impl fmt::Display for HouseholdMethod {
 }
 
 impl FromStr for HouseholdMethod {
-    type Err = String;
+    type Err = crate::error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
-            format!("unknown household method `{s}` (expected one of: {})", names.join(", "))
-        })
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| crate::error::UnknownName::new("household method", s, Self::ALL.iter().map(|m| m.name())))
     }
 }
 
@@ -130,6 +131,7 @@ pub type AssistantHook<'h> =
     dyn FnMut(u32, &Layout, &super::graph::SceneGraph, &Assistant, Option<super::graph::NodeId>) + 'h;
 
 /// [`run_episode`] with a hook called every step, before the assistant speaks.
+#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 pub fn run_episode_with(
     episode: &Episode,
     method: HouseholdMethod,
@@ -201,7 +203,7 @@ pub fn run_episode_with(
             (Some(a), Some(line))
                 if line.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) =>
             {
-                let saved = a.mind.as_ref().map(|m| m.goals.clone());
+                let saved = a.mind.as_ref().map(goma_core::Mind::checkpoint);
                 a.see_human_act(&layout, &graph, human_at, line, t);
                 saved
             }
@@ -212,7 +214,7 @@ pub fn run_episode_with(
         if let (Some(line), Some(Ok(()))) = (&human_action, &human_result) {
             human.body.moved(line);
         } else if let (Some(goals), Some(mind)) = (before_inference, assistant.as_mut().and_then(|a| a.mind.as_mut())) {
-            mind.goals = goals;
+            mind.restore(goals);
         }
         let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
         if let (Some(line), Some(Ok(())), Some(a)) = (&assistant_action, &assistant_result, assistant.as_mut()) {
@@ -317,6 +319,6 @@ pub fn evaluate(
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
     crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, progress, |s, m, r| {
-        Ok(run_episode(&episodes[s], s, m, r, seed, config).0)
+        Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }

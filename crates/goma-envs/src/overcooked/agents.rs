@@ -72,28 +72,29 @@ impl Message {
 
     /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
     /// `ask_info tomato`; the error names what was not understood.
-    pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, String> {
+    pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, crate::error::MessageError> {
         let t = text.trim();
+        let bad = |reason: String| crate::error::MessageError::new(t, reason);
         let (verb, arg) = t
             .split_once(' ')
-            .ok_or_else(|| format!("message `{t}`: expected `share_info <item>_<stage>` or `ask_info <item>`"))?;
+            .ok_or_else(|| bad("expected `share_info <item>_<stage>` or `ask_info <item>`".to_string()))?;
         let items = || plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
         match verb {
             "share_info" => {
                 let (item, value) = plan.parse_value(arg.trim()).ok_or_else(|| {
-                    format!(
-                        "message `{t}`: `{}` is not <item>_<stage> (items: {}; stages: fresh, held, cooking, ready, assembled)",
+                    bad(format!(
+                        "`{}` is not <item>_<stage> (items: {}; stages: fresh, held, cooking, ready, assembled)",
                         arg.trim(),
                         items()
-                    )
+                    ))
                 })?;
                 Ok(Message::Share { item, stage: Stage::from_index(value).unwrap_or(Stage::Fresh) })
             }
             "ask_info" => plan
                 .parse_factor(arg.trim())
                 .map(|item| Message::Ask { item })
-                .ok_or_else(|| format!("message `{t}`: no item `{}` (items: {})", arg.trim(), items())),
-            other => Err(format!("message `{t}`: unknown kind `{other}` (expected share_info or ask_info)")),
+                .ok_or_else(|| bad(format!("no item `{}` (items: {})", arg.trim(), items()))),
+            other => Err(bad(format!("unknown kind `{other}` (expected share_info or ask_info)"))),
         }
     }
 }

@@ -160,16 +160,12 @@ impl GomaAssistant {
         domain.robot_waited = belief.waited;
         let said = std::mem::replace(&mut self.said, Utterance::None);
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
-        for (l, sample) in self.mind.samples.iter_mut().enumerate() {
-            let mut rng = seeded_rng(derive_seed(self.seed, &[u64::from(t), 1, l as u64]));
+        let seed = self.seed;
+        self.mind.move_samples(|l, sample| {
+            let mut rng = seeded_rng(derive_seed(seed, &[u64::from(t), 1, l as u64]));
             let hands = plan.hands(ASSISTANT, |j, s| f64::from(u8::from(sample[j] == s)));
-            for j in plan.items_of(ASSISTANT) {
-                let next = plan.walk_sample(j, sample[j], hands, &mut rng);
-                if self.mind.particles[l].factor(j).prob(next) > 1e-9 {
-                    sample[j] = next;
-                }
-            }
-        }
+            plan.items_of(ASSISTANT).map(|j| (j, plan.walk_sample(j, sample[j], hands, &mut rng))).collect()
+        });
         let decision =
             self.mind.decide(&domain, &belief.belief, &belief.sample, derive_seed(self.seed, &[u64::from(t), 2]));
         let mut scores: Vec<(String, f64)> =

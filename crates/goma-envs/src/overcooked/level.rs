@@ -361,6 +361,7 @@ impl Ctx<'_> {
     }
 }
 
+#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
     let cx = Ctx { origin };
     let lines: Vec<Line> = text

@@ -239,6 +239,7 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
+#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Intent {
     let me = kitchen.agents()[seat];
     let v =

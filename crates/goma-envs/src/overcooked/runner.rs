@@ -85,12 +85,13 @@ impl fmt::Display for OvercookedMethod {
 }
 
 impl FromStr for OvercookedMethod {
-    type Err = String;
+    type Err = crate::error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
-            format!("unknown overcooked method `{s}` (expected one of: {})", names.join(", "))
-        })
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| crate::error::UnknownName::new("overcooked method", s, Self::ALL.iter().map(|m| m.name())))
     }
 }
 
@@ -362,6 +363,6 @@ pub fn evaluate(
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
     crate::eval::run_batch("overcooked", &names, methods, OvercookedMethod::Single, runs, progress, |s, m, r| {
-        run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec).map_err(|e| e.to_string())
+        run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec)
     })
 }

@@ -1,0 +1,113 @@
+//! The one seam between a domain and its users: the CLI and the Python module find a domain
+//! by name here and go through [`Domain`] and [`Scenarios`] alone, so a new domain is one more
+//! entry in [`registry`] (and its own module), not a new branch in every caller.
+
+use std::path::Path;
+
+use crate::error::{Error, UnknownName};
+use crate::eval::{Batch, EpisodeRecord};
+use crate::settings::Settings;
+
+mod household;
+mod overcooked;
+
+/// A domain of experiments: its methods, its scenarios and their defaults.
+pub trait Domain: Sync {
+    /// Its name, as in records (`household`, `overcooked`).
+    fn name(&self) -> &'static str;
+    /// Every method, in report order (references included).
+    fn methods(&self) -> Vec<&'static str>;
+    /// The methods an evaluation runs when none are named (references left out).
+    fn default_methods(&self) -> Vec<String>;
+    /// Runs per scenario when none are given.
+    fn default_runs(&self) -> u32;
+    /// The scenarios to run: those of `path` (a file or a folder) when given, else the
+    /// built-in ones; with `name`, only the one of that name.
+    fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error>;
+}
+
+/// Loaded scenarios of a domain, ready to run.
+pub trait Scenarios: Send + Sync {
+    /// Their names, in order.
+    fn names(&self) -> Vec<String>;
+    /// Every (scenario, method, run) episode on the current rayon pool (what `goma eval`
+    /// runs); `progress` is called after each episode.
+    fn evaluate(
+        &self,
+        methods: &[String],
+        runs: u32,
+        seed: u64,
+        settings: &Settings,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Batch, Error>;
+    /// One episode of scenario `index` with its step log (one JSON object a step).
+    fn run_episode(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+    ) -> Result<EpisodeRun, Error>;
+}
+
+/// One episode's record and its step log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeRun {
+    /// The record (a line of `episodes.jsonl`).
+    pub record: EpisodeRecord,
+    /// One JSON object a step (what `goma ... run` prints).
+    pub log: Vec<serde_json::Value>,
+}
+
+/// Every domain, in report order.
+pub fn registry() -> [&'static dyn Domain; 2] {
+    [&household::Household, &overcooked::Overcooked]
+}
+
+/// The domain called `name`.
+pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
+    registry()
+        .into_iter()
+        .find(|d| d.name() == name)
+        .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
+}
+
+/// Split a comma-separated method list.
+fn split(list: &str) -> Vec<String> {
+    list.split(',').map(str::to_string).collect()
+}
+
+/// Each step of a log as JSON.
+fn log_json<S: serde::Serialize>(steps: &[S]) -> Vec<serde_json::Value> {
+    steps.iter().map(|s| serde_json::to_value(s).unwrap_or_default()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn domains_are_found_by_name_and_unknown_ones_are_named() {
+        assert_eq!(registry().map(Domain::name), ["household", "overcooked"]);
+        assert_eq!(find("overcooked").unwrap().default_runs(), 10);
+        let e = find("kitchen").map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains("unknown domain `kitchen`") && e.contains("household, overcooked"), "{e}");
+    }
+
+    #[test]
+    fn every_domain_runs_an_episode_of_its_first_scenario_and_the_batch_gives_the_same_record() {
+        for d in registry() {
+            let scenarios = d.scenarios(None, None).unwrap();
+            let first = scenarios.names()[0].clone();
+            let one = d.scenarios(None, Some(&first)).unwrap();
+            assert_eq!(one.names(), vec![first.clone()]);
+            let s = Settings::default();
+            let run = one.run_episode(0, "no-comm", 1, 0, &s).unwrap();
+            assert_eq!(run.log.len() as u32, run.record.steps.min(100), "{}", d.name());
+            let batch = one.evaluate(&["no-comm".to_string()], 2, 0, &s, &|| {}).unwrap();
+            assert_eq!(batch.records[1], run.record, "{}", d.name());
+            assert!(one.run_episode(0, "chatty", 0, 0, &s).unwrap_err().to_string().contains("unknown"));
+        }
+    }
+}

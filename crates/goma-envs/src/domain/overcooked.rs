@@ -1,0 +1,81 @@
+//! The Overcooked kitchen as a [`Domain`].
+
+use std::path::Path;
+
+use super::{log_json, split, Domain, EpisodeRun, Scenarios};
+use crate::error::{Error, UnknownName};
+use crate::eval::Batch;
+use crate::overcooked::{self, Level, OvercookedMethod};
+use crate::settings::Settings;
+
+pub(super) struct Overcooked;
+
+impl Domain for Overcooked {
+    fn name(&self) -> &'static str {
+        "overcooked"
+    }
+
+    fn methods(&self) -> Vec<&'static str> {
+        OvercookedMethod::ALL.iter().map(|m| m.name()).collect()
+    }
+
+    fn default_methods(&self) -> Vec<String> {
+        split(overcooked::runner::DEFAULT_METHODS)
+    }
+
+    fn default_runs(&self) -> u32 {
+        10
+    }
+
+    fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
+        let levels = match (path, name) {
+            (Some(p), None) => Level::load_all(p)?,
+            (Some(p), Some(name)) => {
+                let all = Level::load_all(p)?;
+                let names: Vec<String> = all.iter().map(|l| l.name().to_string()).collect();
+                let found: Vec<Level> = all.into_iter().filter(|l| l.name() == name).collect();
+                if found.is_empty() {
+                    return Err(UnknownName::new("level", name, names).into());
+                }
+                found
+            }
+            (None, Some(name)) => vec![overcooked::builtin_level(name)?],
+            (None, None) => overcooked::builtin_levels()?,
+        };
+        Ok(Box::new(Levels(levels)))
+    }
+}
+
+struct Levels(Vec<Level>);
+
+impl Scenarios for Levels {
+    fn names(&self) -> Vec<String> {
+        self.0.iter().map(|l| l.name().to_string()).collect()
+    }
+
+    fn evaluate(
+        &self,
+        methods: &[String],
+        runs: u32,
+        seed: u64,
+        settings: &Settings,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Batch, Error> {
+        let config = settings.overcooked()?;
+        Ok(overcooked::evaluate(&self.0, methods, runs, seed, &config, progress)?)
+    }
+
+    fn run_episode(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+    ) -> Result<EpisodeRun, Error> {
+        let method: OvercookedMethod = method.parse()?;
+        let config = settings.overcooked()?;
+        let (record, log) = overcooked::run_episode(&self.0[index], method, run, seed, &config)?;
+        Ok(EpisodeRun { record, log: log_json(&log) })
+    }
+}

@@ -1,0 +1,52 @@
+//! Conversions between Python values and goma's: settings from keyword dicts, JSON documents
+//! into Python objects.
+
+use goma_envs::settings::{SettingValue, Settings};
+use goma_envs::SettingsError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict};
+
+use crate::errors::PyGomaError;
+
+/// Settings from a Python dict of keyword values (`None`: the defaults).
+pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
+    let mut s = Settings::default();
+    let Some(dict) = dict else { return Ok(s) };
+    for (key, value) in dict.iter() {
+        let name: String = key.extract().map_err(|_| bad_setting("?", "setting names must be strings"))?;
+        let v = if value.is_instance_of::<PyBool>() {
+            SettingValue::Bool(value.extract::<bool>()?)
+        } else {
+            let n: f64 = value.extract().map_err(|_| {
+                bad_setting(&name, format!("setting `{name}`: expected a number, got {}", type_name(&value)))
+            })?;
+            SettingValue::Number(n)
+        };
+        s.set(&name, v).map_err(PyGomaError::from)?;
+    }
+    Ok(s)
+}
+
+fn bad_setting(name: &str, message: impl Into<String>) -> PyErr {
+    PyGomaError::from(SettingsError::value(name, message)).into()
+}
+
+/// The name of a Python value's type.
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())
+}
+
+/// Parse JSON into Python objects with the standard library (so records and summaries are
+/// exactly what `goma eval` writes).
+pub fn from_json(py: Python<'_>, doc: &serde_json::Value) -> PyResult<Py<PyAny>> {
+    Ok(py.import("json")?.call_method1("loads", (doc.to_string(),))?.unbind())
+}
+
+/// `seat` when the two-seat `world` has it, else an `ActionError`.
+pub fn seat_checked(seat: usize, world: &str) -> PyResult<usize> {
+    if seat < 2 {
+        Ok(seat)
+    } else {
+        Err(PyGomaError::from(goma_envs::ActionError::NoSeat { seat, world: world.to_string(), seats: 2 }).into())
+    }
+}

@@ -1,0 +1,75 @@
+//! The exception hierarchy of `goma` and the one conversion of goma-envs' errors into it.
+
+use goma_envs::eval::BatchError;
+use goma_envs::Error;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+
+pyo3::create_exception!(goma, GomaError, PyException, "Base of every error goma raises.");
+pyo3::create_exception!(goma, LevelError, GomaError, "An Overcooked level that is missing or malformed.");
+pyo3::create_exception!(
+    goma,
+    EpisodeError,
+    GomaError,
+    "A household episode or scene graph that is missing or malformed."
+);
+pyo3::create_exception!(goma, SettingsError, GomaError, "A bad argument: unknown method, domain, scenario or setting.");
+pyo3::create_exception!(goma, ActionError, GomaError, "An action that is not one of the environment's.");
+pyo3::create_exception!(goma, MessageError, GomaError, "A message that is not one of the domain's (symbolic form).");
+
+/// An error of goma-envs on its way to Python: `?` turns any of them into this, and this
+/// into the exception of its kind.
+#[derive(Debug)]
+pub struct PyGomaError(Error);
+
+impl<E: Into<Error>> From<E> for PyGomaError {
+    fn from(e: E) -> Self {
+        Self(e.into())
+    }
+}
+
+impl From<PyGomaError> for PyErr {
+    fn from(e: PyGomaError) -> PyErr {
+        exception(&e.0, e.0.to_string())
+    }
+}
+
+/// The exception of `e`'s kind carrying `message`.
+fn exception(e: &Error, message: String) -> PyErr {
+    match e {
+        Error::Household(_) => EpisodeError::new_err(message),
+        Error::Level(_) | Error::Kitchen(_) => LevelError::new_err(message),
+        Error::Settings(_)
+        | Error::UnknownName(_)
+        | Error::NotAnAssistant { .. }
+        | Error::Batch(BatchError::UnknownMethod(_)) => SettingsError::new_err(message),
+        Error::Action(_) => ActionError::new_err(message),
+        Error::Message(_) => MessageError::new_err(message),
+        Error::Batch(BatchError::Episode { source, .. }) => exception(source, message),
+        Error::Batch(BatchError::NoMethods) => SettingsError::new_err("methods: give at least one method"),
+    }
+}
+
+/// Run `f`, turning a Rust panic (a bug) into a `GomaError` instead of letting it reach Python.
+pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(ToString::to_string)
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        Err(GomaError::new_err(format!("internal error in goma (please report it): {what}")))
+    })
+}
+
+/// Add the exception classes to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("GomaError", py.get_type::<GomaError>())?;
+    m.add("LevelError", py.get_type::<LevelError>())?;
+    m.add("EpisodeError", py.get_type::<EpisodeError>())?;
+    m.add("SettingsError", py.get_type::<SettingsError>())?;
+    m.add("ActionError", py.get_type::<ActionError>())?;
+    m.add("MessageError", py.get_type::<MessageError>())?;
+    Ok(())
+}

@@ -1,0 +1,297 @@
+//! The household world, its simulated human and its assistants, played step by step from
+//! Python (behind `goma.envs.HouseholdEnv` and `goma.HouseholdAssistant`).
+
+// Getters are methods for Python even when the value is the same for every world.
+#![allow(clippy::unused_self)]
+
+use std::path::PathBuf;
+
+use goma_envs::household::{self, Episode, HouseholdMethod};
+use goma_envs::{ActionError, MessageError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{from_json, seat_checked, settings, type_name};
+use crate::errors::{guarded, PyGomaError};
+
+/// The first episode of `path`, else the built-in `scenario`, else the first built-in.
+fn first_episode(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Episode> {
+    let all = match path {
+        Some(p) => household::load_episodes(&p).map_err(PyGomaError::from)?,
+        None => household::builtin_episodes().map_err(PyGomaError::from)?,
+    };
+    let names: Vec<String> = all.iter().map(|e| e.name.clone()).collect();
+    match scenario {
+        None => Ok(all.into_iter().next().expect("load_episodes gives at least one episode")),
+        Some(name) => all
+            .into_iter()
+            .find(|e| e.name == name)
+            .ok_or_else(|| PyGomaError::from(goma_envs::UnknownName::new("household scenario", name, names)).into()),
+    }
+}
+
+/// Add the classes to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<HouseholdWorld>()?;
+    m.add_class::<HouseholdHuman>()?;
+    m.add_class::<HouseholdAssistant>()?;
+    Ok(())
+}
+
+/// A household episode played step by step: the state behind `goma.envs.HouseholdEnv`.
+#[pyclass(module = "goma._goma")]
+struct HouseholdWorld {
+    world: household::env::World,
+}
+
+#[pymethods]
+impl HouseholdWorld {
+    /// The built-in scenario `scenario`, or the first episode of `path`, or the first built-in.
+    #[new]
+    #[pyo3(signature = (scenario = None, path = None))]
+    fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
+        let ep = first_episode(scenario.as_deref(), path)?;
+        Ok(Self { world: household::env::World::new(ep) })
+    }
+
+    /// Back to the start of the episode.
+    fn reset(&mut self) {
+        self.world.reset();
+    }
+
+    /// Do `actions[i]` (an index into `action_names()`, 0 nothing) for the human (0) and the
+    /// assistant (1); returns each seat's failure message (None: done). A failed action changes
+    /// nothing; an index out of range is an `ActionError` and nothing is done.
+    fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
+        if actions.len() != 2 {
+            return Err(PyGomaError::from(ActionError::SeatCount { expected: 2, got: actions.len() }).into());
+        }
+        let mut idx = [0usize; 2];
+        for (seat, &a) in actions.iter().enumerate() {
+            let count = self.world.actions.len() + 1;
+            idx[seat] = usize::try_from(a).map_err(|_| {
+                PyGomaError::from(ActionError::OutOfRange { seat, action: a, count, names: String::new() })
+            })?;
+        }
+        Ok(self.world.step(idx).map(Vec::from).map_err(PyGomaError::from)?)
+    }
+
+    /// Seat `seat`'s view: `len(node_ids) * 4` codes (seen, held by, openness, room).
+    fn view(&self, seat: usize) -> PyResult<Vec<i64>> {
+        Ok(self.world.view(seat_checked(seat, "world")?))
+    }
+
+    /// The actions, as VirtualHome script lines (index i + 1 of a step; 0 does nothing).
+    fn action_names(&self) -> Vec<String> {
+        self.world.actions.iter().map(ToString::to_string).collect()
+    }
+
+    /// The node ids, in the order of view rows.
+    #[getter]
+    fn node_ids(&self) -> Vec<u32> {
+        self.world.nodes.clone()
+    }
+    /// Each node's class name, by id.
+    #[getter]
+    fn node_classes(&self) -> std::collections::BTreeMap<u32, String> {
+        self.world.graph.nodes().iter().map(|n| (n.id, n.class_name.clone())).collect()
+    }
+    /// The episode's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.world.episode.name.clone()
+    }
+    /// The goal predicates, in VirtualHome's form.
+    #[getter]
+    fn goal(&self) -> Vec<String> {
+        self.world.episode.goal.iter().map(ToString::to_string).collect()
+    }
+    /// Steps taken.
+    #[getter]
+    fn step_count(&self) -> u32 {
+        self.world.t
+    }
+    /// The step limit.
+    #[getter]
+    fn max_steps(&self) -> u32 {
+        household::runner::MAX_STEPS
+    }
+    /// Whether the goal holds.
+    #[getter]
+    fn goal_satisfied(&self) -> bool {
+        self.world.goal_satisfied()
+    }
+    /// Whether the episode is over (goal, or step limit).
+    #[getter]
+    fn is_done(&self) -> bool {
+        self.world.is_done()
+    }
+}
+
+/// Parse household messages against `world`'s graph, naming the first not understood.
+fn household_messages(heard: &[String], world: &household::env::World) -> PyResult<Vec<household::Message>> {
+    heard
+        .iter()
+        .map(|m| {
+            household::Message::parse(m, |id| world.graph.node(id).map(|n| n.class_name.clone()))
+                .map_err(|e| PyGomaError::from(MessageError::new(m, e)).into())
+        })
+        .collect()
+}
+
+/// The household's simulated human (its goal, its belief, its planner) as a policy for seat 0
+/// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`. With
+/// `asks_for_help` it asks the assistant for help at the first step, as in a team episode.
+#[pyclass(module = "goma._goma")]
+struct HouseholdHuman {
+    policy: household::env::HumanPolicy,
+}
+
+#[pymethods]
+impl HouseholdHuman {
+    #[new]
+    #[pyo3(signature = (world, *, run = 0, seed = 0, asks_for_help = false, settings = None))]
+    fn new(
+        world: &HouseholdWorld,
+        run: u32,
+        seed: u64,
+        asks_for_help: bool,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
+        let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
+        let policy = if asks_for_help {
+            household::env::HumanPolicy::with_assistant(&world.world, &config, ep_seed)
+        } else {
+            household::env::HumanPolicy::new(&world.world, &config, ep_seed)
+        };
+        Ok(Self { policy })
+    }
+
+    /// Its next action index in `world` (no messages).
+    fn act(&mut self, world: &HouseholdWorld) -> usize {
+        self.policy.act(&world.world)
+    }
+
+    /// Take in `heard` (the assistant's messages of the last step, symbolic), and return its
+    /// action index and what it says (the request at the first step, answers).
+    #[pyo3(signature = (world, heard = Vec::new()))]
+    fn step(&mut self, world: &HouseholdWorld, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
+        let heard = household_messages(&heard, &world.world)?;
+        guarded(|| {
+            let (a, says) = self.policy.step(&world.world, &heard);
+            Ok((a, says.iter().map(household::Message::symbolic).collect()))
+        })
+    }
+}
+
+/// The household assistant (`goma`, `no-comm`, `goal-agnostic`, `coela`) driven step by step
+/// on a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`.
+#[pyclass(module = "goma._goma")]
+struct HouseholdAssistant {
+    policy: household::env::AssistantPolicy,
+    method: String,
+    message_likelihood: Option<Py<PyAny>>,
+}
+
+#[pymethods]
+impl HouseholdAssistant {
+    /// `message_likelihood(message, goals) -> list[float] | None`, when given, replaces the
+    /// built-in `P(u | g)` of the human's request (one weight per goal hypothesis, each a list
+    /// of predicate strings; None keeps the built-in one) — the hook for an LLM.
+    #[new]
+    #[pyo3(signature = (world, method = "goma", *, run = 0, seed = 0, settings = None, message_likelihood = None))]
+    fn new(
+        world: &HouseholdWorld,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: Option<&Bound<'_, PyDict>>,
+        message_likelihood: Option<Py<PyAny>>,
+    ) -> PyResult<Self> {
+        let m: HouseholdMethod = method.parse().map_err(PyGomaError::from)?;
+        let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
+        let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
+        let policy =
+            household::env::AssistantPolicy::new(&world.world, m, &config, ep_seed).map_err(PyGomaError::from)?;
+        Ok(Self { policy, method: m.name().to_string(), message_likelihood })
+    }
+
+    /// Take in the human's messages `heard` (symbolic), perceive, speak and act; `human_action`
+    /// is the action index the human chose this step (goal inference watches it). Returns the
+    /// action index and the messages. The GIL is released while it plans.
+    #[pyo3(signature = (world, heard = Vec::new(), human_action = 0))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        world: &HouseholdWorld,
+        heard: Vec<String>,
+        human_action: usize,
+    ) -> PyResult<(usize, Vec<String>)> {
+        let heard = household_messages(&heard, &world.world)?;
+        let cb = self.message_likelihood.as_ref().map(|c| c.clone_ref(py));
+        let mut hook = |m: &household::Message,
+                        goals: &[Vec<household::Predicate>]|
+         -> Result<Option<Vec<f64>>, String> {
+            let Some(cb) = &cb else { return Ok(None) };
+            let goals: Vec<Vec<String>> = goals.iter().map(|g| g.iter().map(ToString::to_string).collect()).collect();
+            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| format!("raised {e}"))?;
+            if r.is_none() {
+                return Ok(None);
+            }
+            r.extract::<Vec<f64>>()
+                .map(Some)
+                .map_err(|_| format!("returned {}, expected a list of numbers or None", type_name(&r)))
+        };
+        let policy = &mut self.policy;
+        let w = &world.world;
+        let (heard_ok, (a, says)) = guarded(|| {
+            let heard_ok = policy.hear(w, &heard, &mut hook);
+            Ok((heard_ok, py.detach(|| policy.decide(w, human_action))))
+        })?;
+        let says: Vec<String> = says.iter().map(household::Message::symbolic).collect();
+        if let Err(e) = heard_ok {
+            let kwargs = PyDict::new(py);
+            kwargs.set_item("action", a)?;
+            kwargs.set_item("messages", says)?;
+            let err =
+                py.import("goma.llm")?.getattr("CallbackError")?.call(("message_likelihood", e), Some(&kwargs))?;
+            return Err(PyErr::from_value(err));
+        }
+        Ok((a, says))
+    }
+
+    /// The method's name.
+    #[getter]
+    fn method(&self) -> String {
+        self.method.clone()
+    }
+
+    /// The assistant's mind as plain data: `knowledge` (the objects whose location it knows, as
+    /// `class(id)`), `request` (the predicates asked for), `inferred`
+    /// (what it believes the goal holds beyond them), `goal_posterior` (the ten likeliest goals
+    /// with their probabilities), `scores` (its last decision's best candidate utterances with
+    /// `KL − C`).
+    fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let a = &self.policy.assistant;
+        let preds = |v: &[household::Predicate]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
+        let posterior: Vec<serde_json::Value> = a
+            .goal_posterior()
+            .into_iter()
+            .take(10)
+            .map(|(g, p)| serde_json::json!({ "goal": preds(&g), "p": p }))
+            .collect();
+        let mut scores = a.last_scores.clone();
+        scores.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+        let knowledge: Vec<String> =
+            self.policy.knowledge().into_iter().map(|(class, id)| format!("{class}({id})")).collect();
+        let doc = serde_json::json!({
+            "knowledge": knowledge,
+            "request": preds(&a.request),
+            "inferred": preds(&a.inferred_extra()),
+            "goal_posterior": posterior,
+            "scores": scores,
+        });
+        from_json(py, &doc)
+    }
+}
