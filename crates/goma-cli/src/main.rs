@@ -8,14 +8,13 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
+use goma_envs::domain::{self, Domain, Scenarios};
 use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
-use goma_envs::household::agents::AgentConfig;
+use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
-use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
 use goma_envs::overcooked::agents::AgentConfig as OcConfig;
 use goma_envs::overcooked::{
-    builtin_levels, run_episode as run_overcooked, run_episode_timed as run_overcooked_timed, DecisionTimes, Level,
-    OvercookedMethod,
+    builtin_levels, run_episode_timed as run_overcooked_timed, DecisionTimes, OvercookedMethod,
 };
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -63,7 +62,7 @@ struct EpisodeArgs {
 }
 
 /// Print a step log, one JSON object a line, then the episode's record.
-fn print_episode<S: serde::Serialize>(log: &[S], record: &EpisodeRecord) -> Result<()> {
+fn print_episode(log: &[serde_json::Value], record: &EpisodeRecord) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     for step in log {
@@ -92,7 +91,7 @@ enum OvercookedCommand {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum Domain {
+enum BenchDomain {
     /// The VirtualHome-style household.
     Household,
     /// The two-room Overcooked kitchen with cooling.
@@ -101,8 +100,8 @@ enum Domain {
 
 #[derive(clap::Args)]
 struct EvalArgs {
-    /// Domain to evaluate (all domains when omitted).
-    domain: Option<Domain>,
+    /// Domain to evaluate: household or overcooked (every domain when omitted).
+    domain: Option<String>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
     /// single,no-comm,heur-comm,goma; both also take `oracle`, and overcooked `stage-oracle`:
     /// reference bounds not run by default).
@@ -181,22 +180,12 @@ impl GomaArgs {
             ask_every,
         }
     }
-
-    /// The household's settings, checked.
-    fn config(&self) -> Result<AgentConfig> {
-        self.settings(None, None).household().map_err(anyhow::Error::msg)
-    }
-
-    /// The Overcooked settings, checked.
-    fn overcooked(&self, dawdle: Option<f64>, ask_every: Option<u32>) -> Result<OcConfig> {
-        self.settings(dawdle, ask_every).overcooked().map_err(anyhow::Error::msg)
-    }
 }
 
 #[derive(clap::Args)]
 struct BenchArgs {
     /// Domain to benchmark.
-    domain: Domain,
+    domain: BenchDomain,
     /// Comma-separated particle counts.
     #[arg(long, value_delimiter = ',', default_value = "10,50,200")]
     particles: Vec<usize>,
@@ -275,22 +264,13 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             Ok(())
         }
         HouseholdCommand::Run { episode, scenario, play } => {
-            let EpisodeArgs { method, run, seed, goma } = play;
-            let method: HouseholdMethod = method.parse().map_err(anyhow::Error::msg)?;
-            let (ep, index) = match episode {
-                Some(p) => (load_episode(&p)?, 0),
-                None => {
-                    let all = builtin_episodes()?;
-                    let n = all.len();
-                    let ep = all
-                        .into_iter()
-                        .nth(scenario)
-                        .with_context(|| format!("--scenario: {scenario} is out of range (0-{})", n - 1))?;
-                    (ep, scenario)
-                }
-            };
-            let (record, log) = run_episode(&ep, index, method, run, seed, &goma.config()?);
-            print_episode(&log, &record)
+            let scenarios = domain::find("household")?.scenarios(episode.as_deref(), None)?;
+            let n = scenarios.names().len();
+            let index = if episode.is_some() { 0 } else { scenario };
+            if index >= n {
+                bail!("--scenario: {scenario} is out of range (0-{})", n - 1);
+            }
+            play_episode(scenarios.as_ref(), index, &play, None)
         }
         HouseholdCommand::Export { out } => {
             fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
@@ -306,46 +286,51 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
     let OvercookedCommand::Run { level, recipe, dawdle, play } = cmd;
-    let EpisodeArgs { method, run, seed, goma } = play;
-    let method: OvercookedMethod = method.parse().map_err(anyhow::Error::msg)?;
-    let level = match level {
-        Some(p) => Level::load(&p)?,
-        None => goma_envs::overcooked::builtin_level(&recipe).context("--recipe")?,
+    let d = domain::find("overcooked")?;
+    let scenarios = match &level {
+        Some(p) => d.scenarios(Some(p), None)?,
+        None => d.scenarios(None, Some(&recipe)).context("--recipe")?,
     };
-    let config = goma.overcooked(dawdle, None)?;
-    let (record, log) = run_overcooked(&level, method, run, seed, &config)?;
-    print_episode(&log, &record)
+    play_episode(scenarios.as_ref(), 0, &play, dawdle)
 }
 
-const HOUSEHOLD_METHODS: &str = goma_envs::household::runner::DEFAULT_METHODS;
-const OVERCOOKED_METHODS: &str = goma_envs::overcooked::runner::DEFAULT_METHODS;
+/// Play episode `index` of `scenarios` as `play` says and print its step log and record.
+fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, dawdle: Option<f64>) -> Result<()> {
+    let settings = play.goma.settings(dawdle, None);
+    let out = scenarios.run_episode(index, &play.method, play.run, play.seed, &settings)?;
+    print_episode(&out.log, &out.record)
+}
 
 impl EvalArgs {
-    fn methods_or(&self, default: &str) -> Vec<String> {
-        self.methods.clone().unwrap_or_else(|| default.split(',').map(str::to_string).collect())
+    /// The scenario file or folder given for domain `d` (by the flag it names), if any.
+    fn source(&self, d: &dyn Domain) -> Option<&Path> {
+        match d.scenario_flag() {
+            "episodes" => self.episodes.as_deref(),
+            "levels" => self.levels.as_deref(),
+            _ => None,
+        }
     }
 }
 
 fn eval(args: &EvalArgs) -> Result<()> {
-    let domains: Vec<Domain> = args.domain.map_or_else(|| vec![Domain::Household, Domain::Overcooked], |d| vec![d]);
+    let domains: Vec<&dyn Domain> = match &args.domain {
+        Some(name) => vec![domain::find(name)?],
+        None => domain::registry().to_vec(),
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
         .context("cannot start worker threads")?;
+    let settings = args.goma.settings(args.dawdle, args.ask_every);
     let mut batches = Vec::new();
-    for domain in domains {
-        let (methods, batch) = match domain {
-            Domain::Household => {
-                let methods = args.methods_or(HOUSEHOLD_METHODS);
-                let batch = pool.install(|| eval_household(args, &methods))?;
-                (methods, batch)
-            }
-            Domain::Overcooked => {
-                let methods = args.methods_or(OVERCOOKED_METHODS);
-                let batch = pool.install(|| eval_overcooked(args, &methods))?;
-                (methods, batch)
-            }
-        };
+    for d in domains {
+        let methods = args.methods.clone().unwrap_or_else(|| d.default_methods());
+        let scenarios = d.scenarios(args.source(d), None)?;
+        let runs = args.runs.unwrap_or_else(|| d.default_runs());
+        let total = batch_size(scenarios.names().len(), &methods, runs);
+        let batch = with_progress(d.name(), total, |progress| {
+            pool.install(|| scenarios.evaluate(&methods, runs, args.seed, &settings, progress))
+        })?;
         print_table(&batch.domain, &batch.table, &methods);
         print_tests(&batch.tests);
         batches.push(batch);
@@ -370,12 +355,14 @@ fn episode_bar(domain: &str, total: usize) -> ProgressBar {
 fn with_progress(
     domain: &str,
     total: usize,
-    run: impl FnOnce(&(dyn Fn() + Sync)) -> Result<Batch, goma_envs::eval::BatchError>,
+    run: impl FnOnce(&(dyn Fn() + Sync)) -> Result<Batch, goma_envs::Error>,
 ) -> Result<Batch> {
     let bar = episode_bar(domain, total);
     let start = Instant::now();
     let batch = run(&|| bar.inc(1)).map_err(|e| match e {
-        goma_envs::eval::BatchError::NoMethods => anyhow::anyhow!("--methods: give at least one method"),
+        goma_envs::Error::Batch(goma_envs::eval::BatchError::NoMethods) => {
+            anyhow::anyhow!("--methods: give at least one method")
+        }
         other => anyhow::anyhow!("{other}"),
     })?;
     bar.finish_and_clear();
@@ -387,30 +374,6 @@ fn with_progress(
 fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
     let methods = names.len() + usize::from(!names.iter().any(|m| m == "single"));
     scenarios * methods * runs as usize
-}
-
-fn eval_overcooked(args: &EvalArgs, names: &[String]) -> Result<Batch> {
-    let levels: Vec<Level> = match &args.levels {
-        Some(p) => Level::load_all(p)?,
-        None => builtin_levels()?,
-    };
-    let config = args.goma.overcooked(args.dawdle, args.ask_every)?;
-    let runs = args.runs.unwrap_or(10);
-    with_progress("overcooked", batch_size(levels.len(), names, runs), |progress| {
-        goma_envs::overcooked::evaluate(&levels, names, runs, args.seed, &config, progress)
-    })
-}
-
-fn eval_household(args: &EvalArgs, names: &[String]) -> Result<Batch> {
-    let episodes: Vec<Episode> = match &args.episodes {
-        Some(p) => load_episodes(p)?,
-        None => builtin_episodes()?,
-    };
-    let config = args.goma.config()?;
-    let runs = args.runs.unwrap_or(3);
-    with_progress("household", batch_size(episodes.len(), names, runs), |progress| {
-        goma_envs::household::evaluate(&episodes, names, runs, args.seed, &config, progress)
-    })
 }
 
 fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
@@ -531,7 +494,7 @@ fn bench_overcooked(args: &BenchArgs) -> Result<()> {
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
-    if let Domain::Overcooked = args.domain {
+    if let BenchDomain::Overcooked = args.domain {
         return bench_overcooked(args);
     }
     if args.particles.contains(&0) || args.threads.contains(&0) {

@@ -27,6 +27,10 @@ impl Domain for Household {
         3
     }
 
+    fn scenario_flag(&self) -> &'static str {
+        "episodes"
+    }
+
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
         let all = match path {
             Some(p) => household::load_episodes(p)?,

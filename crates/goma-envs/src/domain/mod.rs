@@ -21,6 +21,9 @@ pub trait Domain: Sync {
     fn default_methods(&self) -> Vec<String>;
     /// Runs per scenario when none are given.
     fn default_runs(&self) -> u32;
+    /// The command-line flag (without `--`) that names this domain's scenario files, e.g.
+    /// `episodes`.
+    fn scenario_flag(&self) -> &'static str;
     /// The scenarios to run: those of `path` (a file or a folder) when given, else the
     /// built-in ones; with `name`, only the one of that name.
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error>;

@@ -27,6 +27,10 @@ impl Domain for Overcooked {
         10
     }
 
+    fn scenario_flag(&self) -> &'static str {
+        "levels"
+    }
+
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
         let levels = match (path, name) {
             (Some(p), None) => Level::load_all(p)?,
