@@ -41,7 +41,8 @@ pub use astar::{astar, astar_limited, Cost, SearchLimit};
 pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
 pub use mind::{
-    Agent, BoltzmannActions, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig, GomaDomain, Mind, Scored,
+    Agent, BoltzmannActions, ConfigError, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig, GomaDomain, Mind,
+    Scored,
 };
 pub use policy::{kl, Policy};
 pub use seed::{derive_seed, seeded_rng, Rng};

@@ -49,22 +49,41 @@ impl Default for GomaConfig {
 
 impl GomaConfig {
     /// Check the settings; the error names the bad one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         if self.particles == 0 {
-            return Err("particles must be at least 1".into());
+            return Err(ConfigError::NoParticles);
         }
-        for (name, v) in
+        for (name, value) in
             [("beta", self.beta), ("epsilon", self.epsilon), ("h_max", self.h_max), ("comm_cost", self.comm_cost)]
         {
-            if !v.is_finite() || v < 0.0 {
-                return Err(format!("{name} must be a finite non-negative number, got {v}"));
+            if !value.is_finite() || value < 0.0 {
+                return Err(ConfigError::Negative { name, value });
             }
         }
         if self.epsilon == 0.0 || self.epsilon > 1.0 {
-            return Err(format!("epsilon must be in (0, 1], got {}", self.epsilon));
+            return Err(ConfigError::Epsilon(self.epsilon));
         }
         Ok(())
     }
+}
+
+/// A [`GomaConfig`] that cannot be used; the message names the setting.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// `particles` is 0.
+    #[error("particles must be at least 1")]
+    NoParticles,
+    /// A setting that must be a finite non-negative number is not.
+    #[error("{name} must be a finite non-negative number, got {value}")]
+    Negative {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// ε outside (0, 1].
+    #[error("epsilon must be in (0, 1], got {0}")]
+    Epsilon(f64),
 }
 
 /// What GOMA needs from a domain: costs-to-go of next actions from an off-the-shelf planner,
