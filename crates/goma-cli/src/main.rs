@@ -7,15 +7,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use clap::{Parser, Subcommand, ValueEnum};
-use goma_envs::domain::{self, Domain, Scenarios};
+use clap::{Parser, Subcommand};
+use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
 use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
-use goma_envs::overcooked::agents::AgentConfig as OcConfig;
-use goma_envs::overcooked::{
-    builtin_levels, run_episode_timed as run_overcooked_timed, DecisionTimes, OvercookedMethod,
-};
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -88,14 +84,6 @@ enum OvercookedCommand {
         #[command(flatten)]
         play: EpisodeArgs,
     },
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum BenchDomain {
-    /// The VirtualHome-style household.
-    Household,
-    /// The two-room Overcooked kitchen with cooling.
-    Overcooked,
 }
 
 #[derive(clap::Args)]
@@ -184,8 +172,8 @@ impl GomaArgs {
 
 #[derive(clap::Args)]
 struct BenchArgs {
-    /// Domain to benchmark.
-    domain: BenchDomain,
+    /// Domain to benchmark: household or overcooked.
+    domain: String,
     /// Comma-separated particle counts.
     #[arg(long, value_delimiter = ',', default_value = "10,50,200")]
     particles: Vec<usize>,
@@ -431,121 +419,16 @@ fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
     Ok(())
 }
 
-fn percentile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
-    sorted[i.min(sorted.len() - 1)]
-}
-
-/// Decision time per step of the simulated human and of the GOMA assistant over GOMA episodes
-/// of the built-in recipes (runs 0..reps), for each particle count and thread count.
-fn bench_overcooked(args: &BenchArgs) -> Result<()> {
-    if args.particles.contains(&0) || args.threads.contains(&0) || args.reps == 0 {
-        bail!("--particles, --threads and --reps take positive numbers");
-    }
-    let levels = builtin_levels()?;
-    eprintln!("overcooked bench: {} recipes x {} runs of GOMA episodes", levels.len(), args.reps);
-    let mut records = Vec::new();
-    for &particles in &args.particles {
-        for &threads in &args.threads {
-            let pool =
-                rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start worker threads")?;
-            let mut config = OcConfig::default();
-            config.goma.particles = particles;
-            let mut times = DecisionTimes::default();
-            pool.install(|| -> Result<()> {
-                for level in &levels {
-                    for run in 0..args.reps as u32 {
-                        run_overcooked_timed(level, OvercookedMethod::Goma, run, 0, &config, Some(&mut times))?;
-                    }
-                }
-                Ok(())
-            })?;
-            let (mut h, mut g) = (times.human_ms, times.assistant_ms);
-            h.sort_by(f64::total_cmp);
-            g.sort_by(f64::total_cmp);
-            let [h50, h99, g50, g99] =
-                [percentile(&h, 0.5), percentile(&h, 0.99), percentile(&g, 0.5), percentile(&g, 0.99)];
-            let rec = serde_json::json!({
-                "domain": "overcooked",
-                "particles": particles,
-                "threads": threads,
-                "steps": h.len(),
-                "human_p50_ms": h50,
-                "human_p99_ms": h99,
-                "goma_p50_ms": g50,
-                "goma_p99_ms": g99,
-            });
-            if !args.json {
-                println!(
-                    "particles {particles:>4}  threads {threads}  human p50 {h50:>7.3} ms  p99 {h99:>7.3} ms   goma p50 {g50:>8.3} ms  p99 {g99:>8.3} ms  ({} steps)",
-                    h.len()
-                );
-            }
-            records.push(rec);
-        }
-    }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&records)?);
-    }
-    Ok(())
-}
-
 fn bench(args: &BenchArgs) -> Result<()> {
-    if let BenchDomain::Overcooked = args.domain {
-        return bench_overcooked(args);
-    }
-    if args.particles.contains(&0) || args.threads.contains(&0) {
-        bail!("--particles and --threads take positive numbers");
-    }
-    let states = goma_envs::household::runner::benchmark_states()?;
-    eprintln!("household bench: {} decision states, {} repetitions each", states.len(), args.reps);
-    let mut records = Vec::new();
-    for &particles in &args.particles {
-        for &threads in &args.threads {
-            let pool =
-                rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("cannot start worker threads")?;
-            let mut times = Vec::new();
-            let mut calls = Vec::new();
-            pool.install(|| {
-                for (k, s) in states.iter().enumerate() {
-                    for _ in 0..args.reps {
-                        let start = Instant::now();
-                        let (_, c) = s.decide(particles);
-                        let ms = start.elapsed().as_secs_f64() * 1e3;
-                        if std::env::var_os("GOMA_BENCH_VERBOSE").is_some() {
-                            eprintln!("state {k}: {ms:.2} ms, {c} planner calls");
-                        }
-                        times.push(ms);
-                        calls.push(c as f64);
-                    }
-                }
-            });
-            times.sort_by(f64::total_cmp);
-            let rec = serde_json::json!({
-                "particles": particles,
-                "threads": threads,
-                "p50_ms": percentile(&times, 0.5),
-                "p99_ms": percentile(&times, 0.99),
-                "planner_calls_mean": goma_envs::stats::mean(&calls),
-            });
-            if !args.json {
-                println!(
-                    "particles {:>4}  threads {}  p50 {:>8.2} ms  p99 {:>8.2} ms  planner calls {:>7.1}",
-                    particles,
-                    threads,
-                    rec["p50_ms"].as_f64().unwrap_or(f64::NAN),
-                    rec["p99_ms"].as_f64().unwrap_or(f64::NAN),
-                    rec["planner_calls_mean"].as_f64().unwrap_or(f64::NAN)
-                );
-            }
-            records.push(rec);
-        }
-    }
+    let plan = BenchPlan { particles: args.particles.clone(), threads: args.threads.clone(), reps: args.reps };
+    let rows = domain::find(&args.domain)?.bench(&plan, &|line| eprintln!("{line}"))?;
     if args.json {
+        let records: Vec<&serde_json::Value> = rows.iter().map(|r| &r.record).collect();
         println!("{}", serde_json::to_string_pretty(&records)?);
+    } else {
+        for row in &rows {
+            println!("{}", row.line);
+        }
     }
     Ok(())
 }

@@ -27,6 +27,10 @@ impl Domain for Household {
         3
     }
 
+    fn bench(&self, plan: &super::BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<super::BenchRow>, Error> {
+        super::bench::household(plan, note)
+    }
+
     fn scenario_flag(&self) -> &'static str {
         "episodes"
     }

@@ -8,8 +8,11 @@ use crate::error::{Error, UnknownName};
 use crate::eval::{Batch, EpisodeRecord};
 use crate::settings::Settings;
 
+pub mod bench;
 mod household;
 mod overcooked;
+
+pub use bench::{BenchPlan, BenchRow};
 
 /// A domain of experiments: its methods, its scenarios and their defaults.
 pub trait Domain: Sync {
@@ -27,6 +30,8 @@ pub trait Domain: Sync {
     /// The scenarios to run: those of `path` (a file or a folder) when given, else the
     /// built-in ones; with `name`, only the one of that name.
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error>;
+    /// Decision-time measurements (`goma bench`); `note` receives progress lines for stderr.
+    fn bench(&self, plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error>;
 }
 
 /// Loaded scenarios of a domain, ready to run.

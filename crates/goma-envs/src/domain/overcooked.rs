@@ -27,6 +27,10 @@ impl Domain for Overcooked {
         10
     }
 
+    fn bench(&self, plan: &super::BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<super::BenchRow>, Error> {
+        super::bench::overcooked(plan, note)
+    }
+
     fn scenario_flag(&self) -> &'static str {
         "levels"
     }
