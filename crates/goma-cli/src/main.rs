@@ -292,7 +292,7 @@ fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, daw
 impl EvalArgs {
     /// The scenario file or folder given for domain `d` (by the flag it names), if any.
     fn source(&self, d: &dyn Domain) -> Option<&Path> {
-        match d.scenario_flag() {
+        match d.about().scenario_flag {
             "episodes" => self.episodes.as_deref(),
             "levels" => self.levels.as_deref(),
             _ => None,

@@ -526,6 +526,14 @@ struct JobTable {
     request_candidates: Vec<usize>,
 }
 
+/// What the job table is built from.
+struct JobInputs<'a, D> {
+    mind: &'a Mind,
+    domain: &'a D,
+    robot: &'a RobotState<'a>,
+    k_r: &'a [usize],
+}
+
 impl JobTable {
     fn build<D: GomaDomain>(mind: &Mind, domain: &D, robot: &RobotState<'_>, k_r: &[usize], goals: &[GoalId]) -> Self {
         let mut table = JobTable {
@@ -534,28 +542,23 @@ impl JobTable {
             robot: BTreeMap::new(),
             request_candidates: Vec::new(),
         };
+        let inputs = JobInputs { mind, domain, robot, k_r };
         for l in 0..mind.particles.len() {
-            table.add_human_jobs(mind, domain, robot, k_r, l, goals[l]);
+            table.add_human_jobs(&inputs, l, goals[l]);
         }
         for l in 0..mind.particles.len() {
-            table.add_robot_jobs(mind, domain, robot, k_r, l, goals[l]);
+            table.add_robot_jobs(&inputs, l, goals[l]);
         }
         table.request_candidates.sort_unstable();
         table
     }
 
-    fn add_human_jobs<D: GomaDomain>(
-        &mut self,
-        mind: &Mind,
-        domain: &D,
-        robot: &RobotState<'_>,
-        k_r: &[usize],
-        l: usize,
-        goal: GoalId,
-    ) {
+    /// Particle `l`'s plain plan, and one per robot knowledge that may change it.
+    fn add_human_jobs<D: GomaDomain>(&mut self, inputs: &JobInputs<'_, D>, l: usize, goal: GoalId) {
+        let JobInputs { mind, domain, robot, k_r } = inputs;
         self.human.insert((l, None), self.jobs.len());
         self.jobs.push(Job::Human { l, merged: None });
-        for &n in k_r {
+        for &n in *k_r {
             if mind.particles[l].factor(n) == robot.belief.factor(n)
                 || !domain.relevant(Agent::Human, n, goal)
                 || !domain.may_say(&share(n, robot.belief))
@@ -567,15 +570,9 @@ impl JobTable {
         }
     }
 
-    fn add_robot_jobs<D: GomaDomain>(
-        &mut self,
-        mind: &Mind,
-        domain: &D,
-        robot: &RobotState<'_>,
-        k_r: &[usize],
-        l: usize,
-        goal: GoalId,
-    ) {
+    /// The robot's plain plan for particle `l`'s goal key, and one per answer it may get.
+    fn add_robot_jobs<D: GomaDomain>(&mut self, inputs: &JobInputs<'_, D>, l: usize, goal: GoalId) {
+        let JobInputs { mind, domain, robot, k_r } = inputs;
         let key = domain.goal_key(Agent::Robot, goal);
         let jobs = &mut self.jobs;
         self.robot.entry((key, None)).or_insert_with(|| {
@@ -739,5 +736,70 @@ mod tests {
         let said = Utterance::Share { factor: 2, value: Categorical::delta(6, 4) };
         mind.propagate(&RulesOut(None), &belief, &said, 10);
         assert!(mind.samples.iter().all(|s| s[2] == 4));
+    }
+
+    /// A domain where the human's plan follows sub-state 0 (two values, two actions), and
+    /// the robot may be forbidden to share it.
+    struct Follows {
+        may_share: bool,
+    }
+
+    impl GomaDomain for Follows {
+        type Action = u8;
+        fn action_values(&self, _: Agent, belief: &Belief, sample: &[usize], _: GoalId) -> Vec<(u8, f64)> {
+            let v = if belief.entropy(0) < 0.1 { belief.factor(0).argmax() } else { sample[0] };
+            vec![(0, if v == 0 { 0.0 } else { 5.0 }), (1, if v == 1 { 0.0 } else { 5.0 })]
+        }
+        fn may_say(&self, utterance: &Utterance) -> bool {
+            self.may_share || !matches!(utterance, Utterance::Share { .. })
+        }
+        fn observe_human(&self, _: &mut Belief, _: &[usize], _: &mut Rng) {}
+    }
+
+    #[test]
+    fn a_share_that_changes_the_plan_is_chosen_unless_the_domain_forbids_it() {
+        // The robot knows sub-state 0 is 1; the human believes it is 0.
+        let robot = Belief::new(vec![Categorical::delta(2, 1)]);
+        let human = Belief::new(vec![Categorical::delta(2, 0)]);
+        let mind = Mind::new(GoalPosterior::uniform(1), vec![human; 3], GomaConfig::default(), 0);
+        let d = mind.decide(&Follows { may_share: true }, &robot, &[1], 1);
+        assert!(matches!(d.utterance, Utterance::Share { factor: 0, .. }), "{:?}", d.scores);
+        let quiet = mind.decide(&Follows { may_share: false }, &robot, &[1], 1);
+        assert_eq!(quiet.utterance, Utterance::None);
+        assert_eq!(quiet.scores.len(), 1, "a share it may not say is not even scored");
+        assert!(quiet.planner_calls < d.planner_calls, "nor planned for");
+    }
+
+    #[test]
+    fn tell_forget_checkpoint_and_restore_change_only_what_they_say() {
+        let prior = Categorical::uniform(4);
+        let mut mind = Mind::new(
+            GoalPosterior::uniform(2),
+            vec![Belief::new(vec![prior.clone(); 2]); 3],
+            GomaConfig::default(),
+            5,
+        );
+        mind.tell(1, 3);
+        assert!(mind.particles().iter().all(|p| p.factor(1).prob(3) > 0.999 && p.entropy(0) > 1.0));
+        mind.forget(1, &prior, 0.1);
+        assert!(mind.particles().iter().all(|p| p.factor(1) == &prior));
+        let saved = mind.checkpoint();
+        assert!(mind.update_goals(&|_: &(), g: GoalId| if g == 0 { 0.9 } else { 0.1 }, &()));
+        assert!(mind.goals().prob(0) > 0.85);
+        mind.restore(saved);
+        assert!((mind.goals().prob(0) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn moved_samples_keep_only_values_the_belief_allows() {
+        let mut belief = Belief::new(vec![Categorical::uniform(3)]);
+        belief.factor_mut(0).rule_out(2);
+        let mut mind = Mind::new(GoalPosterior::uniform(1), vec![belief; 2], GomaConfig::default(), 3);
+        mind.move_samples(|l, _| vec![(0, if l == 0 { 2 } else { 1 })]);
+        assert_ne!(mind.samples()[0][0], 2, "particle 0's belief rules 2 out");
+        assert_eq!(mind.samples()[1][0], 1);
+        let more = mind.with_particle_count(5);
+        assert_eq!((more.particles().len(), more.config().particles), (5, 5));
+        assert_eq!(more.samples()[3], mind.samples()[1]);
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{log_json, split, Domain, EpisodeRun, Scenarios};
+use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, UnknownName};
 use crate::eval::Batch;
 use crate::household::{self, Episode, HouseholdMethod};
@@ -11,28 +11,18 @@ use crate::settings::Settings;
 pub(super) struct Household;
 
 impl Domain for Household {
-    fn name(&self) -> &'static str {
-        "household"
+    fn about(&self) -> About {
+        About {
+            name: "household",
+            methods: HouseholdMethod::ALL.iter().map(|m| m.name()).collect(),
+            default_methods: household::runner::DEFAULT_METHODS,
+            default_runs: 3,
+            scenario_flag: "episodes",
+        }
     }
 
-    fn methods(&self) -> Vec<&'static str> {
-        HouseholdMethod::ALL.iter().map(|m| m.name()).collect()
-    }
-
-    fn default_methods(&self) -> Vec<String> {
-        split(household::runner::DEFAULT_METHODS)
-    }
-
-    fn default_runs(&self) -> u32 {
-        3
-    }
-
-    fn bench(&self, plan: &super::BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<super::BenchRow>, Error> {
+    fn bench(&self, plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
         super::bench::household(plan, note)
-    }
-
-    fn scenario_flag(&self) -> &'static str {
-        "episodes"
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {

@@ -14,24 +14,43 @@ mod overcooked;
 
 pub use bench::{BenchPlan, BenchRow};
 
+/// What a domain is called and what it runs by default.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct About {
+    /// Its name, as in records (`household`, `overcooked`).
+    pub name: &'static str,
+    /// Every method, in report order (references included).
+    pub methods: Vec<&'static str>,
+    /// The methods an evaluation runs when none are named (references left out), comma-separated.
+    pub default_methods: &'static str,
+    /// Runs per scenario when none are given.
+    pub default_runs: u32,
+    /// The command-line flag (without `--`) that names this domain's scenario files.
+    pub scenario_flag: &'static str,
+}
+
 /// A domain of experiments: its methods, its scenarios and their defaults.
 pub trait Domain: Sync {
-    /// Its name, as in records (`household`, `overcooked`).
-    fn name(&self) -> &'static str;
-    /// Every method, in report order (references included).
-    fn methods(&self) -> Vec<&'static str>;
-    /// The methods an evaluation runs when none are named (references left out).
-    fn default_methods(&self) -> Vec<String>;
-    /// Runs per scenario when none are given.
-    fn default_runs(&self) -> u32;
-    /// The command-line flag (without `--`) that names this domain's scenario files, e.g.
-    /// `episodes`.
-    fn scenario_flag(&self) -> &'static str;
+    /// Its name, methods and defaults.
+    fn about(&self) -> About;
     /// The scenarios to run: those of `path` (a file or a folder) when given, else the
     /// built-in ones; with `name`, only the one of that name.
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error>;
     /// Decision-time measurements (`goma bench`); `note` receives progress lines for stderr.
     fn bench(&self, plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error>;
+
+    /// Its name, as in records.
+    fn name(&self) -> &'static str {
+        self.about().name
+    }
+    /// The methods an evaluation runs when none are named.
+    fn default_methods(&self) -> Vec<String> {
+        self.about().default_methods.split(',').map(str::to_string).collect()
+    }
+    /// Runs per scenario when none are given.
+    fn default_runs(&self) -> u32 {
+        self.about().default_runs
+    }
 }
 
 /// Loaded scenarios of a domain, ready to run.
@@ -79,11 +98,6 @@ pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
         .into_iter()
         .find(|d| d.name() == name)
         .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
-}
-
-/// Split a comma-separated method list.
-fn split(list: &str) -> Vec<String> {
-    list.split(',').map(str::to_string).collect()
 }
 
 /// Each step of a log as JSON.

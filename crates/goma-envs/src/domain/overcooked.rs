@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{log_json, split, Domain, EpisodeRun, Scenarios};
+use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, UnknownName};
 use crate::eval::Batch;
 use crate::overcooked::{self, Level, OvercookedMethod};
@@ -11,28 +11,18 @@ use crate::settings::Settings;
 pub(super) struct Overcooked;
 
 impl Domain for Overcooked {
-    fn name(&self) -> &'static str {
-        "overcooked"
+    fn about(&self) -> About {
+        About {
+            name: "overcooked",
+            methods: OvercookedMethod::ALL.iter().map(|m| m.name()).collect(),
+            default_methods: overcooked::runner::DEFAULT_METHODS,
+            default_runs: 10,
+            scenario_flag: "levels",
+        }
     }
 
-    fn methods(&self) -> Vec<&'static str> {
-        OvercookedMethod::ALL.iter().map(|m| m.name()).collect()
-    }
-
-    fn default_methods(&self) -> Vec<String> {
-        split(overcooked::runner::DEFAULT_METHODS)
-    }
-
-    fn default_runs(&self) -> u32 {
-        10
-    }
-
-    fn bench(&self, plan: &super::BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<super::BenchRow>, Error> {
+    fn bench(&self, plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
         super::bench::overcooked(plan, note)
-    }
-
-    fn scenario_flag(&self) -> &'static str {
-        "levels"
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
