@@ -784,7 +784,7 @@ mod tests {
         mind.forget(1, &prior, 0.1);
         assert!(mind.particles().iter().all(|p| p.factor(1) == &prior));
         let saved = mind.checkpoint();
-        assert!(mind.update_goals(&|_: &(), g: GoalId| if g == 0 { 0.9 } else { 0.1 }, &()));
+        assert!(mind.update_goals(&|(): &(), g: GoalId| if g == 0 { 0.9 } else { 0.1 }, &()));
         assert!(mind.goals().prob(0) > 0.85);
         mind.restore(saved);
         assert!((mind.goals().prob(0) - 0.5).abs() < 1e-12);
