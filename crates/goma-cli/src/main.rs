@@ -12,7 +12,7 @@ use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
 use goma_envs::household::agents::AgentConfig;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
-use goma_envs::overcooked::agents::AgentConfig as OcConfig;
+use goma_envs::overcooked::agents::KitchenConfig as OcConfig;
 use goma_envs::overcooked::{
     builtin_levels, run_episode as run_overcooked, run_episode_timed as run_overcooked_timed, DecisionTimes, Level,
     OvercookedMethod,

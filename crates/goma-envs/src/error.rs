@@ -117,6 +117,9 @@ pub enum KitchenError {
         /// What is wrong.
         msg: String,
     },
+    /// A step given a bad action (see [`ActionError`]).
+    #[error(transparent)]
+    Action(#[from] ActionError),
 }
 
 /// A name that is not one of the known ones: a method, domain, scenario or setting.

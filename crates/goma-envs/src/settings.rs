@@ -132,8 +132,8 @@ impl Settings {
     }
 
     /// The Overcooked settings.
-    pub fn overcooked(&self) -> Result<overcooked::agents::AgentConfig, SettingsError> {
-        let mut c = overcooked::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
+    pub fn overcooked(&self) -> Result<overcooked::agents::KitchenConfig, SettingsError> {
+        let mut c = overcooked::agents::KitchenConfig { goma: self.goma()?, ..Default::default() };
         if let Some(v) = self.dawdle {
             c.dawdle = probability("dawdle", v)?;
         }

@@ -2,7 +2,7 @@
 
 mod common;
 
-use goma_envs::overcooked::agents::AgentConfig;
+use goma_envs::overcooked::agents::KitchenConfig;
 use goma_envs::overcooked::{builtin_levels, run_episode, Level, OvercookedMethod};
 
 fn gym_levels() -> Vec<Level> {
@@ -13,7 +13,7 @@ fn gym_levels() -> Vec<Level> {
 }
 
 fn steps(level: &Level, m: OvercookedMethod, runs: u32) -> Vec<u32> {
-    let cfg = AgentConfig::default();
+    let cfg = KitchenConfig::default();
     (0..runs)
         .map(|run| {
             let (r, _) = run_episode(level, m, run, 0, &cfg).unwrap();
@@ -50,7 +50,7 @@ fn gym_cooking_levels_are_solved_by_no_comm() {
 #[test]
 fn episodes_are_reproducible() {
     let level = &builtin_levels().unwrap()[0];
-    let cfg = AgentConfig::default();
+    let cfg = KitchenConfig::default();
     for m in OvercookedMethod::ALL {
         let a = run_episode(level, m, 3, 9, &cfg).unwrap().0;
         let b = run_episode(level, m, 3, 9, &cfg).unwrap().0;
@@ -65,7 +65,7 @@ fn debug_log() {
     let m: OvercookedMethod = std::env::var("OCMETHOD").unwrap_or_else(|_| "no-comm".into()).parse().unwrap();
     let run: u32 = std::env::var("OCRUN").map_or(0, |r| r.parse().unwrap());
     let level = builtin_levels().unwrap().into_iter().chain(gym_levels()).find(|l| l.name() == name).unwrap();
-    let (r, log) = run_episode(&level, m, run, 0, &AgentConfig::default()).unwrap();
+    let (r, log) = run_episode(&level, m, run, 0, &KitchenConfig::default()).unwrap();
     for s in &log {
         println!("{:>3} {:?} {:?} {:?} {:?} {:?}", s.t, s.actions, s.holding, s.stages, s.messages, s.scores);
     }
@@ -84,7 +84,7 @@ fn knowing_the_other_room_lowers_the_cost_of_timing() {
 
 /// `metric` of `method`'s episodes summed over every built-in recipe and runs 0..4.
 fn summed(method: OvercookedMethod, metric: impl Fn(&goma_envs::EpisodeRecord) -> f64) -> f64 {
-    let cfg = AgentConfig::default();
+    let cfg = KitchenConfig::default();
     builtin_levels()
         .unwrap()
         .iter()
@@ -97,12 +97,12 @@ fn summed(method: OvercookedMethod, metric: impl Fn(&goma_envs::EpisodeRecord) -
 /// assembled its items are on the pass-through counters or the dish, not at their sources.
 #[test]
 fn the_picture_of_the_other_room_follows_the_belief_sample() {
-    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
     use goma_envs::overcooked::rollout::{imagine_room, picture};
+    use goma_envs::overcooked::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
     use goma_envs::overcooked::Kitchen;
     for level in builtin_levels().unwrap() {
         let k = Kitchen::new(&level, 2).unwrap();
-        let plan = TaskPlan::new(&k);
+        let plan = WorkSplit::new(&k);
         let fresh = vec![Stage::Fresh as usize; plan.items.len()];
         assert_eq!(picture(&k, &plan, ASSISTANT, &fresh), k, "{}", level.name());
         assert_eq!(picture(&k, &plan, HUMAN, &fresh), k, "{}", level.name());
@@ -126,12 +126,12 @@ fn the_picture_of_the_other_room_follows_the_belief_sample() {
 /// room stays exactly as it is; with no waiting the picture is the plain one.
 #[test]
 fn a_waiting_believer_pictures_the_other_room_moving_on() {
-    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
     use goma_envs::overcooked::rollout::{picture, picture_after};
+    use goma_envs::overcooked::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
     use goma_envs::overcooked::Kitchen;
     for level in builtin_levels().unwrap() {
         let k = Kitchen::new(&level, 2).unwrap();
-        let plan = TaskPlan::new(&k);
+        let plan = WorkSplit::new(&k);
         let fresh = vec![Stage::Fresh as usize; plan.items.len()];
         assert_eq!(picture_after(&k, &plan, HUMAN, &fresh, 0), picture(&k, &plan, HUMAN, &fresh));
         let moved = picture_after(&k, &plan, HUMAN, &fresh, 4);
@@ -161,13 +161,13 @@ fn knowing_the_other_rooms_stages_lowers_the_coldness() {
 /// source of its next fresh item, cold (chopped) ones first.
 #[test]
 fn an_idle_other_agent_is_pictured_at_its_next_item() {
-    use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
     use goma_envs::overcooked::rollout::picture;
+    use goma_envs::overcooked::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
     use goma_envs::overcooked::Kitchen;
     let mut checked = 0;
     for level in builtin_levels().unwrap() {
         let k = Kitchen::new(&level, 2).unwrap();
-        let plan = TaskPlan::new(&k);
+        let plan = WorkSplit::new(&k);
         let theirs: Vec<usize> = plan.items_of(ASSISTANT).collect();
         if theirs.len() < 2 {
             continue;

@@ -4,20 +4,20 @@ use goma_core::belief::{Belief, Categorical};
 use goma_core::goal::GoalPosterior;
 use goma_core::mind::{GomaConfig, Mind};
 use goma_core::utterance::Utterance;
-use goma_envs::overcooked::agents::{AgentConfig, Message, SimHuman};
+use goma_envs::overcooked::agents::{KitchenConfig, Message, SimHuman};
 use goma_envs::overcooked::goma::KitchenDomain;
-use goma_envs::overcooked::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use goma_envs::overcooked::planner::Ctx;
+use goma_envs::overcooked::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 use goma_envs::overcooked::ItemState;
 use goma_envs::overcooked::{builtin_level, builtin_levels, run_episode, Kitchen, OvercookedMethod};
 
-fn burger() -> (Kitchen, TaskPlan) {
+fn burger() -> (Kitchen, WorkSplit) {
     let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
-    let plan = TaskPlan::new(&k);
+    let plan = WorkSplit::new(&k);
     (k, plan)
 }
 
-fn item(plan: &TaskPlan, name: &str) -> usize {
+fn item(plan: &WorkSplit, name: &str) -> usize {
     plan.items.iter().position(|it| it.name == name).unwrap()
 }
 
@@ -33,7 +33,7 @@ fn the_burger_split_follows_the_rooms() {
 #[test]
 fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
     let (k, plan) = burger();
-    let mut human = SimHuman::new(&plan, HUMAN, &AgentConfig::default(), 3);
+    let mut human = SimHuman::new(&plan, HUMAN, &KitchenConfig::default(), 3);
     let potato = item(&plan, "potato");
     for _ in 0..6 {
         human.perceive(&plan, &k, &[]);
@@ -58,7 +58,7 @@ fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
 
 #[test]
 fn heur_comm_speaks_the_most() {
-    let cfg = AgentConfig::default();
+    let cfg = KitchenConfig::default();
     let mut u = [0u32; 3];
     for level in builtin_levels().unwrap() {
         for run in 0..3 {

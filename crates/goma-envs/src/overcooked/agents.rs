@@ -2,8 +2,8 @@
 //! and messages.
 //!
 //! **Belief.** A [`ProgressBelief`] is a [`Belief`] with one factor per task item
-//! ([`super::plan`]): the agent's own items are certain (it sees its room); the other seat's
-//! items follow the prior progress model [`TaskPlan::advance`] and are conditioned on what the
+//! ([`super::work`]): the agent's own items are certain (it sees its room); the other seat's
+//! items follow the prior progress model [`WorkSplit::advance`] and are conditioned on what the
 //! agent sees on its pass-through counters (an item of the other seat arriving there, when the
 //! agent is the assembler). The agent plans on a committed *trajectory* sample of that belief:
 //! each step every sampled stage of the other room advances with the prior's probability, and a
@@ -14,7 +14,7 @@
 //! sampled estimate of the assistant's progress; it takes in what it is told (a share sets that
 //! item's belief and sample) and answers a progress question at the next step. Its variability
 //! is seeded: its own items are worked in a random order (ties among equal sub-tasks), and each
-//! step it dawdles (stays) with probability [`AgentConfig::dawdle`].
+//! step it dawdles (stays) with probability [`KitchenConfig::dawdle`].
 
 use goma_core::belief::{Belief, Categorical};
 use goma_core::utterance::Vocabulary;
@@ -23,13 +23,13 @@ use rand::seq::SliceRandom;
 use rand::RngExt;
 
 use super::kitchen::{Action, Event, Kitchen};
-use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{action_values, best_action, Ctx};
 use super::rollout::picture_after;
+use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AgentConfig {
+pub struct KitchenConfig {
     /// Probability per step that the simulated human dawdles (stays instead of acting), 0.1.
     pub dawdle: f64,
     /// `heur-comm` asks about the human's progress every this many steps (5).
@@ -38,7 +38,7 @@ pub struct AgentConfig {
     pub goma: goma_core::GomaConfig,
 }
 
-impl Default for AgentConfig {
+impl Default for KitchenConfig {
     fn default() -> Self {
         Self { dawdle: 0.1, ask_every: 5, goma: goma_core::GomaConfig::default() }
     }
@@ -63,7 +63,7 @@ pub enum Message {
 
 impl Message {
     /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato`.
-    pub fn symbolic(&self, plan: &TaskPlan) -> String {
+    pub fn symbolic(&self, plan: &WorkSplit) -> String {
         match *self {
             Message::Share { item, stage } => format!("share_info {}", plan.value_name(item, stage as usize)),
             Message::Ask { item } => format!("ask_info {}", plan.factor_name(item)),
@@ -72,7 +72,7 @@ impl Message {
 
     /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
     /// `ask_info tomato`; the error names what was not understood.
-    pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, crate::error::MessageError> {
+    pub fn parse(text: &str, plan: &WorkSplit) -> Result<Message, crate::error::MessageError> {
         let t = text.trim();
         let bad = |reason: String| crate::error::MessageError::new(t, reason);
         let (verb, arg) = t
@@ -99,7 +99,7 @@ impl Message {
     }
 }
 
-impl Vocabulary for TaskPlan {
+impl Vocabulary for WorkSplit {
     fn factor_name(&self, factor: usize) -> String {
         self.items.get(factor).map_or_else(|| format!("item{factor}"), |it| it.name.clone())
     }
@@ -140,13 +140,13 @@ pub struct ProgressBelief {
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
 /// other seat's (it arrives on a pass-through counter of its room).
-pub fn sees_assembled(plan: &TaskPlan, seat: usize, j: usize) -> bool {
+pub fn sees_assembled(plan: &WorkSplit, seat: usize, j: usize) -> bool {
     seat == plan.assembler && plan.items[j].processor != seat
 }
 
 impl ProgressBelief {
     /// At the start every item is fresh, and both agents know it.
-    pub fn new(plan: &TaskPlan, seat: usize) -> Self {
+    pub fn new(plan: &WorkSplit, seat: usize) -> Self {
         let n = plan.items.len();
         Self {
             seat,
@@ -159,7 +159,7 @@ impl ProgressBelief {
 
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
-    pub fn update(&mut self, plan: &TaskPlan, kitchen: &Kitchen, rng: &mut Rng) {
+    pub fn update(&mut self, plan: &WorkSplit, kitchen: &Kitchen, rng: &mut Rng) {
         let truth = plan.stages(kitchen);
         let before = self.sample.clone();
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
@@ -204,7 +204,7 @@ impl ProgressBelief {
     }
 
     /// Take in the true stage of every item of the other seat (the `stage-oracle` reference).
-    pub fn hear_truth(&mut self, plan: &TaskPlan, kitchen: &Kitchen) {
+    pub fn hear_truth(&mut self, plan: &WorkSplit, kitchen: &Kitchen) {
         let truth = plan.stages(kitchen);
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
         for j in plan.items_of(other) {
@@ -219,7 +219,7 @@ impl ProgressBelief {
 
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
     /// ([`picture`]).
-    pub fn picture(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Kitchen {
+    pub fn picture(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Kitchen {
         if self.sees_all {
             return kitchen.clone();
         }
@@ -254,7 +254,7 @@ pub struct SimHuman {
 
 impl SimHuman {
     /// A human on seat `seat` with its own seeded order and dawdling.
-    pub fn new(plan: &TaskPlan, seat: usize, config: &AgentConfig, seed: u64) -> Self {
+    pub fn new(plan: &WorkSplit, seat: usize, config: &KitchenConfig, seed: u64) -> Self {
         let mut rng = seeded_rng(seed);
         let mut order: Vec<usize> = plan.items_of(seat).collect();
         order.shuffle(&mut rng);
@@ -270,7 +270,7 @@ impl SimHuman {
     }
 
     /// Observe the kitchen (its room) and take in messages.
-    pub fn perceive(&mut self, plan: &TaskPlan, kitchen: &Kitchen, heard: &[Message]) {
+    pub fn perceive(&mut self, plan: &WorkSplit, kitchen: &Kitchen, heard: &[Message]) {
         self.belief.update(plan, kitchen, &mut self.rng);
         for m in heard {
             match *m {
@@ -285,7 +285,7 @@ impl SimHuman {
     }
 
     /// Answers to last step's questions: its own items' true stages.
-    pub fn answers(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Vec<Message> {
+    pub fn answers(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Vec<Message> {
         let truth = plan.stages(kitchen);
         std::mem::take(&mut self.asked)
             .into_iter()
@@ -295,7 +295,7 @@ impl SimHuman {
     }
 
     /// The planner's context for this agent now.
-    pub fn ctx(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Ctx {
+    pub fn ctx(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Ctx {
         Ctx {
             world: Some(self.belief.picture(plan, kitchen)),
             plates_sent: self.plates_sent,
@@ -304,7 +304,7 @@ impl SimHuman {
     }
 
     /// Its action: the planner's best, or a dawdle.
-    pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
+    pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Action {
         let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan, kitchen)));
         let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
         self.belief.note_action(a);

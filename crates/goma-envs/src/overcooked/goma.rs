@@ -1,7 +1,7 @@
 //! GOMA in the kitchen: the [`GomaDomain`] of an Overcooked view, and the assistant that runs
 //! [`Mind`] with it.
 //!
-//! - **Sub-states**: one per task item, its [`Stage`] ([`super::plan`]).
+//! - **Sub-states**: one per task item, its [`Stage`] ([`super::work`]).
 //! - **Goal**: the level's recipes, known to both agents — a goal space of one (condition 1 of
 //!   the paper).
 //! - **Actions**: the five grid actions. The assistant's costs-to-go come from the shared
@@ -28,9 +28,9 @@ use goma_core::{derive_seed, seeded_rng, Rng};
 
 use super::agents::{sees_assembled, Message, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
-use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{self, Ctx};
 use super::rollout::{imagine_room, picture_after};
+use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;
@@ -38,7 +38,7 @@ type ActionValues = Vec<(Action, f64)>;
 /// The kitchen as GOMA sees it at one step.
 pub struct KitchenDomain<'a> {
     /// The work split.
-    pub plan: &'a TaskPlan,
+    pub plan: &'a WorkSplit,
     /// The real kitchen (the assistant plans on its own room of it).
     pub kitchen: &'a Kitchen,
     /// The kitchen at the start of the episode (hypothetical human rooms are built on it).
@@ -54,7 +54,7 @@ pub struct KitchenDomain<'a> {
 
 impl<'a> KitchenDomain<'a> {
     /// The domain at one step.
-    pub fn new(plan: &'a TaskPlan, kitchen: &'a Kitchen, template: &'a Kitchen, robot_ctx: Ctx) -> Self {
+    pub fn new(plan: &'a WorkSplit, kitchen: &'a Kitchen, template: &'a Kitchen, robot_ctx: Ctx) -> Self {
         Self { plan, kitchen, template, robot_ctx, robot_waited: 0, human_memo: Mutex::new(HashMap::new()) }
     }
 
@@ -140,7 +140,7 @@ pub struct GomaAssistant {
 
 impl GomaAssistant {
     /// A mind whose particles all start with the human's initial belief.
-    pub fn new(plan: &TaskPlan, kitchen: &Kitchen, config: &GomaConfig, seed: u64) -> Self {
+    pub fn new(plan: &WorkSplit, kitchen: &Kitchen, config: &GomaConfig, seed: u64) -> Self {
         let start = ProgressBelief::new(plan, HUMAN).belief;
         let mind = Mind::new(GoalPosterior::uniform(1), vec![start; config.particles.max(1)], config.clone(), seed);
         Self { mind, template: kitchen.clone(), said: Utterance::None, seed, last_scores: Vec::new() }
@@ -150,7 +150,7 @@ impl GomaAssistant {
     /// the assistant's items along the prior, decide, and return the message (at most one).
     pub fn step(
         &mut self,
-        plan: &TaskPlan,
+        plan: &WorkSplit,
         kitchen: &Kitchen,
         belief: &ProgressBelief,
         ctx: &Ctx,

@@ -41,6 +41,11 @@ impl Action {
     /// Every action: the four moves, then stay.
     pub const ALL: [Action; 5] = [Action::Up, Action::Down, Action::Left, Action::Right, Action::Stay];
 
+    /// Its index in [`Action::ALL`] (the environments' action number).
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
     /// The `(dx, dy)` it moves by.
     pub const fn delta(self) -> (i32, i32) {
         match self {
@@ -114,9 +119,10 @@ impl FromStr for Action {
     }
 }
 
-/// An agent: where it stands and what it holds.
+/// A cook (an agent in the kitchen): where it stands and what it holds. Named apart from
+/// [`goma_core::Agent`], the human-or-robot role in GOMA.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Agent {
+pub struct Cook {
     /// Its cell (always walkable, never shared with another agent).
     pub pos: Pos,
     /// What it carries, if anything.
@@ -344,7 +350,7 @@ impl Layout {
 pub struct Kitchen {
     layout: Arc<Layout>,
     t: u16,
-    agents: Vec<Agent>,
+    agents: Vec<Cook>,
     /// Objects on cells, sorted by cell.
     objects: Vec<(Pos, Object)>,
     delivered: Vec<Dish>,
@@ -359,7 +365,7 @@ impl Kitchen {
 
     /// The start of an episode over an existing layout.
     pub fn from_layout(layout: Arc<Layout>) -> Self {
-        let agents = layout.level.starts()[..layout.agents].iter().map(|&pos| Agent { pos, holding: None }).collect();
+        let agents = layout.level.starts()[..layout.agents].iter().map(|&pos| Cook { pos, holding: None }).collect();
         let mut objects = layout.level.initial_objects().to_vec();
         objects.sort_by_key(|(p, _)| *p);
         Self { layout, t: 0, agents, objects, delivered: Vec::new(), delivered_mask: 0 }
@@ -402,7 +408,7 @@ impl Kitchen {
     }
 
     /// The agents, by index.
-    pub fn agents(&self) -> &[Agent] {
+    pub fn agents(&self) -> &[Cook] {
         &self.agents
     }
 

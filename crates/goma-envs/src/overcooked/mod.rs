@@ -115,21 +115,23 @@
 
 pub mod agents;
 pub mod builtin;
+pub mod env;
 pub mod goma;
 pub mod kitchen;
 pub mod level;
 pub mod object;
 pub mod observation;
-pub mod plan;
 pub mod planner;
 pub mod recipe;
 pub mod rollout;
 pub mod rooms;
 pub mod runner;
+pub mod speaker;
+pub mod work;
 
 pub use builtin::{builtin_level, builtin_levels, BUILTIN_LEVELS};
 pub use kitchen::{
-    Action, Agent, CollisionKind, Dish, Event, Kitchen, Layout, Location, ParseActionError, StepOutcome, MAX_AGENTS,
+    Action, CollisionKind, Cook, Dish, Event, Kitchen, Layout, Location, ParseActionError, StepOutcome, MAX_AGENTS,
 };
 pub use level::{CellKind, Level, Pos, DEFAULT_COOK_TIME};
 pub use object::{Item, ItemState, Object, MAX_ITEMS};

@@ -2,7 +2,7 @@
 //! pass-through counters included), the objects on them and the agents standing there with what
 //! they hold. Nothing of another room is visible: its progress must be told.
 
-use super::kitchen::{Agent, Kitchen};
+use super::kitchen::{Cook, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::recipe::Ingredient;
@@ -21,7 +21,7 @@ pub struct Observation {
     /// The objects on visible cells, in reading order.
     pub objects: Vec<(Pos, Object)>,
     /// The visible agents (the observer included) as `(index, agent)`, by index.
-    pub agents: Vec<(usize, Agent)>,
+    pub agents: Vec<(usize, Cook)>,
 }
 
 impl Observation {
@@ -36,7 +36,7 @@ impl Observation {
     }
 
     /// Agent `agent` as seen, if it is visible.
-    pub fn agent(&self, agent: usize) -> Option<&Agent> {
+    pub fn agent(&self, agent: usize) -> Option<&Cook> {
         self.agents.iter().find(|(i, _)| *i == agent).map(|(_, a)| a)
     }
 

@@ -2,7 +2,7 @@
 //! by breadth-first search on the grid, and costs-to-go of all five actions (`Q(a) = 1 + cost of
 //! the best plan after a`) for Boltzmann policies.
 //!
-//! **Sub-tasks**, from what the agent sees in its own room (see [`super::plan`] for who does
+//! **Sub-tasks**, from what the agent sees in its own room (see [`super::work`] for who does
 //! what): pick up a fresh ingredient it processes (or passes on), chop it on an empty board or
 //! put it on an empty stove, bring prepared ingredients (and plates, when the assembler's room
 //! has none) to the pass-through counter that gets them to the delivery soonest. The assembler
@@ -33,9 +33,9 @@
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
-use super::plan::{Stage, TaskPlan};
 use super::recipe::{Ingredient, Process};
 use super::rollout::rollout;
+use super::work::{Stage, WorkSplit};
 
 /// Step from which hot items are started without waiting.
 pub const GATE_DEADLINE: u16 = 60;
@@ -51,7 +51,7 @@ pub struct Ctx {
     pub world: Option<Kitchen>,
     /// Plates this agent has passed so far.
     pub plates_sent: usize,
-    /// Preference order of the agent's items (indices into [`TaskPlan::items`]); items not
+    /// Preference order of the agent's items (indices into [`WorkSplit::items`]); items not
     /// listed come after, by index.
     pub order: Vec<usize>,
 }
@@ -81,7 +81,7 @@ pub enum Intent {
 
 struct View<'a> {
     k: &'a Kitchen,
-    plan: &'a TaskPlan,
+    plan: &'a WorkSplit,
     seat: usize,
     room: usize,
     dist: Vec<Option<u16>>,
@@ -240,7 +240,7 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
 #[allow(clippy::too_many_lines)] // TEMP-SPLIT
-pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Intent {
+pub fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Intent {
     let me = kitchen.agents()[seat];
     let v =
         View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
@@ -437,7 +437,7 @@ fn harmful(k: &Kitchen, seat: usize, cell: Pos) -> bool {
 
 /// Costs-to-go of all five actions of seat `seat` (lower is better): `1 +` the steps its plan
 /// needs after the action, plus the coldness of starting a hot item early.
-pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
+pub fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
     let it = intent(kitchen, plan, seat, ctx);
     let me = kitchen.agents()[seat];
     let layout = kitchen.layout();
@@ -523,7 +523,7 @@ pub fn best_action(values: &[(Action, f64)]) -> Action {
 }
 
 /// Stages of seat `seat`'s items only (others reported as [`Stage::Assembled`]).
-pub fn own_stages(plan: &TaskPlan, kitchen: &Kitchen, seat: usize) -> Vec<Stage> {
+pub fn own_stages(plan: &WorkSplit, kitchen: &Kitchen, seat: usize) -> Vec<Stage> {
     let all = plan.stages(kitchen);
     all.iter().enumerate().map(|(j, &s)| if plan.items[j].processor == seat { s } else { Stage::Assembled }).collect()
 }

@@ -2,7 +2,7 @@
 //!
 //! An agent sees only its own room. Its picture of the whole kitchen ([`imagine_room`],
 //! [`picture`]) keeps what it sees and rebuilds the other seat's room from a determinised sample
-//! of its belief of that seat's progress ([`super::plan::Stage`] per item): the room as it was
+//! of its belief of that seat's progress ([`super::work::Stage`] per item): the room as it was
 //! at the start, each item moved to where its sampled stage puts it (held in hand next to its
 //! station, cooking on a stove, ready in hand or on a counter, on a pass-through counter or on
 //! the dish), and whatever is missing from the dish (items already merged onto the plate out of
@@ -26,9 +26,9 @@ use super::agents::plates_passed;
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{Item, ItemState, Object};
-use super::plan::{Stage, TaskPlan};
 use super::planner::{action_values, best_action, Ctx};
 use super::recipe::Ingredient;
+use super::work::{Stage, WorkSplit};
 
 /// The prepared form of `ingredient`, done at step `now` if cooked.
 fn prepared(ingredient: Ingredient, hot: bool, now: u16) -> Object {
@@ -74,7 +74,7 @@ fn private_cells(k: &Kitchen, room: usize) -> Vec<Pos> {
 /// `place_passed` (else they are taken to be on the counters or the plate already). Last, when
 /// `seat` is the assembler, ingredients the pending dishes need that are nowhere in the kitchen
 /// are put on its plate.
-pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usize], place_passed: bool) {
+pub fn imagine_room(k: &mut Kitchen, plan: &WorkSplit, seat: usize, sample: &[usize], place_passed: bool) {
     let start = Kitchen::from_layout(std::sync::Arc::clone(k.layout_arc()));
     let room = start.room_of_agent(seat);
     let now = k.step_count();
@@ -163,7 +163,7 @@ pub fn imagine_room(k: &mut Kitchen, plan: &TaskPlan, seat: usize, sample: &[usi
 
 /// Put on a plate of `room` every task item whose ingredient is nowhere in `k` (merged onto the
 /// dish out of the believer's sight).
-fn fill_plate(k: &mut Kitchen, plan: &TaskPlan, room: usize, now: u16) {
+fn fill_plate(k: &mut Kitchen, plan: &WorkSplit, room: usize, now: u16) {
     let mut present: Vec<Ingredient> =
         k.all_objects().flat_map(|(_, o)| o.items().iter().map(|i| i.ingredient)).collect();
     let delivered: Vec<usize> = k.delivered().iter().map(|d| d.index).collect();
@@ -193,7 +193,7 @@ fn fill_plate(k: &mut Kitchen, plan: &TaskPlan, room: usize, now: u16) {
 
 /// Seat `believer`'s picture of `kitchen`: what it sees as it is, the other seat's room rebuilt
 /// from `sample` ([`imagine_room`]).
-pub fn picture(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[usize]) -> Kitchen {
+pub fn picture(kitchen: &Kitchen, plan: &WorkSplit, believer: usize, sample: &[usize]) -> Kitchen {
     picture_after(kitchen, plan, believer, sample, 0)
 }
 
@@ -201,7 +201,7 @@ pub fn picture(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[us
 /// waiting that long on an unchanged belief, and the other agent has not stood still meanwhile
 /// (without this, a believer waiting on a picture that does not change would find one more
 /// step of waiting free for ever).
-pub fn picture_after(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample: &[usize], waited: u16) -> Kitchen {
+pub fn picture_after(kitchen: &Kitchen, plan: &WorkSplit, believer: usize, sample: &[usize], waited: u16) -> Kitchen {
     let mut k = kitchen.clone();
     if kitchen.num_agents() > 1 {
         let other = 1 - believer.min(1);
@@ -216,7 +216,7 @@ pub fn picture_after(kitchen: &Kitchen, plan: &TaskPlan, believer: usize, sample
 /// Play seat `seat` alone (the other standing still) for `steps` steps on a copy of `k`, and
 /// put what that did to the seat's room (its cells that are not pass-through counters, its
 /// position and hands) into `k`; everything else of `k` is left as it is.
-fn fast_forward(k: &mut Kitchen, plan: &TaskPlan, seat: usize, steps: u16) {
+fn fast_forward(k: &mut Kitchen, plan: &WorkSplit, seat: usize, steps: u16) {
     let mut sim = k.clone();
     let ctx = Ctx { world: None, plates_sent: 0, order: Vec::new() };
     let mut actions = vec![Action::Stay; sim.num_agents()];
@@ -253,7 +253,7 @@ pub struct Rollout {
 /// plays in index order).
 pub fn rollout(
     world: &Kitchen,
-    plan: &TaskPlan,
+    plan: &WorkSplit,
     first_stay: Option<usize>,
     plates: [usize; 2],
     order: (usize, &[usize]),

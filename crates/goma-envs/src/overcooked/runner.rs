@@ -1,4 +1,5 @@
-//! The Overcooked episode loop and the methods.
+//! The Overcooked methods and the batch runner: a short loop over the step API
+//! ([`super::env`]).
 //!
 //! Each step both agents observe (their own room), take in last step's messages, speak, and
 //! choose an action; the kitchen then steps both actions. Messages arrive at the next step. The
@@ -6,17 +7,18 @@
 //! with `U` the assistant's utterances (the human's answers are not counted).
 //!
 //! Methods (all team methods share the assistant's planner and belief and differ only in what
-//! the assistant says):
+//! the assistant says, its [`Speaker`], chosen by [`OvercookedMethod::speaker`]):
 //! - `single`: the human alone (seat 0, doors open) does everything;
 //! - `no-comm`: the assistant never speaks;
 //! - `heur-comm`: the assistant shares an item's stage every time one of its items advances (a
 //!   completed sub-goal) and asks about one of the human's unassembled items (round robin) every
-//!   [`AgentConfig::ask_every`] steps;
+//!   [`KitchenConfig::ask_every`] steps;
 //! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step
 //!   (L = 10 particles, C = 0.5 by default);
 //! - references, not methods: `oracle` (both agents see the whole kitchen every step) and
 //!   `stage-oracle` (both are told the true stage of each other's items every step, for free:
-//!   the most any speaker of progress stages can convey, without paying for it).
+//!   the most any speaker of progress stages can convey, without paying for it): silent
+//!   assistants with an [`Insight`] granted to both agents ([`OvercookedMethod::insight`]).
 //!
 //! Seeds: the episode seed is derived from the base seed, the level's name and the run
 //! ([`goma_core::derive_seed`]); the human, the assistant and GOMA draw from seeds derived from
@@ -26,17 +28,17 @@
 
 use std::fmt;
 use std::str::FromStr;
-use std::sync::Arc;
 
-use goma_core::{derive_seed, seeded_rng, Rng};
+use goma_core::derive_seed;
 use serde::Serialize;
 
-use super::agents::{plates_passed, AgentConfig, Message, ProgressBelief, SimHuman};
+use super::agents::KitchenConfig;
+use super::env::{Insight, KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::goma::GomaAssistant;
-use super::kitchen::{Action, Kitchen, Layout};
+use super::kitchen::Action;
 use super::level::Level;
-use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
-use super::planner::{action_values, best_action, Ctx};
+use super::speaker::{HeuristicSpeaker, Silent, Speaker};
+use super::work::HUMAN;
 use super::MAX_STEPS;
 use crate::error::KitchenError;
 pub use crate::eval::stable_hash;
@@ -78,6 +80,31 @@ impl OvercookedMethod {
     }
 }
 
+impl OvercookedMethod {
+    /// The assistant's speaker for this method, seeded with the assistant's seat seed (`None`
+    /// for `single`, which has no assistant): the one place a method chooses what is said.
+    pub fn speaker(self, world: &KitchenWorld, config: &KitchenConfig, seed: u64) -> Option<Box<dyn Speaker>> {
+        let plan = world.plan();
+        match self {
+            Self::Single => None,
+            Self::NoComm | Self::Oracle | Self::StageOracle => Some(Box::new(Silent)),
+            Self::HeurComm => Some(Box::new(HeuristicSpeaker::new(plan, world.kitchen(), config))),
+            Self::Goma => {
+                Some(Box::new(GomaAssistant::new(plan, world.kitchen(), &config.goma, derive_seed(seed, &[7]))))
+            }
+        }
+    }
+
+    /// What the runner grants both agents beyond their own room (the references' advantage).
+    pub fn insight(self) -> Insight {
+        match self {
+            Self::Oracle => Insight::SeesAll,
+            Self::StageOracle => Insight::StageTruth,
+            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma => Insight::None,
+        }
+    }
+}
+
 impl fmt::Display for OvercookedMethod {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -97,7 +124,7 @@ impl FromStr for OvercookedMethod {
 
 /// One step of an episode, for inspection.
 #[derive(Debug, Clone, Serialize)]
-pub struct StepLog {
+pub struct KitchenStepLog {
     /// Step index.
     pub t: u16,
     /// Actions, by seat.
@@ -110,105 +137,6 @@ pub struct StepLog {
     pub holding: Vec<String>,
     /// GOMA's best-scored utterances this step as `(symbolic, KL − C)` (empty for other methods).
     pub scores: Vec<(String, f64)>,
-}
-
-/// What the assistant says.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Talk {
-    /// Nothing.
-    Silent,
-    /// Heuristic sharing and asking.
-    Heuristic,
-    /// GOMA.
-    Goma,
-}
-
-/// The assistant (seat 1).
-pub struct Assistant {
-    /// Its belief of the human's progress.
-    pub belief: ProgressBelief,
-    /// Plates it passed.
-    pub plates_sent: usize,
-    /// What it says.
-    pub talk: Talk,
-    /// GOMA's mind, for [`Talk::Goma`].
-    pub goma: Option<GomaAssistant>,
-    last_own: Vec<Stage>,
-    next_ask: usize,
-    rng: Rng,
-}
-
-impl Assistant {
-    /// A new assistant.
-    pub fn new(plan: &TaskPlan, kitchen: &Kitchen, talk: Talk, config: &AgentConfig, seed: u64) -> Self {
-        let goma =
-            (talk == Talk::Goma).then(|| GomaAssistant::new(plan, kitchen, &config.goma, derive_seed(seed, &[7])));
-        Self {
-            belief: ProgressBelief::new(plan, ASSISTANT),
-            plates_sent: 0,
-            talk,
-            goma,
-            last_own: plan.stages(kitchen),
-            next_ask: 0,
-            rng: seeded_rng(seed),
-        }
-    }
-
-    /// The planner's context.
-    pub fn ctx(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Ctx {
-        Ctx { world: Some(self.belief.picture(plan, kitchen)), plates_sent: self.plates_sent, order: Vec::new() }
-    }
-
-    /// Observe and take in the human's messages.
-    pub fn perceive(&mut self, plan: &TaskPlan, kitchen: &Kitchen, heard: &[Message]) {
-        self.belief.update(plan, kitchen, &mut self.rng);
-        for m in heard {
-            if let Message::Share { item, stage } = *m {
-                self.belief.hear(item, stage);
-            }
-        }
-    }
-
-    /// What it says this step.
-    pub fn speak(&mut self, plan: &TaskPlan, kitchen: &Kitchen, t: u16, ask_every: u32) -> Vec<Message> {
-        let truth = plan.stages(kitchen);
-        let mut out = Vec::new();
-        match self.talk {
-            Talk::Silent => {}
-            Talk::Heuristic => {
-                for j in plan.items_of(ASSISTANT) {
-                    if truth[j] != self.last_own[j] {
-                        out.push(Message::Share { item: j, stage: truth[j] });
-                    }
-                }
-                if ask_every > 0 && t > 0 && u32::from(t) % ask_every == 0 {
-                    let human: Vec<usize> = plan
-                        .items_of(HUMAN)
-                        .filter(|&j| self.belief.belief.factor(j).prob(Stage::Assembled as usize) < 0.999)
-                        .collect();
-                    if !human.is_empty() {
-                        out.push(Message::Ask { item: human[self.next_ask % human.len()] });
-                        self.next_ask += 1;
-                    }
-                }
-            }
-            Talk::Goma => {
-                if let Some(g) = self.goma.as_mut() {
-                    let ctx = Ctx { world: None, plates_sent: self.plates_sent, order: Vec::new() };
-                    out.extend(g.step(plan, kitchen, &self.belief, &ctx, t));
-                }
-            }
-        }
-        self.last_own = truth;
-        out
-    }
-
-    /// Its action.
-    pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
-        let a = best_action(&action_values(kitchen, plan, ASSISTANT, &self.ctx(plan, kitchen)));
-        self.belief.note_action(a);
-        a
-    }
 }
 
 /// The seed of episode `run` of `level` from base seed `seed` (it follows the level's name, not
@@ -229,8 +157,8 @@ pub fn run_episode(
     method: OvercookedMethod,
     run: u32,
     seed: u64,
-    config: &AgentConfig,
-) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
+    config: &KitchenConfig,
+) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
     run_episode_timed(level, method, run, seed, config, None)
 }
 
@@ -250,102 +178,94 @@ pub fn run_episode_timed(
     method: OvercookedMethod,
     run: u32,
     seed: u64,
-    config: &AgentConfig,
+    config: &KitchenConfig,
     mut times: Option<&mut DecisionTimes>,
-) -> Result<(EpisodeRecord, Vec<StepLog>), KitchenError> {
+) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
     let ep_seed = episode_seed(level, run, seed);
     let team = method != OvercookedMethod::Single;
-    let mut kitchen = Kitchen::from_layout(Arc::new(Layout::new(level.clone(), if team { 2 } else { 1 })?));
-    let plan = TaskPlan::new(&kitchen);
-    let mut human = SimHuman::new(&plan, HUMAN, config, seat_seed(ep_seed, HUMAN));
-    let talk = match method {
-        OvercookedMethod::Single => None,
-        OvercookedMethod::NoComm | OvercookedMethod::Oracle | OvercookedMethod::StageOracle => Some(Talk::Silent),
-        OvercookedMethod::HeurComm => Some(Talk::Heuristic),
-        OvercookedMethod::Goma => Some(Talk::Goma),
-    };
-    let mut assistant = talk.map(|t| Assistant::new(&plan, &kitchen, t, config, seat_seed(ep_seed, ASSISTANT)));
-    // The oracle reference: both agents see the whole kitchen.
-    if method == OvercookedMethod::Oracle {
-        human.belief.sees_all = true;
-        if let Some(a) = assistant.as_mut() {
-            a.belief.sees_all = true;
-        }
-    }
-    let mut to_human: Vec<Message> = Vec::new();
-    let mut to_assistant: Vec<Message> = Vec::new();
+    let mut world = KitchenWorld::new(level, if team { 2 } else { 1 })?;
+    let mut human = KitchenHumanPolicy::new(&world, HUMAN, config, ep_seed)?.with_insight(method.insight());
+    let mut assistant = KitchenAssistantPolicy::with_insight(&world, method, config, ep_seed);
+    let (mut to_human, mut to_assistant) = (Vec::new(), Vec::new());
     let mut utterances = 0u32;
     let mut log = Vec::new();
-    while !kitchen.is_done() {
-        let t = kitchen.step_count();
-        let mut messages = Vec::new();
+    while !world.is_done() {
+        let t = world.t();
         let clock = std::time::Instant::now();
-        human.perceive(&plan, &kitchen, &std::mem::take(&mut to_human));
-        if method == OvercookedMethod::StageOracle {
-            human.belief.hear_truth(&plan, &kitchen);
-        }
-        let human_says = human.answers(&plan, &kitchen);
-        let mut actions = vec![human.act(&plan, &kitchen)];
+        let (h, human_says) = human.step(&world, &std::mem::take(&mut to_human));
         if let Some(ts) = times.as_deref_mut() {
             ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
         }
+        let mut actions = vec![h];
         let mut assistant_says = Vec::new();
         if let Some(a) = assistant.as_mut() {
             let clock = std::time::Instant::now();
-            a.perceive(&plan, &kitchen, &std::mem::take(&mut to_assistant));
-            if method == OvercookedMethod::StageOracle {
-                a.belief.hear_truth(&plan, &kitchen);
-            }
-            assistant_says = a.speak(&plan, &kitchen, t, config.ask_every);
-            actions.push(a.act(&plan, &kitchen));
+            let (act, says) = a.step(&world, &std::mem::take(&mut to_assistant));
+            actions.push(act);
+            assistant_says = says;
             if let Some(ts) = times.as_deref_mut() {
                 ts.assistant_ms.push(clock.elapsed().as_secs_f64() * 1e3);
             }
         }
-        let outcome = kitchen.step(&actions);
-        human.plates_sent += plates_passed(&kitchen, &outcome.events, HUMAN);
-        if let Some(a) = assistant.as_mut() {
-            a.plates_sent += plates_passed(&kitchen, &outcome.events, ASSISTANT);
-        }
-        for m in &human_says {
-            messages.push(("human".to_string(), m.symbolic(&plan)));
-        }
-        for m in &assistant_says {
-            messages.push(("assistant".to_string(), m.symbolic(&plan)));
-        }
+        world.step(&actions)?;
+        let speakers = [("human", &human_says), ("assistant", &assistant_says)];
+        let messages = speakers
+            .iter()
+            .flat_map(|(who, says)| world.symbolic(says).into_iter().map(|m| ((*who).to_string(), m)))
+            .collect();
         utterances += assistant_says.len() as u32;
         to_assistant = human_says;
         to_human = assistant_says;
-        let stages = plan.stages(&kitchen);
-        log.push(StepLog {
+        log.push(KitchenStepLog::new(&world, t, &actions, messages, assistant.as_ref()));
+    }
+    Ok((record(&world, method, run, ep_seed, utterances), log))
+}
+
+impl KitchenStepLog {
+    /// The log of step `t` of `world` (just stepped with `actions`).
+    fn new(
+        world: &KitchenWorld,
+        t: u16,
+        actions: &[Action],
+        messages: Vec<(String, String)>,
+        assistant: Option<&KitchenAssistantPolicy>,
+    ) -> Self {
+        let plan = world.plan();
+        let stages = plan.stages(world.kitchen());
+        KitchenStepLog {
             t,
             actions: actions.iter().map(ToString::to_string).collect(),
             messages,
             stages: stages.iter().enumerate().map(|(j, s)| format!("{}_{}", plan.items[j].name, s.name())).collect(),
-            holding: kitchen
+            holding: world
+                .kitchen()
                 .agents()
                 .iter()
                 .map(|a| a.holding.map_or_else(|| "-".to_string(), |o| o.to_string()))
                 .collect(),
-            scores: assistant.as_ref().and_then(|a| a.goma.as_ref()).map(|g| g.last_scores.clone()).unwrap_or_default(),
-        });
+            scores: assistant.map(|a| a.last_scores().to_vec()).unwrap_or_default(),
+        }
     }
+}
+
+/// The record of a finished episode.
+fn record(world: &KitchenWorld, method: OvercookedMethod, run: u32, seed: u64, utterances: u32) -> EpisodeRecord {
+    let kitchen = world.kitchen();
     let success = kitchen.all_delivered();
     let steps = if success { u32::from(kitchen.step_count()) } else { u32::from(MAX_STEPS) };
     let coldness = f64::from(kitchen.coldness());
-    let record = EpisodeRecord {
+    EpisodeRecord {
         domain: "overcooked".into(),
-        scenario: level.name().to_string(),
+        scenario: world.level().name().to_string(),
         method: method.name().into(),
         run,
-        seed: ep_seed,
+        seed,
         steps,
         utterances,
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances) + coldness,
         success,
         coldness: Some(coldness),
-    };
-    Ok((record, log))
+    }
 }
 
 /// The methods an evaluation runs when none are named (the Overcooked references are left out).
@@ -358,7 +278,7 @@ pub fn evaluate(
     methods: &[String],
     runs: u32,
     seed: u64,
-    config: &AgentConfig,
+    config: &KitchenConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();

@@ -16,7 +16,7 @@
 //! fresh → held (fresh, in hand) → cooking (on a stove; chopped items skip it) → ready (prepared,
 //! in a hand or on a counter of the processor's room) → assembled (on a pass-through counter, on
 //! a plate, or delivered). An agent sees the stages of what is in its own room; the other room's
-//! are a belief that, without messages, follows [`TaskPlan::advance`]: each step an item leaves
+//! are a belief that, without messages, follows [`WorkSplit::advance`]: each step an item leaves
 //! its stage with probability one over the stage's nominal duration (from the layout's walking
 //! distances and the cook time), so the belief spreads out as time passes.
 
@@ -97,7 +97,7 @@ impl TaskItem {
 
 /// The work split of a level and its nominal timing.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TaskPlan {
+pub struct WorkSplit {
     /// Task items, dish by dish.
     pub items: Vec<TaskItem>,
     /// The assembler's seat.
@@ -128,9 +128,9 @@ fn reach(layout: &Layout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
         .min()
 }
 
-impl TaskPlan {
+impl WorkSplit {
     /// The plan of a kitchen at its start (the layout and initial objects).
-    pub fn new(kitchen: &Kitchen) -> TaskPlan {
+    pub fn new(kitchen: &Kitchen) -> WorkSplit {
         let layout = kitchen.layout();
         let n = layout.num_agents();
         let rooms: Vec<usize> = (0..n).map(|i| kitchen.room_of_agent(i)).collect();
@@ -201,7 +201,7 @@ impl TaskPlan {
             });
             downstream.push((p, d));
         }
-        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
+        WorkSplit { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
     }
 
     /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
@@ -267,7 +267,7 @@ impl TaskPlan {
     }
 
     /// One step of a committed sample along the prior chain: from `stage`, item `j` moves on
-    /// with probability [`TaskPlan::leave`] (one draw from `rng`, none once assembled).
+    /// with probability [`WorkSplit::leave`] (one draw from `rng`, none once assembled).
     pub fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
         use rand::RngExt;
         if stage < 4 && rng.random::<f64>() < self.leave(j, stage, hands) {
@@ -277,7 +277,7 @@ impl TaskPlan {
         }
     }
 
-    /// The probability of leaving `stage` in one step for item `j` (see [`TaskPlan::advance`]).
+    /// The probability of leaving `stage` in one step for item `j` (see [`WorkSplit::advance`]).
     pub fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
         if stage >= 4 {
             return 0.0;
@@ -290,7 +290,7 @@ impl TaskPlan {
     /// one over its nominal duration (chopped items go from held straight to ready).
     ///
     /// `hands` is how many of the seat's items compete for its hands (see
-    /// [`TaskPlan::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
+    /// [`WorkSplit::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
     /// held, ready) are left `hands` times more slowly; cooking runs by itself.
     pub fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
         let mut w = vec![0.0; Stage::ALL.len()];

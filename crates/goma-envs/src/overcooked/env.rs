@@ -1,0 +1,357 @@
+//! The Overcooked kitchen stepped from outside: the one episode loop's parts. The batch runner
+//! ([`super::runner`]) and the Python environment both drive these types, so there is a
+//! single step sequence.
+//!
+//! - [`KitchenWorld`]: the kitchen, its work split and what the last step did; [`KitchenWorld::step`]
+//!   takes one action per seat (a bad one is an [`ActionError`] and changes nothing).
+//! - [`KitchenHumanPolicy`]: the simulated human ([`SimHuman`]) for either seat, with its
+//!   plates-passed bookkeeping.
+//! - [`KitchenAssistantPolicy`]: the assistant on seat 1 with any team method: its body (belief,
+//!   plates, planner) is the same for all; what it says is the method's [`Speaker`].
+//!
+//! Each step every agent observes (its own room), takes in last step's messages, speaks and
+//! chooses an action; then the world steps all actions. Messages arrive at the next step.
+
+use std::collections::BTreeMap;
+
+use goma_core::{seeded_rng, Rng};
+use serde::Serialize;
+
+use super::agents::{plates_passed, KitchenConfig, Message, ProgressBelief, SimHuman};
+use super::kitchen::{Action, Event, Kitchen};
+use super::level::Level;
+use super::planner::{action_values, best_action, Ctx};
+use super::runner::{seat_seed, OvercookedMethod};
+use super::speaker::{Now, Speaker};
+use super::work::{WorkSplit, ASSISTANT};
+use crate::error::{ActionError, Error, KitchenError, MessageError};
+
+/// The actions' names, as error messages list them.
+const ACTION_NAMES: &str = " (up, down, left, right, stay)";
+
+/// The kitchen of one episode played step by step.
+#[derive(Clone)]
+pub struct KitchenWorld {
+    level: Level,
+    kitchen: Kitchen,
+    plan: WorkSplit,
+    /// What the last step did (plates passed are counted from it).
+    events: Vec<Event>,
+}
+
+impl KitchenWorld {
+    /// `level` at its start with `seats` agents (1: the human alone, doors open; 2: a team).
+    pub fn new(level: &Level, seats: usize) -> Result<Self, KitchenError> {
+        let kitchen = Kitchen::new(level, seats)?;
+        let plan = WorkSplit::new(&kitchen);
+        Ok(Self { level: level.clone(), kitchen, plan, events: Vec::new() })
+    }
+
+    /// Back to the start of the level.
+    pub fn reset(&mut self) {
+        self.kitchen.reset();
+        self.events.clear();
+    }
+
+    /// The level.
+    pub fn level(&self) -> &Level {
+        &self.level
+    }
+
+    /// The kitchen now.
+    pub fn kitchen(&self) -> &Kitchen {
+        &self.kitchen
+    }
+
+    /// The team's work split (from the start of the episode).
+    pub fn plan(&self) -> &WorkSplit {
+        &self.plan
+    }
+
+    /// What the last step did.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// Steps taken.
+    pub fn t(&self) -> u16 {
+        self.kitchen.step_count()
+    }
+
+    /// Agents in play.
+    pub fn seats(&self) -> usize {
+        self.kitchen.num_agents()
+    }
+
+    /// Whether the episode is over (delivered, or the step limit).
+    pub fn is_done(&self) -> bool {
+        self.kitchen.is_done()
+    }
+
+    /// Step every seat (`actions[seat]`); returns whether the episode is over. Not one action
+    /// per seat is an error and changes nothing.
+    pub fn step(&mut self, actions: &[Action]) -> Result<bool, ActionError> {
+        if actions.len() != self.seats() {
+            return Err(ActionError::SeatCount { expected: self.seats(), got: actions.len() });
+        }
+        let out = self.kitchen.step(actions);
+        self.events = out.events;
+        Ok(out.done)
+    }
+
+    /// [`KitchenWorld::step`] with action indices into [`Action::ALL`]; an index out of range
+    /// is an error naming the seat, and changes nothing.
+    pub fn step_indices(&mut self, actions: &[i64]) -> Result<bool, ActionError> {
+        if actions.len() != self.seats() {
+            return Err(ActionError::SeatCount { expected: self.seats(), got: actions.len() });
+        }
+        let actions = actions
+            .iter()
+            .enumerate()
+            .map(|(seat, &a)| {
+                usize::try_from(a).ok().and_then(|i| Action::ALL.get(i).copied()).ok_or_else(|| {
+                    ActionError::OutOfRange { seat, action: a, count: Action::ALL.len(), names: ACTION_NAMES.into() }
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        self.step(&actions)
+    }
+
+    /// Seat `seat`'s view (see [`Kitchen::view_grid`]).
+    pub fn view(&self, seat: usize) -> Result<Vec<i64>, ActionError> {
+        Ok(self.kitchen.view_grid(self.seat_checked(seat)?))
+    }
+
+    fn seat_checked(&self, seat: usize) -> Result<usize, ActionError> {
+        if seat < self.seats() {
+            Ok(seat)
+        } else {
+            Err(ActionError::NoSeat { seat, world: "kitchen".into(), seats: self.seats() })
+        }
+    }
+
+    /// Plates `seat` put on a pass-through counter in the last step.
+    pub fn plates_passed(&self, seat: usize) -> usize {
+        plates_passed(&self.kitchen, &self.events, seat)
+    }
+
+    /// Messages in their symbolic form, parsed; the error names the first not understood.
+    pub fn parse_messages<S: AsRef<str>>(&self, texts: &[S]) -> Result<Vec<Message>, MessageError> {
+        texts.iter().map(|m| Message::parse(m.as_ref(), &self.plan)).collect()
+    }
+
+    /// The symbolic form of `messages`.
+    pub fn symbolic(&self, messages: &[Message]) -> Vec<String> {
+        messages.iter().map(|m| m.symbolic(&self.plan)).collect()
+    }
+}
+
+/// What the runner grants both agents beyond their own room: the references' advantage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Insight {
+    /// Nothing: each agent sees its own room (every method).
+    #[default]
+    None,
+    /// Both agents see the whole kitchen (`oracle`: `ProgressBelief::sees_all`).
+    SeesAll,
+    /// Both agents are told the true stage of each other's items every step, for free
+    /// (`stage-oracle`: [`ProgressBelief::hear_truth`]).
+    StageTruth,
+}
+
+impl Insight {
+    /// Grant it to `belief` once, at the start.
+    fn grant(self, belief: &mut ProgressBelief) {
+        belief.sees_all = self == Insight::SeesAll;
+    }
+
+    /// Apply it after the believer's own observation of the step.
+    fn after_observing(self, belief: &mut ProgressBelief, plan: &WorkSplit, kitchen: &Kitchen) {
+        if self == Insight::StageTruth {
+            belief.hear_truth(plan, kitchen);
+        }
+    }
+}
+
+/// Plates a seat passed, counted once per step of the world it looks at.
+#[derive(Debug, Clone, Default)]
+struct PlateCount {
+    sent: usize,
+    /// The step it last looked at.
+    seen: Option<u16>,
+}
+
+impl PlateCount {
+    /// Count the plates of the last step if that step is new to it.
+    fn update(&mut self, world: &KitchenWorld, seat: usize) -> usize {
+        let t = world.t();
+        if self.seen.is_some_and(|s| s < t) {
+            self.sent += world.plates_passed(seat);
+        }
+        self.seen = Some(t);
+        self.sent
+    }
+}
+
+/// The simulated human as a policy for either seat of a [`KitchenWorld`].
+#[derive(Debug)]
+pub struct KitchenHumanPolicy {
+    human: SimHuman,
+    insight: Insight,
+    plates: PlateCount,
+}
+
+impl KitchenHumanPolicy {
+    /// The human on `seat` of `world` (at its start), seeded as that seat of the episode with
+    /// seed `episode_seed` ([`super::runner::episode_seed`]).
+    pub fn new(
+        world: &KitchenWorld,
+        seat: usize,
+        config: &KitchenConfig,
+        episode_seed: u64,
+    ) -> Result<Self, ActionError> {
+        let seat = world.seat_checked(seat)?;
+        let human = SimHuman::new(world.plan(), seat, config, seat_seed(episode_seed, seat));
+        Ok(Self { human, insight: Insight::None, plates: PlateCount::default() })
+    }
+
+    /// The same human with `insight` (a reference's).
+    #[must_use]
+    pub fn with_insight(mut self, insight: Insight) -> Self {
+        insight.grant(&mut self.human.belief);
+        self.insight = insight;
+        self
+    }
+
+    /// Observe `world` (its own room), take in `heard` (the other seat's messages of the last
+    /// step), and return its action and its messages (answers to last step's questions).
+    pub fn step(&mut self, world: &KitchenWorld, heard: &[Message]) -> (Action, Vec<Message>) {
+        let (plan, kitchen) = (world.plan(), world.kitchen());
+        self.human.plates_sent = self.plates.update(world, self.human.seat);
+        self.human.perceive(plan, kitchen, heard);
+        self.insight.after_observing(&mut self.human.belief, plan, kitchen);
+        let says = self.human.answers(plan, kitchen);
+        (self.human.act(plan, kitchen), says)
+    }
+
+    /// The simulated human itself.
+    pub fn human(&self) -> &SimHuman {
+        &self.human
+    }
+}
+
+/// The assistant on seat 1 of a [`KitchenWorld`]: one body (belief, plates, the shared
+/// planner) and the method's [`Speaker`].
+pub struct KitchenAssistantPolicy {
+    /// Its belief of the human's progress.
+    belief: ProgressBelief,
+    plates: PlateCount,
+    speaker: Box<dyn Speaker>,
+    insight: Insight,
+    /// The entropy below which it counts an item as known (GOMA's `h_max`).
+    h_max: f64,
+    /// The items' names, for [`KitchenAssistantPolicy::mind`].
+    item_names: Vec<String>,
+    rng: Rng,
+}
+
+impl KitchenAssistantPolicy {
+    /// The assistant with `method` for `world` (at its start), seeded as seat 1 of the episode
+    /// with seed `episode_seed`. Only the methods one can drive from outside (`goma`,
+    /// `no-comm`, `heur-comm`); the references need the runner's [`Insight`] for both agents.
+    pub fn new(
+        world: &KitchenWorld,
+        method: OvercookedMethod,
+        config: &KitchenConfig,
+        episode_seed: u64,
+    ) -> Result<Self, Error> {
+        let drivable = method.insight() == Insight::None;
+        drivable.then(|| Self::with_insight(world, method, config, episode_seed)).flatten().ok_or_else(|| {
+            Error::NotAnAssistant {
+                method: method.to_string(),
+                reason: "is not an assistant one can drive (expected goma, no-comm or heur-comm)".into(),
+            }
+        })
+    }
+
+    /// [`KitchenAssistantPolicy::new`] for any team method, references included (with their
+    /// [`OvercookedMethod::insight`]; the human needs the same); `None` for `single`.
+    pub fn with_insight(
+        world: &KitchenWorld,
+        method: OvercookedMethod,
+        config: &KitchenConfig,
+        episode_seed: u64,
+    ) -> Option<Self> {
+        let seed = seat_seed(episode_seed, ASSISTANT);
+        let speaker = method.speaker(world, config, seed)?;
+        let mut belief = ProgressBelief::new(world.plan(), ASSISTANT);
+        method.insight().grant(&mut belief);
+        Some(Self {
+            belief,
+            plates: PlateCount::default(),
+            speaker,
+            insight: method.insight(),
+            h_max: config.goma.h_max,
+            item_names: world.plan().items.iter().map(|it| it.name.clone()).collect(),
+            rng: seeded_rng(seed),
+        })
+    }
+
+    /// Observe `world` (its own room), take in the human's messages `heard`, speak and act:
+    /// returns its action and its messages.
+    pub fn step(&mut self, world: &KitchenWorld, heard: &[Message]) -> (Action, Vec<Message>) {
+        let (plan, kitchen) = (world.plan(), world.kitchen());
+        let plates_sent = self.plates.update(world, ASSISTANT);
+        self.belief.update(plan, kitchen, &mut self.rng);
+        for m in heard {
+            if let Message::Share { item, stage } = *m {
+                self.belief.hear(item, stage);
+            }
+        }
+        self.insight.after_observing(&mut self.belief, plan, kitchen);
+        let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t() };
+        self.speaker.observe(&now);
+        let says = self.speaker.speak(&now);
+        let ctx = Ctx { world: Some(self.belief.picture(plan, kitchen)), plates_sent, order: Vec::new() };
+        let a = best_action(&action_values(kitchen, plan, ASSISTANT, &ctx));
+        self.belief.note_action(a);
+        (a, says)
+    }
+
+    /// Its belief of the human's progress.
+    pub fn belief(&self) -> &ProgressBelief {
+        &self.belief
+    }
+
+    /// The speaker's last best-scored utterances (GOMA's; empty for the others).
+    pub fn last_scores(&self) -> &[(String, f64)] {
+        self.speaker.last_scores()
+    }
+
+    /// Its mind as plain data.
+    pub fn mind(&self) -> AssistantMind {
+        let (b, names) = (&self.belief.belief, &self.item_names);
+        let particles = self.speaker.particles();
+        AssistantMind {
+            belief: names.iter().enumerate().map(|(j, name)| (name.clone(), b.factor(j).probs().to_vec())).collect(),
+            knowledge: b.knowledge(self.h_max).into_iter().filter_map(|j| names.get(j).cloned()).collect(),
+            scores: particles.map(|_| self.speaker.last_scores().to_vec()),
+            particles,
+        }
+    }
+}
+
+/// The assistant's mind as plain data ([`KitchenAssistantPolicy::mind`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AssistantMind {
+    /// Per item, the probability of each stage (fresh, held, cooking, ready, assembled).
+    pub belief: BTreeMap<String, Vec<f64>>,
+    /// The items it is certain of (entropy below `h_max`).
+    pub knowledge: Vec<String>,
+    /// For GOMA: its last decision's best candidate utterances with `KL − C`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scores: Option<Vec<(String, f64)>>,
+    /// For GOMA: how many particles of the human's belief it keeps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub particles: Option<usize>,
+}

@@ -1,0 +1,122 @@
+//! What the assistant says: one [`Speaker`] per method, each holding its own state.
+//!
+//! Every team method shares the assistant's body, belief and planner
+//! ([`super::env::KitchenAssistantPolicy`]) and differs only in its speaker:
+//! - [`Silent`]: `no-comm` (and the references, whose advantage is an
+//!   [`super::env::Insight`], not talk);
+//! - [`HeuristicSpeaker`]: `heur-comm`, shares an item's stage every time one of its items
+//!   advances and asks about one of the human's unassembled items (round robin) every
+//!   [`KitchenConfig::ask_every`] steps;
+//! - [`GomaAssistant`]: GOMA's alignment optimizer ([`super::goma`]), at most one utterance a
+//!   step.
+//!
+//! [`super::runner::OvercookedMethod::speaker`] is the one place a method picks its speaker.
+
+use super::agents::{KitchenConfig, Message, ProgressBelief};
+use super::goma::GomaAssistant;
+use super::kitchen::Kitchen;
+use super::planner::Ctx;
+use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
+
+/// What a speaker may look at when the assistant speaks: the step, after the assistant took
+/// in its room and the human's messages.
+pub struct Now<'a> {
+    /// The work split.
+    pub plan: &'a WorkSplit,
+    /// The kitchen (a speaker reads only the assistant's own items of it).
+    pub kitchen: &'a Kitchen,
+    /// The assistant's belief of the human's progress.
+    pub belief: &'a ProgressBelief,
+    /// Plates the assistant passed so far.
+    pub plates_sent: usize,
+    /// The step index.
+    pub t: u16,
+}
+
+/// One method's way of talking to the human.
+pub trait Speaker: Send + Sync {
+    /// Take in the step before speaking (nothing by default).
+    fn observe(&mut self, _now: &Now<'_>) {}
+
+    /// The messages to send this step.
+    fn speak(&mut self, now: &Now<'_>) -> Vec<Message>;
+
+    /// The last decision's best-scored utterances as `(symbolic, KL − C)`, for speakers that
+    /// score candidates (empty otherwise).
+    fn last_scores(&self) -> &[(String, f64)] {
+        &[]
+    }
+
+    /// How many particles of the human's belief it keeps, for speakers that model it.
+    fn particles(&self) -> Option<usize> {
+        None
+    }
+}
+
+/// Says nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Speaker for Silent {
+    fn speak(&mut self, _now: &Now<'_>) -> Vec<Message> {
+        Vec::new()
+    }
+}
+
+/// `heur-comm`: shares every advance of its own items, asks every `ask_every` steps.
+#[derive(Debug, Clone)]
+pub struct HeuristicSpeaker {
+    ask_every: u32,
+    /// Its own items' stages when it last spoke.
+    last_own: Vec<Stage>,
+    /// Round-robin position among the human's unassembled items.
+    next_ask: usize,
+}
+
+impl HeuristicSpeaker {
+    /// At the start of `kitchen`'s episode.
+    pub fn new(plan: &WorkSplit, kitchen: &Kitchen, config: &KitchenConfig) -> Self {
+        Self { ask_every: config.ask_every, last_own: plan.stages(kitchen), next_ask: 0 }
+    }
+}
+
+impl Speaker for HeuristicSpeaker {
+    fn speak(&mut self, now: &Now<'_>) -> Vec<Message> {
+        let truth = now.plan.stages(now.kitchen);
+        let mut out = Vec::new();
+        for j in now.plan.items_of(ASSISTANT) {
+            if truth[j] != self.last_own[j] {
+                out.push(Message::Share { item: j, stage: truth[j] });
+            }
+        }
+        if self.ask_every > 0 && now.t > 0 && u32::from(now.t) % self.ask_every == 0 {
+            let human: Vec<usize> = now
+                .plan
+                .items_of(HUMAN)
+                .filter(|&j| now.belief.belief.factor(j).prob(Stage::Assembled as usize) < 0.999)
+                .collect();
+            if !human.is_empty() {
+                out.push(Message::Ask { item: human[self.next_ask % human.len()] });
+                self.next_ask += 1;
+            }
+        }
+        self.last_own = truth;
+        out
+    }
+}
+
+impl Speaker for GomaAssistant {
+    fn speak(&mut self, now: &Now<'_>) -> Vec<Message> {
+        // GOMA plans the human's room from its particles, not the assistant's picture of it.
+        let ctx = Ctx { world: None, plates_sent: now.plates_sent, order: Vec::new() };
+        self.step(now.plan, now.kitchen, now.belief, &ctx, now.t).into_iter().collect()
+    }
+
+    fn last_scores(&self) -> &[(String, f64)] {
+        &self.last_scores
+    }
+
+    fn particles(&self) -> Option<usize> {
+        Some(self.mind.particles().len())
+    }
+}
