@@ -17,7 +17,9 @@
 //! step it dawdles (stays) with probability [`KitchenConfig::dawdle`].
 
 use goma_core::belief::{Belief, Categorical};
-use goma_core::utterance::Vocabulary;
+use goma_core::utterance::{Utterance, Vocabulary};
+
+use crate::error::MessageError;
 use goma_core::{seeded_rng, Rng};
 use rand::seq::SliceRandom;
 use rand::RngExt;
@@ -62,40 +64,59 @@ pub enum Message {
 }
 
 impl Message {
-    /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato`.
-    pub fn symbolic(&self, plan: &WorkSplit) -> String {
-        match *self {
-            Message::Share { item, stage } => format!("share_info {}", plan.value_name(item, stage as usize)),
-            Message::Ask { item } => format!("ask_info {}", plan.factor_name(item)),
+    /// The message a GOMA utterance is, if any (`none` is no message; a share names its value's
+    /// most likely stage).
+    pub fn from_utterance(u: &Utterance) -> Option<Message> {
+        match u {
+            Utterance::None => None,
+            Utterance::Share { factor, value } => Some(Message::Share {
+                item: *factor,
+                stage: Stage::from_index(value.argmax()).unwrap_or(Stage::Assembled),
+            }),
+            Utterance::Request { factor } => Some(Message::Ask { item: *factor }),
         }
     }
 
-    /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
-    /// `ask_info tomato`; the error names what was not understood.
-    pub fn parse(text: &str, plan: &WorkSplit) -> Result<Message, crate::error::MessageError> {
-        let t = text.trim();
-        let bad = |reason: String| crate::error::MessageError::new(t, reason);
-        let (verb, arg) = t
-            .split_once(' ')
-            .ok_or_else(|| bad("expected `share_info <item>_<stage>` or `ask_info <item>`".to_string()))?;
-        let items = || plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
-        match verb {
-            "share_info" => {
-                let (item, value) = plan.parse_value(arg.trim()).ok_or_else(|| {
-                    bad(format!(
-                        "`{}` is not <item>_<stage> (items: {}; stages: fresh, held, cooking, ready, assembled)",
-                        arg.trim(),
-                        items()
-                    ))
-                })?;
-                Ok(Message::Share { item, stage: Stage::from_index(value).unwrap_or(Stage::Fresh) })
+    /// The message as a GOMA utterance (a share is certain of its stage).
+    pub fn to_utterance(self) -> Utterance {
+        match self {
+            Message::Share { item, stage } => {
+                Utterance::Share { factor: item, value: Categorical::delta(Stage::ALL.len(), stage as usize) }
             }
-            "ask_info" => plan
-                .parse_factor(arg.trim())
-                .map(|item| Message::Ask { item })
-                .ok_or_else(|| bad(format!("no item `{}` (items: {})", arg.trim(), items()))),
-            other => Err(bad(format!("unknown kind `{other}` (expected share_info or ask_info)"))),
+            Message::Ask { item } => Utterance::Request { factor: item },
         }
+    }
+
+    /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato` (the utterance's,
+    /// [`Utterance::symbolic`]).
+    pub fn symbolic(&self, plan: &WorkSplit) -> String {
+        self.to_utterance().symbolic(plan)
+    }
+
+    /// Parse the symbolic form ([`Message::symbolic`]) with the utterance parser
+    /// ([`Utterance::parse`] over the work split's vocabulary); the error names the message and
+    /// what was not understood, in the kitchen's words.
+    pub fn parse(text: &str, plan: &WorkSplit) -> Result<Message, MessageError> {
+        let parsed = Utterance::parse(text, plan).ok();
+        parsed
+            .as_ref()
+            .and_then(Message::from_utterance)
+            .ok_or_else(|| MessageError::new(text, not_understood(text, plan)))
+    }
+}
+
+/// Why `text` is not a kitchen message, naming the part not understood (the utterance parser
+/// only says that it failed).
+fn not_understood(text: &str, plan: &WorkSplit) -> String {
+    let items = plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
+    match text.trim().split_once(' ') {
+        None => "expected `share_info <item>_<stage>` or `ask_info <item>`".to_string(),
+        Some(("share_info", arg)) => format!(
+            "`{}` is not <item>_<stage> (items: {items}; stages: fresh, held, cooking, ready, assembled)",
+            arg.trim()
+        ),
+        Some(("ask_info", arg)) => format!("no item `{}` (items: {items})", arg.trim()),
+        Some((other, _)) => format!("unknown kind `{other}` (expected share_info or ask_info)"),
     }
 }
 
@@ -144,6 +165,33 @@ pub fn sees_assembled(plan: &WorkSplit, seat: usize, j: usize) -> bool {
     seat == plan.assembler && plan.items[j].processor != seat
 }
 
+/// The one observation model of the kitchen: what `seat` learns of every item's progress in
+/// a step, taken into `belief`. Its own items are at their true stage (`stages[j]`, it sees its
+/// room); the other seat's advance by the prior progress model and, when `seat` is the
+/// assembler, are seen once assembled on a pass-through counter (and ruled out as assembled
+/// while they are not there). Used by the simulated agents ([`ProgressBelief::update`]) and by
+/// GOMA's sampled human observation ([`super::goma::KitchenDomain`]).
+pub(crate) fn observe_progress(plan: &WorkSplit, seat: usize, belief: &mut Belief, stages: &[usize]) {
+    let other = if seat == HUMAN { ASSISTANT } else { HUMAN };
+    let hands = plan.hands(other, |j, s| belief.factor(j).prob(s));
+    for (j, it) in plan.items.iter().enumerate() {
+        let s = stages.get(j).copied().unwrap_or(0);
+        if it.processor == seat {
+            belief.set_factor(j, Categorical::delta(5, s));
+            continue;
+        }
+        let mut f = plan.advance(j, belief.factor(j), hands);
+        if sees_assembled(plan, seat, j) {
+            if s == Stage::Assembled as usize {
+                f = Categorical::delta(5, s);
+            } else {
+                f.rule_out(4);
+            }
+        }
+        belief.set_factor(j, f);
+    }
+}
+
 impl ProgressBelief {
     /// At the start every item is fresh, and both agents know it.
     pub fn new(plan: &WorkSplit, seat: usize) -> Self {
@@ -160,32 +208,22 @@ impl ProgressBelief {
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
     pub fn update(&mut self, plan: &WorkSplit, kitchen: &Kitchen, rng: &mut Rng) {
-        let truth = plan.stages(kitchen);
+        let truth: Vec<usize> = plan.stages(kitchen).into_iter().map(|s| s as usize).collect();
         let before = self.sample.clone();
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
-        let hands = plan.hands(other, |j, s| self.belief.factor(j).prob(s));
         let sample_hands = plan.hands(other, |j, s| f64::from(u8::from(self.sample[j] == s)));
+        observe_progress(plan, self.seat, &mut self.belief, &truth);
         for (j, it) in plan.items.iter().enumerate() {
             if it.processor == self.seat {
-                self.belief.set_factor(j, Categorical::delta(5, truth[j] as usize));
-                self.sample[j] = truth[j] as usize;
+                self.sample[j] = truth[j];
                 continue;
             }
-            let before = self.belief.factor(j).clone();
-            let mut f = plan.advance(j, &before, hands);
-            // The sample walks along the same chain.
+            // The sample walks along the same chain, redrawn where the belief rules it out.
             self.sample[j] = plan.walk_sample(j, self.sample[j], sample_hands, rng);
-            if sees_assembled(plan, self.seat, j) {
-                if truth[j] == Stage::Assembled {
-                    f = Categorical::delta(5, 4);
-                } else {
-                    f.rule_out(4);
-                }
-            }
+            let f = self.belief.factor(j);
             if f.prob(self.sample[j]) <= 1e-9 {
                 self.sample[j] = f.sample(rng);
             }
-            self.belief.set_factor(j, f);
         }
         if plan.items_of(other).any(|j| before[j] != self.sample[j]) {
             self.waited = 0;

@@ -1,7 +1,7 @@
 //! GOMA in the kitchen: the [`GomaDomain`] of an Overcooked view, and the assistant that runs
 //! [`Mind`] with it.
 //!
-//! - **Sub-states**: one per task item, its [`Stage`] ([`super::work`]).
+//! - **Sub-states**: one per task item, its [`Stage`](super::work::Stage) ([`super::work`]).
 //! - **Goal**: the level's recipes, known to both agents — a goal space of one (condition 1 of
 //!   the paper).
 //! - **Actions**: the five grid actions. The assistant's costs-to-go come from the shared
@@ -20,17 +20,17 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use goma_core::belief::{Belief, Categorical};
+use goma_core::belief::Belief;
 use goma_core::goal::{GoalId, GoalPosterior};
 use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind};
 use goma_core::utterance::Utterance;
 use goma_core::{derive_seed, seeded_rng, Rng};
 
-use super::agents::{sees_assembled, Message, ProgressBelief};
+use super::agents::{observe_progress, Message, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
 use super::planner::{self, Ctx};
 use super::rollout::{imagine_room, picture_after};
-use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
+use super::work::{WorkSplit, ASSISTANT, HUMAN};
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;
@@ -106,23 +106,7 @@ impl GomaDomain for KitchenDomain<'_> {
     }
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
-        let hands = self.plan.hands(ASSISTANT, |j, s| particle.factor(j).prob(s));
-        for (j, it) in self.plan.items.iter().enumerate() {
-            let s = state.get(j).copied().unwrap_or(0);
-            if it.processor == HUMAN {
-                particle.set_factor(j, Categorical::delta(5, s));
-                continue;
-            }
-            let mut f = self.plan.advance(j, particle.factor(j), hands);
-            if sees_assembled(self.plan, HUMAN, j) {
-                if s == Stage::Assembled as usize {
-                    f = Categorical::delta(5, s);
-                } else {
-                    f.rule_out(4);
-                }
-            }
-            particle.set_factor(j, f);
-        }
+        observe_progress(self.plan, HUMAN, particle, state);
     }
 }
 
@@ -173,14 +157,8 @@ impl GomaAssistant {
         scores.sort_by(|a, b| b.1.total_cmp(&a.1));
         scores.truncate(4);
         self.last_scores = scores;
-        self.said = decision.utterance.clone();
-        match decision.utterance {
-            Utterance::None => None,
-            Utterance::Share { factor, value } => Some(Message::Share {
-                item: factor,
-                stage: Stage::from_index(value.argmax()).unwrap_or(Stage::Assembled),
-            }),
-            Utterance::Request { factor } => Some(Message::Ask { item: factor }),
-        }
+        let message = Message::from_utterance(&decision.utterance);
+        self.said = decision.utterance;
+        message
     }
 }

@@ -355,13 +355,15 @@ struct Ctx<'a> {
     origin: &'a str,
 }
 
+/// Legend entries as `(char, ingredient, line)`.
+type Legend = Vec<(char, Ingredient, usize)>;
+
 impl Ctx<'_> {
     fn err(&self, line: usize, column: usize, msg: impl Into<String>) -> LevelError {
         LevelError::Format { origin: self.origin.to_owned(), line, column, msg: msg.into() }
     }
 }
 
-#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
     let cx = Ctx { origin };
     let lines: Vec<Line> = text
@@ -372,8 +374,46 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
     let last = lines.last().copied().unwrap_or(Line { no: 1, text: "" });
     let eof = |what: &str| cx.err(last.no, last.end_column(), format!("unexpected end of file: missing {what}"));
 
-    // The grid runs from the first non-empty line to the next empty one; a line of spaces is a
-    // row of floor there, as in gym-cooking.
+    let (grid_lines, rest) = split_grid(&lines);
+    if grid_lines.is_empty() {
+        return Err(eof("the grid"));
+    }
+    let mut sections = split_sections(&cx, rest)?.into_iter();
+    let recipe_section = required_section(
+        &cx,
+        sections.next(),
+        || eof("the recipe section (one recipe name a line, after a blank line)"),
+        "expected the recipe section (one recipe name a line) before this header",
+    )?;
+    let agent_section = required_section(
+        &cx,
+        sections.next(),
+        || eof("the agent start positions (`x y` lines, after a blank line)"),
+        "expected the agent start positions (`x y` lines) before this header",
+    )?;
+    let (legend, cook_time) = parse_optional_sections(&cx, sections)?;
+
+    let (width, height, cells, objects) = parse_grid(&cx, grid_lines, &legend)?;
+    let mut level = Level {
+        name: name.to_owned(),
+        origin: origin.to_owned(),
+        width,
+        height,
+        cells,
+        objects,
+        recipes: Vec::new(),
+        starts: Vec::new(),
+        cook_time: cook_time.unwrap_or(DEFAULT_COOK_TIME),
+        legend: legend.iter().map(|&(c, i, _)| (c, i)).collect(),
+    };
+    level.recipes = parse_recipes(&cx, &recipe_section.lines, &level)?;
+    level.starts = parse_starts(&cx, &agent_section.lines, &level)?;
+    Ok(level)
+}
+
+/// The grid lines and the lines after them. The grid runs from the first non-empty line to the
+/// next empty one; a line of spaces is a row of floor there, as in gym-cooking.
+fn split_grid<'l, 'a>(lines: &'l [Line<'a>]) -> (&'l [Line<'a>], &'l [Line<'a>]) {
     let mut k = 0;
     while k < lines.len() && lines[k].text.is_empty() {
         k += 1;
@@ -382,15 +422,14 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
     while k < lines.len() && !lines[k].text.is_empty() {
         k += 1;
     }
-    let grid_lines = &lines[grid_start..k];
-    if grid_lines.is_empty() {
-        return Err(eof("the grid"));
-    }
+    (&lines[grid_start..k], &lines[k..])
+}
 
-    // Everything after: blank-line-separated sections; a `[name]` line opens a new one.
+/// Blank-line-separated sections; a `[name]` line opens a new one.
+fn split_sections<'a>(cx: &Ctx, lines: &[Line<'a>]) -> Result<Vec<Section<'a>>, LevelError> {
     let mut sections: Vec<Section> = Vec::new();
     let mut open = false;
-    for &line in &lines[k..] {
+    for &line in lines {
         if line.is_blank() {
             open = false;
             continue;
@@ -414,26 +453,31 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
             }
         }
     }
+    Ok(sections)
+}
 
-    let mut sections = sections.into_iter();
-    let recipe_section = match sections.next() {
-        None => return Err(eof("the recipe section (one recipe name a line, after a blank line)")),
-        Some(s) if s.header.is_some() => {
-            let l = s.first_line();
-            return Err(cx.err(l.no, 1, "expected the recipe section (one recipe name a line) before this header"));
-        }
-        Some(s) => s,
-    };
-    let agent_section = match sections.next() {
-        None => return Err(eof("the agent start positions (`x y` lines, after a blank line)")),
-        Some(s) if s.header.is_some() => {
-            let l = s.first_line();
-            return Err(cx.err(l.no, 1, "expected the agent start positions (`x y` lines) before this header"));
-        }
-        Some(s) => s,
-    };
+/// A headerless section that must come next: `missing` when there is none, `expected` (at the
+/// header) when a header comes first.
+fn required_section<'a>(
+    cx: &Ctx,
+    section: Option<Section<'a>>,
+    missing: impl FnOnce() -> LevelError,
+    expected: &str,
+) -> Result<Section<'a>, LevelError> {
+    match section {
+        None => Err(missing()),
+        Some(s) if s.header.is_some() => Err(cx.err(s.first_line().no, 1, expected)),
+        Some(s) => Ok(s),
+    }
+}
 
-    let mut legend: Vec<(char, Ingredient, usize)> = Vec::new();
+/// The optional sections after the agent positions, each at most once: the legend and the
+/// cook time.
+fn parse_optional_sections<'a>(
+    cx: &Ctx,
+    sections: impl Iterator<Item = Section<'a>>,
+) -> Result<(Legend, Option<u16>), LevelError> {
+    let mut legend: Legend = Vec::new();
     let mut cook_time: Option<u16> = None;
     let mut seen: Vec<(&str, usize)> = Vec::new();
     for s in sections {
@@ -450,8 +494,8 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
         }
         seen.push((hname, hline.no));
         match hname {
-            "legend" => parse_legend(&cx, &s.lines, &mut legend)?,
-            "cook_time" => cook_time = Some(parse_cook_time(&cx, hline, &s.lines)?),
+            "legend" => parse_legend(cx, &s.lines, &mut legend)?,
+            "cook_time" => cook_time = Some(parse_cook_time(cx, hline, &s.lines)?),
             _ => {
                 return Err(cx.err(
                     hline.no,
@@ -461,23 +505,7 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
             }
         }
     }
-
-    let (width, height, cells, objects) = parse_grid(&cx, grid_lines, &legend)?;
-    let mut level = Level {
-        name: name.to_owned(),
-        origin: origin.to_owned(),
-        width,
-        height,
-        cells,
-        objects,
-        recipes: Vec::new(),
-        starts: Vec::new(),
-        cook_time: cook_time.unwrap_or(DEFAULT_COOK_TIME),
-        legend: legend.iter().map(|&(c, i, _)| (c, i)).collect(),
-    };
-    level.recipes = parse_recipes(&cx, &recipe_section.lines, &level)?;
-    level.starts = parse_starts(&cx, &agent_section.lines, &level)?;
-    Ok(level)
+    Ok((legend, cook_time))
 }
 
 fn parse_legend(cx: &Ctx, lines: &[Line], legend: &mut Vec<(char, Ingredient, usize)>) -> Result<(), LevelError> {

@@ -239,93 +239,115 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
-#[allow(clippy::too_many_lines)] // TEMP-SPLIT
 pub fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Intent {
     let me = kitchen.agents()[seat];
     let v =
         View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
-    let go = |p: Option<Pos>| p.map_or(Intent::Wait, |target| Intent::Interact { target });
-    let rs = kitchen.rooms();
     let fresh = v.fresh_work();
-    if let Some(h) = me.holding {
-        if h.has_plate() {
-            if h.dish().is_some_and(|r| kitchen.pending().any(|(_, p)| p == r)) {
-                if let Some(d) = v.nearest(
-                    kitchen.layout().cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| v.in_room(p)),
-                ) {
-                    return go(Some(d));
-                }
-                return go(v.pass_cell());
-            }
-            if !v.is_assembler() {
-                return go(v.pass_cell());
-            }
-            // Fresh work first (a hot item must not wait for the collecting), then collect.
-            if !fresh.is_empty() {
-                return go(v.staging());
-            }
-            let collect = v.nearest(
-                v.objects()
-                    .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
-                    .map(|(p, _)| p),
-            );
-            if collect.is_some() {
-                return go(collect);
-            }
-            return Intent::Wait;
-        }
-        if let Some(item) = h.as_single() {
-            if item.state == ItemState::Fresh {
-                if v.can_process(item.ingredient) {
-                    return match item.ingredient.process() {
-                        Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
-                        Process::Cook => match v.free(CellKind::Stove, None) {
-                            Some(target) => {
-                                let gain = delay_gain(&v, ctx);
-                                if gain > 0.0 {
-                                    Intent::Gate { gain }
-                                } else {
-                                    Intent::Interact { target }
-                                }
-                            }
-                            // Every stove busy: park it if a cooked item waits on one.
-                            None => {
-                                let cooked_waiting = v
-                                    .objects()
-                                    .any(|(p, o)| kitchen.layout().kind(p) == Some(CellKind::Stove) && !o.is_cooking());
-                                if cooked_waiting {
-                                    go(v.free(CellKind::Counter, Some(false)))
-                                } else {
-                                    Intent::Wait
-                                }
-                            }
-                        },
-                    };
-                }
-                return go(v.pass_cell());
+    match me.holding {
+        Some(h) if h.has_plate() => plate_intent(&v, h, &fresh),
+        Some(h) => {
+            let fresh_item = h.as_single().filter(|item| item.state == ItemState::Fresh);
+            match fresh_item {
+                Some(item) => fresh_item_intent(&v, ctx, item.ingredient),
+                None => prepared_intent(&v, h, &fresh),
             }
         }
-        // Prepared ingredient(s) without a plate.
-        if v.is_assembler() {
-            // With fresh work left in a team, set it down near the delivery (merging onto the
-            // plate would put the plate in hand, to be parked again).
-            if !fresh.is_empty() && kitchen.num_agents() > 1 {
-                return go(v.staging());
-            }
-            let plate = v.nearest(
-                v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
-            );
-            if plate.is_some() {
-                return go(plate);
-            }
-            if !fresh.is_empty() {
-                return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
-            }
-            return v.plate_arrival();
+        None => empty_hands_intent(&v, ctx, &fresh),
+    }
+}
+
+/// Go and interact with `p`, or wait when there is nowhere to go.
+fn go(p: Option<Pos>) -> Intent {
+    p.map_or(Intent::Wait, |target| Intent::Interact { target })
+}
+
+/// Holding a plate (empty, or with a dish or part of one).
+fn plate_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let kitchen = v.k;
+    if h.dish().is_some_and(|r| kitchen.pending().any(|(_, p)| p == r)) {
+        if let Some(d) =
+            v.nearest(kitchen.layout().cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| v.in_room(p)))
+        {
+            return go(Some(d));
         }
         return go(v.pass_cell());
     }
-    // Empty hands. A finished dish first.
+    if !v.is_assembler() {
+        return go(v.pass_cell());
+    }
+    // Fresh work first (a hot item must not wait for the collecting), then collect.
+    if !fresh.is_empty() {
+        return go(v.staging());
+    }
+    let collect = v.nearest(
+        v.objects()
+            .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
+            .map(|(p, _)| p),
+    );
+    if collect.is_some() {
+        return go(collect);
+    }
+    Intent::Wait
+}
+
+/// Holding a lone fresh ingredient: process it here (a hot one timed by the gate), or pass it.
+fn fresh_item_intent(v: &View<'_>, ctx: &Ctx, ingredient: Ingredient) -> Intent {
+    if !v.can_process(ingredient) {
+        return go(v.pass_cell());
+    }
+    match ingredient.process() {
+        Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
+        Process::Cook => match v.free(CellKind::Stove, None) {
+            Some(target) => {
+                let gain = delay_gain(v, ctx);
+                if gain > 0.0 {
+                    Intent::Gate { gain }
+                } else {
+                    Intent::Interact { target }
+                }
+            }
+            // Every stove busy: park it if a cooked item waits on one.
+            None => {
+                let cooked_waiting =
+                    v.objects().any(|(p, o)| v.k.layout().kind(p) == Some(CellKind::Stove) && !o.is_cooking());
+                if cooked_waiting {
+                    go(v.free(CellKind::Counter, Some(false)))
+                } else {
+                    Intent::Wait
+                }
+            }
+        },
+    }
+}
+
+/// Holding prepared ingredient(s) without a plate.
+fn prepared_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent {
+    if !v.is_assembler() {
+        return go(v.pass_cell());
+    }
+    // With fresh work left in a team, set it down near the delivery (merging onto the
+    // plate would put the plate in hand, to be parked again).
+    if !fresh.is_empty() && v.k.num_agents() > 1 {
+        return go(v.staging());
+    }
+    let plate = v.nearest(
+        v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
+    );
+    if plate.is_some() {
+        return go(plate);
+    }
+    if !fresh.is_empty() {
+        return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
+    }
+    v.plate_arrival()
+}
+
+/// Empty hands: a finished dish, then prepared items, fresh work, a blocked stove, plating up
+/// or passing plates.
+fn empty_hands_intent(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let (kitchen, rs) = (v.k, v.k.rooms());
+    // A finished dish first.
     let dish = v.nearest(
         v.objects()
             .filter(|(p, o)| {
@@ -349,38 +371,10 @@ pub fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> In
         }
     }
     if !fresh.is_empty() {
-        let p = pick_fresh(&v, ctx, &fresh);
-        // Timing starts at the fetch: a hot item is not even picked up while the other room is
-        // far behind (the same gate as at the stove).
-        let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
-        if hot {
-            let gain = delay_gain(&v, ctx);
-            if gain > 0.0 {
-                return Intent::Gate { gain };
-            }
-        }
-        return go(Some(p));
+        return fetch_intent(v, ctx, fresh);
     }
-    // A cooked item occupies the stove a fresh cookable of this room needs: take it off.
-    let blocked = v.objects().any(|(_, o)| {
-        o.as_single().is_some_and(|i| {
-            i.state == ItemState::Fresh
-                && i.ingredient.process() == Process::Cook
-                && v.needed(i.ingredient)
-                && v.can_process(i.ingredient)
-        })
-    });
-    if blocked && v.free(CellKind::Stove, None).is_none() {
-        let cooked = v.nearest(
-            v.objects()
-                .filter(|(p, o)| {
-                    kitchen.layout().kind(*p) == Some(CellKind::Stove) && !o.is_cooking() && o.is_prepared()
-                })
-                .map(|(p, _)| p),
-        );
-        if cooked.is_some() {
-            return go(cooked);
-        }
+    if let Some(cooked) = blocking_cooked(v) {
+        return go(Some(cooked));
     }
     if v.is_assembler() {
         // Plate up: the fullest plate that can still become a dish.
@@ -392,13 +386,49 @@ pub fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> In
             .map(|(_, _, p)| p);
         return go(plate);
     }
-    if plan.plates_passed && ctx.plates_sent < kitchen.level().recipes().len() {
+    if v.plan.plates_passed && ctx.plates_sent < kitchen.level().recipes().len() {
         let plate_waiting = v.objects().any(|(p, o)| rs.is_shared(p) && o.is_empty_plate());
         if !plate_waiting {
             return go(v.nearest(v.objects().filter(|(p, o)| !rs.is_shared(*p) && o.is_empty_plate()).map(|(p, _)| p)));
         }
     }
     Intent::Wait
+}
+
+/// Fetch the next fresh ingredient ([`pick_fresh`]), unless it is hot and the gate says wait.
+fn fetch_intent(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let p = pick_fresh(v, ctx, fresh);
+    // Timing starts at the fetch: a hot item is not even picked up while the other room is
+    // far behind (the same gate as at the stove).
+    let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
+    if hot {
+        let gain = delay_gain(v, ctx);
+        if gain > 0.0 {
+            return Intent::Gate { gain };
+        }
+    }
+    go(Some(p))
+}
+
+/// A cooked item to take off the stove a fresh cookable of this room needs (every stove
+/// taken), if any.
+fn blocking_cooked(v: &View<'_>) -> Option<Pos> {
+    let blocked = v.objects().any(|(_, o)| {
+        o.as_single().is_some_and(|i| {
+            i.state == ItemState::Fresh
+                && i.ingredient.process() == Process::Cook
+                && v.needed(i.ingredient)
+                && v.can_process(i.ingredient)
+        })
+    });
+    if !blocked || v.free(CellKind::Stove, None).is_some() {
+        return None;
+    }
+    v.nearest(
+        v.objects()
+            .filter(|(p, o)| v.k.layout().kind(*p) == Some(CellKind::Stove) && !o.is_cooking() && o.is_prepared())
+            .map(|(p, _)| p),
+    )
 }
 
 /// Which fresh ingredient to fetch: cold (chopped) work first while the other room is the one
