@@ -355,3 +355,137 @@ pub struct AssistantMind {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub particles: Option<usize>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::runner::{episode_seed, run_episode};
+    use crate::overcooked::work::HUMAN;
+    use crate::overcooked::{builtin_level, builtin_levels};
+
+    /// One episode driven the way the Python environment drives it: action indices and
+    /// symbolic messages, the policies created from the world.
+    fn python_loop(level: &Level, method: OvercookedMethod, run: u32) -> (u16, u32, u32, Vec<Vec<String>>) {
+        let config = KitchenConfig::default();
+        let seed = episode_seed(level, run, 0);
+        let team = method != OvercookedMethod::Single;
+        let mut world = KitchenWorld::new(level, if team { 2 } else { 1 }).unwrap();
+        let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap().with_insight(method.insight());
+        let mut assistant = KitchenAssistantPolicy::with_insight(&world, method, &config, seed);
+        assert_eq!(assistant.is_some(), team);
+        let (mut to_h, mut to_a, mut said, mut actions) = (Vec::new(), Vec::new(), 0u32, Vec::new());
+        while !world.is_done() {
+            let heard = world.parse_messages(&to_h).unwrap();
+            let (h, h_says) = human.step(&world, &heard);
+            let mut step = vec![i64::try_from(h.index()).unwrap()];
+            let mut a_says = Vec::new();
+            if let Some(a) = assistant.as_mut() {
+                let heard = world.parse_messages(&to_a).unwrap();
+                let (act, says) = a.step(&world, &heard);
+                step.push(i64::try_from(act.index()).unwrap());
+                a_says = says;
+            }
+            actions.push(step.iter().map(|&i| Action::ALL[usize::try_from(i).unwrap()].to_string()).collect());
+            world.step_indices(&step).unwrap();
+            said += a_says.len() as u32;
+            to_h = world.symbolic(&a_says);
+            to_a = world.symbolic(&h_says);
+        }
+        (world.t(), said, world.kitchen().coldness(), actions)
+    }
+
+    #[test]
+    fn a_python_style_loop_over_the_policies_replays_the_runner_for_every_method() {
+        let config = KitchenConfig::default();
+        for level in builtin_levels().unwrap().iter().take(2) {
+            for method in OvercookedMethod::ALL {
+                let (record, log) = run_episode(level, method, 1, 0, &config).unwrap();
+                let (t, said, coldness, actions) = python_loop(level, method, 1);
+                let what = format!("{method} {}", level.name());
+                assert_eq!((u32::from(t), said), (record.steps, record.utterances), "{what}");
+                assert_eq!(f64::from(coldness), record.coldness.unwrap(), "{what}");
+                let logged: Vec<Vec<String>> = log.iter().map(|s| s.actions.clone()).collect();
+                assert_eq!(actions, logged, "{what}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_bad_action_is_an_action_error_and_changes_nothing() {
+        let mut world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let before = world.kitchen().clone();
+        assert_eq!(world.step_indices(&[0]), Err(ActionError::SeatCount { expected: 2, got: 1 }));
+        assert!(matches!(world.step_indices(&[0, 5]), Err(ActionError::OutOfRange { seat: 1, action: 5, .. })));
+        assert!(matches!(world.step_indices(&[-1, 0]), Err(ActionError::OutOfRange { seat: 0, action: -1, .. })));
+        assert!(world.step(&[Action::Up; 3]).is_err());
+        assert!(matches!(world.view(2), Err(ActionError::NoSeat { seat: 2, seats: 2, .. })));
+        assert!(world.kitchen() == &before && world.t() == 0 && world.events().is_empty());
+        let e = world.step_indices(&[0, 9]).unwrap_err().to_string();
+        assert!(e.contains("seat 1") && e.contains("(up, down, left, right, stay)"), "{e}");
+        assert_eq!(world.step_indices(&[4, 4]), Ok(false));
+        assert_eq!(world.t(), 1);
+    }
+
+    #[test]
+    fn only_goma_no_comm_and_heur_comm_are_assistants_to_drive() {
+        let world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let config = KitchenConfig::default();
+        for method in OvercookedMethod::ALL {
+            let driven = KitchenAssistantPolicy::new(&world, method, &config, 0);
+            let drivable =
+                matches!(method, OvercookedMethod::Goma | OvercookedMethod::NoComm | OvercookedMethod::HeurComm);
+            match driven {
+                Ok(_) => assert!(drivable, "{method}"),
+                Err(e) => {
+                    assert!(!drivable, "{method}");
+                    let text = e.to_string();
+                    assert!(
+                        text.contains("is not an assistant one can drive (expected goma, no-comm or heur-comm)"),
+                        "{text}"
+                    );
+                }
+            }
+        }
+        assert!(KitchenAssistantPolicy::with_insight(&world, OvercookedMethod::Single, &config, 0).is_none());
+        assert!(KitchenHumanPolicy::new(&world, 2, &config, 0).is_err());
+    }
+
+    #[test]
+    fn messages_round_trip_and_bad_ones_name_the_message_and_the_part() {
+        let world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let plan = world.plan();
+        for j in 0..plan.items.len() {
+            let mut all = vec![Message::Ask { item: j }];
+            all.extend(super::super::work::Stage::ALL.map(|stage| Message::Share { item: j, stage }));
+            let texts = world.symbolic(&all);
+            assert_eq!(world.parse_messages(&texts).unwrap(), all);
+        }
+        let e = world.parse_messages(&["ask_info soup"]).unwrap_err().to_string();
+        assert!(e.contains("message `ask_info soup`") && e.contains("no item `soup`"), "{e}");
+        let e = world.parse_messages(&["shout patty"]).unwrap_err().to_string();
+        assert!(e.contains("unknown kind `shout`"), "{e}");
+        let e = world.parse_messages(&["share_info patty_burnt"]).unwrap_err().to_string();
+        assert!(e.contains("`patty_burnt` is not <item>_<stage>"), "{e}");
+        // `none` is an utterance but no message.
+        assert!(world.parse_messages(&["none"]).is_err());
+    }
+
+    #[test]
+    fn the_mind_counts_knowledge_with_the_configured_h_max() {
+        let world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let mut config = KitchenConfig::default();
+        let mut goma = KitchenAssistantPolicy::new(&world, OvercookedMethod::Goma, &config, 0).unwrap();
+        // At the start every item is certain (fresh): all known with the default h_max, none
+        // when nothing counts as certain.
+        assert_eq!(goma.mind().knowledge.len(), world.plan().items.len());
+        goma.step(&world, &[]);
+        let mind = goma.mind();
+        assert_eq!(mind.belief.len(), world.plan().items.len());
+        assert_eq!(mind.particles, Some(config.goma.particles));
+        assert!(mind.scores.is_some_and(|s| !s.is_empty()));
+        config.goma.h_max = 0.0;
+        let silent = KitchenAssistantPolicy::new(&world, OvercookedMethod::NoComm, &config, 0).unwrap();
+        let mind = silent.mind();
+        assert!(mind.knowledge.is_empty() && mind.particles.is_none() && mind.scores.is_none());
+    }
+}
