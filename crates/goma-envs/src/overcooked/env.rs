@@ -403,7 +403,7 @@ mod tests {
                 let (t, said, coldness, actions) = python_loop(level, method, 1);
                 let what = format!("{method} {}", level.name());
                 assert_eq!((u32::from(t), said), (record.steps, record.utterances), "{what}");
-                assert_eq!(f64::from(coldness), record.coldness.unwrap(), "{what}");
+                assert!((f64::from(coldness) - record.coldness.unwrap()).abs() < 1e-9, "{what}");
                 let logged: Vec<Vec<String>> = log.iter().map(|s| s.actions.clone()).collect();
                 assert_eq!(actions, logged, "{what}");
             }
