@@ -751,3 +751,76 @@ impl fmt::Display for Kitchen {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::{Ingredient, ItemState};
+
+    /// A one-room kitchen: tomato above the start, a board to the left, a stove to the right.
+    fn tiny(agents: usize) -> Kitchen {
+        let level = Level::parse("-t--\n/  S\n-p*-\n\nSimpleTomato\n\n1 1\n2 1\n", "tiny").unwrap();
+        Kitchen::new(&level, agents).unwrap()
+    }
+
+    #[test]
+    fn actions_number_parse_and_aim_as_listed() {
+        for (i, a) in Action::ALL.into_iter().enumerate() {
+            assert_eq!(a.index(), i);
+            assert_eq!(a.name().parse::<Action>(), Ok(a));
+            if a != Action::Stay {
+                let from = Pos::new(5, 5);
+                assert_eq!(Action::between(from, a.target(from).unwrap()), Some(a));
+            }
+        }
+        assert!("jump".parse::<Action>().is_err());
+    }
+
+    #[test]
+    fn moves_onto_floor_move_and_moves_into_anything_else_stay() {
+        let mut k = tiny(1);
+        k.step(&[Action::Right]);
+        assert_eq!(k.agents()[0].pos, Pos::new(2, 1), "floor: moved");
+        let out = k.step(&[Action::Down]);
+        assert_eq!(k.agents()[0].pos, Pos::new(2, 1), "delivery window: stays");
+        assert!(out.events.is_empty(), "empty hands at the window do nothing: {:?}", out.events);
+        // Missing actions are stays; a stay changes nothing but the clock.
+        let before = k.agents().to_vec();
+        k.step(&[]);
+        assert_eq!(k.agents(), &before[..]);
+        assert_eq!(k.step_count(), 3);
+    }
+
+    #[test]
+    fn a_fresh_cookable_put_on_the_stove_cooks_and_cannot_be_taken_until_done() {
+        let mut k = tiny(1);
+        let patty = Object::fresh(Ingredient::Patty);
+        k.set_agent_pos(0, Pos::new(2, 1)).unwrap();
+        k.set_holding(0, Some(patty)).unwrap();
+        let out = k.step(&[Action::Right]);
+        let stove = Pos::new(3, 1);
+        assert!(out.events.iter().any(|e| matches!(e, Event::StartedCooking { at, .. } if *at == stove)));
+        assert!(k.agents()[0].holding.is_none() && k.object_at(stove).unwrap().is_cooking());
+        k.step(&[Action::Right]);
+        assert!(k.agents()[0].holding.is_none(), "a cooking item stays on the stove");
+        for _ in 0..k.level().cook_time() {
+            k.step(&[Action::Stay]);
+        }
+        k.step(&[Action::Right]);
+        let held = k.agents()[0].holding.expect("cooked: taken");
+        // Put on in step 1: cooked at the end of step 1 + cook_time.
+        let done = 1 + k.level().cook_time();
+        assert_eq!(held.items()[0].state, ItemState::Cooked { since: done }, "stamped when it finished");
+    }
+
+    #[test]
+    fn state_edits_are_checked() {
+        let mut k = tiny(2);
+        assert!(matches!(k.set_holding(2, None), Err(KitchenError::NoSuchAgent { agent: 2, count: 2 })));
+        assert!(matches!(k.set_agent_pos(0, Pos::new(2, 1)), Err(KitchenError::Cell { .. })), "agent 1 stands there");
+        assert!(matches!(k.set_agent_pos(0, Pos::new(0, 0)), Err(KitchenError::Cell { .. })), "a counter");
+        assert!(matches!(k.set_object(Pos::new(1, 1), None), Err(KitchenError::Cell { .. })), "floor");
+        let tomato = k.set_object(Pos::new(1, 0), None).unwrap();
+        assert!(tomato.is_some() && k.object_at(Pos::new(1, 0)).is_none());
+    }
+}

@@ -557,3 +557,59 @@ pub fn own_stages(plan: &WorkSplit, kitchen: &Kitchen, seat: usize) -> Vec<Stage
     let all = plan.stages(kitchen);
     all.iter().enumerate().map(|(j, &s)| if plan.items[j].processor == seat { s } else { Stage::Assembled }).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::builtin_level;
+    use crate::overcooked::rollout::picture;
+    use crate::overcooked::work::{ASSISTANT, HUMAN};
+
+    fn burger() -> (Kitchen, WorkSplit) {
+        let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let plan = WorkSplit::new(&k);
+        (k, plan)
+    }
+
+    fn item(plan: &WorkSplit, name: &str) -> usize {
+        plan.items.iter().position(|it| it.name == name).unwrap()
+    }
+
+    /// The human's planner context with the assistant's items pictured at `stage`.
+    fn ctx_with_other_at(k: &Kitchen, plan: &WorkSplit, stage: Stage) -> Ctx {
+        let mut sample: Vec<usize> = plan.stages(k).into_iter().map(|s| s as usize).collect();
+        for j in plan.items_of(ASSISTANT) {
+            sample[j] = stage as usize;
+        }
+        Ctx { world: Some(picture(k, plan, HUMAN, &sample)), plates_sent: 0, order: Vec::new() }
+    }
+
+    #[test]
+    fn a_hot_item_waits_while_the_other_room_is_behind_and_goes_on_the_stove_when_it_is_not() {
+        let (mut k, plan) = burger();
+        let patty = item(&plan, "patty");
+        assert_eq!(plan.items[patty].processor, HUMAN);
+        let fresh = k.set_object(plan.items[patty].source, None).unwrap();
+        k.set_holding(HUMAN, fresh).unwrap();
+        let behind = intent(&k, &plan, HUMAN, &ctx_with_other_at(&k, &plan, Stage::Fresh));
+        assert!(matches!(behind, Intent::Gate { gain } if gain > 0.0), "{behind:?}");
+        let ahead = intent(&k, &plan, HUMAN, &ctx_with_other_at(&k, &plan, Stage::Assembled));
+        match ahead {
+            Intent::Interact { target } => assert_eq!(k.layout().kind(target), Some(CellKind::Stove)),
+            other => panic!("expected the stove, got {other:?}"),
+        }
+        // Without a picture of the other room (alone, or inside a rollout) there is no gate.
+        assert!(matches!(intent(&k, &plan, HUMAN, &Ctx::default()), Intent::Interact { .. }));
+    }
+
+    #[test]
+    fn empty_hands_fetch_cold_work_first_in_a_team() {
+        let (k, plan) = burger();
+        let (tomato, patty) = (item(&plan, "tomato"), item(&plan, "patty"));
+        let ctx = ctx_with_other_at(&k, &plan, Stage::Fresh);
+        // Even preferring the patty, the human starts with the chopped tomato (a hot item
+        // fetched first would wait for the cold work, cooling).
+        let ctx = Ctx { order: vec![patty, tomato], ..ctx };
+        assert_eq!(intent(&k, &plan, HUMAN, &ctx), Intent::Interact { target: plan.items[tomato].source });
+    }
+}
