@@ -4,7 +4,7 @@ use goma_core::belief::{Belief, Categorical};
 use goma_core::goal::GoalPosterior;
 use goma_core::mind::{GomaConfig, Mind};
 use goma_core::utterance::Utterance;
-use goma_envs::overcooked::agents::{KitchenConfig, Message, SimHuman};
+use goma_envs::overcooked::agents::{KitchenConfig, KitchenMessage, SimCook};
 use goma_envs::overcooked::goma::KitchenDomain;
 use goma_envs::overcooked::planner::Ctx;
 use goma_envs::overcooked::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
@@ -33,14 +33,14 @@ fn the_burger_split_follows_the_rooms() {
 #[test]
 fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
     let (k, plan) = burger();
-    let mut human = SimHuman::new(&plan, HUMAN, &KitchenConfig::default(), 3);
+    let mut human = SimCook::new(&plan, HUMAN, &KitchenConfig::default(), 3);
     let potato = item(&plan, "potato");
     for _ in 0..6 {
         human.perceive(&plan, &k, &[]);
     }
     let before = human.belief.belief.factor(potato).clone();
     assert!(before.entropy() > 0.1, "without messages the belief spreads: {before:?}");
-    human.perceive(&plan, &k, &[Message::Share { item: potato, stage: Stage::Fresh }]);
+    human.perceive(&plan, &k, &[KitchenMessage::Share { item: potato, stage: Stage::Fresh }]);
     assert_eq!(human.belief.belief.factor(potato), &Categorical::delta(5, 0));
     // Its picture of the assistant's room now has the potato where it starts, fresh.
     let source = plan.items[potato].source;
@@ -50,10 +50,10 @@ fn a_share_sets_the_humans_belief_and_a_question_is_answered_next_step() {
         Some(ItemState::Fresh)
     );
     let patty = item(&plan, "patty");
-    human.perceive(&plan, &k, &[Message::Ask { item: patty }]);
-    assert_eq!(human.answers(&plan, &k), vec![Message::Share { item: patty, stage: Stage::Fresh }]);
-    assert_eq!(Message::Share { item: patty, stage: Stage::Held }.symbolic(&plan), "share_info patty_held");
-    assert_eq!(Message::Ask { item: potato }.symbolic(&plan), "ask_info potato");
+    human.perceive(&plan, &k, &[KitchenMessage::Ask { item: patty }]);
+    assert_eq!(human.answers(&plan, &k), vec![KitchenMessage::Share { item: patty, stage: Stage::Fresh }]);
+    assert_eq!(KitchenMessage::Share { item: patty, stage: Stage::Held }.symbolic(&plan), "share_info patty_held");
+    assert_eq!(KitchenMessage::Ask { item: potato }.symbolic(&plan), "ask_info potato");
 }
 
 #[test]

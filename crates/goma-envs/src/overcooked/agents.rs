@@ -48,7 +48,7 @@ impl Default for KitchenConfig {
 
 /// A message between the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Message {
+pub enum KitchenMessage {
     /// `share_info <item>_<stage>`: the speaker's own item `item` is at `stage`.
     Share {
         /// Task item index.
@@ -63,27 +63,27 @@ pub enum Message {
     },
 }
 
-impl Message {
+impl KitchenMessage {
     /// The message a GOMA utterance is, if any (`none` is no message; a share names its value's
     /// most likely stage).
-    pub fn from_utterance(u: &Utterance) -> Option<Message> {
+    pub fn from_utterance(u: &Utterance) -> Option<KitchenMessage> {
         match u {
             Utterance::None => None,
-            Utterance::Share { factor, value } => Some(Message::Share {
+            Utterance::Share { factor, value } => Some(KitchenMessage::Share {
                 item: *factor,
                 stage: Stage::from_index(value.argmax()).unwrap_or(Stage::Assembled),
             }),
-            Utterance::Request { factor } => Some(Message::Ask { item: *factor }),
+            Utterance::Request { factor } => Some(KitchenMessage::Ask { item: *factor }),
         }
     }
 
     /// The message as a GOMA utterance (a share is certain of its stage).
     pub fn to_utterance(self) -> Utterance {
         match self {
-            Message::Share { item, stage } => {
+            KitchenMessage::Share { item, stage } => {
                 Utterance::Share { factor: item, value: Categorical::delta(Stage::ALL.len(), stage as usize) }
             }
-            Message::Ask { item } => Utterance::Request { factor: item },
+            KitchenMessage::Ask { item } => Utterance::Request { factor: item },
         }
     }
 
@@ -93,14 +93,14 @@ impl Message {
         self.to_utterance().symbolic(plan)
     }
 
-    /// Parse the symbolic form ([`Message::symbolic`]) with the utterance parser
+    /// Parse the symbolic form ([`KitchenMessage::symbolic`]) with the utterance parser
     /// ([`Utterance::parse`] over the work split's vocabulary); the error names the message and
     /// what was not understood, in the kitchen's words.
-    pub fn parse(text: &str, plan: &WorkSplit) -> Result<Message, MessageError> {
+    pub fn parse(text: &str, plan: &WorkSplit) -> Result<KitchenMessage, MessageError> {
         let parsed = Utterance::parse(text, plan).ok();
         parsed
             .as_ref()
-            .and_then(Message::from_utterance)
+            .and_then(KitchenMessage::from_utterance)
             .ok_or_else(|| MessageError::new(text, not_understood(text, plan)))
     }
 }
@@ -275,7 +275,7 @@ pub fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize 
 
 /// The simulated human.
 #[derive(Debug)]
-pub struct SimHuman {
+pub struct SimCook {
     /// Its seat (0).
     pub seat: usize,
     /// Its belief of the assistant's progress.
@@ -290,7 +290,7 @@ pub struct SimHuman {
     rng: Rng,
 }
 
-impl SimHuman {
+impl SimCook {
     /// A human on seat `seat` with its own seeded order and dawdling.
     pub fn new(plan: &WorkSplit, seat: usize, config: &KitchenConfig, seed: u64) -> Self {
         let mut rng = seeded_rng(seed);
@@ -308,12 +308,12 @@ impl SimHuman {
     }
 
     /// Observe the kitchen (its room) and take in messages.
-    pub fn perceive(&mut self, plan: &WorkSplit, kitchen: &Kitchen, heard: &[Message]) {
+    pub fn perceive(&mut self, plan: &WorkSplit, kitchen: &Kitchen, heard: &[KitchenMessage]) {
         self.belief.update(plan, kitchen, &mut self.rng);
         for m in heard {
             match *m {
-                Message::Share { item, stage } => self.belief.hear(item, stage),
-                Message::Ask { item } => {
+                KitchenMessage::Share { item, stage } => self.belief.hear(item, stage),
+                KitchenMessage::Ask { item } => {
                     if !self.asked.contains(&item) {
                         self.asked.push(item);
                     }
@@ -323,12 +323,12 @@ impl SimHuman {
     }
 
     /// Answers to last step's questions: its own items' true stages.
-    pub fn answers(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Vec<Message> {
+    pub fn answers(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Vec<KitchenMessage> {
         let truth = plan.stages(kitchen);
         std::mem::take(&mut self.asked)
             .into_iter()
             .filter(|&j| plan.items.get(j).is_some_and(|it| it.processor == self.seat))
-            .map(|j| Message::Share { item: j, stage: truth[j] })
+            .map(|j| KitchenMessage::Share { item: j, stage: truth[j] })
             .collect()
     }
 

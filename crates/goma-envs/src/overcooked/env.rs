@@ -4,7 +4,7 @@
 //!
 //! - [`KitchenWorld`]: the kitchen, its work split and what the last step did; [`KitchenWorld::step`]
 //!   takes one action per seat (a bad one is an [`ActionError`] and changes nothing).
-//! - [`KitchenHumanPolicy`]: the simulated human ([`SimHuman`]) for either seat, with its
+//! - [`KitchenHumanPolicy`]: the simulated human ([`SimCook`]) for either seat, with its
 //!   plates-passed bookkeeping.
 //! - [`KitchenAssistantPolicy`]: the assistant on seat 1 with any team method: its body (belief,
 //!   plates, planner) is the same for all; what it says is the method's [`Speaker`].
@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 use goma_core::{seeded_rng, Rng};
 use serde::Serialize;
 
-use super::agents::{plates_passed, KitchenConfig, Message, ProgressBelief, SimHuman};
+use super::agents::{plates_passed, KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
 use super::kitchen::{Action, Event, Kitchen};
 use super::level::Level;
 use super::planner::{action_values, best_action, Ctx};
@@ -136,12 +136,12 @@ impl KitchenWorld {
     }
 
     /// Messages in their symbolic form, parsed; the error names the first not understood.
-    pub fn parse_messages<S: AsRef<str>>(&self, texts: &[S]) -> Result<Vec<Message>, MessageError> {
-        texts.iter().map(|m| Message::parse(m.as_ref(), &self.plan)).collect()
+    pub fn parse_messages<S: AsRef<str>>(&self, texts: &[S]) -> Result<Vec<KitchenMessage>, MessageError> {
+        texts.iter().map(|m| KitchenMessage::parse(m.as_ref(), &self.plan)).collect()
     }
 
     /// The symbolic form of `messages`.
-    pub fn symbolic(&self, messages: &[Message]) -> Vec<String> {
+    pub fn symbolic(&self, messages: &[KitchenMessage]) -> Vec<String> {
         messages.iter().map(|m| m.symbolic(&self.plan)).collect()
     }
 }
@@ -196,7 +196,7 @@ impl PlateCount {
 /// The simulated human as a policy for either seat of a [`KitchenWorld`].
 #[derive(Debug)]
 pub struct KitchenHumanPolicy {
-    human: SimHuman,
+    human: SimCook,
     insight: Insight,
     plates: PlateCount,
 }
@@ -211,7 +211,7 @@ impl KitchenHumanPolicy {
         episode_seed: u64,
     ) -> Result<Self, ActionError> {
         let seat = world.seat_checked(seat)?;
-        let human = SimHuman::new(world.plan(), seat, config, seat_seed(episode_seed, seat));
+        let human = SimCook::new(world.plan(), seat, config, seat_seed(episode_seed, seat));
         Ok(Self { human, insight: Insight::None, plates: PlateCount::default() })
     }
 
@@ -225,7 +225,7 @@ impl KitchenHumanPolicy {
 
     /// Observe `world` (its own room), take in `heard` (the other seat's messages of the last
     /// step), and return its action and its messages (answers to last step's questions).
-    pub fn step(&mut self, world: &KitchenWorld, heard: &[Message]) -> (Action, Vec<Message>) {
+    pub fn step(&mut self, world: &KitchenWorld, heard: &[KitchenMessage]) -> (Action, Vec<KitchenMessage>) {
         let (plan, kitchen) = (world.plan(), world.kitchen());
         self.human.plates_sent = self.plates.update(world, self.human.seat);
         self.human.perceive(plan, kitchen, heard);
@@ -235,7 +235,7 @@ impl KitchenHumanPolicy {
     }
 
     /// The simulated human itself.
-    pub fn human(&self) -> &SimHuman {
+    pub fn human(&self) -> &SimCook {
         &self.human
     }
 }
@@ -299,12 +299,12 @@ impl KitchenAssistantPolicy {
 
     /// Observe `world` (its own room), take in the human's messages `heard`, speak and act:
     /// returns its action and its messages.
-    pub fn step(&mut self, world: &KitchenWorld, heard: &[Message]) -> (Action, Vec<Message>) {
+    pub fn step(&mut self, world: &KitchenWorld, heard: &[KitchenMessage]) -> (Action, Vec<KitchenMessage>) {
         let (plan, kitchen) = (world.plan(), world.kitchen());
         let plates_sent = self.plates.update(world, ASSISTANT);
         self.belief.update(plan, kitchen, &mut self.rng);
         for m in heard {
-            if let Message::Share { item, stage } = *m {
+            if let KitchenMessage::Share { item, stage } = *m {
                 self.belief.hear(item, stage);
             }
         }
@@ -455,8 +455,8 @@ mod tests {
         let world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
         let plan = world.plan();
         for j in 0..plan.items.len() {
-            let mut all = vec![Message::Ask { item: j }];
-            all.extend(super::super::work::Stage::ALL.map(|stage| Message::Share { item: j, stage }));
+            let mut all = vec![KitchenMessage::Ask { item: j }];
+            all.extend(super::super::work::Stage::ALL.map(|stage| KitchenMessage::Share { item: j, stage }));
             let texts = world.symbolic(&all);
             assert_eq!(world.parse_messages(&texts).unwrap(), all);
         }

@@ -26,7 +26,7 @@ use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind};
 use goma_core::utterance::Utterance;
 use goma_core::{derive_seed, seeded_rng, Rng};
 
-use super::agents::{observe_progress, Message, ProgressBelief};
+use super::agents::{observe_progress, KitchenMessage, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
 use super::planner::{self, Ctx};
 use super::rollout::{imagine_room, picture_after};
@@ -139,7 +139,7 @@ impl GomaAssistant {
         belief: &ProgressBelief,
         ctx: &Ctx,
         t: u16,
-    ) -> Option<Message> {
+    ) -> Option<KitchenMessage> {
         let mut domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
         domain.robot_waited = belief.waited;
         let said = std::mem::replace(&mut self.said, Utterance::None);
@@ -157,7 +157,7 @@ impl GomaAssistant {
         scores.sort_by(|a, b| b.1.total_cmp(&a.1));
         scores.truncate(4);
         self.last_scores = scores;
-        let message = Message::from_utterance(&decision.utterance);
+        let message = KitchenMessage::from_utterance(&decision.utterance);
         self.said = decision.utterance;
         message
     }

@@ -2,7 +2,7 @@
 //! deliver, as in gym-cooking, plus stoves, doors and cooling.
 //!
 //! A [`Kitchen`] is the dynamic state (step count, agents, objects on cells, deliveries) over a
-//! shared, immutable [`Layout`] (the level, the agent count and the rooms that follow from it).
+//! shared, immutable [`KitchenLayout`] (the level, the agent count and the rooms that follow from it).
 //! Cloning a kitchen copies four small vectors and bumps one reference count; hashing and
 //! equality look at the dynamic state only, so planners can put kitchens in hash sets.
 
@@ -239,14 +239,14 @@ pub struct StepOutcome {
 /// What stays fixed during an episode: the level, how many agents play, and the rooms that
 /// follow (doors are open only when one agent plays).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Layout {
+pub struct KitchenLayout {
     level: Level,
     agents: usize,
     rooms: Rooms,
     by_kind: [Vec<Pos>; CellKind::ALL.len()],
 }
 
-impl Layout {
+impl KitchenLayout {
     /// The layout of `level` played by `agents` agents (seated at the first `agents` start
     /// positions).
     pub fn new(level: Level, agents: usize) -> Result<Self, KitchenError> {
@@ -345,10 +345,10 @@ impl Layout {
     }
 }
 
-/// The dynamic state of a kitchen over its shared [`Layout`].
+/// The dynamic state of a kitchen over its shared [`KitchenLayout`].
 #[derive(Clone)]
 pub struct Kitchen {
-    layout: Arc<Layout>,
+    layout: Arc<KitchenLayout>,
     t: u16,
     agents: Vec<Cook>,
     /// Objects on cells, sorted by cell.
@@ -360,11 +360,11 @@ pub struct Kitchen {
 impl Kitchen {
     /// The start of an episode of `level` played by `agents` agents.
     pub fn new(level: &Level, agents: usize) -> Result<Self, KitchenError> {
-        Ok(Self::from_layout(Arc::new(Layout::new(level.clone(), agents)?)))
+        Ok(Self::from_layout(Arc::new(KitchenLayout::new(level.clone(), agents)?)))
     }
 
     /// The start of an episode over an existing layout.
-    pub fn from_layout(layout: Arc<Layout>) -> Self {
+    pub fn from_layout(layout: Arc<KitchenLayout>) -> Self {
         let agents = layout.level.starts()[..layout.agents].iter().map(|&pos| Cook { pos, holding: None }).collect();
         let mut objects = layout.level.initial_objects().to_vec();
         objects.sort_by_key(|(p, _)| *p);
@@ -377,12 +377,12 @@ impl Kitchen {
     }
 
     /// The shared layout.
-    pub fn layout(&self) -> &Layout {
+    pub fn layout(&self) -> &KitchenLayout {
         &self.layout
     }
 
     /// The shared layout, for building more kitchens over it.
-    pub fn layout_arc(&self) -> &Arc<Layout> {
+    pub fn layout_arc(&self) -> &Arc<KitchenLayout> {
         &self.layout
     }
 

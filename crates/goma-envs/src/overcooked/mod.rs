@@ -5,8 +5,8 @@
 //! - [`Level`] reads level files ([format below](#the-level-format)); [`builtin_levels`] gives
 //!   the paper's four recipes, each in its own two-room layout.
 //! - [`Kitchen`] is the state and [`Kitchen::step`] the dynamics ([rules below](#dynamics));
-//!   [`Layout`] is what stays fixed during an episode, [`Rooms`] the rooms that follow from it.
-//! - [`Kitchen::observe`] gives an agent's [`Observation`]: its own room only.
+//!   [`KitchenLayout`] is what stays fixed during an episode, [`Rooms`] the rooms that follow from it.
+//! - [`Kitchen::observe`] gives an agent's [`RoomObservation`]: its own room only.
 //! - The agents and the experiment: [`plan`] (seats, work split, progress sub-states),
 //!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`rollout`]
 //!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs,
@@ -131,11 +131,12 @@ pub mod work;
 
 pub use builtin::{builtin_level, builtin_levels, BUILTIN_LEVELS};
 pub use kitchen::{
-    Action, CollisionKind, Cook, Dish, Event, Kitchen, Layout, Location, ParseActionError, StepOutcome, MAX_AGENTS,
+    Action, CollisionKind, Cook, Dish, Event, Kitchen, KitchenLayout, Location, ParseActionError, StepOutcome,
+    MAX_AGENTS,
 };
 pub use level::{CellKind, Level, Pos, DEFAULT_COOK_TIME};
 pub use object::{Item, ItemState, Object, MAX_ITEMS};
-pub use observation::{object_code, Observation, VIEW_CHANNELS, VIEW_CODE_LIMIT};
+pub use observation::{object_code, RoomObservation, VIEW_CHANNELS, VIEW_CODE_LIMIT};
 pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
 pub use runner::{evaluate, run_episode, run_episode_timed, DecisionTimes, OvercookedMethod};

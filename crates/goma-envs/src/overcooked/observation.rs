@@ -9,7 +9,7 @@ use super::recipe::Ingredient;
 
 /// One agent's view of the kitchen at one step.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Observation {
+pub struct RoomObservation {
     /// The observing agent.
     pub agent: usize,
     /// The kitchen's step count.
@@ -24,7 +24,7 @@ pub struct Observation {
     pub agents: Vec<(usize, Cook)>,
 }
 
-impl Observation {
+impl RoomObservation {
     /// Whether the cell is visible.
     pub fn sees(&self, pos: Pos) -> bool {
         self.cells.binary_search(&pos).is_ok()
@@ -51,7 +51,7 @@ impl Kitchen {
     ///
     /// # Panics
     /// If there is no such agent.
-    pub fn observe(&self, agent: usize) -> Observation {
+    pub fn observe(&self, agent: usize) -> RoomObservation {
         let room = self.room_of_agent(agent);
         let rooms = self.rooms();
         let cells = rooms.cells(room).to_vec();
@@ -63,7 +63,7 @@ impl Kitchen {
             .filter(|(i, a)| *i == agent || rooms.in_room(a.pos, room))
             .map(|(i, a)| (i, *a))
             .collect();
-        Observation { agent, step: self.step_count(), room, cells, objects, agents }
+        RoomObservation { agent, step: self.step_count(), room, cells, objects, agents }
     }
 }
 

@@ -12,7 +12,7 @@
 //!
 //! [`super::runner::OvercookedMethod::speaker`] is the one place a method picks its speaker.
 
-use super::agents::{KitchenConfig, Message, ProgressBelief};
+use super::agents::{KitchenConfig, KitchenMessage, ProgressBelief};
 use super::goma::GomaAssistant;
 use super::kitchen::Kitchen;
 use super::planner::Ctx;
@@ -39,7 +39,7 @@ pub trait Speaker: Send + Sync {
     fn observe(&mut self, _now: &Now<'_>) {}
 
     /// The messages to send this step.
-    fn speak(&mut self, now: &Now<'_>) -> Vec<Message>;
+    fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage>;
 
     /// The last decision's best-scored utterances as `(symbolic, KL − C)`, for speakers that
     /// score candidates (empty otherwise).
@@ -58,7 +58,7 @@ pub trait Speaker: Send + Sync {
 pub struct Silent;
 
 impl Speaker for Silent {
-    fn speak(&mut self, _now: &Now<'_>) -> Vec<Message> {
+    fn speak(&mut self, _now: &Now<'_>) -> Vec<KitchenMessage> {
         Vec::new()
     }
 }
@@ -81,12 +81,12 @@ impl HeuristicSpeaker {
 }
 
 impl Speaker for HeuristicSpeaker {
-    fn speak(&mut self, now: &Now<'_>) -> Vec<Message> {
+    fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage> {
         let truth = now.plan.stages(now.kitchen);
         let mut out = Vec::new();
         for j in now.plan.items_of(ASSISTANT) {
             if truth[j] != self.last_own[j] {
-                out.push(Message::Share { item: j, stage: truth[j] });
+                out.push(KitchenMessage::Share { item: j, stage: truth[j] });
             }
         }
         if self.ask_every > 0 && now.t > 0 && u32::from(now.t) % self.ask_every == 0 {
@@ -96,7 +96,7 @@ impl Speaker for HeuristicSpeaker {
                 .filter(|&j| now.belief.belief.factor(j).prob(Stage::Assembled as usize) < 0.999)
                 .collect();
             if !human.is_empty() {
-                out.push(Message::Ask { item: human[self.next_ask % human.len()] });
+                out.push(KitchenMessage::Ask { item: human[self.next_ask % human.len()] });
                 self.next_ask += 1;
             }
         }
@@ -106,7 +106,7 @@ impl Speaker for HeuristicSpeaker {
 }
 
 impl Speaker for GomaAssistant {
-    fn speak(&mut self, now: &Now<'_>) -> Vec<Message> {
+    fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage> {
         // GOMA plans the human's room from its particles, not the assistant's picture of it.
         let ctx = Ctx { world: None, plates_sent: now.plates_sent, order: Vec::new() };
         self.step(now.plan, now.kitchen, now.belief, &ctx, now.t).into_iter().collect()

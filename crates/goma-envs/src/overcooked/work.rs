@@ -22,7 +22,7 @@
 
 use goma_core::belief::Categorical;
 
-use super::kitchen::{Kitchen, Layout};
+use super::kitchen::{Kitchen, KitchenLayout};
 use super::level::{CellKind, Pos};
 use super::object::ItemState;
 use super::recipe::{Ingredient, Process};
@@ -81,7 +81,7 @@ pub struct TaskItem {
     pub owner: usize,
     /// Seat that chops or cooks it.
     pub processor: usize,
-    /// Message name: the ingredient's lowercase name, with the dish number after the first dish
+    /// Name in messages: the ingredient's lowercase name, with the dish number after the first dish
     /// that needs it (`tomato`, `tomato2`).
     pub name: String,
     /// Nominal steps the processor spends in each stage (fresh, held, cooking, ready).
@@ -120,7 +120,7 @@ fn station(kind_of: Process) -> CellKind {
 }
 
 /// Walking distance from `from` to a cell next to `target` (0 when `from` touches it already).
-fn reach(layout: &Layout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
+fn reach(layout: &KitchenLayout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
     target
         .neighbours()
         .filter(|&q| layout.is_walkable(q))
