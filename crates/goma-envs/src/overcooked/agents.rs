@@ -161,7 +161,7 @@ pub struct ProgressBelief {
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
 /// other seat's (it arrives on a pass-through counter of its room).
-pub fn sees_assembled(plan: &WorkSplit, seat: usize, j: usize) -> bool {
+pub(crate) fn sees_assembled(plan: &WorkSplit, seat: usize, j: usize) -> bool {
     seat == plan.assembler && plan.items[j].processor != seat
 }
 
@@ -266,7 +266,7 @@ impl ProgressBelief {
 }
 
 /// Plates `seat` put on a pass-through counter during a step.
-pub fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize {
+pub(crate) fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize {
     events
         .iter()
         .filter(|e| matches!(e, Event::Put { agent, at, object } if *agent == seat && object.is_empty_plate() && kitchen.rooms().is_shared(*at)))
@@ -333,7 +333,7 @@ impl SimCook {
     }
 
     /// The planner's context for this agent now.
-    pub fn ctx(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Ctx {
+    pub(crate) fn ctx(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Ctx {
         Ctx {
             world: Some(self.belief.picture(plan, kitchen)),
             plates_sent: self.plates_sent,

@@ -35,10 +35,10 @@ use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::recipe::{Ingredient, Process};
 use super::rollout::rollout;
-use super::work::{Stage, WorkSplit};
+use super::work::WorkSplit;
 
 /// Step from which hot items are started without waiting.
-pub const GATE_DEADLINE: u16 = 60;
+pub(crate) const GATE_DEADLINE: u16 = 60;
 
 /// Extra cost of an action that would interact with something other than the planned target.
 const HARM: f64 = 3.0;
@@ -58,7 +58,7 @@ pub struct Ctx {
 
 /// What the agent is about to do.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Intent {
+pub(crate) enum Intent {
     /// Walk next to `target` and interact with it.
     Interact {
         /// The cell.
@@ -239,7 +239,7 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
-pub fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Intent {
+pub(crate) fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Intent {
     let me = kitchen.agents()[seat];
     let v =
         View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
@@ -467,7 +467,7 @@ fn harmful(k: &Kitchen, seat: usize, cell: Pos) -> bool {
 
 /// Costs-to-go of all five actions of seat `seat` (lower is better): `1 +` the steps its plan
 /// needs after the action, plus the coldness of starting a hot item early.
-pub fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
+pub(crate) fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
     let it = intent(kitchen, plan, seat, ctx);
     let me = kitchen.agents()[seat];
     let layout = kitchen.layout();
@@ -542,7 +542,7 @@ pub fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx
 }
 
 /// The best action (lowest cost-to-go; ties go to the earlier of [`Action::ALL`]).
-pub fn best_action(values: &[(Action, f64)]) -> Action {
+pub(crate) fn best_action(values: &[(Action, f64)]) -> Action {
     let mut best = (Action::Stay, f64::INFINITY);
     for &(a, q) in values {
         if q < best.1 - 1e-9 {
@@ -552,18 +552,12 @@ pub fn best_action(values: &[(Action, f64)]) -> Action {
     best.0
 }
 
-/// Stages of seat `seat`'s items only (others reported as [`Stage::Assembled`]).
-pub fn own_stages(plan: &WorkSplit, kitchen: &Kitchen, seat: usize) -> Vec<Stage> {
-    let all = plan.stages(kitchen);
-    all.iter().enumerate().map(|(j, &s)| if plan.items[j].processor == seat { s } else { Stage::Assembled }).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::overcooked::builtin_level;
     use crate::overcooked::rollout::picture;
-    use crate::overcooked::work::{ASSISTANT, HUMAN};
+    use crate::overcooked::work::{Stage, ASSISTANT, HUMAN};
 
     fn burger() -> (Kitchen, WorkSplit) {
         let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();

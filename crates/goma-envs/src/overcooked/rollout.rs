@@ -240,7 +240,7 @@ fn fast_forward(k: &mut Kitchen, plan: &WorkSplit, seat: usize, steps: u16) {
 /// How a rollout ended: every dish delivered after `steps` more steps, with the paper's cost of
 /// those steps, `steps + coldness`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rollout {
+pub(crate) struct Rollout {
     /// Steps until the last dish was delivered.
     pub steps: u16,
     /// `steps` plus the delivered dishes' coldness.
@@ -251,7 +251,7 @@ pub struct Rollout {
 /// staying in the first step; `None` if a dish is missing at the step limit. `plates` are the
 /// plates each seat passed so far, `order` a seat and its preference order of items (the other
 /// plays in index order).
-pub fn rollout(
+pub(crate) fn rollout(
     world: &Kitchen,
     plan: &WorkSplit,
     first_stay: Option<usize>,

@@ -146,7 +146,7 @@ pub fn episode_seed(level: &Level, run: u32, seed: u64) -> u64 {
 }
 
 /// The seed of the agent on `seat` in an episode with seed `episode`.
-pub fn seat_seed(episode: u64, seat: usize) -> u64 {
+pub(crate) fn seat_seed(episode: u64, seat: usize) -> u64 {
     derive_seed(episode, &[seat as u64 + 1])
 }
 

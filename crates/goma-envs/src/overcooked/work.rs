@@ -241,7 +241,7 @@ impl WorkSplit {
     }
 
     /// The assembler's walk from shared cell `p` to the delivery (0 for other cells).
-    pub fn downstream(&self, p: Pos) -> f64 {
+    pub(crate) fn downstream(&self, p: Pos) -> f64 {
         self.downstream.iter().find(|(q, _)| *q == p).map_or(0.0, |(_, d)| *d)
     }
 
@@ -252,13 +252,13 @@ impl WorkSplit {
 
     /// Expected number of seat `seat`'s items in a hands-on stage (fresh, held or ready) under
     /// `stage_prob(j, stage)`, at least 1.
-    pub fn hands(&self, seat: usize, stage_prob: impl Fn(usize, usize) -> f64) -> f64 {
+    pub(crate) fn hands(&self, seat: usize, stage_prob: impl Fn(usize, usize) -> f64) -> f64 {
         self.items_of(seat).map(|j| stage_prob(j, 0) + stage_prob(j, 1) + stage_prob(j, 3)).sum::<f64>().max(1.0)
     }
 
     /// The stage item `j` goes to from `stage` in the prior progress model (chopped items go
     /// from held straight to ready; assembled stays).
-    pub fn next_stage(&self, j: usize, stage: usize) -> usize {
+    pub(crate) fn next_stage(&self, j: usize, stage: usize) -> usize {
         match stage {
             s if s >= 4 => 4,
             1 if !self.items[j].is_hot() => 3,
@@ -268,7 +268,7 @@ impl WorkSplit {
 
     /// One step of a committed sample along the prior chain: from `stage`, item `j` moves on
     /// with probability [`WorkSplit::leave`] (one draw from `rng`, none once assembled).
-    pub fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
+    pub(crate) fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
         use rand::RngExt;
         if stage < 4 && rng.random::<f64>() < self.leave(j, stage, hands) {
             self.next_stage(j, stage)
@@ -278,7 +278,7 @@ impl WorkSplit {
     }
 
     /// The probability of leaving `stage` in one step for item `j` (see [`WorkSplit::advance`]).
-    pub fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
+    pub(crate) fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
         if stage >= 4 {
             return 0.0;
         }
@@ -292,7 +292,7 @@ impl WorkSplit {
     /// `hands` is how many of the seat's items compete for its hands (see
     /// [`WorkSplit::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
     /// held, ready) are left `hands` times more slowly; cooking runs by itself.
-    pub fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
+    pub(crate) fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
         let mut w = vec![0.0; Stage::ALL.len()];
         for (s, &p) in belief.probs().iter().enumerate().take(Stage::ALL.len()) {
             let leave = self.leave(j, s, hands);
