@@ -12,7 +12,7 @@ use goma_envs::overcooked::{self, Level, OvercookedMethod};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{from_json, seat_checked, settings};
+use crate::convert::{from_json, settings};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first level of `path`, else the built-in `scenario`, else Burger.
@@ -143,7 +143,6 @@ impl OvercookedHuman {
         seed: u64,
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let seat = seat_checked(seat, "kitchen")?;
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = &kitchen.world;
         let episode = episode_seed(world.level(), run, seed);

@@ -3,7 +3,7 @@
 //!
 //! **Belief.** A [`ProgressBelief`] is a [`Belief`] with one factor per task item
 //! ([`super::work`]): the agent's own items are certain (it sees its room); the other seat's
-//! items follow the prior progress model [`WorkSplit::advance`] and are conditioned on what the
+//! items follow the prior progress model `WorkSplit::advance` and are conditioned on what the
 //! agent sees on its pass-through counters (an item of the other seat arriving there, when the
 //! agent is the assembler). The agent plans on a committed *trajectory* sample of that belief:
 //! each step every sampled stage of the other room advances with the prior's probability, and a
@@ -256,7 +256,7 @@ impl ProgressBelief {
     }
 
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
-    /// ([`picture`]).
+    /// ([`super::rollout::picture`]).
     pub fn picture(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Kitchen {
         if self.sees_all {
             return kitchen.clone();

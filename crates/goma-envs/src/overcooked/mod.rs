@@ -7,10 +7,12 @@
 //! - [`Kitchen`] is the state and [`Kitchen::step`] the dynamics ([rules below](#dynamics));
 //!   [`KitchenLayout`] is what stays fixed during an episode, [`Rooms`] the rooms that follow from it.
 //! - [`Kitchen::observe`] gives an agent's [`RoomObservation`]: its own room only.
-//! - The agents and the experiment: [`plan`] (seats, work split, progress sub-states),
+//! - The agents and the experiment: [`work`] (seats, work split, progress sub-states),
 //!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`rollout`]
-//!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs,
-//!   simulated human, messages), [`goma`] (the GOMA domain), [`runner`] (methods, episodes).
+//!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs, the simulated
+//!   human, messages), [`goma`] (the GOMA domain), [`speaker`] (what each method says),
+//!   [`env`](mod@env) (the step API: world, human and assistant policies — the one episode loop) and
+//!   [`runner`] (methods, batch episodes over the step API).
 //!
 //! ```
 //! use goma_envs::overcooked::{Action, Kitchen, Level};

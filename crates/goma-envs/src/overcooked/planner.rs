@@ -15,7 +15,7 @@
 //!
 //! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
 //! so starting a hot item is gated, both when fetching it and when putting it on the stove
-//! ([`Intent::Gate`]). The agent plays the rest of the episode on its picture of the kitchen
+//! (`Intent::Gate`). The agent plays the rest of the episode on its picture of the kitchen
 //! ([`Ctx::world`]: its own room as it is, the other room from its belief, see
 //! [`super::rollout`]) with both agents on the ungated planner, twice: going on now, and
 //! staying one step first. If both deliver the dish at the same step, waiting is free and the
@@ -27,7 +27,7 @@
 //! as gains made both agents wait for each other. With a true picture the agents wait exactly
 //! as long as it pays; a wrong picture of the other room shows up as coldness (started too
 //! early) or as lost steps (started too late), which is what messages can fix. The gate opens
-//! unconditionally after [`GATE_DEADLINE`] steps, and without
+//! unconditionally after `GATE_DEADLINE` (60) steps, and without
 //! a picture (alone, or inside a rollout) there is no gate.
 
 use super::kitchen::{Action, Kitchen};

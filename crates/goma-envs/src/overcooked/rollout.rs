@@ -14,7 +14,7 @@
 //! the stage sample says nothing about progress *within* a stage, and a picture frozen between
 //! stage changes made one more step of waiting look free for ever.
 //!
-//! [`rollout`] plays the rest of the episode on such a picture with
+//! `rollout` plays the rest of the episode on such a picture with
 //! both agents following the *ungated* planner (no waiting for anyone) and returns when the
 //! dish is delivered and the paper's cost of the rest (steps + coldness `Σ (L − L_i)`). The
 //! planner's timing gate plays it twice, going on now and staying one step first, and waits

@@ -16,7 +16,7 @@
 //! fresh → held (fresh, in hand) → cooking (on a stove; chopped items skip it) → ready (prepared,
 //! in a hand or on a counter of the processor's room) → assembled (on a pass-through counter, on
 //! a plate, or delivered). An agent sees the stages of what is in its own room; the other room's
-//! are a belief that, without messages, follows [`WorkSplit::advance`]: each step an item leaves
+//! are a belief that, without messages, follows `WorkSplit::advance`: each step an item leaves
 //! its stage with probability one over the stage's nominal duration (from the layout's walking
 //! distances and the cook time), so the belief spreads out as time passes.
 
@@ -277,7 +277,7 @@ impl WorkSplit {
         }
     }
 
-    /// The probability of leaving `stage` in one step for item `j` (see [`WorkSplit::advance`]).
+    /// The probability of leaving `stage` in one step for item `j` (see `WorkSplit::advance`).
     pub(crate) fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
         if stage >= 4 {
             return 0.0;
