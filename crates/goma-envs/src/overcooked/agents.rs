@@ -2,8 +2,8 @@
 //! and messages.
 //!
 //! **Belief.** A [`ProgressBelief`] is a [`Belief`] with one factor per task item
-//! ([`super::plan`]): the agent's own items are certain (it sees its room); the other seat's
-//! items follow the prior progress model [`TaskPlan::advance`] and are conditioned on what the
+//! ([`super::work`]): the agent's own items are certain (it sees its room); the other seat's
+//! items follow the prior progress model `WorkSplit::advance` and are conditioned on what the
 //! agent sees on its pass-through counters (an item of the other seat arriving there, when the
 //! agent is the assembler). The agent plans on a committed *trajectory* sample of that belief:
 //! each step every sampled stage of the other room advances with the prior's probability, and a
@@ -14,22 +14,24 @@
 //! sampled estimate of the assistant's progress; it takes in what it is told (a share sets that
 //! item's belief and sample) and answers a progress question at the next step. Its variability
 //! is seeded: its own items are worked in a random order (ties among equal sub-tasks), and each
-//! step it dawdles (stays) with probability [`AgentConfig::dawdle`].
+//! step it dawdles (stays) with probability [`KitchenConfig::dawdle`].
 
 use goma_core::belief::{Belief, Categorical};
-use goma_core::utterance::Vocabulary;
+use goma_core::utterance::{Utterance, Vocabulary};
+
+use crate::error::MessageError;
 use goma_core::{seeded_rng, Rng};
 use rand::seq::SliceRandom;
 use rand::RngExt;
 
 use super::kitchen::{Action, Event, Kitchen};
-use super::plan::{Stage, TaskPlan, ASSISTANT, HUMAN};
 use super::planner::{action_values, best_action, Ctx};
 use super::rollout::picture_after;
+use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AgentConfig {
+pub struct KitchenConfig {
     /// Probability per step that the simulated human dawdles (stays instead of acting), 0.1.
     pub dawdle: f64,
     /// `heur-comm` asks about the human's progress every this many steps (5).
@@ -38,7 +40,7 @@ pub struct AgentConfig {
     pub goma: goma_core::GomaConfig,
 }
 
-impl Default for AgentConfig {
+impl Default for KitchenConfig {
     fn default() -> Self {
         Self { dawdle: 0.1, ask_every: 5, goma: goma_core::GomaConfig::default() }
     }
@@ -46,7 +48,7 @@ impl Default for AgentConfig {
 
 /// A message between the agents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Message {
+pub enum KitchenMessage {
     /// `share_info <item>_<stage>`: the speaker's own item `item` is at `stage`.
     Share {
         /// Task item index.
@@ -61,45 +63,64 @@ pub enum Message {
     },
 }
 
-impl Message {
-    /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato`.
-    pub fn symbolic(&self, plan: &TaskPlan) -> String {
-        match *self {
-            Message::Share { item, stage } => format!("share_info {}", plan.value_name(item, stage as usize)),
-            Message::Ask { item } => format!("ask_info {}", plan.factor_name(item)),
+impl KitchenMessage {
+    /// The message a GOMA utterance is, if any (`none` is no message; a share names its value's
+    /// most likely stage).
+    pub fn from_utterance(u: &Utterance) -> Option<KitchenMessage> {
+        match u {
+            Utterance::None => None,
+            Utterance::Share { factor, value } => Some(KitchenMessage::Share {
+                item: *factor,
+                stage: Stage::from_index(value.argmax()).unwrap_or(Stage::Assembled),
+            }),
+            Utterance::Request { factor } => Some(KitchenMessage::Ask { item: *factor }),
         }
     }
 
-    /// Parse the symbolic form ([`Message::symbolic`]), e.g. `share_info patty_cooking` or
-    /// `ask_info tomato`; the error names what was not understood.
-    pub fn parse(text: &str, plan: &TaskPlan) -> Result<Message, crate::error::MessageError> {
-        let t = text.trim();
-        let bad = |reason: String| crate::error::MessageError::new(t, reason);
-        let (verb, arg) = t
-            .split_once(' ')
-            .ok_or_else(|| bad("expected `share_info <item>_<stage>` or `ask_info <item>`".to_string()))?;
-        let items = || plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
-        match verb {
-            "share_info" => {
-                let (item, value) = plan.parse_value(arg.trim()).ok_or_else(|| {
-                    bad(format!(
-                        "`{}` is not <item>_<stage> (items: {}; stages: fresh, held, cooking, ready, assembled)",
-                        arg.trim(),
-                        items()
-                    ))
-                })?;
-                Ok(Message::Share { item, stage: Stage::from_index(value).unwrap_or(Stage::Fresh) })
+    /// The message as a GOMA utterance (a share is certain of its stage).
+    pub fn to_utterance(self) -> Utterance {
+        match self {
+            KitchenMessage::Share { item, stage } => {
+                Utterance::Share { factor: item, value: Categorical::delta(Stage::ALL.len(), stage as usize) }
             }
-            "ask_info" => plan
-                .parse_factor(arg.trim())
-                .map(|item| Message::Ask { item })
-                .ok_or_else(|| bad(format!("no item `{}` (items: {})", arg.trim(), items()))),
-            other => Err(bad(format!("unknown kind `{other}` (expected share_info or ask_info)"))),
+            KitchenMessage::Ask { item } => Utterance::Request { factor: item },
         }
+    }
+
+    /// The symbolic form, e.g. `share_info patty_cooking`, `ask_info tomato` (the utterance's,
+    /// [`Utterance::symbolic`]).
+    pub fn symbolic(&self, plan: &WorkSplit) -> String {
+        self.to_utterance().symbolic(plan)
+    }
+
+    /// Parse the symbolic form ([`KitchenMessage::symbolic`]) with the utterance parser
+    /// ([`Utterance::parse`] over the work split's vocabulary); the error names the message and
+    /// what was not understood, in the kitchen's words.
+    pub fn parse(text: &str, plan: &WorkSplit) -> Result<KitchenMessage, MessageError> {
+        let parsed = Utterance::parse(text, plan).ok();
+        parsed
+            .as_ref()
+            .and_then(KitchenMessage::from_utterance)
+            .ok_or_else(|| MessageError::new(text, not_understood(text, plan)))
     }
 }
 
-impl Vocabulary for TaskPlan {
+/// Why `text` is not a kitchen message, naming the part not understood (the utterance parser
+/// only says that it failed).
+fn not_understood(text: &str, plan: &WorkSplit) -> String {
+    let items = plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
+    match text.trim().split_once(' ') {
+        None => "expected `share_info <item>_<stage>` or `ask_info <item>`".to_string(),
+        Some(("share_info", arg)) => format!(
+            "`{}` is not <item>_<stage> (items: {items}; stages: fresh, held, cooking, ready, assembled)",
+            arg.trim()
+        ),
+        Some(("ask_info", arg)) => format!("no item `{}` (items: {items})", arg.trim()),
+        Some((other, _)) => format!("unknown kind `{other}` (expected share_info or ask_info)"),
+    }
+}
+
+impl Vocabulary for WorkSplit {
     fn factor_name(&self, factor: usize) -> String {
         self.items.get(factor).map_or_else(|| format!("item{factor}"), |it| it.name.clone())
     }
@@ -140,13 +161,40 @@ pub struct ProgressBelief {
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
 /// other seat's (it arrives on a pass-through counter of its room).
-pub fn sees_assembled(plan: &TaskPlan, seat: usize, j: usize) -> bool {
+pub(crate) fn sees_assembled(plan: &WorkSplit, seat: usize, j: usize) -> bool {
     seat == plan.assembler && plan.items[j].processor != seat
+}
+
+/// The one observation model of the kitchen: what `seat` learns of every item's progress in
+/// a step, taken into `belief`. Its own items are at their true stage (`stages[j]`, it sees its
+/// room); the other seat's advance by the prior progress model and, when `seat` is the
+/// assembler, are seen once assembled on a pass-through counter (and ruled out as assembled
+/// while they are not there). Used by the simulated agents ([`ProgressBelief::update`]) and by
+/// GOMA's sampled human observation ([`super::goma::KitchenDomain`]).
+pub(crate) fn observe_progress(plan: &WorkSplit, seat: usize, belief: &mut Belief, stages: &[usize]) {
+    let other = if seat == HUMAN { ASSISTANT } else { HUMAN };
+    let hands = plan.hands(other, |j, s| belief.factor(j).prob(s));
+    for (j, it) in plan.items.iter().enumerate() {
+        let s = stages.get(j).copied().unwrap_or(0);
+        if it.processor == seat {
+            belief.set_factor(j, Categorical::delta(5, s));
+            continue;
+        }
+        let mut f = plan.advance(j, belief.factor(j), hands);
+        if sees_assembled(plan, seat, j) {
+            if s == Stage::Assembled as usize {
+                f = Categorical::delta(5, s);
+            } else {
+                f.rule_out(4);
+            }
+        }
+        belief.set_factor(j, f);
+    }
 }
 
 impl ProgressBelief {
     /// At the start every item is fresh, and both agents know it.
-    pub fn new(plan: &TaskPlan, seat: usize) -> Self {
+    pub fn new(plan: &WorkSplit, seat: usize) -> Self {
         let n = plan.items.len();
         Self {
             seat,
@@ -159,33 +207,23 @@ impl ProgressBelief {
 
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
-    pub fn update(&mut self, plan: &TaskPlan, kitchen: &Kitchen, rng: &mut Rng) {
-        let truth = plan.stages(kitchen);
+    pub fn update(&mut self, plan: &WorkSplit, kitchen: &Kitchen, rng: &mut Rng) {
+        let truth: Vec<usize> = plan.stages(kitchen).into_iter().map(|s| s as usize).collect();
         let before = self.sample.clone();
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
-        let hands = plan.hands(other, |j, s| self.belief.factor(j).prob(s));
         let sample_hands = plan.hands(other, |j, s| f64::from(u8::from(self.sample[j] == s)));
+        observe_progress(plan, self.seat, &mut self.belief, &truth);
         for (j, it) in plan.items.iter().enumerate() {
             if it.processor == self.seat {
-                self.belief.set_factor(j, Categorical::delta(5, truth[j] as usize));
-                self.sample[j] = truth[j] as usize;
+                self.sample[j] = truth[j];
                 continue;
             }
-            let before = self.belief.factor(j).clone();
-            let mut f = plan.advance(j, &before, hands);
-            // The sample walks along the same chain.
+            // The sample walks along the same chain, redrawn where the belief rules it out.
             self.sample[j] = plan.walk_sample(j, self.sample[j], sample_hands, rng);
-            if sees_assembled(plan, self.seat, j) {
-                if truth[j] == Stage::Assembled {
-                    f = Categorical::delta(5, 4);
-                } else {
-                    f.rule_out(4);
-                }
-            }
+            let f = self.belief.factor(j);
             if f.prob(self.sample[j]) <= 1e-9 {
                 self.sample[j] = f.sample(rng);
             }
-            self.belief.set_factor(j, f);
         }
         if plan.items_of(other).any(|j| before[j] != self.sample[j]) {
             self.waited = 0;
@@ -204,7 +242,7 @@ impl ProgressBelief {
     }
 
     /// Take in the true stage of every item of the other seat (the `stage-oracle` reference).
-    pub fn hear_truth(&mut self, plan: &TaskPlan, kitchen: &Kitchen) {
+    pub fn hear_truth(&mut self, plan: &WorkSplit, kitchen: &Kitchen) {
         let truth = plan.stages(kitchen);
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
         for j in plan.items_of(other) {
@@ -218,8 +256,8 @@ impl ProgressBelief {
     }
 
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
-    /// ([`picture`]).
-    pub fn picture(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Kitchen {
+    /// ([`super::rollout::picture`]).
+    pub fn picture(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Kitchen {
         if self.sees_all {
             return kitchen.clone();
         }
@@ -228,7 +266,7 @@ impl ProgressBelief {
 }
 
 /// Plates `seat` put on a pass-through counter during a step.
-pub fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize {
+pub(crate) fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize {
     events
         .iter()
         .filter(|e| matches!(e, Event::Put { agent, at, object } if *agent == seat && object.is_empty_plate() && kitchen.rooms().is_shared(*at)))
@@ -237,7 +275,7 @@ pub fn plates_passed(kitchen: &Kitchen, events: &[Event], seat: usize) -> usize 
 
 /// The simulated human.
 #[derive(Debug)]
-pub struct SimHuman {
+pub struct SimCook {
     /// Its seat (0).
     pub seat: usize,
     /// Its belief of the assistant's progress.
@@ -252,9 +290,9 @@ pub struct SimHuman {
     rng: Rng,
 }
 
-impl SimHuman {
+impl SimCook {
     /// A human on seat `seat` with its own seeded order and dawdling.
-    pub fn new(plan: &TaskPlan, seat: usize, config: &AgentConfig, seed: u64) -> Self {
+    pub fn new(plan: &WorkSplit, seat: usize, config: &KitchenConfig, seed: u64) -> Self {
         let mut rng = seeded_rng(seed);
         let mut order: Vec<usize> = plan.items_of(seat).collect();
         order.shuffle(&mut rng);
@@ -270,12 +308,12 @@ impl SimHuman {
     }
 
     /// Observe the kitchen (its room) and take in messages.
-    pub fn perceive(&mut self, plan: &TaskPlan, kitchen: &Kitchen, heard: &[Message]) {
+    pub fn perceive(&mut self, plan: &WorkSplit, kitchen: &Kitchen, heard: &[KitchenMessage]) {
         self.belief.update(plan, kitchen, &mut self.rng);
         for m in heard {
             match *m {
-                Message::Share { item, stage } => self.belief.hear(item, stage),
-                Message::Ask { item } => {
+                KitchenMessage::Share { item, stage } => self.belief.hear(item, stage),
+                KitchenMessage::Ask { item } => {
                     if !self.asked.contains(&item) {
                         self.asked.push(item);
                     }
@@ -285,17 +323,17 @@ impl SimHuman {
     }
 
     /// Answers to last step's questions: its own items' true stages.
-    pub fn answers(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Vec<Message> {
+    pub fn answers(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Vec<KitchenMessage> {
         let truth = plan.stages(kitchen);
         std::mem::take(&mut self.asked)
             .into_iter()
             .filter(|&j| plan.items.get(j).is_some_and(|it| it.processor == self.seat))
-            .map(|j| Message::Share { item: j, stage: truth[j] })
+            .map(|j| KitchenMessage::Share { item: j, stage: truth[j] })
             .collect()
     }
 
     /// The planner's context for this agent now.
-    pub fn ctx(&self, plan: &TaskPlan, kitchen: &Kitchen) -> Ctx {
+    pub(crate) fn ctx(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Ctx {
         Ctx {
             world: Some(self.belief.picture(plan, kitchen)),
             plates_sent: self.plates_sent,
@@ -304,7 +342,7 @@ impl SimHuman {
     }
 
     /// Its action: the planner's best, or a dawdle.
-    pub fn act(&mut self, plan: &TaskPlan, kitchen: &Kitchen) -> Action {
+    pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Action {
         let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan, kitchen)));
         let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
         self.belief.note_action(a);

@@ -2,7 +2,7 @@
 //! deliver, as in gym-cooking, plus stoves, doors and cooling.
 //!
 //! A [`Kitchen`] is the dynamic state (step count, agents, objects on cells, deliveries) over a
-//! shared, immutable [`Layout`] (the level, the agent count and the rooms that follow from it).
+//! shared, immutable [`KitchenLayout`] (the level, the agent count and the rooms that follow from it).
 //! Cloning a kitchen copies four small vectors and bumps one reference count; hashing and
 //! equality look at the dynamic state only, so planners can put kitchens in hash sets.
 
@@ -40,6 +40,11 @@ pub enum Action {
 impl Action {
     /// Every action: the four moves, then stay.
     pub const ALL: [Action; 5] = [Action::Up, Action::Down, Action::Left, Action::Right, Action::Stay];
+
+    /// Its index in [`Action::ALL`] (the environments' action number).
+    pub const fn index(self) -> usize {
+        self as usize
+    }
 
     /// The `(dx, dy)` it moves by.
     pub const fn delta(self) -> (i32, i32) {
@@ -114,9 +119,10 @@ impl FromStr for Action {
     }
 }
 
-/// An agent: where it stands and what it holds.
+/// A cook (an agent in the kitchen): where it stands and what it holds. Named apart from
+/// [`goma_core::Agent`], the human-or-robot role in GOMA.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Agent {
+pub struct Cook {
     /// Its cell (always walkable, never shared with another agent).
     pub pos: Pos,
     /// What it carries, if anything.
@@ -233,14 +239,14 @@ pub struct StepOutcome {
 /// What stays fixed during an episode: the level, how many agents play, and the rooms that
 /// follow (doors are open only when one agent plays).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Layout {
+pub struct KitchenLayout {
     level: Level,
     agents: usize,
     rooms: Rooms,
     by_kind: [Vec<Pos>; CellKind::ALL.len()],
 }
 
-impl Layout {
+impl KitchenLayout {
     /// The layout of `level` played by `agents` agents (seated at the first `agents` start
     /// positions).
     pub fn new(level: Level, agents: usize) -> Result<Self, KitchenError> {
@@ -339,12 +345,12 @@ impl Layout {
     }
 }
 
-/// The dynamic state of a kitchen over its shared [`Layout`].
+/// The dynamic state of a kitchen over its shared [`KitchenLayout`].
 #[derive(Clone)]
 pub struct Kitchen {
-    layout: Arc<Layout>,
+    layout: Arc<KitchenLayout>,
     t: u16,
-    agents: Vec<Agent>,
+    agents: Vec<Cook>,
     /// Objects on cells, sorted by cell.
     objects: Vec<(Pos, Object)>,
     delivered: Vec<Dish>,
@@ -354,12 +360,12 @@ pub struct Kitchen {
 impl Kitchen {
     /// The start of an episode of `level` played by `agents` agents.
     pub fn new(level: &Level, agents: usize) -> Result<Self, KitchenError> {
-        Ok(Self::from_layout(Arc::new(Layout::new(level.clone(), agents)?)))
+        Ok(Self::from_layout(Arc::new(KitchenLayout::new(level.clone(), agents)?)))
     }
 
     /// The start of an episode over an existing layout.
-    pub fn from_layout(layout: Arc<Layout>) -> Self {
-        let agents = layout.level.starts()[..layout.agents].iter().map(|&pos| Agent { pos, holding: None }).collect();
+    pub fn from_layout(layout: Arc<KitchenLayout>) -> Self {
+        let agents = layout.level.starts()[..layout.agents].iter().map(|&pos| Cook { pos, holding: None }).collect();
         let mut objects = layout.level.initial_objects().to_vec();
         objects.sort_by_key(|(p, _)| *p);
         Self { layout, t: 0, agents, objects, delivered: Vec::new(), delivered_mask: 0 }
@@ -371,12 +377,12 @@ impl Kitchen {
     }
 
     /// The shared layout.
-    pub fn layout(&self) -> &Layout {
+    pub fn layout(&self) -> &KitchenLayout {
         &self.layout
     }
 
     /// The shared layout, for building more kitchens over it.
-    pub fn layout_arc(&self) -> &Arc<Layout> {
+    pub fn layout_arc(&self) -> &Arc<KitchenLayout> {
         &self.layout
     }
 
@@ -402,7 +408,7 @@ impl Kitchen {
     }
 
     /// The agents, by index.
-    pub fn agents(&self) -> &[Agent] {
+    pub fn agents(&self) -> &[Cook] {
         &self.agents
     }
 
@@ -743,5 +749,78 @@ impl fmt::Display for Kitchen {
             writeln!(f, "delivered {} at step {} (coldness {})", d.recipe, d.step, d.coldness)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::{Ingredient, ItemState};
+
+    /// A one-room kitchen: tomato above the start, a board to the left, a stove to the right.
+    fn tiny(agents: usize) -> Kitchen {
+        let level = Level::parse("-t--\n/  S\n-p*-\n\nSimpleTomato\n\n1 1\n2 1\n", "tiny").unwrap();
+        Kitchen::new(&level, agents).unwrap()
+    }
+
+    #[test]
+    fn actions_number_parse_and_aim_as_listed() {
+        for (i, a) in Action::ALL.into_iter().enumerate() {
+            assert_eq!(a.index(), i);
+            assert_eq!(a.name().parse::<Action>(), Ok(a));
+            if a != Action::Stay {
+                let from = Pos::new(5, 5);
+                assert_eq!(Action::between(from, a.target(from).unwrap()), Some(a));
+            }
+        }
+        assert!("jump".parse::<Action>().is_err());
+    }
+
+    #[test]
+    fn moves_onto_floor_move_and_moves_into_anything_else_stay() {
+        let mut k = tiny(1);
+        k.step(&[Action::Right]);
+        assert_eq!(k.agents()[0].pos, Pos::new(2, 1), "floor: moved");
+        let out = k.step(&[Action::Down]);
+        assert_eq!(k.agents()[0].pos, Pos::new(2, 1), "delivery window: stays");
+        assert!(out.events.is_empty(), "empty hands at the window do nothing: {:?}", out.events);
+        // Missing actions are stays; a stay changes nothing but the clock.
+        let before = k.agents().to_vec();
+        k.step(&[]);
+        assert_eq!(k.agents(), &before[..]);
+        assert_eq!(k.step_count(), 3);
+    }
+
+    #[test]
+    fn a_fresh_cookable_put_on_the_stove_cooks_and_cannot_be_taken_until_done() {
+        let mut k = tiny(1);
+        let patty = Object::fresh(Ingredient::Patty);
+        k.set_agent_pos(0, Pos::new(2, 1)).unwrap();
+        k.set_holding(0, Some(patty)).unwrap();
+        let out = k.step(&[Action::Right]);
+        let stove = Pos::new(3, 1);
+        assert!(out.events.iter().any(|e| matches!(e, Event::StartedCooking { at, .. } if *at == stove)));
+        assert!(k.agents()[0].holding.is_none() && k.object_at(stove).unwrap().is_cooking());
+        k.step(&[Action::Right]);
+        assert!(k.agents()[0].holding.is_none(), "a cooking item stays on the stove");
+        for _ in 0..k.level().cook_time() {
+            k.step(&[Action::Stay]);
+        }
+        k.step(&[Action::Right]);
+        let held = k.agents()[0].holding.expect("cooked: taken");
+        // Put on in step 1: cooked at the end of step 1 + cook_time.
+        let done = 1 + k.level().cook_time();
+        assert_eq!(held.items()[0].state, ItemState::Cooked { since: done }, "stamped when it finished");
+    }
+
+    #[test]
+    fn state_edits_are_checked() {
+        let mut k = tiny(2);
+        assert!(matches!(k.set_holding(2, None), Err(KitchenError::NoSuchAgent { agent: 2, count: 2 })));
+        assert!(matches!(k.set_agent_pos(0, Pos::new(2, 1)), Err(KitchenError::Cell { .. })), "agent 1 stands there");
+        assert!(matches!(k.set_agent_pos(0, Pos::new(0, 0)), Err(KitchenError::Cell { .. })), "a counter");
+        assert!(matches!(k.set_object(Pos::new(1, 1), None), Err(KitchenError::Cell { .. })), "floor");
+        let tomato = k.set_object(Pos::new(1, 0), None).unwrap();
+        assert!(tomato.is_some() && k.object_at(Pos::new(1, 0)).is_none());
     }
 }

@@ -2,14 +2,14 @@
 //! pass-through counters included), the objects on them and the agents standing there with what
 //! they hold. Nothing of another room is visible: its progress must be told.
 
-use super::kitchen::{Agent, Kitchen};
+use super::kitchen::{Cook, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::recipe::Ingredient;
 
 /// One agent's view of the kitchen at one step.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Observation {
+pub struct RoomObservation {
     /// The observing agent.
     pub agent: usize,
     /// The kitchen's step count.
@@ -21,10 +21,10 @@ pub struct Observation {
     /// The objects on visible cells, in reading order.
     pub objects: Vec<(Pos, Object)>,
     /// The visible agents (the observer included) as `(index, agent)`, by index.
-    pub agents: Vec<(usize, Agent)>,
+    pub agents: Vec<(usize, Cook)>,
 }
 
-impl Observation {
+impl RoomObservation {
     /// Whether the cell is visible.
     pub fn sees(&self, pos: Pos) -> bool {
         self.cells.binary_search(&pos).is_ok()
@@ -36,7 +36,7 @@ impl Observation {
     }
 
     /// Agent `agent` as seen, if it is visible.
-    pub fn agent(&self, agent: usize) -> Option<&Agent> {
+    pub fn agent(&self, agent: usize) -> Option<&Cook> {
         self.agents.iter().find(|(i, _)| *i == agent).map(|(_, a)| a)
     }
 
@@ -51,7 +51,7 @@ impl Kitchen {
     ///
     /// # Panics
     /// If there is no such agent.
-    pub fn observe(&self, agent: usize) -> Observation {
+    pub fn observe(&self, agent: usize) -> RoomObservation {
         let room = self.room_of_agent(agent);
         let rooms = self.rooms();
         let cells = rooms.cells(room).to_vec();
@@ -63,7 +63,7 @@ impl Kitchen {
             .filter(|(i, a)| *i == agent || rooms.in_room(a.pos, room))
             .map(|(i, a)| (i, *a))
             .collect();
-        Observation { agent, step: self.step_count(), room, cells, objects, agents }
+        RoomObservation { agent, step: self.step_count(), room, cells, objects, agents }
     }
 }
 

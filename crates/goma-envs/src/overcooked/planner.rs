@@ -2,7 +2,7 @@
 //! by breadth-first search on the grid, and costs-to-go of all five actions (`Q(a) = 1 + cost of
 //! the best plan after a`) for Boltzmann policies.
 //!
-//! **Sub-tasks**, from what the agent sees in its own room (see [`super::plan`] for who does
+//! **Sub-tasks**, from what the agent sees in its own room (see [`super::work`] for who does
 //! what): pick up a fresh ingredient it processes (or passes on), chop it on an empty board or
 //! put it on an empty stove, bring prepared ingredients (and plates, when the assembler's room
 //! has none) to the pass-through counter that gets them to the delivery soonest. The assembler
@@ -15,7 +15,7 @@
 //!
 //! **Timing, the paper's point.** A cooked item cools from the step it is done until delivery,
 //! so starting a hot item is gated, both when fetching it and when putting it on the stove
-//! ([`Intent::Gate`]). The agent plays the rest of the episode on its picture of the kitchen
+//! (`Intent::Gate`). The agent plays the rest of the episode on its picture of the kitchen
 //! ([`Ctx::world`]: its own room as it is, the other room from its belief, see
 //! [`super::rollout`]) with both agents on the ungated planner, twice: going on now, and
 //! staying one step first. If both deliver the dish at the same step, waiting is free and the
@@ -27,18 +27,18 @@
 //! as gains made both agents wait for each other. With a true picture the agents wait exactly
 //! as long as it pays; a wrong picture of the other room shows up as coldness (started too
 //! early) or as lost steps (started too late), which is what messages can fix. The gate opens
-//! unconditionally after [`GATE_DEADLINE`] steps, and without
+//! unconditionally after `GATE_DEADLINE` (60) steps, and without
 //! a picture (alone, or inside a rollout) there is no gate.
 
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
-use super::plan::{Stage, TaskPlan};
 use super::recipe::{Ingredient, Process};
 use super::rollout::rollout;
+use super::work::WorkSplit;
 
 /// Step from which hot items are started without waiting.
-pub const GATE_DEADLINE: u16 = 60;
+pub(crate) const GATE_DEADLINE: u16 = 60;
 
 /// Extra cost of an action that would interact with something other than the planned target.
 const HARM: f64 = 3.0;
@@ -51,14 +51,14 @@ pub struct Ctx {
     pub world: Option<Kitchen>,
     /// Plates this agent has passed so far.
     pub plates_sent: usize,
-    /// Preference order of the agent's items (indices into [`TaskPlan::items`]); items not
+    /// Preference order of the agent's items (indices into [`WorkSplit::items`]); items not
     /// listed come after, by index.
     pub order: Vec<usize>,
 }
 
 /// What the agent is about to do.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Intent {
+pub(crate) enum Intent {
     /// Walk next to `target` and interact with it.
     Interact {
         /// The cell.
@@ -81,7 +81,7 @@ pub enum Intent {
 
 struct View<'a> {
     k: &'a Kitchen,
-    plan: &'a TaskPlan,
+    plan: &'a WorkSplit,
     seat: usize,
     room: usize,
     dist: Vec<Option<u16>>,
@@ -239,93 +239,115 @@ fn delay_gain(v: &View<'_>, ctx: &Ctx) -> f64 {
 }
 
 /// The agent's next sub-task in `kitchen` (it reads only cells of its own room).
-#[allow(clippy::too_many_lines)] // TEMP-SPLIT
-pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Intent {
+pub(crate) fn intent(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Intent {
     let me = kitchen.agents()[seat];
     let v =
         View { k: kitchen, plan, seat, room: kitchen.room_of_agent(seat), dist: kitchen.layout().distances(me.pos) };
-    let go = |p: Option<Pos>| p.map_or(Intent::Wait, |target| Intent::Interact { target });
-    let rs = kitchen.rooms();
     let fresh = v.fresh_work();
-    if let Some(h) = me.holding {
-        if h.has_plate() {
-            if h.dish().is_some_and(|r| kitchen.pending().any(|(_, p)| p == r)) {
-                if let Some(d) = v.nearest(
-                    kitchen.layout().cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| v.in_room(p)),
-                ) {
-                    return go(Some(d));
-                }
-                return go(v.pass_cell());
-            }
-            if !v.is_assembler() {
-                return go(v.pass_cell());
-            }
-            // Fresh work first (a hot item must not wait for the collecting), then collect.
-            if !fresh.is_empty() {
-                return go(v.staging());
-            }
-            let collect = v.nearest(
-                v.objects()
-                    .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
-                    .map(|(p, _)| p),
-            );
-            if collect.is_some() {
-                return go(collect);
-            }
-            return Intent::Wait;
-        }
-        if let Some(item) = h.as_single() {
-            if item.state == ItemState::Fresh {
-                if v.can_process(item.ingredient) {
-                    return match item.ingredient.process() {
-                        Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
-                        Process::Cook => match v.free(CellKind::Stove, None) {
-                            Some(target) => {
-                                let gain = delay_gain(&v, ctx);
-                                if gain > 0.0 {
-                                    Intent::Gate { gain }
-                                } else {
-                                    Intent::Interact { target }
-                                }
-                            }
-                            // Every stove busy: park it if a cooked item waits on one.
-                            None => {
-                                let cooked_waiting = v
-                                    .objects()
-                                    .any(|(p, o)| kitchen.layout().kind(p) == Some(CellKind::Stove) && !o.is_cooking());
-                                if cooked_waiting {
-                                    go(v.free(CellKind::Counter, Some(false)))
-                                } else {
-                                    Intent::Wait
-                                }
-                            }
-                        },
-                    };
-                }
-                return go(v.pass_cell());
+    match me.holding {
+        Some(h) if h.has_plate() => plate_intent(&v, h, &fresh),
+        Some(h) => {
+            let fresh_item = h.as_single().filter(|item| item.state == ItemState::Fresh);
+            match fresh_item {
+                Some(item) => fresh_item_intent(&v, ctx, item.ingredient),
+                None => prepared_intent(&v, h, &fresh),
             }
         }
-        // Prepared ingredient(s) without a plate.
-        if v.is_assembler() {
-            // With fresh work left in a team, set it down near the delivery (merging onto the
-            // plate would put the plate in hand, to be parked again).
-            if !fresh.is_empty() && kitchen.num_agents() > 1 {
-                return go(v.staging());
-            }
-            let plate = v.nearest(
-                v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
-            );
-            if plate.is_some() {
-                return go(plate);
-            }
-            if !fresh.is_empty() {
-                return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
-            }
-            return v.plate_arrival();
+        None => empty_hands_intent(&v, ctx, &fresh),
+    }
+}
+
+/// Go and interact with `p`, or wait when there is nowhere to go.
+fn go(p: Option<Pos>) -> Intent {
+    p.map_or(Intent::Wait, |target| Intent::Interact { target })
+}
+
+/// Holding a plate (empty, or with a dish or part of one).
+fn plate_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let kitchen = v.k;
+    if h.dish().is_some_and(|r| kitchen.pending().any(|(_, p)| p == r)) {
+        if let Some(d) =
+            v.nearest(kitchen.layout().cells_of_kind(CellKind::Delivery).iter().copied().filter(|&p| v.in_room(p)))
+        {
+            return go(Some(d));
         }
         return go(v.pass_cell());
     }
-    // Empty hands. A finished dish first.
+    if !v.is_assembler() {
+        return go(v.pass_cell());
+    }
+    // Fresh work first (a hot item must not wait for the collecting), then collect.
+    if !fresh.is_empty() {
+        return go(v.staging());
+    }
+    let collect = v.nearest(
+        v.objects()
+            .filter(|(_, o)| !o.has_plate() && o.is_prepared() && h.merged(o).is_some_and(|m| v.fits(&m)))
+            .map(|(p, _)| p),
+    );
+    if collect.is_some() {
+        return go(collect);
+    }
+    Intent::Wait
+}
+
+/// Holding a lone fresh ingredient: process it here (a hot one timed by the gate), or pass it.
+fn fresh_item_intent(v: &View<'_>, ctx: &Ctx, ingredient: Ingredient) -> Intent {
+    if !v.can_process(ingredient) {
+        return go(v.pass_cell());
+    }
+    match ingredient.process() {
+        Process::Chop => go(v.free(CellKind::CuttingBoard, None)),
+        Process::Cook => match v.free(CellKind::Stove, None) {
+            Some(target) => {
+                let gain = delay_gain(v, ctx);
+                if gain > 0.0 {
+                    Intent::Gate { gain }
+                } else {
+                    Intent::Interact { target }
+                }
+            }
+            // Every stove busy: park it if a cooked item waits on one.
+            None => {
+                let cooked_waiting =
+                    v.objects().any(|(p, o)| v.k.layout().kind(p) == Some(CellKind::Stove) && !o.is_cooking());
+                if cooked_waiting {
+                    go(v.free(CellKind::Counter, Some(false)))
+                } else {
+                    Intent::Wait
+                }
+            }
+        },
+    }
+}
+
+/// Holding prepared ingredient(s) without a plate.
+fn prepared_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent {
+    if !v.is_assembler() {
+        return go(v.pass_cell());
+    }
+    // With fresh work left in a team, set it down near the delivery (merging onto the
+    // plate would put the plate in hand, to be parked again).
+    if !fresh.is_empty() && v.k.num_agents() > 1 {
+        return go(v.staging());
+    }
+    let plate = v.nearest(
+        v.objects().filter(|(_, o)| o.has_plate() && o.merged(&h).is_some_and(|m| v.fits(&m))).map(|(p, _)| p),
+    );
+    if plate.is_some() {
+        return go(plate);
+    }
+    if !fresh.is_empty() {
+        return go(v.free(CellKind::Counter, Some(false)).or_else(|| v.free(CellKind::Counter, None)));
+    }
+    v.plate_arrival()
+}
+
+/// Empty hands: a finished dish, then prepared items, fresh work, a blocked stove, plating up
+/// or passing plates.
+fn empty_hands_intent(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let (kitchen, rs) = (v.k, v.k.rooms());
+    // A finished dish first.
     let dish = v.nearest(
         v.objects()
             .filter(|(p, o)| {
@@ -349,38 +371,10 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
         }
     }
     if !fresh.is_empty() {
-        let p = pick_fresh(&v, ctx, &fresh);
-        // Timing starts at the fetch: a hot item is not even picked up while the other room is
-        // far behind (the same gate as at the stove).
-        let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
-        if hot {
-            let gain = delay_gain(&v, ctx);
-            if gain > 0.0 {
-                return Intent::Gate { gain };
-            }
-        }
-        return go(Some(p));
+        return fetch_intent(v, ctx, fresh);
     }
-    // A cooked item occupies the stove a fresh cookable of this room needs: take it off.
-    let blocked = v.objects().any(|(_, o)| {
-        o.as_single().is_some_and(|i| {
-            i.state == ItemState::Fresh
-                && i.ingredient.process() == Process::Cook
-                && v.needed(i.ingredient)
-                && v.can_process(i.ingredient)
-        })
-    });
-    if blocked && v.free(CellKind::Stove, None).is_none() {
-        let cooked = v.nearest(
-            v.objects()
-                .filter(|(p, o)| {
-                    kitchen.layout().kind(*p) == Some(CellKind::Stove) && !o.is_cooking() && o.is_prepared()
-                })
-                .map(|(p, _)| p),
-        );
-        if cooked.is_some() {
-            return go(cooked);
-        }
+    if let Some(cooked) = blocking_cooked(v) {
+        return go(Some(cooked));
     }
     if v.is_assembler() {
         // Plate up: the fullest plate that can still become a dish.
@@ -392,13 +386,49 @@ pub fn intent(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Int
             .map(|(_, _, p)| p);
         return go(plate);
     }
-    if plan.plates_passed && ctx.plates_sent < kitchen.level().recipes().len() {
+    if v.plan.plates_passed && ctx.plates_sent < kitchen.level().recipes().len() {
         let plate_waiting = v.objects().any(|(p, o)| rs.is_shared(p) && o.is_empty_plate());
         if !plate_waiting {
             return go(v.nearest(v.objects().filter(|(p, o)| !rs.is_shared(*p) && o.is_empty_plate()).map(|(p, _)| p)));
         }
     }
     Intent::Wait
+}
+
+/// Fetch the next fresh ingredient ([`pick_fresh`]), unless it is hot and the gate says wait.
+fn fetch_intent(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> Intent {
+    let p = pick_fresh(v, ctx, fresh);
+    // Timing starts at the fetch: a hot item is not even picked up while the other room is
+    // far behind (the same gate as at the stove).
+    let hot = fresh.iter().any(|&(q, i)| q == p && i.process() == Process::Cook);
+    if hot {
+        let gain = delay_gain(v, ctx);
+        if gain > 0.0 {
+            return Intent::Gate { gain };
+        }
+    }
+    go(Some(p))
+}
+
+/// A cooked item to take off the stove a fresh cookable of this room needs (every stove
+/// taken), if any.
+fn blocking_cooked(v: &View<'_>) -> Option<Pos> {
+    let blocked = v.objects().any(|(_, o)| {
+        o.as_single().is_some_and(|i| {
+            i.state == ItemState::Fresh
+                && i.ingredient.process() == Process::Cook
+                && v.needed(i.ingredient)
+                && v.can_process(i.ingredient)
+        })
+    });
+    if !blocked || v.free(CellKind::Stove, None).is_some() {
+        return None;
+    }
+    v.nearest(
+        v.objects()
+            .filter(|(p, o)| v.k.layout().kind(*p) == Some(CellKind::Stove) && !o.is_cooking() && o.is_prepared())
+            .map(|(p, _)| p),
+    )
 }
 
 /// Which fresh ingredient to fetch: cold (chopped) work first while the other room is the one
@@ -437,7 +467,7 @@ fn harmful(k: &Kitchen, seat: usize, cell: Pos) -> bool {
 
 /// Costs-to-go of all five actions of seat `seat` (lower is better): `1 +` the steps its plan
 /// needs after the action, plus the coldness of starting a hot item early.
-pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
+pub(crate) fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
     let it = intent(kitchen, plan, seat, ctx);
     let me = kitchen.agents()[seat];
     let layout = kitchen.layout();
@@ -512,7 +542,7 @@ pub fn action_values(kitchen: &Kitchen, plan: &TaskPlan, seat: usize, ctx: &Ctx)
 }
 
 /// The best action (lowest cost-to-go; ties go to the earlier of [`Action::ALL`]).
-pub fn best_action(values: &[(Action, f64)]) -> Action {
+pub(crate) fn best_action(values: &[(Action, f64)]) -> Action {
     let mut best = (Action::Stay, f64::INFINITY);
     for &(a, q) in values {
         if q < best.1 - 1e-9 {
@@ -522,8 +552,58 @@ pub fn best_action(values: &[(Action, f64)]) -> Action {
     best.0
 }
 
-/// Stages of seat `seat`'s items only (others reported as [`Stage::Assembled`]).
-pub fn own_stages(plan: &TaskPlan, kitchen: &Kitchen, seat: usize) -> Vec<Stage> {
-    let all = plan.stages(kitchen);
-    all.iter().enumerate().map(|(j, &s)| if plan.items[j].processor == seat { s } else { Stage::Assembled }).collect()
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::builtin_level;
+    use crate::overcooked::rollout::picture;
+    use crate::overcooked::work::{Stage, ASSISTANT, HUMAN};
+
+    fn burger() -> (Kitchen, WorkSplit) {
+        let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let plan = WorkSplit::new(&k);
+        (k, plan)
+    }
+
+    fn item(plan: &WorkSplit, name: &str) -> usize {
+        plan.items.iter().position(|it| it.name == name).unwrap()
+    }
+
+    /// The human's planner context with the assistant's items pictured at `stage`.
+    fn ctx_with_other_at(k: &Kitchen, plan: &WorkSplit, stage: Stage) -> Ctx {
+        let mut sample: Vec<usize> = plan.stages(k).into_iter().map(|s| s as usize).collect();
+        for j in plan.items_of(ASSISTANT) {
+            sample[j] = stage as usize;
+        }
+        Ctx { world: Some(picture(k, plan, HUMAN, &sample)), plates_sent: 0, order: Vec::new() }
+    }
+
+    #[test]
+    fn a_hot_item_waits_while_the_other_room_is_behind_and_goes_on_the_stove_when_it_is_not() {
+        let (mut k, plan) = burger();
+        let patty = item(&plan, "patty");
+        assert_eq!(plan.items[patty].processor, HUMAN);
+        let fresh = k.set_object(plan.items[patty].source, None).unwrap();
+        k.set_holding(HUMAN, fresh).unwrap();
+        let behind = intent(&k, &plan, HUMAN, &ctx_with_other_at(&k, &plan, Stage::Fresh));
+        assert!(matches!(behind, Intent::Gate { gain } if gain > 0.0), "{behind:?}");
+        let ahead = intent(&k, &plan, HUMAN, &ctx_with_other_at(&k, &plan, Stage::Assembled));
+        match ahead {
+            Intent::Interact { target } => assert_eq!(k.layout().kind(target), Some(CellKind::Stove)),
+            other => panic!("expected the stove, got {other:?}"),
+        }
+        // Without a picture of the other room (alone, or inside a rollout) there is no gate.
+        assert!(matches!(intent(&k, &plan, HUMAN, &Ctx::default()), Intent::Interact { .. }));
+    }
+
+    #[test]
+    fn empty_hands_fetch_cold_work_first_in_a_team() {
+        let (k, plan) = burger();
+        let (tomato, patty) = (item(&plan, "tomato"), item(&plan, "patty"));
+        let ctx = ctx_with_other_at(&k, &plan, Stage::Fresh);
+        // Even preferring the patty, the human starts with the chopped tomato (a hot item
+        // fetched first would wait for the cold work, cooling).
+        let ctx = Ctx { order: vec![patty, tomato], ..ctx };
+        assert_eq!(intent(&k, &plan, HUMAN, &ctx), Intent::Interact { target: plan.items[tomato].source });
+    }
 }

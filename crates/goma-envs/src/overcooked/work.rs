@@ -16,13 +16,13 @@
 //! fresh → held (fresh, in hand) → cooking (on a stove; chopped items skip it) → ready (prepared,
 //! in a hand or on a counter of the processor's room) → assembled (on a pass-through counter, on
 //! a plate, or delivered). An agent sees the stages of what is in its own room; the other room's
-//! are a belief that, without messages, follows [`TaskPlan::advance`]: each step an item leaves
+//! are a belief that, without messages, follows `WorkSplit::advance`: each step an item leaves
 //! its stage with probability one over the stage's nominal duration (from the layout's walking
 //! distances and the cook time), so the belief spreads out as time passes.
 
 use goma_core::belief::Categorical;
 
-use super::kitchen::{Kitchen, Layout};
+use super::kitchen::{Kitchen, KitchenLayout};
 use super::level::{CellKind, Pos};
 use super::object::ItemState;
 use super::recipe::{Ingredient, Process};
@@ -81,7 +81,7 @@ pub struct TaskItem {
     pub owner: usize,
     /// Seat that chops or cooks it.
     pub processor: usize,
-    /// Message name: the ingredient's lowercase name, with the dish number after the first dish
+    /// Name in messages: the ingredient's lowercase name, with the dish number after the first dish
     /// that needs it (`tomato`, `tomato2`).
     pub name: String,
     /// Nominal steps the processor spends in each stage (fresh, held, cooking, ready).
@@ -97,7 +97,7 @@ impl TaskItem {
 
 /// The work split of a level and its nominal timing.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TaskPlan {
+pub struct WorkSplit {
     /// Task items, dish by dish.
     pub items: Vec<TaskItem>,
     /// The assembler's seat.
@@ -120,7 +120,7 @@ fn station(kind_of: Process) -> CellKind {
 }
 
 /// Walking distance from `from` to a cell next to `target` (0 when `from` touches it already).
-fn reach(layout: &Layout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
+fn reach(layout: &KitchenLayout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
     target
         .neighbours()
         .filter(|&q| layout.is_walkable(q))
@@ -128,9 +128,9 @@ fn reach(layout: &Layout, dist: &[Option<u16>], target: Pos) -> Option<u16> {
         .min()
 }
 
-impl TaskPlan {
+impl WorkSplit {
     /// The plan of a kitchen at its start (the layout and initial objects).
-    pub fn new(kitchen: &Kitchen) -> TaskPlan {
+    pub fn new(kitchen: &Kitchen) -> WorkSplit {
         let layout = kitchen.layout();
         let n = layout.num_agents();
         let rooms: Vec<usize> = (0..n).map(|i| kitchen.room_of_agent(i)).collect();
@@ -201,7 +201,7 @@ impl TaskPlan {
             });
             downstream.push((p, d));
         }
-        TaskPlan { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
+        WorkSplit { items, assembler, rooms, cook_time: layout.level().cook_time(), plates_passed, downstream }
     }
 
     /// The stage of every item in `kitchen` (the true progress), matched by ingredient: items of
@@ -241,7 +241,7 @@ impl TaskPlan {
     }
 
     /// The assembler's walk from shared cell `p` to the delivery (0 for other cells).
-    pub fn downstream(&self, p: Pos) -> f64 {
+    pub(crate) fn downstream(&self, p: Pos) -> f64 {
         self.downstream.iter().find(|(q, _)| *q == p).map_or(0.0, |(_, d)| *d)
     }
 
@@ -252,13 +252,13 @@ impl TaskPlan {
 
     /// Expected number of seat `seat`'s items in a hands-on stage (fresh, held or ready) under
     /// `stage_prob(j, stage)`, at least 1.
-    pub fn hands(&self, seat: usize, stage_prob: impl Fn(usize, usize) -> f64) -> f64 {
+    pub(crate) fn hands(&self, seat: usize, stage_prob: impl Fn(usize, usize) -> f64) -> f64 {
         self.items_of(seat).map(|j| stage_prob(j, 0) + stage_prob(j, 1) + stage_prob(j, 3)).sum::<f64>().max(1.0)
     }
 
     /// The stage item `j` goes to from `stage` in the prior progress model (chopped items go
     /// from held straight to ready; assembled stays).
-    pub fn next_stage(&self, j: usize, stage: usize) -> usize {
+    pub(crate) fn next_stage(&self, j: usize, stage: usize) -> usize {
         match stage {
             s if s >= 4 => 4,
             1 if !self.items[j].is_hot() => 3,
@@ -267,8 +267,8 @@ impl TaskPlan {
     }
 
     /// One step of a committed sample along the prior chain: from `stage`, item `j` moves on
-    /// with probability [`TaskPlan::leave`] (one draw from `rng`, none once assembled).
-    pub fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
+    /// with probability [`WorkSplit::leave`] (one draw from `rng`, none once assembled).
+    pub(crate) fn walk_sample(&self, j: usize, stage: usize, hands: f64, rng: &mut goma_core::Rng) -> usize {
         use rand::RngExt;
         if stage < 4 && rng.random::<f64>() < self.leave(j, stage, hands) {
             self.next_stage(j, stage)
@@ -277,8 +277,8 @@ impl TaskPlan {
         }
     }
 
-    /// The probability of leaving `stage` in one step for item `j` (see [`TaskPlan::advance`]).
-    pub fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
+    /// The probability of leaving `stage` in one step for item `j` (see `WorkSplit::advance`).
+    pub(crate) fn leave(&self, j: usize, stage: usize, hands: f64) -> f64 {
         if stage >= 4 {
             return 0.0;
         }
@@ -290,9 +290,9 @@ impl TaskPlan {
     /// one over its nominal duration (chopped items go from held straight to ready).
     ///
     /// `hands` is how many of the seat's items compete for its hands (see
-    /// [`TaskPlan::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
+    /// [`WorkSplit::hands`]): an agent works on one item at a time, so hands-on stages (fresh,
     /// held, ready) are left `hands` times more slowly; cooking runs by itself.
-    pub fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
+    pub(crate) fn advance(&self, j: usize, belief: &Categorical, hands: f64) -> Categorical {
         let mut w = vec![0.0; Stage::ALL.len()];
         for (s, &p) in belief.probs().iter().enumerate().take(Stage::ALL.len()) {
             let leave = self.leave(j, s, hands);
