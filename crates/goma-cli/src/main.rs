@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
-use goma_envs::household::agents::AgentConfig;
+use goma_envs::household::agents::HouseholdConfig;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::household::{builtin_episodes, load_episode, load_episodes, run_episode, Episode, HouseholdMethod};
 use goma_envs::overcooked::agents::AgentConfig as OcConfig;
@@ -183,7 +183,7 @@ impl GomaArgs {
     }
 
     /// The household's settings, checked.
-    fn config(&self) -> Result<AgentConfig> {
+    fn config(&self) -> Result<HouseholdConfig> {
         self.settings(None, None).household().map_err(anyhow::Error::msg)
     }
 

@@ -119,8 +119,8 @@ impl Settings {
     }
 
     /// The household's settings.
-    pub fn household(&self) -> Result<household::agents::AgentConfig, SettingsError> {
-        let mut c = household::agents::AgentConfig { goma: self.goma()?, ..Default::default() };
+    pub fn household(&self) -> Result<household::agents::HouseholdConfig, SettingsError> {
+        let mut c = household::agents::HouseholdConfig { goma: self.goma()?, ..Default::default() };
         c.known_goal = self.known_goal;
         if let Some(v) = self.human_knows {
             c.human_p_known = probability("human_knows", v)?;

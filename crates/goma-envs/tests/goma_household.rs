@@ -4,10 +4,10 @@ mod common;
 
 use goma_core::{Belief, GoalPosterior, GomaConfig, Mind, Utterance};
 use goma_envs::household::belief::LocationBelief;
-use goma_envs::household::goals::{goal_classes, GoalSpace};
+use goma_envs::household::goal::{goal_classes, GoalSpace};
 use goma_envs::household::goma::{HouseholdView, PlanMemo};
+use goma_envs::household::layout::Layout;
 use goma_envs::household::load_episode;
-use goma_envs::household::world::Layout;
 
 #[test]
 fn shares_the_one_missing_relevant_location_and_nothing_else() {
@@ -73,7 +73,7 @@ fn shares_the_one_missing_relevant_location_and_nothing_else() {
 #[test]
 fn goma_is_deterministic_for_any_thread_count() {
     let ep = goma_envs::household::builtin_episodes().unwrap().remove(4);
-    let cfg = goma_envs::household::agents::AgentConfig::default();
+    let cfg = goma_envs::household::agents::HouseholdConfig::default();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
@@ -83,7 +83,8 @@ fn goma_is_deterministic_for_any_thread_count() {
     let (a, la) = run(1);
     let (b, lb) = run(2);
     assert_eq!(a, b);
-    let msgs = |l: &[goma_envs::household::runner::StepLog]| l.iter().map(|s| s.messages.clone()).collect::<Vec<_>>();
+    let msgs =
+        |l: &[goma_envs::household::runner::HouseholdStepLog]| l.iter().map(|s| s.messages.clone()).collect::<Vec<_>>();
     assert_eq!(msgs(&la), msgs(&lb));
 }
 
@@ -108,7 +109,7 @@ fn utterances_round_trip_through_the_household_vocabulary() {
 }
 
 /// The posterior probability that the human's goal has a predicate of `class`.
-fn class_marginal(a: &goma_envs::household::assistant::Assistant, class: &str) -> f64 {
+fn class_marginal(a: &goma_envs::household::assistant::Helper, class: &str) -> f64 {
     let mind = a.mind.as_ref().expect("a mind after the request");
     a.goal_space
         .goals
@@ -120,16 +121,14 @@ fn class_marginal(a: &goma_envs::household::assistant::Assistant, class: &str) -
 }
 
 /// An assistant in the tiny kitchen that has heard the request for one fork on the table.
-fn assistant_asked_for_a_fork(
-    talk: goma_envs::household::assistant::Talk,
-) -> (goma_envs::household::SceneGraph, Layout, goma_envs::household::assistant::Assistant) {
-    use goma_envs::household::agents::AgentConfig;
-    use goma_envs::household::assistant::Assistant;
+fn assistant_asked_for_a_fork() -> (goma_envs::household::SceneGraph, Layout, goma_envs::household::assistant::Helper) {
+    use goma_envs::household::agents::HouseholdConfig;
+    use goma_envs::household::assistant::Helper;
     use goma_envs::household::Message;
     let graph = load_episode(&common::tiny_episode_path()).unwrap().graph;
     let layout = Layout::new(&graph, &goal_classes());
-    let config = AgentConfig::default();
-    let mut a = Assistant::new(&layout, &graph, config.clone(), talk, 7);
+    let config = HouseholdConfig::default();
+    let mut a = Helper::new(&layout, &graph, config.clone(), 7);
     a.hear(&layout, &graph, &Message::RequestHelp(vec![fork_on_table(1)]), &config.goma);
     (graph, layout, a)
 }
@@ -145,11 +144,10 @@ fn fork_on_table(count: u32) -> goma_envs::household::Predicate {
 
 #[test]
 fn goal_inference_learns_from_the_request_and_from_a_grab_it_sees() {
-    use goma_envs::household::assistant::Talk;
     use goma_envs::household::graph::HUMAN_ID;
     use goma_envs::household::{execute, ScriptLine};
 
-    let (mut graph, layout, mut a) = assistant_asked_for_a_fork(Talk::Goma);
+    let (mut graph, layout, mut a) = assistant_asked_for_a_fork();
     // The request is evidence: a human who names one predicate more likely wants one more thing
     // than three more, so each open class sits below the prior's conditional share.
     let before = class_marginal(&a, "plate");
@@ -211,11 +209,10 @@ fn planner_memo_tells_a_known_location_from_a_guessed_one() {
 
 #[test]
 fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wandering() {
-    use goma_envs::household::assistant::Talk;
     use goma_envs::household::graph::{ASSISTANT_ID, HUMAN_ID};
     use goma_envs::household::{execute, ScriptLine, Verb};
 
-    let (mut graph, layout, mut a) = assistant_asked_for_a_fork(Talk::Silent);
+    let (mut graph, layout, mut a) = assistant_asked_for_a_fork();
     // The assistant puts the requested fork on the table and picks up the apple; the human holds
     // both plates.
     for (t, (who, line)) in [
@@ -239,7 +236,7 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
         let line = ScriptLine::parse(line).unwrap();
         execute(&mut graph, who, &line).unwrap();
         if who == ASSISTANT_ID {
-            a.acted(&layout, &graph, &line);
+            a.acted(&line);
         }
         let t = u32::try_from(t).unwrap();
         a.perceive(&layout, &graph, Some(24).filter(|_| t >= 8), t);

@@ -3,7 +3,7 @@
 mod common;
 
 use goma_envs::eval::{speedups, summarize};
-use goma_envs::household::agents::AgentConfig;
+use goma_envs::household::agents::HouseholdConfig;
 use goma_envs::household::{builtin_episodes, load_episode, run_episode, HouseholdMethod};
 use goma_envs::stats::ci95;
 
@@ -21,7 +21,7 @@ fn builtin_scenarios_cover_four_goal_types_in_five_apartments() {
 fn tiny_episode_is_solved_by_both_methods() {
     let ep = load_episode(&common::tiny_episode_path()).unwrap();
     for m in HouseholdMethod::ALL {
-        let (rec, log) = run_episode(&ep, 0, m, 0, 7, &AgentConfig::default());
+        let (rec, log) = run_episode(&ep, 0, m, 0, 7, &HouseholdConfig::default());
         assert!(rec.success, "{m}: {log:?}");
         assert!(rec.steps <= 20, "{m} took {} steps", rec.steps);
         assert_eq!(log.len() as u32, rec.steps);
@@ -31,7 +31,7 @@ fn tiny_episode_is_solved_by_both_methods() {
 #[test]
 fn same_seed_same_episode() {
     let eps = builtin_episodes().unwrap();
-    let cfg = AgentConfig::default();
+    let cfg = HouseholdConfig::default();
     let a = run_episode(&eps[4], 4, HouseholdMethod::NoComm, 1, 3, &cfg).0;
     let b = run_episode(&eps[4], 4, HouseholdMethod::NoComm, 1, 3, &cfg).0;
     assert_eq!(a, b);
@@ -42,7 +42,7 @@ fn same_seed_same_episode() {
 #[test]
 fn no_comm_is_faster_than_single_on_builtin_scenarios() {
     let eps = builtin_episodes().unwrap();
-    let cfg = AgentConfig::default();
+    let cfg = HouseholdConfig::default();
     let mut records = Vec::new();
     for (i, ep) in eps.iter().enumerate() {
         for m in HouseholdMethod::ALL {
@@ -64,7 +64,7 @@ fn no_comm_is_faster_than_single_on_builtin_scenarios() {
 #[test]
 fn oracle_tells_only_hidden_objects_and_beats_silence() {
     let eps = builtin_episodes().unwrap();
-    let cfg = AgentConfig::default();
+    let cfg = HouseholdConfig::default();
     let (mut silent, mut oracle, mut told) = (0, 0, 0);
     for ep in eps.iter().take(10) {
         silent += run_episode(ep, 0, HouseholdMethod::NoComm, 0, 5, &cfg).0.steps;
@@ -90,7 +90,7 @@ fn an_openable_that_is_neither_open_nor_closed_is_searched_without_opening() {
     cabinet.states.clear();
     cabinet.states.insert("OFF".to_string());
     for m in [HouseholdMethod::Single, HouseholdMethod::NoComm] {
-        let (rec, log) = run_episode(&ep, 0, m, 0, 3, &AgentConfig::default());
+        let (rec, log) = run_episode(&ep, 0, m, 0, 3, &HouseholdConfig::default());
         assert!(rec.success, "{m}: not done after {} steps", rec.steps);
         let failed_opens =
             log.iter().filter_map(|s| s.human.as_ref()).filter(|(a, e)| a.starts_with("[open]") && e.is_some());

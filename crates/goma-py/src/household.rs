@@ -6,6 +6,7 @@
 
 use std::path::PathBuf;
 
+use goma_envs::household::env::LikelihoodError;
 use goma_envs::household::{self, Episode, HouseholdMethod};
 use goma_envs::{ActionError, MessageError};
 use pyo3::prelude::*;
@@ -232,16 +233,17 @@ impl HouseholdAssistant {
         let cb = self.message_likelihood.as_ref().map(|c| c.clone_ref(py));
         let mut hook = |m: &household::Message,
                         goals: &[Vec<household::Predicate>]|
-         -> Result<Option<Vec<f64>>, String> {
+         -> Result<Option<Vec<f64>>, LikelihoodError> {
             let Some(cb) = &cb else { return Ok(None) };
+            let hook_error = |reason: String| LikelihoodError::Hook { reason };
             let goals: Vec<Vec<String>> = goals.iter().map(|g| g.iter().map(ToString::to_string).collect()).collect();
-            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| format!("raised {e}"))?;
+            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| hook_error(format!("raised {e}")))?;
             if r.is_none() {
                 return Ok(None);
             }
             r.extract::<Vec<f64>>()
                 .map(Some)
-                .map_err(|_| format!("returned {}, expected a list of numbers or None", type_name(&r)))
+                .map_err(|_| hook_error(format!("returned {}, expected a list of numbers or None", type_name(&r))))
         };
         let policy = &mut self.policy;
         let w = &world.world;
@@ -254,8 +256,10 @@ impl HouseholdAssistant {
             let kwargs = PyDict::new(py);
             kwargs.set_item("action", a)?;
             kwargs.set_item("messages", says)?;
-            let err =
-                py.import("goma.llm")?.getattr("CallbackError")?.call(("message_likelihood", e), Some(&kwargs))?;
+            let err = py
+                .import("goma.llm")?
+                .getattr("CallbackError")?
+                .call(("message_likelihood", e.to_string()), Some(&kwargs))?;
             return Err(PyErr::from_value(err));
         }
         Ok((a, says))
@@ -273,25 +277,7 @@ impl HouseholdAssistant {
     /// with their probabilities), `scores` (its last decision's best candidate utterances with
     /// `KL − C`).
     fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let a = &self.policy.assistant;
-        let preds = |v: &[household::Predicate]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
-        let posterior: Vec<serde_json::Value> = a
-            .goal_posterior()
-            .into_iter()
-            .take(10)
-            .map(|(g, p)| serde_json::json!({ "goal": preds(&g), "p": p }))
-            .collect();
-        let mut scores = a.last_scores.clone();
-        scores.sort_by(|x, y| y.reward.total_cmp(&x.reward));
-        let knowledge: Vec<String> =
-            self.policy.knowledge().into_iter().map(|(class, id)| format!("{class}({id})")).collect();
-        let doc = serde_json::json!({
-            "knowledge": knowledge,
-            "request": preds(&a.request),
-            "inferred": preds(&a.inferred_extra()),
-            "goal_posterior": posterior,
-            "scores": scores,
-        });
+        let doc = serde_json::to_value(self.policy.report()).expect("a mind report is plain data");
         from_json(py, &doc)
     }
 }

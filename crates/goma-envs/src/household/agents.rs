@@ -8,13 +8,13 @@ use super::belief::LocationBelief;
 use super::executor::{ScriptLine, Verb};
 use super::goal::{Goal, Predicate};
 use super::graph::{NodeId, SceneGraph};
+use super::layout::{observe, Layout, Observation, PlaceKind, CHARACTERS};
 use super::message::Message;
 use super::planner::{plan, Plan, PlanInput, Task};
-use super::world::{observe, Layout, Observation, PlaceKind, CHARACTERS};
 
 /// Settings of the household agents, with the paper's defaults.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AgentConfig {
+pub struct HouseholdConfig {
     /// Probability the human knows an object's location at the start (0.15).
     pub human_p_known: f64,
     /// Probability the assistant knows an object's location at the start (0.85).
@@ -36,7 +36,7 @@ pub struct AgentConfig {
     pub goma: goma_core::GomaConfig,
 }
 
-impl Default for AgentConfig {
+impl Default for HouseholdConfig {
     fn default() -> Self {
         Self {
             human_p_known: 0.15,
@@ -235,12 +235,12 @@ pub struct SimHuman {
     /// What it asked the assistant to do (empty when alone).
     pub delegated: Vec<Predicate>,
     pending_answers: Vec<NodeId>,
-    config: AgentConfig,
+    config: HouseholdConfig,
 }
 
 impl SimHuman {
     /// A human with goal `goal`, seeded.
-    pub fn new(layout: &Layout, graph: &SceneGraph, goal: Goal, config: AgentConfig, seed: u64) -> Self {
+    pub fn new(layout: &Layout, graph: &SceneGraph, goal: Goal, config: HouseholdConfig, seed: u64) -> Self {
         let body = Body::new(0, layout, graph, config.human_p_known, derive_seed(seed, &[0]));
         Self { body, goal, delegated: Vec::new(), pending_answers: Vec::new(), config }
     }

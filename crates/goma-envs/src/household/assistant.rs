@@ -1,81 +1,25 @@
-//! The assistant: one mind shared by every team method (belief, goal inference over the goal
-//! space, particles of the human's belief, the shared action planner). Methods differ only in
-//! what the assistant says.
+//! The household assistant's mind and body, shared by every team method: belief, goal
+//! inference over the goal space, particles of the human's belief, and the shared action
+//! planner. What it says is its [`super::speaker::Speaker`]'s business.
+//!
+//! (Named `Helper`, not `Assistant`: the Overcooked domain has its own assistant, and the Python
+//! class `HouseholdAssistant` is the driven policy around this.)
 
-use std::fmt;
-use std::str::FromStr;
-
-use goma_core::{derive_seed, seeded_rng, Belief, Categorical, GoalPosterior, GomaConfig, Mind, Rng, Utterance};
+use goma_core::{derive_seed, seeded_rng, Belief, Categorical, GoalPosterior, GomaConfig, Mind, Utterance};
 use rand::RngExt;
-use serde::Serialize;
 
-use super::agents::{hear_location, share_message, AgentConfig, Body};
+use super::agents::{hear_location, Body, HouseholdConfig};
 use super::executor::{ScriptLine, Verb};
-use super::goal::{PlaceRelation, Predicate};
-use super::goals::{GoalSpace, RequestLikelihood};
+use super::goal::{GoalSpace, PlaceRelation, Predicate, RequestLikelihood};
 use super::goma::HouseholdView;
 use super::graph::{NodeId, SceneGraph};
+use super::layout::{Layout, Observation};
 use super::message::Message;
-use super::world::Layout;
+use super::speaker::Speech;
 
-/// What the assistant says: the difference between the team methods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-pub enum Talk {
-    /// Never speaks (`no-comm`).
-    Silent,
-    /// With probability 0.5 a step, shares a random known location of an object the human has not seen.
-    GoalAgnostic,
-    /// CoELA's observed behaviour: reports what it finds and delivers for its *own* sub-goal, a few times an episode.
-    Coela,
-    /// GOMA: the KL-scored utterance.
-    Goma,
-}
-
-impl Talk {
-    /// Method name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Silent => "no-comm",
-            Self::GoalAgnostic => "goal-agnostic",
-            Self::Coela => "coela",
-            Self::Goma => "goma",
-        }
-    }
-}
-
-impl fmt::Display for Talk {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Talk {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Self::Silent, Self::GoalAgnostic, Self::Coela, Self::Goma]
-            .into_iter()
-            .find(|t| t.name() == s)
-            .ok_or_else(|| format!("`{s}` is not a team method"))
-    }
-}
-
-/// Fewest steps between two CoELA messages.
-pub const COELA_GAP: u32 = 4;
-/// Most CoELA messages in an episode.
-pub const COELA_MAX: u32 = 4;
-
-/// The score of a candidate utterance, for inspection.
-#[derive(Debug, Clone, Serialize)]
-pub struct UtteranceScore {
-    /// Symbolic form (`none`, `share_info …`, `ask_info …`).
-    pub utterance: String,
-    /// `KL − C` (0 for none).
-    pub reward: f64,
-}
-
-/// The assistant.
+/// The household assistant: body, belief, goal inference and acting.
 #[derive(Debug)]
-pub struct Assistant {
+pub struct Helper {
     /// Belief, position, determinisation.
     pub body: Body,
     /// Hypotheses about the human's goal (empty until the request).
@@ -85,65 +29,30 @@ pub struct Assistant {
     /// Goal posterior and particles of the human's belief (after the request).
     pub mind: Option<Mind>,
     /// Household settings.
-    pub config: AgentConfig,
-    /// What it says.
-    pub talk: Talk,
-    /// The scores of the last GOMA decision.
-    pub last_scores: Vec<UtteranceScore>,
-    /// Planner calls of the last GOMA decision.
-    pub last_planner_calls: usize,
+    pub config: HouseholdConfig,
     prior: Categorical,
-    human_seen: Vec<bool>,
     talked_about: Vec<bool>,
     shared: Vec<bool>,
-    /// Objects outside the goal classes (goal-agnostic talks about any object): id, whether the
-    /// assistant knows where it is, whether the human has seen it, whether it was mentioned.
-    others: Vec<(NodeId, bool, bool, bool)>,
     last_said: Utterance,
-    known_last_step: Vec<bool>,
-    coela_events: Vec<Message>,
-    coela_said: u32,
-    coela_last: Option<u32>,
-    rng: Rng,
     seed: u64,
 }
 
-impl Assistant {
+impl Helper {
     /// An assistant with its settings, seeded.
-    pub fn new(layout: &Layout, graph: &SceneGraph, config: AgentConfig, talk: Talk, seed: u64) -> Self {
+    pub fn new(layout: &Layout, graph: &SceneGraph, config: HouseholdConfig, seed: u64) -> Self {
         let body = Body::new(1, layout, graph, config.assistant_p_known, derive_seed(seed, &[1]));
         let n = layout.objects.len();
-        let known_last_step = (0..n).map(|i| body.belief.knows(i, config.h_max)).collect();
         let prior = body.belief.prior().clone();
-        let p_known = config.assistant_p_known;
         Self {
             body,
             goal_space: GoalSpace { goals: Vec::new(), prior: Vec::new() },
             request: Vec::new(),
             mind: None,
             config,
-            talk,
-            last_scores: Vec::new(),
-            last_planner_calls: 0,
             prior,
-            human_seen: vec![false; n],
             talked_about: vec![false; n],
             shared: vec![false; n],
-            others: {
-                let mut rng = seeded_rng(derive_seed(seed, &[8]));
-                graph
-                    .nodes()
-                    .iter()
-                    .filter(|o| o.is_grabbable() && layout.object_of_node(o.id).is_none())
-                    .map(|o| (o.id, rng.random_bool(p_known), false, false))
-                    .collect()
-            },
             last_said: Utterance::None,
-            known_last_step,
-            coela_events: Vec::new(),
-            coela_said: 0,
-            coela_last: None,
-            rng: seeded_rng(derive_seed(seed, &[2])),
             seed,
         }
     }
@@ -227,36 +136,8 @@ impl Assistant {
     }
 
     /// Perceive, and propagate the particles with the human's sampled observation and what was said.
-    pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) {
+    pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Observation {
         let obs = self.body.perceive(layout, graph);
-        if obs.co_located.contains(&0) {
-            for &(i, _) in &obs.seen {
-                self.human_seen[i] = true;
-            }
-        }
-        if self.talk == Talk::GoalAgnostic {
-            let visible = super::world::visible_objects(graph, 1);
-            for o in &mut self.others {
-                if visible.contains(&o.0) {
-                    o.1 = true;
-                    o.2 |= obs.co_located.contains(&0);
-                }
-            }
-        }
-        // Objects of the request the assistant just found (CoELA reports these).
-        let known_now: Vec<bool> =
-            (0..layout.objects.len()).map(|i| self.body.belief.knows(i, self.config.h_max)).collect();
-        if self.talk == Talk::Coela {
-            for &(i, v) in &obs.seen {
-                let mine = self.request.iter().any(|p| p.class == layout.object_class[i]);
-                if mine && !self.known_last_step[i] && known_now[i] {
-                    if let Some(m) = share_message(layout, graph, layout.objects[i], v) {
-                        self.coela_events.push(m);
-                    }
-                }
-            }
-        }
-        self.known_last_step = known_now;
         if self.mind.is_some() {
             let said = std::mem::replace(&mut self.last_said, Utterance::None);
             let seed = derive_seed(self.seed, &[4, u64::from(t)]);
@@ -265,6 +146,7 @@ impl Assistant {
             mind.propagate(&self.view(layout, graph, human_at, false), &belief, &said, seed);
             self.mind = Some(mind);
         }
+        obs
     }
 
     /// Goal inference from a human action the assistant sees — grabs, puts, opens and walks
@@ -367,75 +249,33 @@ impl Assistant {
     }
 
     fn id(&self) -> NodeId {
-        super::world::CHARACTERS[self.body.seat]
+        super::layout::CHARACTERS[self.body.seat]
     }
 
-    /// Record a successful action of its own (CoELA reports deliveries of its sub-goal).
-    pub fn acted(&mut self, layout: &Layout, graph: &SceneGraph, line: &ScriptLine) {
+    /// Record a successful action of its own.
+    pub fn acted(&mut self, line: &ScriptLine) {
         self.body.moved(line);
-        if self.talk == Talk::Coela && matches!(line.verb, Verb::PutBack | Verb::PutIn) {
-            let obj = line.args[0].id;
-            if let (Some(_), Some(p)) = (layout.object_of_node(obj), layout.place_of_node(line.args[1].id)) {
-                if let Some(m) = share_message(layout, graph, obj, p) {
-                    self.coela_events.push(m);
-                }
-            }
-        }
     }
 
-    /// What it says this step.
-    pub fn speak(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Vec<Message> {
-        if self.request.is_empty() {
-            return Vec::new();
-        }
-        match self.talk {
-            Talk::Silent => Vec::new(),
-            Talk::GoalAgnostic => {
-                if !self.rng.random_bool(0.5) {
-                    return Vec::new();
-                }
-                // Any object it knows and the human has not seen: goal classes or not.
-                let tracked = (0..layout.objects.len()).filter(|&i| {
-                    let f = self.body.belief.belief.factor(i);
-                    f.entropy() < self.config.h_max
-                        && layout.holder_seat(f.argmax()).is_none()
-                        && !self.human_seen[i]
-                        && !self.talked_about[i]
-                });
-                let mut candidates: Vec<(NodeId, Option<usize>)> =
-                    tracked.map(|i| (layout.objects[i], Some(i))).collect();
-                candidates.extend(self.others.iter().filter(|o| o.1 && !o.2 && !o.3).map(|o| (o.0, None)));
-                if candidates.is_empty() {
-                    return Vec::new();
-                }
-                let (obj, tracked) = candidates[self.rng.random_range(0..candidates.len())];
-                let value = match tracked {
-                    Some(i) => {
-                        self.talked_about[i] = true;
-                        self.shared[i] = true;
-                        Some(self.body.belief.belief.factor(i).argmax())
-                    }
-                    None => {
-                        if let Some(o) = self.others.iter_mut().find(|o| o.0 == obj) {
-                            o.3 = true;
-                        }
-                        layout.locate(graph, obj)
-                    }
-                };
-                value.and_then(|v| share_message(layout, graph, obj, v)).into_iter().collect()
+    /// Take in what its speaker said: the objects talked about are not repeated, the shared ones
+    /// are left to the human, and the mind follows the utterance.
+    pub fn record(&mut self, speech: &Speech) {
+        for &(i, shared) in &speech.about {
+            if let Some(t) = self.talked_about.get_mut(i) {
+                *t = true;
             }
-            Talk::Coela => {
-                let ready = self.coela_last.is_none_or(|l| t >= l + COELA_GAP) && self.coela_said < COELA_MAX;
-                if !ready || self.coela_events.is_empty() {
-                    return Vec::new();
+            if shared {
+                if let Some(s) = self.shared.get_mut(i) {
+                    *s = true;
                 }
-                let m = self.coela_events.remove(0);
-                self.coela_said += 1;
-                self.coela_last = Some(t);
-                vec![m]
             }
-            Talk::Goma => self.goma_speak(layout, graph, human_at, t),
         }
+        self.last_said = speech.said.clone();
+    }
+
+    /// The seed of GOMA's decision at step `t`.
+    pub fn decision_seed(&self, t: u32) -> u64 {
+        derive_seed(self.seed, &[6, u64::from(t)])
     }
 
     /// An owned copy of what one GOMA decision reads (None before the request).
@@ -458,52 +298,13 @@ impl Assistant {
             config: self.config.clone(),
             skip: self.talked_about.clone(),
             mind: self.mind.clone()?,
-            seed: derive_seed(self.seed, &[6, u64::from(t)]),
+            seed: self.decision_seed(t),
         })
-    }
-
-    fn goma_speak(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Vec<Message> {
-        self.last_scores.clear();
-        let Some(mind) = self.mind.as_ref() else { return Vec::new() };
-        let view = self.view(layout, graph, human_at, self.config.score_at_next_walk);
-        let decision =
-            mind.decide(&view, &self.body.belief.belief, &self.body.sample, derive_seed(self.seed, &[6, u64::from(t)]));
-        let vocab = super::goma::HouseholdVocabulary { layout };
-        self.last_scores = decision
-            .scores
-            .iter()
-            .map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward })
-            .collect();
-        self.last_planner_calls = decision.planner_calls;
-        let msg = match &decision.utterance {
-            Utterance::None => None,
-            Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
-            Utterance::Request { factor } => {
-                Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
-            }
-        };
-        if let Some(n) = decision.utterance.factor() {
-            self.talked_about[n] = true;
-            if matches!(decision.utterance, Utterance::Share { .. }) {
-                self.shared[n] = true;
-            }
-        }
-        self.last_said = decision.utterance;
-        msg.into_iter().collect()
     }
 
     /// Per tracked object, whether it was shared or asked about already.
     pub fn talked_about(&self) -> &[bool] {
         &self.talked_about
-    }
-
-    /// Record that object `i`'s location was told to the human by someone speaking for the
-    /// assistant (the `oracle`): it is not repeated, and the assistant leaves it to the human.
-    pub fn told_human(&mut self, i: usize) {
-        if let (Some(t), Some(s)) = (self.talked_about.get_mut(i), self.shared.get_mut(i)) {
-            *t = true;
-            *s = true;
-        }
     }
 
     /// The goal posterior as (goal, probability) pairs, most probable first.
@@ -527,7 +328,7 @@ pub struct DecisionSnapshot {
     robot_sample: Vec<usize>,
     at: [Option<NodeId>; 2],
     prior: Categorical,
-    config: AgentConfig,
+    config: HouseholdConfig,
     skip: Vec<bool>,
     /// The mind at that step.
     pub mind: Mind,

@@ -4,7 +4,7 @@ use goma_core::{Belief, Categorical, Rng};
 use rand::RngExt;
 
 use super::graph::SceneGraph;
-use super::world::{Layout, Observation, Place, PlaceKind};
+use super::layout::{Layout, Observation, Place, PlaceKind};
 
 /// Openable furniture where household items (dishes, food) are usually stored.
 pub const STORAGE_CLASSES: [&str; 9] = [

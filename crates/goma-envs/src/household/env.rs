@@ -15,16 +15,19 @@
 
 use std::collections::HashMap;
 
-use super::agents::{AgentConfig, SimHuman};
-use super::assistant::Assistant;
+use serde::Serialize;
+
+use super::agents::{HouseholdConfig, SimHuman};
+use super::assistant::{DecisionSnapshot, Helper};
 use super::episode::Episode;
 use super::executor::{execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
 use super::goal::Predicate;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
+use super::layout::{hidden, Layout};
 use super::message::Message;
 use super::runner::HouseholdMethod;
-use super::world::{hidden, Layout};
+use super::speaker::{Scene, Speaker, Speech, UtteranceScore};
 use goma_core::goal::GoalPosterior;
 
 /// Codes per node in a view.
@@ -215,14 +218,14 @@ pub struct HumanPolicy {
 
 impl HumanPolicy {
     /// The human of `world`'s episode with `config`, seeded with `seed` (the episode's seed).
-    pub fn new(world: &World, config: &AgentConfig, seed: u64) -> HumanPolicy {
+    pub fn new(world: &World, config: &HouseholdConfig, seed: u64) -> HumanPolicy {
         let layout = world.layout();
         let human = SimHuman::new(&layout, &world.graph, world.episode.goal.clone(), config.clone(), seed);
         HumanPolicy { layout, human, seen_step: None, asks: false }
     }
 
     /// The same, asking for help at the first step (playing with an assistant).
-    pub fn with_assistant(world: &World, config: &AgentConfig, seed: u64) -> HumanPolicy {
+    pub fn with_assistant(world: &World, config: &HouseholdConfig, seed: u64) -> HumanPolicy {
         HumanPolicy { asks: true, ..HumanPolicy::new(world, config, seed) }
     }
 
@@ -252,42 +255,66 @@ impl HumanPolicy {
         let line = self.human.act(&self.layout, &world.graph);
         (world.index_of(line.as_ref()), says)
     }
+
+    /// The simulated human itself (for the `oracle` reference, which reads its mind).
+    pub(crate) fn human(&self) -> &SimHuman {
+        &self.human
+    }
 }
 
-/// The assistant (seat 1) of a [`World`] with one of the household methods that speak or
-/// stay silent (`goma`, `no-comm`, `goal-agnostic`, `coela`), stepped as in the episode runner.
+/// The assistant (seat 1) of a [`World`]: the [`Helper`] (body, belief, goal inference,
+/// acting) and its method's [`Speaker`], stepped exactly as in the episode runner (which is a
+/// loop over this and [`HumanPolicy`]).
 #[derive(Debug)]
 pub struct AssistantPolicy {
     layout: Layout,
     /// The assistant itself (its mind, belief, goal posterior).
-    pub assistant: Assistant,
-    config: AgentConfig,
+    pub assistant: Helper,
+    speaker: Box<dyn Speaker>,
+    config: HouseholdConfig,
     seen_step: Option<u32>,
     human_at: Option<NodeId>,
+    /// The goal posterior before the human's last action was taken as evidence: restored if
+    /// the action then failed (a failed action is no evidence).
     saved_goals: Option<goma_core::GoalCheckpoint>,
 }
 
 impl AssistantPolicy {
     /// The assistant with `method` for `world`'s episode, seeded with the episode's `seed`.
+    /// Methods without an assistant (`single`) and references that read the simulated human's
+    /// mind (`oracle`) are errors: they are no assistant to drive.
     pub fn new(
         world: &World,
         method: HouseholdMethod,
-        config: &AgentConfig,
+        config: &HouseholdConfig,
         seed: u64,
     ) -> Result<AssistantPolicy, crate::error::Error> {
         let not_an_assistant =
             |reason: &str| crate::error::Error::NotAnAssistant { method: method.to_string(), reason: reason.into() };
-        if method == HouseholdMethod::Oracle {
+        let policy =
+            Self::of_method(world, method, config, seed).ok_or_else(|| not_an_assistant("has no assistant"))?;
+        if policy.speaker.reads_the_human() {
             return Err(not_an_assistant(
                 "reads the simulated human's mind: it is a reference, not an assistant to drive",
             ));
         }
-        let talk = method.talk().ok_or_else(|| not_an_assistant("has no assistant"))?;
+        Ok(policy)
+    }
+
+    /// The assistant of `method`, references included (None for `single`).
+    pub(crate) fn of_method(
+        world: &World,
+        method: HouseholdMethod,
+        config: &HouseholdConfig,
+        seed: u64,
+    ) -> Option<AssistantPolicy> {
         let layout = world.layout();
-        let assistant = Assistant::new(&layout, &world.graph, config.clone(), talk, seed);
-        Ok(AssistantPolicy {
+        let assistant = Helper::new(&layout, &world.graph, config.clone(), seed);
+        let speaker = method.speaker(&layout, &world.graph, &assistant, seed)?;
+        Some(AssistantPolicy {
             layout,
             assistant,
+            speaker,
             config: config.clone(),
             seen_step: None,
             human_at: None,
@@ -299,9 +326,13 @@ impl AssistantPolicy {
     /// action; `human_action` is the action index the human chose this step (the assistant
     /// infers the goal from what it sees of it). Returns its action index and messages.
     pub fn step(&mut self, world: &World, heard: &[Message], human_action: usize) -> (usize, Vec<Message>) {
-        // The built-in likelihood only: the hook never fails.
-        let _ = self.hear(world, heard, &mut |_, _| Ok(None));
+        self.listen(world, heard);
         self.decide(world, human_action)
+    }
+
+    /// [`AssistantPolicy::hear`] with the built-in likelihood (which never fails).
+    pub(crate) fn listen(&mut self, world: &World, heard: &[Message]) {
+        let _ = self.hear(world, heard, &mut |_, _| Ok(None));
     }
 
     /// The first half of [`AssistantPolicy::step`]: last step's outcomes, then the messages.
@@ -315,23 +346,8 @@ impl AssistantPolicy {
         world: &World,
         heard: &[Message],
         likelihood: &mut MessageLikelihood<'_>,
-    ) -> Result<(), String> {
-        if self.seen_step.is_some_and(|s| s < world.t) {
-            match &world.last[0] {
-                (Some(l), true) if l.verb == Verb::Walk => self.human_at = Some(l.args[0].id),
-                (Some(_), false) => {
-                    if let (Some(goals), Some(mind)) = (self.saved_goals.take(), self.assistant.mind.as_mut()) {
-                        mind.restore(goals);
-                    }
-                }
-                _ => {}
-            }
-            if let (Some(l), true) = &world.last[1] {
-                self.assistant.acted(&self.layout, &world.graph, l);
-            }
-        }
-        self.saved_goals = None;
-        self.seen_step = Some(world.t);
+    ) -> Result<(), LikelihoodError> {
+        self.take_outcomes(world);
         let mut outcome = Ok(());
         for m in heard {
             self.assistant.hear(&self.layout, &world.graph, m, &self.config.goma);
@@ -347,19 +363,47 @@ impl AssistantPolicy {
         outcome
     }
 
-    fn replace_likelihood(&mut self, m: &Message, likelihood: &mut MessageLikelihood<'_>) -> Result<(), String> {
+    /// Take in the outcomes of the last [`World::step`] (once per step; later calls do
+    /// nothing): where the human walked, the goal posterior back if the human's action failed,
+    /// and its own successful action.
+    pub fn take_outcomes(&mut self, world: &World) {
+        if self.seen_step.is_some_and(|s| s < world.t) {
+            match &world.last[0] {
+                (Some(l), true) if l.verb == Verb::Walk => self.human_at = Some(l.args[0].id),
+                (Some(_), false) => {
+                    if let (Some(goals), Some(mind)) = (self.saved_goals.take(), self.assistant.mind.as_mut()) {
+                        mind.restore(goals);
+                    }
+                }
+                _ => {}
+            }
+            if let (Some(l), true) = &world.last[1] {
+                self.assistant.acted(l);
+                let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+                self.speaker.acted(&scene, l);
+            }
+        }
+        self.saved_goals = None;
+        self.seen_step = Some(world.t);
+    }
+
+    fn replace_likelihood(
+        &mut self,
+        m: &Message,
+        likelihood: &mut MessageLikelihood<'_>,
+    ) -> Result<(), LikelihoodError> {
         let space = &self.assistant.goal_space;
         let Some(w) = likelihood(m, &space.goals)? else { return Ok(()) };
         if w.len() != space.goals.len() {
-            return Err(format!("returned {} weights for {} goals", w.len(), space.goals.len()));
+            return Err(LikelihoodError::Count { weights: w.len(), goals: space.goals.len() });
         }
-        if let Some(bad) = w.iter().find(|v| !v.is_finite() || **v < 0.0) {
-            return Err(format!("returned {bad}: weights must be finite and non-negative"));
+        if let Some(&bad) = w.iter().find(|v| !v.is_finite() || **v < 0.0) {
+            return Err(LikelihoodError::Invalid { value: bad });
         }
         let mut posterior = GoalPosterior::from_weights(&space.prior)
             .unwrap_or_else(|| GoalPosterior::uniform(space.goals.len().max(1)));
         if !posterior.update(|g| w[g]) {
-            return Err("gave every goal of positive prior a weight of zero".into());
+            return Err(LikelihoodError::AllZero);
         }
         if let Some(mind) = self.assistant.mind.as_mut() {
             mind.replace_goals(posterior);
@@ -380,10 +424,38 @@ impl AssistantPolicy {
     /// The second half of [`AssistantPolicy::step`]: perceive, speak, act, and watch the
     /// human's action for goal inference.
     pub fn decide(&mut self, world: &World, human_action: usize) -> (usize, Vec<Message>) {
-        let (layout, graph, t) = (&self.layout, &world.graph, world.t);
-        self.assistant.perceive(layout, graph, self.human_at, t);
-        let says = self.assistant.speak(layout, graph, self.human_at, t);
+        self.perceive(world);
+        self.respond(world, human_action, None)
+    }
+
+    /// Perceive: the helper's belief and particles, then its speaker's watch.
+    pub(crate) fn perceive(&mut self, world: &World) {
+        let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+        let obs = self.assistant.perceive(scene.layout, scene.graph, scene.human_at, scene.t);
+        self.speaker.observe(&scene, &self.assistant, &obs);
+    }
+
+    /// After [`AssistantPolicy::perceive`]: speak (`insight` is the simulated human, for a
+    /// speaker that reads it), act, and watch the human's action `human_action`.
+    pub(crate) fn respond(
+        &mut self,
+        world: &World,
+        human_action: usize,
+        insight: Option<&SimHuman>,
+    ) -> (usize, Vec<Message>) {
+        let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+        let (layout, graph, t) = (scene.layout, scene.graph, scene.t);
+        // Nothing to talk about before the human has said what it wants.
+        let speech = if self.assistant.request.is_empty() {
+            Speech::default()
+        } else {
+            self.speaker.speak(&scene, &self.assistant, insight)
+        };
+        self.assistant.record(&speech);
         let line = self.assistant.act(layout, graph);
+        // Goal inference scores the human's action in the state it was chosen in; the assistant
+        // sees the human's actions in its own room, and its walks anywhere (it tracks where the
+        // human is). The checkpoint goes back if the action then fails.
         let human_line = human_action.checked_sub(1).and_then(|i| world.actions.get(i));
         if let Some(h) = human_line {
             if h.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
@@ -391,13 +463,99 @@ impl AssistantPolicy {
                 self.assistant.see_human_act(layout, graph, self.human_at, h, t);
             }
         }
-        (world.index_of(line.as_ref()), says)
+        (world.index_of(line.as_ref()), speech.messages)
     }
+
+    /// The best-scored candidate utterances of the last decision, best first (all of them, or
+    /// the first `most`).
+    pub fn top_scores(&self, most: usize) -> Vec<UtteranceScore> {
+        let mut v = self.speaker.scores().to_vec();
+        v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+        v.truncate(most);
+        v
+    }
+
+    /// What one GOMA decision would read now (after [`AssistantPolicy::perceive`]), owned.
+    pub fn snapshot(&self, world: &World) -> Option<DecisionSnapshot> {
+        self.assistant.snapshot(&self.layout, &world.graph, self.human_at, world.t)
+    }
+
+    /// The assistant's mind as plain data, for inspection (see [`MindReport`]).
+    pub fn report(&self) -> MindReport {
+        let a = &self.assistant;
+        let preds = |v: &[Predicate]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
+        MindReport {
+            knowledge: self.knowledge().into_iter().map(|(class, id)| format!("{class}({id})")).collect(),
+            request: preds(&a.request),
+            inferred: preds(&a.inferred_extra()),
+            goal_posterior: a
+                .goal_posterior()
+                .into_iter()
+                .take(10)
+                .map(|(g, p)| GoalProbability { goal: preds(&g), p })
+                .collect(),
+            scores: self.top_scores(usize::MAX),
+        }
+    }
+}
+
+/// The assistant's mind as plain data ([`AssistantPolicy::report`]; `HouseholdAssistant.mind()`
+/// in Python).
+#[derive(Debug, Clone, Serialize)]
+pub struct MindReport {
+    /// The objects whose location it knows, as `class(id)`.
+    pub knowledge: Vec<String>,
+    /// The predicates asked for.
+    pub request: Vec<String>,
+    /// What it believes the goal holds beyond them.
+    pub inferred: Vec<String>,
+    /// The ten likeliest goals with their probabilities.
+    pub goal_posterior: Vec<GoalProbability>,
+    /// Its last decision's candidate utterances with `KL − C`, best first.
+    pub scores: Vec<UtteranceScore>,
+}
+
+/// A goal hypothesis and its posterior probability.
+#[derive(Debug, Clone, Serialize)]
+pub struct GoalProbability {
+    /// Its predicates.
+    pub goal: Vec<String>,
+    /// Its probability.
+    pub p: f64,
+}
+
+/// What was wrong with a replacement of the message likelihood.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LikelihoodError {
+    /// The hook itself failed; `reason` says how (e.g. `raised …`).
+    #[error("{reason}")]
+    Hook {
+        /// What went wrong.
+        reason: String,
+    },
+    /// Not one weight per goal.
+    #[error("returned {weights} weights for {goals} goals")]
+    Count {
+        /// Weights returned.
+        weights: usize,
+        /// Goal hypotheses.
+        goals: usize,
+    },
+    /// A weight that is negative or not finite.
+    #[error("returned {value}: weights must be finite and non-negative")]
+    Invalid {
+        /// The weight.
+        value: f64,
+    },
+    /// Every goal of positive prior got weight zero.
+    #[error("gave every goal of positive prior a weight of zero")]
+    AllZero,
 }
 
 /// A replacement of the message likelihood `P(u | g)`: the message and the goal hypotheses in,
 /// one weight per hypothesis out (`None`: keep the built-in likelihood).
-pub type MessageLikelihood<'a> = dyn FnMut(&Message, &[Vec<Predicate>]) -> Result<Option<Vec<f64>>, String> + 'a;
+pub type MessageLikelihood<'a> =
+    dyn FnMut(&Message, &[Vec<Predicate>]) -> Result<Option<Vec<f64>>, LikelihoodError> + 'a;
 
 #[cfg(test)]
 mod tests {
@@ -406,7 +564,7 @@ mod tests {
 
     #[test]
     fn the_human_policy_alone_replays_the_single_method() {
-        let config = AgentConfig::default();
+        let config = HouseholdConfig::default();
         for ep in builtin_episodes().unwrap().into_iter().take(5) {
             let (record, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 0, &config);
             let seed = super::super::runner::episode_seed(&ep, 0, 0);
@@ -423,7 +581,7 @@ mod tests {
 
     #[test]
     fn a_loop_of_human_and_assistant_policies_replays_the_runner() {
-        let config = AgentConfig::default();
+        let config = HouseholdConfig::default();
         for method in
             [HouseholdMethod::Goma, HouseholdMethod::NoComm, HouseholdMethod::GoalAgnostic, HouseholdMethod::Coela]
         {

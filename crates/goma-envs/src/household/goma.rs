@@ -13,11 +13,11 @@ use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Vocabulary}
 use super::agents::tasks_with_need;
 use super::belief::observe_into;
 use super::executor::ScriptLine;
+use super::goal::GoalSpace;
 use super::goal::{PlaceRelation, Predicate};
-use super::goals::GoalSpace;
 use super::graph::{NodeId, SceneGraph};
+use super::layout::{Layout, Observation, PlaceKind, CHARACTERS};
 use super::planner::{action_values, PlanInput, Task};
-use super::world::{Layout, Observation, PlaceKind, CHARACTERS};
 
 /// One step's view of the household for GOMA's planner calls.
 pub struct HouseholdView<'a> {

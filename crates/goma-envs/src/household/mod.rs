@@ -9,15 +9,15 @@ pub mod env;
 pub mod episode;
 pub mod executor;
 pub mod goal;
-pub mod goals;
 pub mod goma;
 pub mod graph;
+pub mod layout;
 pub mod message;
 pub mod oracle;
 pub mod planner;
 pub mod runner;
 pub mod script;
-pub mod world;
+pub mod speaker;
 
 pub use builtin::builtin_episodes;
 pub use episode::{load_episode, load_episodes, Episode};

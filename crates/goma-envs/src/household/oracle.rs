@@ -9,8 +9,8 @@
 
 use super::agents::{share_message, SimHuman};
 use super::graph::SceneGraph;
+use super::layout::{Layout, PlaceKind};
 use super::message::Message;
-use super::world::{Layout, PlaceKind};
 use goma_core::Belief;
 
 /// The oracle's message this step: `(object index, share_info)`, or None when the human lacks

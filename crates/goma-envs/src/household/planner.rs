@@ -4,12 +4,14 @@
 //! The plan state is the agent's position (the node it walked to), what it holds, which candidate
 //! objects it has delivered and which containers it has opened. Every macro action costs one step.
 
+use std::collections::HashMap;
+
 use goma_core::{astar_limited, SearchLimit};
 
 use super::executor::{ScriptLine, Verb};
 use super::goal::Predicate;
 use super::graph::{NodeId, SceneGraph};
-use super::world::{Layout, PlaceKind};
+use super::layout::{Layout, PlaceKind};
 
 /// A unit of work: a predicate and how many more objects it needs.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -102,29 +104,103 @@ pub const VALUE_SLACK: u32 = 3;
 
 /// Plan toward `tasks` and return the first action.
 pub fn plan(input: &PlanInput<'_>) -> Plan {
-    plan_impl(input, false).0
+    let Some((model, start)) = Model::new(input) else { return NOTHING_TO_DO };
+    let limit = SearchLimit { max_expansions: input.max_expansions };
+    let result = astar_limited(
+        &start,
+        &|s: &State| model.successors(s),
+        &|s: &State| model.heuristic(s),
+        &|s: &State| model.is_goal(s),
+        limit,
+    );
+    let (path, cost, complete) = match result {
+        Ok(Some((p, c))) => (p, c, true),
+        Ok(None) => return NOTHING_TO_DO,
+        Err((p, c)) => {
+            let h = model.heuristic(p.last().expect("non-empty"));
+            (p, c + h, false)
+        }
+    };
+    let first = path.get(1).map(|next| model.action_between(&path[0], next));
+    Plan { first, cost: f64::from(cost), complete }
 }
+
+/// The plan when there is nothing to do, or nothing reachable.
+const NOTHING_TO_DO: Plan = Plan { first: None, cost: f64::INFINITY, complete: true };
 
 /// Costs-to-go of every next action the plan model allows: `Q(a) = 1 + cost of the best plan
 /// after a` (one A* per action). Empty when there is nothing to do.
 pub fn action_values(input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
-    plan_impl(input, true).1
+    let Some((model, start)) = Model::new(input) else { return Vec::new() };
+    if model.is_goal(&start) {
+        return Vec::new();
+    }
+    let limit = SearchLimit { max_expansions: input.max_expansions };
+    // Costs-to-go proved by earlier searches are a perfect heuristic for later ones.
+    let mut exact: HashMap<State, u32> = HashMap::new();
+    // The best plan first: actions whose lower bound exceeds its cost by more than
+    // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
+    let (origin, best) = model.best_plan(&start, input.at_next_walk, limit, &mut exact);
+    let mut values = Vec::new();
+    for (next, step) in model.successors(&origin) {
+        if let Some(b) = best {
+            if step + model.heuristic(&next) > b + VALUE_SLACK {
+                continue;
+            }
+        }
+        let h = |x: &State| exact.get(x).copied().unwrap_or_else(|| model.heuristic(x));
+        let rest = match astar_limited(&next, &|s: &State| model.successors(s), h, &|s: &State| model.is_goal(s), limit)
+        {
+            Ok(Some((path, c))) => {
+                for (node, l) in path.iter().cloned().zip(model.to_go(&path, c)) {
+                    exact.entry(node).or_insert(l);
+                }
+                f64::from(c)
+            }
+            Ok(None) => continue,
+            Err((p, c)) => f64::from(c + model.heuristic(p.last().expect("non-empty"))),
+        };
+        values.push((model.action_between(&origin, &next), f64::from(step) + rest));
+    }
+    values
 }
 
-#[allow(clippy::too_many_lines)] // TEMP-SPLIT
-fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine, f64)>) {
-    let layout = input.layout;
-    let mut containers: Vec<NodeId> = Vec::new();
-    let container_of = |id: NodeId, containers: &mut Vec<NodeId>| -> usize {
-        if let Some(i) = containers.iter().position(|&c| c == id) {
-            i
-        } else {
-            containers.push(id);
-            containers.len() - 1
-        }
-    };
-    let is_closed = |id: NodeId| input.graph.node(id).is_some_and(super::graph::Node::is_closed);
+/// The plan model of one call: the candidate objects, the closed containers, the tasks capped at
+/// what the candidates can achieve, and the tables the search reads.
+struct Model<'a> {
+    graph: &'a SceneGraph,
+    cands: Vec<Cand>,
+    /// Closed containers (blockers of candidates, then of targets), by index.
+    containers: Vec<NodeId>,
+    /// Per task, the index of its closed target container.
+    target_blocker: Vec<Option<usize>>,
+    tasks: Vec<Task>,
+    /// Per candidate, the previous interchangeable one (same task, place, chain and guess).
+    prev_twin: Vec<Option<usize>>,
+    /// Per task, the bit mask of its candidates.
+    task_mask: Vec<u32>,
+    /// Some candidate's source is some task's target.
+    source_is_target: bool,
+}
 
+/// The index of container `id` in `containers`, added if new.
+fn container_of(id: NodeId, containers: &mut Vec<NodeId>) -> usize {
+    if let Some(i) = containers.iter().position(|&c| c == id) {
+        i
+    } else {
+        containers.push(id);
+        containers.len() - 1
+    }
+}
+
+fn is_closed(graph: &SceneGraph, id: NodeId) -> bool {
+    graph.node(id).is_some_and(super::graph::Node::is_closed)
+}
+
+/// The candidate objects of every task (the cheapest few by a one-step estimate), registering
+/// the closed containers they sit in.
+fn candidates(input: &PlanInput<'_>, containers: &mut Vec<NodeId>) -> Vec<Cand> {
+    let layout = input.layout;
     let mut cands: Vec<Cand> = Vec::new();
     for (t, task) in input.tasks.iter().enumerate() {
         if task.need == 0 {
@@ -152,8 +228,8 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                 (PlaceKind::Room | PlaceKind::Container, false) => vec![place.id, obj],
                 _ => vec![layout.approach(v, obj)],
             };
-            let blocker = (place.kind == PlaceKind::Openable && is_closed(place.id))
-                .then(|| container_of(place.id, &mut containers));
+            let blocker = (place.kind == PlaceKind::Openable && is_closed(input.graph, place.id))
+                .then(|| container_of(place.id, containers));
             let cand = Cand { obj, task: t, chain, blocker, place: Some(v), guessed: !input.known[i] };
             // One-step estimate; a guess costs what its grab costs beyond one step more.
             let est = u32::from(Some(cand.chain[0]) != input.at)
@@ -167,94 +243,106 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
         cands.extend(mine.into_iter().map(|(_, c)| c));
     }
     cands.truncate(MAX_CANDS);
-    let target_blocker: Vec<Option<usize>> = input
-        .tasks
-        .iter()
-        .map(|t| {
-            let id = t.predicate.target;
-            (t.predicate.relation == super::goal::PlaceRelation::Inside && is_closed(id))
-                .then(|| container_of(id, &mut containers))
-        })
-        .collect();
+    cands
+}
 
-    let mut hands = [0u8; 2];
-    for (k, h) in input.hands.iter().take(2).enumerate() {
-        hands[k] = cands.iter().position(|c| c.obj == *h).map_or(u8::MAX, |i| i as u8 + 1);
-    }
-    hands.sort_unstable();
-    let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened: 0 };
-    // Plan for what the candidates can achieve: a goal that needs objects nobody can see yet
-    // still lets the agent deliver what it can.
-    let capped: Vec<Task> = input
-        .tasks
-        .iter()
-        .enumerate()
-        .map(|(t, task)| Task {
-            predicate: task.predicate.clone(),
-            need: task.need.min(cands.iter().filter(|c| c.task == t).count() as u32),
-        })
-        .collect();
-    if capped.iter().all(|t| t.need == 0) {
-        return (Plan { first: None, cost: f64::INFINITY, complete: true }, Vec::new());
-    }
-    let tasks = &capped[..];
-
-    let prev_twin: Vec<Option<usize>> = (0..cands.len())
-        .map(|i| {
-            (0..i).rev().find(|&j| {
-                cands[j].task == cands[i].task
-                    && cands[j].place == cands[i].place
-                    && cands[j].chain == cands[i].chain
-                    && cands[j].guessed == cands[i].guessed
+impl<'a> Model<'a> {
+    /// The model of `input` and its start state; None when the candidates can achieve nothing.
+    fn new(input: &PlanInput<'a>) -> Option<(Self, State)> {
+        let mut containers: Vec<NodeId> = Vec::new();
+        let cands = candidates(input, &mut containers);
+        let target_blocker: Vec<Option<usize>> = input
+            .tasks
+            .iter()
+            .map(|t| {
+                let id = t.predicate.target;
+                (t.predicate.relation == super::goal::PlaceRelation::Inside && is_closed(input.graph, id))
+                    .then(|| container_of(id, &mut containers))
             })
-        })
-        .collect();
-    let task_mask: Vec<u32> = (0..tasks.len())
-        .map(|t| cands.iter().enumerate().filter(|(_, c)| c.task == t).fold(0u32, |m, (i, _)| m | 1 << i))
-        .collect();
-    let delivered_for = |s: &State, t: usize| (s.delivered & task_mask[t]).count_ones();
-    let held_for = |s: &State, t: usize| {
-        s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && cands[h as usize - 1].task == t).count() as u32
-    };
-    let is_goal = |s: &State| tasks.iter().enumerate().all(|(t, task)| delivered_for(s, t) >= task.need);
+            .collect();
+        let mut hands = [0u8; 2];
+        for (k, h) in input.hands.iter().take(2).enumerate() {
+            hands[k] = cands.iter().position(|c| c.obj == *h).map_or(u8::MAX, |i| i as u8 + 1);
+        }
+        hands.sort_unstable();
+        let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened: 0 };
+        // Plan for what the candidates can achieve: a goal that needs objects nobody can see yet
+        // still lets the agent deliver what it can.
+        let tasks: Vec<Task> = input
+            .tasks
+            .iter()
+            .enumerate()
+            .map(|(t, task)| Task {
+                predicate: task.predicate.clone(),
+                need: task.need.min(cands.iter().filter(|c| c.task == t).count() as u32),
+            })
+            .collect();
+        if tasks.iter().all(|t| t.need == 0) {
+            return None;
+        }
+        let prev_twin = (0..cands.len())
+            .map(|i| {
+                (0..i).rev().find(|&j| {
+                    cands[j].task == cands[i].task
+                        && cands[j].place == cands[i].place
+                        && cands[j].chain == cands[i].chain
+                        && cands[j].guessed == cands[i].guessed
+                })
+            })
+            .collect();
+        let task_mask = (0..tasks.len())
+            .map(|t| cands.iter().enumerate().filter(|(_, c)| c.task == t).fold(0u32, |m, (i, _)| m | 1 << i))
+            .collect();
+        let source_is_target = cands.iter().any(|c| tasks.iter().any(|t| c.chain.last() == Some(&t.predicate.target)));
+        let model = Model {
+            graph: input.graph,
+            cands,
+            containers,
+            target_blocker,
+            tasks,
+            prev_twin,
+            task_mask,
+            source_is_target,
+        };
+        Some((model, start))
+    }
 
-    // Admissible: every remaining object needs a put and (unless held) a grab; with two hands a
-    // target with r objects to go needs ceil(r/2) visits and u objects to fetch need ceil(u/2)
-    // source visits, less the one the agent is at; a closed container must be opened when the
-    // open sources cannot supply a task, and a closed target before its first put.
-    let source_is_target = cands.iter().any(|c| tasks.iter().any(|t| c.chain.last() == Some(&t.predicate.target)));
-    let heuristic = |s: &State| -> u32 {
+    fn delivered_for(&self, s: &State, t: usize) -> u32 {
+        (s.delivered & self.task_mask[t]).count_ones()
+    }
+
+    fn held_for(&self, s: &State, t: usize) -> u32 {
+        s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && self.cands[h as usize - 1].task == t).count() as u32
+    }
+
+    fn is_goal(&self, s: &State) -> bool {
+        self.tasks.iter().enumerate().all(|(t, task)| self.delivered_for(s, t) >= task.need)
+    }
+
+    /// Admissible: every remaining object needs a put and (unless held) a grab; with two hands a
+    /// target with r objects to go needs ceil(r/2) visits and u objects to fetch need ceil(u/2)
+    /// source visits, less the one the agent is at; a closed container must be opened when the
+    /// open sources cannot supply a task, and a closed target before its first put.
+    fn heuristic(&self, s: &State) -> u32 {
         let mut h = 0;
         let mut ungrabbed_total = 0;
         let mut opens = 0;
         let mut per_target: Vec<(NodeId, u32, Option<usize>)> = Vec::new();
-        for (t, task) in tasks.iter().enumerate() {
-            let rem = task.need.saturating_sub(delivered_for(s, t));
+        for (t, task) in self.tasks.iter().enumerate() {
+            let rem = task.need.saturating_sub(self.delivered_for(s, t));
             if rem == 0 {
                 continue;
             }
-            let held = held_for(s, t).min(rem);
+            let held = self.held_for(s, t).min(rem);
             let ungrabbed = rem - held;
             h += rem + ungrabbed;
             ungrabbed_total += ungrabbed;
-            if ungrabbed > 0 {
-                let open_supply = (0..cands.len())
-                    .filter(|&i| {
-                        let c = &cands[i];
-                        task_mask[t] >> i & 1 == 1
-                            && c.place.is_some()
-                            && s.delivered >> i & 1 == 0
-                            && !s.hands.contains(&(i as u8 + 1))
-                            && c.blocker.is_none_or(|b| s.opened >> b & 1 == 1)
-                    })
-                    .count() as u32;
-                if open_supply < ungrabbed {
-                    opens = 1;
-                }
+            if ungrabbed > 0 && self.open_supply(s, t) < ungrabbed {
+                opens = 1;
             }
             match per_target.iter_mut().find(|(id, _, _)| *id == task.predicate.target) {
                 Some(e) => e.1 += rem,
-                None => per_target.push((task.predicate.target, rem, target_blocker[t])),
+                None => per_target.push((task.predicate.target, rem, self.target_blocker[t])),
             }
         }
         let mut target_walks = 0;
@@ -265,32 +353,58 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
             }
         }
         let at_source = ungrabbed_total > 0
-            && cands.iter().enumerate().any(|(i, c)| {
+            && self.cands.iter().enumerate().any(|(i, c)| {
                 c.chain.last() == Some(&s.at) && s.delivered >> i & 1 == 0 && !s.hands.contains(&(i as u8 + 1))
             });
         let source_walks = ungrabbed_total.div_ceil(2).saturating_sub(u32::from(at_source));
-        let walks = if source_is_target { target_walks.max(source_walks) } else { target_walks + source_walks };
+        let walks = if self.source_is_target { target_walks.max(source_walks) } else { target_walks + source_walks };
         h + walks + opens
-    };
+    }
 
-    let successors = |s: &State| -> Vec<(State, u32)> {
+    /// Candidates of task `t` still at their place, not behind a closed container.
+    fn open_supply(&self, s: &State, t: usize) -> u32 {
+        (0..self.cands.len())
+            .filter(|&i| {
+                let c = &self.cands[i];
+                self.task_mask[t] >> i & 1 == 1
+                    && c.place.is_some()
+                    && s.delivered >> i & 1 == 0
+                    && !s.hands.contains(&(i as u8 + 1))
+                    && c.blocker.is_none_or(|b| s.opened >> b & 1 == 1)
+            })
+            .count() as u32
+    }
+
+    /// The next states of the plan model with their step costs: deliver what is held, fetch
+    /// more, and the walks these need.
+    fn successors(&self, s: &State) -> Vec<(State, u32)> {
         let mut out = Vec::new();
-        let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
-        let in_hand = |i: usize| s.hands.contains(&(i as u8 + 1));
         let mut walks: Vec<NodeId> = Vec::new();
-        // Deliver held objects.
+        self.deliveries(s, &mut out, &mut walks);
+        self.fetches(s, &mut out, &mut walks);
+        walks.sort_unstable();
+        walks.dedup();
+        for w in walks {
+            out.push((State { at: w, ..s.clone() }, 1));
+        }
+        out
+    }
+
+    /// Put held objects at their targets (opening a closed target first), or walk there.
+    fn deliveries(&self, s: &State, out: &mut Vec<(State, u32)>, walks: &mut Vec<NodeId>) {
+        let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
         for &h in &s.hands {
             if h == 0 || h == u8::MAX {
                 continue;
             }
             let i = h as usize - 1;
-            let task = &tasks[cands[i].task];
+            let task = &self.tasks[self.cands[i].task];
             let target = task.predicate.target;
-            if delivered_for(s, cands[i].task) >= task.need {
+            if self.delivered_for(s, self.cands[i].task) >= task.need {
                 continue;
             }
             if s.at == target {
-                match target_blocker[cands[i].task] {
+                match self.target_blocker[self.cands[i].task] {
                     Some(b) if s.opened >> b & 1 == 0 => {
                         if free > 0 {
                             out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
@@ -308,125 +422,102 @@ fn plan_impl(input: &PlanInput<'_>, want_values: bool) -> (Plan, Vec<(ScriptLine
                 walks.push(target);
             }
         }
-        // Fetch more objects.
-        if free > 0 {
-            for (i, c) in cands.iter().enumerate() {
-                if in_hand(i) || s.delivered >> i & 1 == 1 || c.place.is_none() {
+    }
+
+    /// Grab more candidates with a free hand (opening their container first), or walk to them.
+    fn fetches(&self, s: &State, out: &mut Vec<(State, u32)>, walks: &mut Vec<NodeId>) {
+        let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
+        if free == 0 {
+            return;
+        }
+        let in_hand = |i: usize| s.hands.contains(&(i as u8 + 1));
+        for (i, c) in self.cands.iter().enumerate() {
+            if in_hand(i) || s.delivered >> i & 1 == 1 || c.place.is_none() {
+                continue;
+            }
+            let t = c.task;
+            if self.delivered_for(s, t) + self.held_for(s, t) >= self.tasks[t].need {
+                continue;
+            }
+            // Symmetry: interchangeable candidates (same task, same place) are fetched in order.
+            if let Some(j) = self.prev_twin[i] {
+                if !in_hand(j) && s.delivered >> j & 1 == 0 {
                     continue;
-                }
-                let t = c.task;
-                if delivered_for(s, t) + held_for(s, t) >= tasks[t].need {
-                    continue;
-                }
-                // Symmetry: interchangeable candidates (same task, same place) are fetched in order.
-                if let Some(j) = prev_twin[i] {
-                    if !in_hand(j) && s.delivered >> j & 1 == 0 {
-                        continue;
-                    }
-                }
-                let last = *c.chain.last().expect("non-empty chain");
-                if s.at == last {
-                    match c.blocker {
-                        Some(b) if s.opened >> b & 1 == 0 => {
-                            out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
-                        }
-                        _ => {
-                            let mut hands = s.hands;
-                            let k = hands.iter().position(|&x| x == 0).expect("free hand");
-                            hands[k] = i as u8 + 1;
-                            hands.sort_unstable();
-                            out.push((State { hands, ..s.clone() }, c.grab_cost()));
-                        }
-                    }
-                } else if c.chain.len() == 2 && s.at == c.chain[0] {
-                    walks.push(c.chain[1]);
-                } else {
-                    walks.push(c.chain[0]);
                 }
             }
+            let last = *c.chain.last().expect("non-empty chain");
+            if s.at == last {
+                match c.blocker {
+                    Some(b) if s.opened >> b & 1 == 0 => {
+                        out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
+                    }
+                    _ => {
+                        let mut hands = s.hands;
+                        let k = hands.iter().position(|&x| x == 0).expect("free hand");
+                        hands[k] = i as u8 + 1;
+                        hands.sort_unstable();
+                        out.push((State { hands, ..s.clone() }, c.grab_cost()));
+                    }
+                }
+            } else if c.chain.len() == 2 && s.at == c.chain[0] {
+                walks.push(c.chain[1]);
+            } else {
+                walks.push(c.chain[0]);
+            }
         }
-        walks.sort_unstable();
-        walks.dedup();
-        for w in walks {
-            out.push((State { at: w, ..s.clone() }, 1));
+    }
+
+    /// Cost-to-go of every node on a path: every step costs 1 but a grab, which costs its
+    /// candidate's grab cost (the one hand that is new after the step).
+    fn to_go(&self, path: &[State], total: u32) -> Vec<u32> {
+        let mut left = total;
+        let mut out = vec![total];
+        for w in path.windows(2) {
+            let grabbed = w[1].hands.iter().find(|&&h| h != 0 && h != u8::MAX && !w[0].hands.contains(&h));
+            left = left.saturating_sub(grabbed.map_or(1, |&h| self.cands[h as usize - 1].grab_cost()));
+            out.push(left);
         }
         out
-    };
+    }
 
-    let limit = SearchLimit { max_expansions: input.max_expansions };
-    if want_values {
-        // Q(a) = 1 + cost-to-go after a, for every next action of the plan model.
-        let mut values = Vec::new();
-        // Costs-to-go proved by earlier searches are a perfect heuristic for later ones.
-        let mut exact: std::collections::HashMap<State, u32> = std::collections::HashMap::new();
-        if !is_goal(&start) {
-            // The best plan first: actions whose lower bound exceeds its cost by more than
-            // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
-            let mut origin = start.clone();
-            // Cost-to-go of every node on a path: every step costs 1 but a grab, which costs its
-            // candidate's grab cost (the one hand that is new after the step).
-            let to_go = |path: &[State], total: u32| -> Vec<u32> {
-                let mut left = total;
-                let mut out = vec![total];
-                for w in path.windows(2) {
-                    let grabbed = w[1].hands.iter().find(|&&h| h != 0 && h != u8::MAX && !w[0].hands.contains(&h));
-                    left = left.saturating_sub(grabbed.map_or(1, |&h| cands[h as usize - 1].grab_cost()));
-                    out.push(left);
-                }
-                out
-            };
-            let best = match astar_limited(&start, &successors, &heuristic, &is_goal, limit) {
-                Ok(Some((path, c))) => {
-                    let left = to_go(&path, c);
-                    let mut from = 0;
-                    if input.at_next_walk {
-                        if let Some(k) = path.windows(2).position(|w| w[0].at != w[1].at) {
-                            from = k;
-                            origin = path[k].clone();
-                        }
-                    }
-                    let best = left[from];
-                    for (node, l) in path.into_iter().zip(left) {
-                        exact.insert(node, l);
-                    }
-                    Some(best)
-                }
-                _ => None,
-            };
-            for (next, step) in successors(&origin) {
-                if let Some(b) = best {
-                    if step + heuristic(&next) > b + VALUE_SLACK {
-                        continue;
-                    }
-                }
-                let h = |x: &State| exact.get(x).copied().unwrap_or_else(|| heuristic(x));
-                let rest = match astar_limited(&next, &successors, h, &is_goal, limit) {
-                    Ok(Some((path, c))) => {
-                        for (node, l) in path.iter().cloned().zip(to_go(&path, c)) {
-                            exact.entry(node).or_insert(l);
-                        }
-                        f64::from(c)
-                    }
-                    Ok(None) => continue,
-                    Err((p, c)) => f64::from(c + heuristic(p.last().expect("non-empty"))),
-                };
-                let line = action_between(input.graph, &cands, &containers, tasks, &origin, &next);
-                values.push((line, f64::from(step) + rest));
+    /// The best plan from `start`: the state actions are scored from (`start`, or the plan's
+    /// state before its first walk with `at_next_walk`) and its cost-to-go, recording the
+    /// plan's costs-to-go in `exact`. No cost when the search fails.
+    fn best_plan(
+        &self,
+        start: &State,
+        at_next_walk: bool,
+        limit: SearchLimit,
+        exact: &mut HashMap<State, u32>,
+    ) -> (State, Option<u32>) {
+        let mut origin = start.clone();
+        let found = astar_limited(
+            start,
+            &|s: &State| self.successors(s),
+            &|s: &State| self.heuristic(s),
+            &|s: &State| self.is_goal(s),
+            limit,
+        );
+        let Ok(Some((path, c))) = found else { return (origin, None) };
+        let left = self.to_go(&path, c);
+        let mut from = 0;
+        if at_next_walk {
+            if let Some(k) = path.windows(2).position(|w| w[0].at != w[1].at) {
+                from = k;
+                origin = path[k].clone();
             }
         }
-        return (Plan { first: None, cost: f64::NAN, complete: true }, values);
-    }
-    let result = astar_limited(&start, &successors, &heuristic, &is_goal, limit);
-    let (path, cost, complete) = match result {
-        Ok(Some((p, c))) => (p, c, true),
-        Ok(None) => return (Plan { first: None, cost: f64::INFINITY, complete: true }, Vec::new()),
-        Err((p, c)) => {
-            let h = heuristic(p.last().expect("non-empty"));
-            (p, c + h, false)
+        let best = left[from];
+        for (node, l) in path.into_iter().zip(left) {
+            exact.insert(node, l);
         }
-    };
-    let first = path.get(1).map(|next| action_between(input.graph, &cands, &containers, tasks, &path[0], next));
-    (Plan { first, cost: f64::from(cost), complete }, Vec::new())
+        (origin, Some(best))
+    }
+
+    /// The script line that takes plan state `a` to `b`.
+    fn action_between(&self, a: &State, b: &State) -> ScriptLine {
+        action_between(self.graph, &self.cands, &self.containers, &self.tasks, a, b)
+    }
 }
 
 fn class(graph: &SceneGraph, id: NodeId) -> &str {
@@ -468,7 +559,7 @@ mod tests {
     use super::*;
     use crate::household::episode::load_episode;
     use crate::household::executor::execute;
-    use crate::household::goals::goal_classes;
+    use crate::household::goal::goal_classes;
     use crate::household::graph::HUMAN_ID;
 
     fn tiny() -> (SceneGraph, Layout, Vec<Predicate>) {
@@ -580,10 +671,10 @@ mod tests {
         let (mut graph, layout, _) = tiny();
         execute(&mut graph, HUMAN_ID, &ScriptLine::parse("[walk] <fridge> (21)").unwrap()).unwrap();
         let plate = layout.object_of_node(30).unwrap();
-        let obs = crate::household::world::observe(&layout, &graph, 0);
+        let obs = crate::household::layout::observe(&layout, &graph, 0);
         assert!(!obs.seen.iter().any(|(i, _)| *i == plate), "plate inside the closed fridge is hidden");
         execute(&mut graph, HUMAN_ID, &ScriptLine::parse("[open] <fridge> (21)").unwrap()).unwrap();
-        let obs = crate::household::world::observe(&layout, &graph, 0);
+        let obs = crate::household::layout::observe(&layout, &graph, 0);
         let fridge = layout.place_of_node(21).unwrap();
         assert!(obs.seen.contains(&(plate, fridge)));
         // The apple on the living-room coffee table is in another room: not seen.

@@ -7,16 +7,15 @@ use std::str::FromStr;
 use goma_core::derive_seed;
 use serde::Serialize;
 
-use super::agents::{AgentConfig, SimHuman};
-use super::assistant::{Assistant, Talk};
+use super::agents::HouseholdConfig;
+use super::assistant::{DecisionSnapshot, Helper};
+use super::env::{AssistantPolicy, HumanPolicy, World};
 use super::episode::Episode;
-use super::executor::{execute, ScriptLine, Verb};
-use super::goal::goal_satisfied;
-use super::goals::goal_classes;
-use super::graph::{ASSISTANT_ID, HUMAN_ID};
+use super::goal::goal_classes;
+use super::graph::SceneGraph;
+use super::layout::Layout;
 use super::message::Message;
-use super::oracle::oracle_share;
-use super::world::Layout;
+use super::speaker::{self, Speaker, UtteranceScore};
 use crate::eval::EpisodeRecord;
 
 /// Step limit of a household episode.
@@ -63,16 +62,19 @@ impl HouseholdMethod {
         !matches!(self, Self::Single)
     }
 
-    /// What the assistant says under this method (None for `single`).
-    pub fn talk(self) -> Option<Talk> {
-        match self {
-            Self::Single => None,
-            // The oracle's assistant is silent itself; the runner speaks for it from the human's mind.
-            Self::NoComm | Self::Oracle => Some(Talk::Silent),
-            Self::GoalAgnostic => Some(Talk::GoalAgnostic),
-            Self::Coela => Some(Talk::Coela),
-            Self::Goma => Some(Talk::Goma),
-        }
+    /// The assistant's speaker under this method (None for `single`, which has no assistant):
+    /// the one place a method becomes a way of speaking.
+    pub fn speaker(self, layout: &Layout, graph: &SceneGraph, helper: &Helper, seed: u64) -> Option<Box<dyn Speaker>> {
+        Some(match self {
+            Self::Single => return None,
+            Self::NoComm => Box::new(speaker::Silent),
+            Self::GoalAgnostic => {
+                Box::new(speaker::GoalAgnostic::new(layout, graph, helper.config.assistant_p_known, seed))
+            }
+            Self::Coela => Box::new(speaker::Coela::new(layout, helper)),
+            Self::Goma => Box::<speaker::Goma>::default(),
+            Self::Oracle => Box::new(speaker::Oracle),
+        })
     }
 }
 
@@ -95,7 +97,7 @@ impl FromStr for HouseholdMethod {
 
 /// One step of an episode, for inspection.
 #[derive(Debug, Clone, Serialize)]
-pub struct StepLog {
+pub struct HouseholdStepLog {
     /// Step index.
     pub t: u32,
     /// The human's action and its error, if any.
@@ -105,7 +107,7 @@ pub struct StepLog {
     /// Messages sent this step as `(speaker, symbolic)`.
     pub messages: Vec<(String, String)>,
     /// GOMA's best-scored candidate utterances this step (empty for other methods).
-    pub scores: Vec<super::assistant::UtteranceScore>,
+    pub scores: Vec<UtteranceScore>,
     /// The predicates the assistant believes the human's goal has beyond the request, after this
     /// step (empty without an assistant).
     pub inferred: Vec<String>,
@@ -120,129 +122,59 @@ pub fn run_episode(
     method: HouseholdMethod,
     run: u32,
     seed: u64,
-    config: &AgentConfig,
-) -> (EpisodeRecord, Vec<StepLog>) {
+    config: &HouseholdConfig,
+) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
     let _ = scenario;
-    run_episode_with(episode, method, run, seed, config, &mut |_, _, _, _, _| {})
+    run_episode_with(episode, method, run, seed, config, &mut |_, _| {})
 }
 
-/// The assistant's state just before it speaks at a step, for benchmarks and inspection.
-pub type AssistantHook<'h> =
-    dyn FnMut(u32, &Layout, &super::graph::SceneGraph, &Assistant, Option<super::graph::NodeId>) + 'h;
+/// The assistant just before it speaks at a step, for benchmarks and inspection.
+pub type AssistantHook<'h> = dyn FnMut(&World, &AssistantPolicy) + 'h;
 
-/// [`run_episode`] with a hook called every step, before the assistant speaks.
-#[allow(clippy::too_many_lines)] // TEMP-SPLIT
+/// [`run_episode`] with a hook called every step, before the assistant speaks: a loop of the
+/// step API ([`World`], [`HumanPolicy`], [`AssistantPolicy`]), the one the Python classes call,
+/// with the simulated human shown to a speaker that reads it (the `oracle`).
 pub fn run_episode_with(
     episode: &Episode,
     method: HouseholdMethod,
     run: u32,
     seed: u64,
-    config: &AgentConfig,
+    config: &HouseholdConfig,
     hook: &mut AssistantHook<'_>,
-) -> (EpisodeRecord, Vec<StepLog>) {
+) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
     let ep_seed = episode_seed(episode, run, seed);
-    let mut graph = episode.graph.clone();
-    let layout = episode_layout(episode);
-    let mut human = SimHuman::new(&layout, &graph, episode.goal.clone(), config.clone(), ep_seed);
-    let mut assistant = method.talk().map(|talk| Assistant::new(&layout, &graph, config.clone(), talk, ep_seed));
-
-    let mut to_human: Vec<Message> = Vec::new();
-    let mut to_assistant: Vec<Message> = Vec::new();
+    let mut world = World::new(episode.clone());
+    let mut human = if method.is_team() {
+        HumanPolicy::with_assistant(&world, config, ep_seed)
+    } else {
+        HumanPolicy::new(&world, config, ep_seed)
+    };
+    let mut assistant = AssistantPolicy::of_method(&world, method, config, ep_seed);
+    let (mut to_human, mut to_assistant) = (Vec::new(), Vec::new());
     let mut utterances = 0u32;
     let mut log = Vec::new();
-    let mut steps = MAX_STEPS;
-    for t in 0..MAX_STEPS {
-        if goal_satisfied(&episode.goal, &graph) {
-            steps = t;
-            break;
-        }
-        let mut messages = Vec::new();
-        // The human perceives, hears, speaks and picks an action.
-        human.body.perceive(&layout, &graph);
-        for m in std::mem::take(&mut to_human) {
-            human.hear(&layout, &m);
-        }
-        let mut human_says = Vec::new();
-        if t == 0 && assistant.is_some() {
-            human_says.push(human.request_help());
-        }
-        human_says.extend(human.answers(&layout, &graph));
-        let human_action = human.act(&layout, &graph);
-
-        // The assistant does the same.
-        let human_at = human.body.at;
-        let (assistant_action, assistant_says) = match assistant.as_mut() {
-            Some(a) => {
-                for m in std::mem::take(&mut to_assistant) {
-                    a.hear(&layout, &graph, &m, &config.goma);
-                    if config.known_goal && matches!(m, Message::RequestHelp(_)) {
-                        a.know_goal(&episode.goal);
-                    }
-                }
-                a.perceive(&layout, &graph, human_at, t);
-                hook(t, &layout, &graph, a, human_at);
-                let mut says = a.speak(&layout, &graph, human_at, t);
-                if method == HouseholdMethod::Oracle && !a.request.is_empty() {
-                    let told = a.talked_about();
-                    if let Some((i, m)) =
-                        oracle_share(&layout, &graph, &human, &a.body.belief.belief, told, config.h_max)
-                    {
-                        a.told_human(i);
-                        says.push(m);
-                    }
-                }
-                (a.act(&layout, &graph), says)
+    while !world.is_done() {
+        let (h, human_says) = human.step(&world, &to_human);
+        let (a, assistant_says) = match assistant.as_mut() {
+            Some(p) => {
+                p.listen(&world, &to_assistant);
+                p.perceive(&world);
+                hook(&world, p);
+                p.respond(&world, h, Some(human.human()))
             }
-            None => (None, Vec::new()),
+            None => (0, Vec::new()),
         };
-
-        // Goal inference scores the human's action in the state it was chosen in; the assistant
-        // sees the human's actions in its own room, and its walks anywhere (it tracks where the
-        // human is). An action that then fails is not evidence, and the posterior goes back.
-        let before_inference = match (assistant.as_mut(), &human_action) {
-            (Some(a), Some(line))
-                if line.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) =>
-            {
-                let saved = a.mind.as_ref().map(goma_core::Mind::checkpoint);
-                a.see_human_act(&layout, &graph, human_at, line, t);
-                saved
-            }
-            _ => None,
-        };
-        // Execute, human first.
-        let human_result = human_action.as_ref().map(|line| run_line(&mut graph, HUMAN_ID, line));
-        if let (Some(line), Some(Ok(()))) = (&human_action, &human_result) {
-            human.body.moved(line);
-        } else if let (Some(goals), Some(mind)) = (before_inference, assistant.as_mut().and_then(|a| a.mind.as_mut())) {
-            mind.restore(goals);
-        }
-        let assistant_result = assistant_action.as_ref().map(|line| run_line(&mut graph, ASSISTANT_ID, line));
-        if let (Some(line), Some(Ok(())), Some(a)) = (&assistant_action, &assistant_result, assistant.as_mut()) {
-            a.acted(&layout, &graph, line);
-        }
-
-        for m in &human_says {
-            messages.push(("human".to_string(), m.symbolic()));
-        }
-        for m in &assistant_says {
-            messages.push(("assistant".to_string(), m.symbolic()));
+        let t = world.t;
+        let errors = world.step([h, a]).expect("the policies choose listed actions");
+        if let Some(p) = assistant.as_mut() {
+            p.take_outcomes(&world);
         }
         utterances += assistant_says.len() as u32;
+        log.push(step_log(t, &world, errors, &human_says, &assistant_says, assistant.as_ref()));
         to_assistant = human_says;
         to_human = assistant_says;
-        log.push(StepLog {
-            t,
-            human: human_action.map(|l| (l.to_string(), human_result.and_then(Result::err))),
-            assistant: assistant_action.map(|l| (l.to_string(), assistant_result.and_then(Result::err))),
-            messages,
-            scores: assistant.as_ref().map(top_scores).unwrap_or_default(),
-            inferred: assistant
-                .as_ref()
-                .map(|a| a.inferred_extra().iter().map(ToString::to_string).collect())
-                .unwrap_or_default(),
-        });
     }
-    let success = goal_satisfied(&episode.goal, &graph);
+    let steps = world.t;
     let record = EpisodeRecord {
         domain: "household".into(),
         scenario: episode.name.clone(),
@@ -252,35 +184,48 @@ pub fn run_episode_with(
         steps,
         utterances,
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances),
-        success,
+        success: world.goal_satisfied(),
         coldness: None,
     };
     (record, log)
 }
 
-fn top_scores(a: &Assistant) -> Vec<super::assistant::UtteranceScore> {
-    let mut v = a.last_scores.clone();
-    v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
-    v.truncate(4);
-    v
-}
-
-fn run_line(graph: &mut super::graph::SceneGraph, who: u32, line: &ScriptLine) -> Result<(), String> {
-    execute(graph, who, line).map_err(|e| e.0)
+/// The log of step `t`, just taken in `world`.
+fn step_log(
+    t: u32,
+    world: &World,
+    errors: [Option<String>; 2],
+    human_says: &[Message],
+    assistant_says: &[Message],
+    assistant: Option<&AssistantPolicy>,
+) -> HouseholdStepLog {
+    let [human_error, assistant_error] = errors;
+    let done = |seat: usize, error| world.last[seat].0.as_ref().map(|l| (l.to_string(), error));
+    let said = |who: &str, says: &[Message]| says.iter().map(|m| (who.to_string(), m.symbolic())).collect::<Vec<_>>();
+    let mut messages = said("human", human_says);
+    messages.extend(said("assistant", assistant_says));
+    HouseholdStepLog {
+        t,
+        human: done(0, human_error),
+        assistant: done(1, assistant_error),
+        messages,
+        scores: assistant.map(|a| a.top_scores(4)).unwrap_or_default(),
+        inferred: assistant
+            .map(|a| a.assistant.inferred_extra().iter().map(ToString::to_string).collect())
+            .unwrap_or_default(),
+    }
 }
 
 /// Fixed mid-episode GOMA states for benchmarks: steps 2, 5 and 8 of the first eight built-in
 /// scenarios (run 0, seed 0, default settings).
-pub fn benchmark_states() -> Result<Vec<super::assistant::DecisionSnapshot>, crate::error::HouseholdError> {
+pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::HouseholdError> {
     let episodes = super::builtin::builtin_episodes()?;
-    let config = AgentConfig::default();
+    let config = HouseholdConfig::default();
     let mut states = Vec::new();
     for ep in episodes.iter().take(8) {
-        let mut hook = |t: u32, layout: &Layout, graph: &super::graph::SceneGraph, a: &Assistant, human_at| {
-            if [2, 5, 8].contains(&t) {
-                if let Some(s) = a.snapshot(layout, graph, human_at, t) {
-                    states.push(s);
-                }
+        let mut hook = |world: &World, a: &AssistantPolicy| {
+            if [2, 5, 8].contains(&world.t) {
+                states.extend(a.snapshot(world));
             }
         };
         run_episode_with(ep, HouseholdMethod::Goma, 0, 0, &config, &mut hook);
@@ -314,7 +259,7 @@ pub fn evaluate(
     methods: &[String],
     runs: u32,
     seed: u64,
-    config: &AgentConfig,
+    config: &HouseholdConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();

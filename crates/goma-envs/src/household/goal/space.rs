@@ -4,8 +4,8 @@
 
 use serde::Serialize;
 
-use super::goal::{Goal, PlaceRelation, Predicate};
-use super::graph::SceneGraph;
+use super::{Goal, PlaceRelation, Predicate};
+use crate::household::graph::SceneGraph;
 
 /// A goal type: relation, possible target classes, and the object classes it may ask for, each
 /// with the prior probability that a goal of this type includes it.
@@ -160,7 +160,7 @@ impl GoalSpace {
 /// `k` of its goal's `n` predicates: each predicate is named with probability 1/2, and a draw
 /// naming none or (for n > 1) all of them is replaced by one predicate chosen uniformly.
 ///
-/// [`SimHuman::request_help`]: super::agents::SimHuman::request_help
+/// [`SimHuman::request_help`]: crate::household::agents::SimHuman::request_help
 pub fn request_probability(n: usize, k: usize) -> f64 {
     if k == 0 || k > n || (k == n && n > 1) {
         return 0.0;

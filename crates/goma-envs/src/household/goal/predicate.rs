@@ -4,7 +4,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::graph::{NodeId, Relation, SceneGraph};
+use crate::household::graph::{NodeId, Relation, SceneGraph};
 
 /// The relation a predicate asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]

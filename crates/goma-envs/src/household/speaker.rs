@@ -1,0 +1,305 @@
+//! What the household assistant says: one [`Speaker`] per method, each holding its own state.
+//! The assistant ([`Helper`]) keeps the body, the belief, goal inference and acting; a speaker
+//! only watches what the assistant perceives and does, and picks this step's messages.
+//!
+//! Adding a method is one speaker type here and one line in
+//! [`super::runner::HouseholdMethod::speaker`].
+
+use std::fmt;
+
+use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
+use rand::RngExt;
+use serde::Serialize;
+
+use super::agents::{share_message, SimHuman};
+use super::assistant::Helper;
+use super::executor::{ScriptLine, Verb};
+use super::graph::{NodeId, SceneGraph};
+use super::layout::{visible_objects, Layout, Observation};
+use super::message::Message;
+use super::oracle::oracle_share;
+
+/// Fewest steps between two CoELA messages.
+pub const COELA_GAP: u32 = 4;
+/// Most CoELA messages in an episode.
+pub const COELA_MAX: u32 = 4;
+
+/// The score of a candidate utterance, for inspection.
+#[derive(Debug, Clone, Serialize)]
+pub struct UtteranceScore {
+    /// Symbolic form (`none`, `share_info …`, `ask_info …`).
+    pub utterance: String,
+    /// `KL − C` (0 for none).
+    pub reward: f64,
+}
+
+/// Where the assistant stands when it speaks: the layout, the graph now, where it believes the
+/// human is, and the step.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// The layout the agents plan on.
+    pub layout: &'a Layout,
+    /// The graph now.
+    pub graph: &'a SceneGraph,
+    /// The node the human last walked to, as far as the assistant knows.
+    pub human_at: Option<NodeId>,
+    /// The step.
+    pub t: u32,
+}
+
+/// What a speaker said this step.
+#[derive(Debug)]
+pub struct Speech {
+    /// The messages to the human.
+    pub messages: Vec<Message>,
+    /// Tracked objects (layout indices) talked about, with whether their location was shared
+    /// (the assistant neither repeats them nor fetches a shared one: the human will).
+    pub about: Vec<(usize, bool)>,
+    /// The utterance, for the mind's propagation of the human's belief (GOMA's own; `None`
+    /// for the others, whose words the particles do not follow).
+    pub said: Utterance,
+}
+
+impl Default for Speech {
+    /// Silence.
+    fn default() -> Self {
+        Self { messages: Vec::new(), about: Vec::new(), said: Utterance::None }
+    }
+}
+
+/// One method's way of speaking.
+pub trait Speaker: fmt::Debug + Send + Sync {
+    /// Watch what the assistant perceived (`helper` has already taken it in).
+    fn observe(&mut self, _scene: &Scene<'_>, _helper: &Helper, _obs: &Observation) {}
+
+    /// Watch a successful action of the assistant's own.
+    fn acted(&mut self, _scene: &Scene<'_>, _line: &ScriptLine) {}
+
+    /// This step's speech (called once the human has asked for help). `insight` is the
+    /// simulated human, given only by the episode runner, to speakers that
+    /// [`Speaker::reads_the_human`].
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, insight: Option<&SimHuman>) -> Speech;
+
+    /// The scores of its last decision (GOMA's; empty for the others).
+    fn scores(&self) -> &[UtteranceScore] {
+        &[]
+    }
+
+    /// Whether it needs the simulated human's mind (a reference, not an assistant to drive).
+    fn reads_the_human(&self) -> bool {
+        false
+    }
+}
+
+/// `no-comm`: never speaks.
+#[derive(Debug, Default)]
+pub struct Silent;
+
+impl Speaker for Silent {
+    fn speak(&mut self, _: &Scene<'_>, _: &Helper, _: Option<&SimHuman>) -> Speech {
+        Speech::default()
+    }
+}
+
+/// An object outside the goal classes, which `goal-agnostic` may talk about too.
+#[derive(Debug)]
+struct Untracked {
+    id: NodeId,
+    /// The assistant knows where it is.
+    known: bool,
+    /// The human has seen it.
+    human_seen: bool,
+    /// It was mentioned.
+    told: bool,
+}
+
+/// `goal-agnostic`: with probability 0.5 a step, shares a random known location of an object
+/// the human has not seen (goal classes or not).
+#[derive(Debug)]
+pub struct GoalAgnostic {
+    human_seen: Vec<bool>,
+    others: Vec<Untracked>,
+    rng: Rng,
+}
+
+impl GoalAgnostic {
+    /// Seeded with the episode's seed; it knows each untracked object with the assistant's
+    /// probability of knowing a location.
+    pub fn new(layout: &Layout, graph: &SceneGraph, p_known: f64, seed: u64) -> Self {
+        let mut rng = seeded_rng(derive_seed(seed, &[8]));
+        let others = graph
+            .nodes()
+            .iter()
+            .filter(|o| o.is_grabbable() && layout.object_of_node(o.id).is_none())
+            .map(|o| Untracked { id: o.id, known: rng.random_bool(p_known), human_seen: false, told: false })
+            .collect();
+        Self { human_seen: vec![false; layout.objects.len()], others, rng: seeded_rng(derive_seed(seed, &[2])) }
+    }
+}
+
+impl Speaker for GoalAgnostic {
+    fn observe(&mut self, scene: &Scene<'_>, _: &Helper, obs: &Observation) {
+        let with_human = obs.co_located.contains(&0);
+        if with_human {
+            for &(i, _) in &obs.seen {
+                self.human_seen[i] = true;
+            }
+        }
+        let visible = visible_objects(scene.graph, 1);
+        for o in &mut self.others {
+            if visible.contains(&o.id) {
+                o.known = true;
+                o.human_seen |= with_human;
+            }
+        }
+    }
+
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, _: Option<&SimHuman>) -> Speech {
+        let mut speech = Speech::default();
+        if !self.rng.random_bool(0.5) {
+            return speech;
+        }
+        let (layout, belief) = (scene.layout, &helper.body.belief.belief);
+        let tracked = (0..layout.objects.len()).filter(|&i| {
+            let f = belief.factor(i);
+            f.entropy() < helper.config.h_max
+                && layout.holder_seat(f.argmax()).is_none()
+                && !self.human_seen[i]
+                && !helper.talked_about()[i]
+        });
+        let mut candidates: Vec<(NodeId, Option<usize>)> = tracked.map(|i| (layout.objects[i], Some(i))).collect();
+        candidates.extend(self.others.iter().filter(|o| o.known && !o.human_seen && !o.told).map(|o| (o.id, None)));
+        if candidates.is_empty() {
+            return speech;
+        }
+        let (obj, tracked) = candidates[self.rng.random_range(0..candidates.len())];
+        let value = match tracked {
+            Some(i) => {
+                speech.about.push((i, true));
+                Some(belief.factor(i).argmax())
+            }
+            None => {
+                if let Some(o) = self.others.iter_mut().find(|o| o.id == obj) {
+                    o.told = true;
+                }
+                layout.locate(scene.graph, obj)
+            }
+        };
+        speech.messages.extend(value.and_then(|v| share_message(layout, scene.graph, obj, v)));
+        speech
+    }
+}
+
+/// `coela`, an LLM-free stand-in for CoELA's observed behaviour: reports what it finds and
+/// delivers for its *own* sub-goal (the request), at most [`COELA_MAX`] times an episode and
+/// [`COELA_GAP`] steps apart.
+#[derive(Debug)]
+pub struct Coela {
+    known_last_step: Vec<bool>,
+    events: Vec<Message>,
+    said: u32,
+    last: Option<u32>,
+}
+
+impl Coela {
+    /// Starting from what `helper` knows.
+    pub fn new(layout: &Layout, helper: &Helper) -> Self {
+        let known_last_step =
+            (0..layout.objects.len()).map(|i| helper.body.belief.knows(i, helper.config.h_max)).collect();
+        Self { known_last_step, events: Vec::new(), said: 0, last: None }
+    }
+}
+
+impl Speaker for Coela {
+    fn observe(&mut self, scene: &Scene<'_>, helper: &Helper, obs: &Observation) {
+        let layout = scene.layout;
+        let known_now: Vec<bool> =
+            (0..layout.objects.len()).map(|i| helper.body.belief.knows(i, helper.config.h_max)).collect();
+        for &(i, v) in &obs.seen {
+            let mine = helper.request.iter().any(|p| p.class == layout.object_class[i]);
+            if mine && !self.known_last_step[i] && known_now[i] {
+                self.events.extend(share_message(layout, scene.graph, layout.objects[i], v));
+            }
+        }
+        self.known_last_step = known_now;
+    }
+
+    fn acted(&mut self, scene: &Scene<'_>, line: &ScriptLine) {
+        if matches!(line.verb, Verb::PutBack | Verb::PutIn) {
+            let (layout, obj) = (scene.layout, line.args[0].id);
+            if let (Some(_), Some(p)) = (layout.object_of_node(obj), layout.place_of_node(line.args[1].id)) {
+                self.events.extend(share_message(layout, scene.graph, obj, p));
+            }
+        }
+    }
+
+    fn speak(&mut self, scene: &Scene<'_>, _: &Helper, _: Option<&SimHuman>) -> Speech {
+        let ready = self.last.is_none_or(|l| scene.t >= l + COELA_GAP) && self.said < COELA_MAX;
+        if !ready || self.events.is_empty() {
+            return Speech::default();
+        }
+        self.said += 1;
+        self.last = Some(scene.t);
+        Speech { messages: vec![self.events.remove(0)], ..Speech::default() }
+    }
+}
+
+/// `goma`: the utterance of highest `KL − C` (see [`goma_core::Mind::decide`]).
+#[derive(Debug, Default)]
+pub struct Goma {
+    scores: Vec<UtteranceScore>,
+}
+
+impl Speaker for Goma {
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, _: Option<&SimHuman>) -> Speech {
+        self.scores.clear();
+        let Some(mind) = helper.mind.as_ref() else { return Speech::default() };
+        let (layout, graph) = (scene.layout, scene.graph);
+        let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
+        let decision =
+            mind.decide(&view, &helper.body.belief.belief, &helper.body.sample, helper.decision_seed(scene.t));
+        let vocab = super::goma::HouseholdVocabulary { layout };
+        self.scores = decision
+            .scores
+            .iter()
+            .map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward })
+            .collect();
+        let messages = match &decision.utterance {
+            Utterance::None => None,
+            Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
+            Utterance::Request { factor } => {
+                Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
+            }
+        };
+        let about = decision.utterance.factor().map(|n| (n, matches!(decision.utterance, Utterance::Share { .. })));
+        Speech {
+            messages: messages.into_iter().collect(),
+            about: about.into_iter().collect(),
+            said: decision.utterance,
+        }
+    }
+
+    fn scores(&self) -> &[UtteranceScore] {
+        &self.scores
+    }
+}
+
+/// The `oracle` reference: reads the simulated human's goal, belief and guesses, and tells it,
+/// one a step, where an object it lacks is (see [`super::oracle`]). Silent without the human.
+#[derive(Debug, Default)]
+pub struct Oracle;
+
+impl Speaker for Oracle {
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, insight: Option<&SimHuman>) -> Speech {
+        let Some(human) = insight else { return Speech::default() };
+        let told = helper.talked_about();
+        match oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, helper.config.h_max) {
+            Some((i, m)) => Speech { messages: vec![m], about: vec![(i, true)], said: Utterance::None },
+            None => Speech::default(),
+        }
+    }
+
+    fn reads_the_human(&self) -> bool {
+        true
+    }
+}
