@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use goma_envs::household::env::LikelihoodError;
 use goma_envs::household::{self, Episode, HouseholdMethod};
-use goma_envs::{ActionError, MessageError};
+use goma_envs::ActionError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -135,7 +135,7 @@ fn household_messages(heard: &[String], world: &household::env::World) -> PyResu
         .iter()
         .map(|m| {
             household::Message::parse(m, |id| world.graph.node(id).map(|n| n.class_name.clone()))
-                .map_err(|e| PyGomaError::from(MessageError::new(m, e)).into())
+                .map_err(|e| PyGomaError::from(e).into())
         })
         .collect()
 }

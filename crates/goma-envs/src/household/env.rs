@@ -139,7 +139,7 @@ impl World {
                 Some(l) => match execute(&mut self.graph, SEATS[seat], l) {
                     Ok(()) => true,
                     Err(e) => {
-                        errors[seat] = Some(e.0);
+                        errors[seat] = Some(e.to_string());
                         false
                     }
                 },

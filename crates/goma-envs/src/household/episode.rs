@@ -185,7 +185,7 @@ fn build_episode(raw: RawEpisode, path: &Path, name: String) -> Result<Episode, 
     let mut goal = Vec::new();
     for (key, &count) in goal_map {
         let at = format!("task_goal.0.{key}");
-        let pred = Predicate::parse(key, count).map_err(|m| field(path, &at, m))?;
+        let pred = Predicate::parse(key, count).map_err(|e| field(path, &at, e.to_string()))?;
         check_satisfiable(&graph, &pred).map_err(|m| field(path, &at, m))?;
         goal.push(pred);
     }

@@ -112,28 +112,28 @@ impl ScriptLine {
     }
 
     /// Parse `[walk] <kitchen> (207)`. The error says what is wrong with the line.
-    pub fn parse(line: &str) -> Result<Self, String> {
+    pub fn parse(line: &str) -> Result<Self, ScriptLineError> {
         let s = line.trim();
-        let rest = s.strip_prefix('[').ok_or_else(|| format!("`{s}`: expected `[verb]` at the start"))?;
-        let (verb, mut rest) = rest.split_once(']').ok_or_else(|| format!("`{s}`: missing `]` after the verb"))?;
-        let verb = Verb::parse(verb.trim()).ok_or_else(|| format!("`{s}`: unknown verb `{}`", verb.trim()))?;
+        let bad = |reason: String| ScriptLineError { line: s.to_string(), reason };
+        let rest = s.strip_prefix('[').ok_or_else(|| bad("expected `[verb]` at the start".into()))?;
+        let (verb, mut rest) = rest.split_once(']').ok_or_else(|| bad("missing `]` after the verb".into()))?;
+        let verb = Verb::parse(verb.trim()).ok_or_else(|| bad(format!("unknown verb `{}`", verb.trim())))?;
         let mut args = Vec::new();
         loop {
             rest = rest.trim_start();
             if rest.is_empty() {
                 break;
             }
-            let r = rest.strip_prefix('<').ok_or_else(|| format!("`{s}`: expected `<class> (id)` at `{rest}`"))?;
-            let (class, r) = r.split_once('>').ok_or_else(|| format!("`{s}`: missing `>`"))?;
-            let r =
-                r.trim_start().strip_prefix('(').ok_or_else(|| format!("`{s}`: expected `(id)` after <{class}>"))?;
-            let (id, r) = r.split_once(')').ok_or_else(|| format!("`{s}`: missing `)`"))?;
-            let id = id.trim().parse().map_err(|_| format!("`{s}`: `{}` is not a node id", id.trim()))?;
+            let r = rest.strip_prefix('<').ok_or_else(|| bad(format!("expected `<class> (id)` at `{rest}`")))?;
+            let (class, r) = r.split_once('>').ok_or_else(|| bad("missing `>`".into()))?;
+            let r = r.trim_start().strip_prefix('(').ok_or_else(|| bad(format!("expected `(id)` after <{class}>")))?;
+            let (id, r) = r.split_once(')').ok_or_else(|| bad("missing `)`".into()))?;
+            let id = id.trim().parse().map_err(|_| bad(format!("`{}` is not a node id", id.trim())))?;
             args.push(ScriptObject { class: class.trim().to_string(), id });
             rest = r;
         }
         if args.len() != verb.arity() {
-            return Err(format!("`{s}`: [{}] takes {} argument(s), found {}", verb.name(), verb.arity(), args.len()));
+            return Err(bad(format!("[{}] takes {} argument(s), found {}", verb.name(), verb.arity(), args.len())));
         }
         Ok(Self { verb, args })
     }
@@ -149,20 +149,29 @@ impl fmt::Display for ScriptLine {
     }
 }
 
-/// A failed action, with the reference executor's message.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ActionError(pub String);
-
-impl fmt::Display for ActionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// A failed action, with the reference executor's message: what failed, and the line as the
+/// reference prints it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{failure} when executing \"{line}\"")]
+pub struct ExecutionError {
+    /// What failed, e.g. `<plate> (30) is inside other closed thing`.
+    pub failure: String,
+    /// The line, e.g. `[GRAB] <plate> (30) [1]`.
+    pub line: String,
 }
 
-impl std::error::Error for ActionError {}
+/// A script line that cannot be parsed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{line}`: {reason}")]
+pub struct ScriptLineError {
+    /// The line as given (trimmed).
+    pub line: String,
+    /// What is wrong with it.
+    pub reason: String,
+}
 
 /// Execute one script line as `character` on `graph`. On failure the graph is unchanged.
-pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> Result<(), ActionError> {
+pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> Result<(), ExecutionError> {
     let context = {
         let mut c = format!("[{}]", line.verb.name().to_uppercase());
         for a in &line.args {
@@ -172,7 +181,7 @@ pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> 
         c.push_str(" [1]");
         c
     };
-    let fail = |msg: String| ActionError(format!("{msg} when executing \"{context}\""));
+    let fail = |failure: String| ExecutionError { failure, line: context.clone() };
     let mut nodes = Vec::new();
     for a in &line.args {
         match graph.node(a.id) {
@@ -368,7 +377,7 @@ mod tests {
             ("[walk] kitchen (207)", "<class> (id)"),
         ] {
             let e = ScriptLine::parse(line).unwrap_err();
-            assert!(e.contains(needle), "{line}: {e}");
+            assert!(e.reason.contains(needle), "{line}: {e}");
         }
     }
 }

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::goal::{PlaceRelation, Predicate};
 use super::graph::NodeId;
+use crate::error::MessageError;
 
 /// A message between the two agents.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -89,8 +90,13 @@ impl Message {
 impl Message {
     /// Parse the symbolic form back (`request_help on_plate_231:2 …`, `ask_info plate_459`,
     /// `share_info inside_plate_459_306`, `dont_know plate_459`). Classes of places and objects
-    /// come from `class_of`, which returns `None` for an unknown id; the error names what is wrong.
-    pub fn parse(text: &str, class_of: impl Fn(NodeId) -> Option<String>) -> Result<Self, String> {
+    /// come from `class_of`, which returns `None` for an unknown id; the error names the message
+    /// and what is wrong with it.
+    pub fn parse(text: &str, class_of: impl Fn(NodeId) -> Option<String>) -> Result<Self, MessageError> {
+        Self::parse_reason(text, class_of).map_err(|reason| MessageError::new(text, reason))
+    }
+
+    fn parse_reason(text: &str, class_of: impl Fn(NodeId) -> Option<String>) -> Result<Self, String> {
         let text = text.trim();
         let (kind, rest) = text.split_once(' ').ok_or_else(|| format!("`{text}`: expected `<kind> <argument>`"))?;
         let rest = rest.trim();
@@ -110,7 +116,7 @@ impl Message {
                     let (key, count) =
                         part.rsplit_once(':').ok_or_else(|| format!("`{part}` is not <predicate>:<count>"))?;
                     let count = count.parse().map_err(|_| format!("`{part}`: `{count}` is not a count"))?;
-                    let p = Predicate::parse(key, count)?;
+                    let p = Predicate::parse(key, count).map_err(|e| e.to_string())?;
                     if class_of(p.target).is_none() {
                         return Err(format!("`{part}`: no node {}", p.target));
                     }
@@ -194,7 +200,8 @@ mod tests {
             ("hello", "expected"),
         ] {
             let e = Message::parse(text, class_of).unwrap_err();
-            assert!(e.contains(needle), "{text}: {e}");
+            assert!(e.reason.contains(needle), "{text}: {e}");
+            assert!(e.to_string().starts_with(&format!("message `{text}`")), "{e}");
         }
     }
 }

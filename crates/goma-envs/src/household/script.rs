@@ -36,10 +36,10 @@ pub fn parse_script(text: &str, path: &Path) -> Result<Vec<ScriptLine>, Househol
         if t.is_empty() || t.starts_with('#') {
             continue;
         }
-        out.push(ScriptLine::parse(t).map_err(|msg| HouseholdError::Script {
+        out.push(ScriptLine::parse(t).map_err(|e| HouseholdError::Script {
             path: path.to_path_buf(),
             line: i + 1,
-            msg,
+            msg: e.to_string(),
         })?);
     }
     Ok(out)
@@ -73,7 +73,7 @@ pub fn run_script(graph: &mut SceneGraph, lines: &[ScriptLine]) -> Vec<ScriptRec
             ScriptRecord {
                 action: line.to_string(),
                 success: result.is_ok(),
-                error: result.err().map(|e| e.0).unwrap_or_default(),
+                error: result.err().map(|e| e.to_string()).unwrap_or_default(),
                 char1_out_edges: out_edges(graph, HUMAN_ID),
                 obj_out_edges,
                 states,

@@ -4,7 +4,7 @@
 pub mod predicate;
 pub mod space;
 
-pub use predicate::{goal_satisfied, Goal, PlaceRelation, Predicate};
+pub use predicate::{goal_satisfied, Goal, PlaceRelation, Predicate, PredicateError};
 pub use space::{
     count_weight, goal_classes, request_probability, GoalSpace, GoalTemplate, RequestLikelihood, MAX_COUNT, TEMPLATES,
 };

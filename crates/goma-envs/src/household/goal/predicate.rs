@@ -56,16 +56,16 @@ pub struct Predicate {
 
 impl Predicate {
     /// Parse a WAH key such as `on_plate_231` with its count.
-    pub fn parse(key: &str, count: u32) -> Result<Self, String> {
-        let (rel, rest) =
-            key.split_once('_').ok_or_else(|| format!("`{key}` is not of the form on|inside_<class>_<id>"))?;
+    pub fn parse(key: &str, count: u32) -> Result<Self, PredicateError> {
+        let form = || PredicateError::Form { key: key.to_string() };
+        let (rel, rest) = key.split_once('_').ok_or_else(form)?;
         let relation = PlaceRelation::parse(rel)
-            .ok_or_else(|| format!("`{key}`: relation `{rel}` is neither `on` nor `inside`"))?;
-        let (class, id) = rest.rsplit_once('_').ok_or_else(|| format!("`{key}` has no target id"))?;
+            .ok_or_else(|| PredicateError::Relation { key: key.to_string(), relation: rel.to_string() })?;
+        let (class, id) = rest.rsplit_once('_').ok_or_else(|| PredicateError::NoTarget { key: key.to_string() })?;
         if class.is_empty() {
-            return Err(format!("`{key}` has an empty class"));
+            return Err(PredicateError::EmptyClass { key: key.to_string() });
         }
-        let target = id.parse().map_err(|_| format!("`{key}`: target `{id}` is not a node id"))?;
+        let target = id.parse().map_err(|_| PredicateError::Target { key: key.to_string(), target: id.to_string() })?;
         Ok(Self { relation, class: class.to_string(), target, count })
     }
 
@@ -97,6 +97,45 @@ impl fmt::Display for Predicate {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}:{}", self.key(), self.count)
     }
+}
+
+/// A predicate key that cannot be parsed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PredicateError {
+    /// Not `relation_class_target`.
+    #[error("`{key}` is not of the form on|inside_<class>_<id>")]
+    Form {
+        /// The key given.
+        key: String,
+    },
+    /// A relation other than `on` and `inside`.
+    #[error("`{key}`: relation `{relation}` is neither `on` nor `inside`")]
+    Relation {
+        /// The key given.
+        key: String,
+        /// The relation word.
+        relation: String,
+    },
+    /// No `_<id>` at the end.
+    #[error("`{key}` has no target id")]
+    NoTarget {
+        /// The key given.
+        key: String,
+    },
+    /// Nothing between the relation and the target.
+    #[error("`{key}` has an empty class")]
+    EmptyClass {
+        /// The key given.
+        key: String,
+    },
+    /// A target that is not a node id.
+    #[error("`{key}`: target `{target}` is not a node id")]
+    Target {
+        /// The key given.
+        key: String,
+        /// The target as written.
+        target: String,
+    },
 }
 
 /// A goal: a conjunction of predicates.
