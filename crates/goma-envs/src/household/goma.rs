@@ -8,7 +8,7 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
-use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Vocabulary};
+use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Utterance, Vocabulary};
 
 use super::agents::tasks_with_need;
 use super::belief::observe_into;
@@ -16,7 +16,7 @@ use super::executor::ScriptLine;
 use super::goal::GoalSpace;
 use super::goal::{PlaceRelation, Predicate};
 use super::graph::{NodeId, SceneGraph};
-use super::layout::{Layout, Observation, PlaceKind, CHARACTERS};
+use super::layout::{observation, Layout, Observation, PlaceKind, CHARACTERS};
 use super::planner::{action_values, PlanInput, Task};
 
 /// One step's view of the household for GOMA's planner calls.
@@ -95,34 +95,11 @@ impl HouseholdView<'_> {
         self.tasks(agent, self.robot_belief, goal).into_iter().map(|t| t.predicate.class).collect()
     }
 
-    /// The observation the human would make if the world were `state`.
+    /// The observation the human would make if the world were `state` (the one observation
+    /// model, [`observation`], on imagined locations: an object is in view where its place is).
     pub fn human_observation(&self, state: &[usize]) -> Observation {
-        let seat = 0;
-        let room = self.graph.room_of(CHARACTERS[seat]).unwrap_or(0);
-        let other_here = self.graph.room_of(CHARACTERS[1]) == Some(room);
-        let closed = |id: NodeId| self.graph.node(id).is_some_and(super::graph::Node::is_closed);
-        let mut seen = Vec::new();
-        for (i, &v) in state.iter().enumerate() {
-            let visible = match self.layout.holder_seat(v) {
-                Some(s) => s == seat || other_here,
-                None => {
-                    let p = &self.layout.places[v];
-                    p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id))
-                }
-            };
-            if visible {
-                seen.push((i, v));
-            }
-        }
-        let open_places = self
-            .layout
-            .places
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id)))
-            .map(|(i, _)| i)
-            .collect();
-        Observation { room, seen, open_places, co_located: if other_here { vec![1] } else { vec![] } }
+        let in_view = |room, _, v| self.layout.place_in_view(self.graph, v, room);
+        observation(self.layout, self.graph, 0, state.iter().copied().enumerate(), in_view)
     }
 }
 
@@ -204,23 +181,39 @@ impl GomaDomain for HouseholdView<'_> {
         h.finish()
     }
 
+    /// A pruning hint: only objects of the classes `agent` works on now under `goal` can
+    /// change its plan.
     fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
-        let value = self.robot_belief.factor(factor).argmax();
-        // Objects in someone's hands are not shared as locations; nothing is said twice.
-        if self.skip.get(factor).copied().unwrap_or(false) || self.layout.holder_seat(value).is_some() {
+        self.classes(agent, goal).contains(&self.layout.object_class[factor])
+    }
+
+    /// The household's speaking rules (whatever the goal): nothing is said twice; objects in
+    /// someone's hands are neither shared as locations nor asked about; and a share tells the
+    /// human nothing it sees where it stands, nor about the request's objects while the
+    /// assistant still works on the request.
+    fn may_say(&self, utterance: &Utterance) -> bool {
+        let Some(factor) = utterance.factor() else { return true };
+        if self.skip.get(factor).copied().unwrap_or(false) {
             return false;
+        }
+        let value = match utterance {
+            Utterance::Share { value, .. } => value.argmax(),
+            _ => self.robot_belief.factor(factor).argmax(),
+        };
+        if self.layout.holder_seat(value).is_some() {
+            return false;
+        }
+        if !matches!(utterance, Utterance::Share { .. }) {
+            return true;
         }
         // The human sees what is where it stands (it walked there to look) without being told.
-        if agent == Agent::Human && self.at[0].is_some() && self.layout.places.get(value).map(|p| p.id) == self.at[0] {
+        if self.at[0].is_some() && self.layout.places.get(value).map(|p| p.id) == self.at[0] {
             return false;
         }
-        let class = &self.layout.object_class[factor];
         // While the assistant still works on the request, objects of the request are its own to
         // fetch: telling the human about them could only make both go for them.
-        if agent == Agent::Human && self.request.iter().any(|p| &p.class == class) && self.robot_on_request() {
-            return false;
-        }
-        self.classes(agent, goal).contains(class)
+        let class = &self.layout.object_class[factor];
+        !(self.request.iter().any(|p| &p.class == class) && self.robot_on_request())
     }
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {

@@ -154,6 +154,15 @@ impl Layout {
     }
 }
 
+impl Layout {
+    /// Whether one standing in `room` sees the contents of place `v`: it is in that room and
+    /// not a closed container.
+    pub fn place_in_view(&self, graph: &SceneGraph, v: usize, room: NodeId) -> bool {
+        let p = &self.places[v];
+        p.room == room && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(Node::is_closed))
+    }
+}
+
 /// One agent's observation at a step.
 #[derive(Debug, Clone, Default)]
 pub struct Observation {
@@ -169,32 +178,35 @@ pub struct Observation {
 
 /// What `seat` observes: small objects in its room outside closed containers, plus what it holds.
 pub fn observe(layout: &Layout, graph: &SceneGraph, seat: usize) -> Observation {
-    let me = CHARACTERS[seat];
-    let room = graph.room_of(me).unwrap_or(0);
-    let mut seen = Vec::new();
-    for (i, &o) in layout.objects.iter().enumerate() {
-        let Some(v) = layout.locate(graph, o) else {
-            continue;
-        };
-        let visible = if let Some(s) = layout.holder_seat(v) {
-            s == seat || graph.room_of(CHARACTERS[s]) == Some(room)
-        } else {
-            graph.room_of(o) == Some(room) && !hidden(graph, o)
-        };
-        if visible {
-            seen.push((i, v));
-        }
-    }
-    let open_places = layout
-        .places
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| {
-            p.room == room
-                && !(p.kind == PlaceKind::Openable && graph.node(p.id).is_some_and(super::graph::Node::is_closed))
+    let located = layout.objects.iter().enumerate().filter_map(|(i, &o)| layout.locate(graph, o).map(|v| (i, v)));
+    let in_view = |room, i: usize, _| {
+        let o = layout.objects[i];
+        graph.room_of(o) == Some(room) && !hidden(graph, o)
+    };
+    observation(layout, graph, seat, located, in_view)
+}
+
+/// The one observation model: what `seat` sees when each tracked object `i` is at location
+/// `v` for the `(i, v)` in `located` — what it holds, what another character in its room holds,
+/// the objects `in_view(room, i, v)` shows it in its room — and the places whose contents it
+/// sees. [`observe`] applies it to the graph; GOMA to the states it imagines
+/// ([`super::goma::HouseholdView::human_observation`]).
+pub fn observation(
+    layout: &Layout,
+    graph: &SceneGraph,
+    seat: usize,
+    located: impl IntoIterator<Item = (usize, usize)>,
+    in_view: impl Fn(NodeId, usize, usize) -> bool,
+) -> Observation {
+    let room = graph.room_of(CHARACTERS[seat]).unwrap_or(0);
+    let seen = located
+        .into_iter()
+        .filter(|&(i, v)| match layout.holder_seat(v) {
+            Some(s) => s == seat || graph.room_of(CHARACTERS[s]) == Some(room),
+            None => in_view(room, i, v),
         })
-        .map(|(i, _)| i)
         .collect();
+    let open_places = (0..layout.places.len()).filter(|&v| layout.place_in_view(graph, v, room)).collect();
     let co_located =
         (0..CHARACTERS.len()).filter(|&s| s != seat && graph.room_of(CHARACTERS[s]) == Some(room)).collect();
     Observation { room, seen, open_places, co_located }
