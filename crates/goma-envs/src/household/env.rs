@@ -605,6 +605,62 @@ mod tests {
         }
     }
 
+    /// The tiny kitchen, with the human walked to the kitchen fridge (beside the assistant) and
+    /// a `goma` assistant that heard the request for one fork on the table.
+    fn tiny_world_after_the_request() -> (World, AssistantPolicy) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json");
+        let mut world = World::new(crate::household::load_episode(&path).unwrap());
+        let config = HouseholdConfig::default();
+        let mut a = AssistantPolicy::new(&world, HouseholdMethod::Goma, &config, 3).unwrap();
+        let walk = world.index_of(Some(&ScriptLine::new(Verb::Walk, "fridge", 21)));
+        let (x, _) = a.step(&world, &[], walk);
+        world.step([walk, x]).unwrap();
+        let request = Message::RequestHelp(vec![Predicate::parse("on_cutleryfork_20", 1).unwrap()]);
+        a.listen(&world, &[request]);
+        (world, a)
+    }
+
+    fn posterior(a: &AssistantPolicy) -> Vec<f64> {
+        a.assistant.mind.as_ref().unwrap().goals().probs().to_vec()
+    }
+
+    #[test]
+    fn a_failed_human_action_is_no_evidence_and_a_done_one_is() {
+        let cabinet = |w: &World| w.index_of(Some(&ScriptLine::new(Verb::Walk, "cabinet", 24)));
+        for fails in [true, false] {
+            let (mut world, mut a) = tiny_world_after_the_request();
+            let before = posterior(&a);
+            // The human is seen walking to the cabinet that holds a plate: evidence for plates.
+            let (x, _) = a.decide(&world, cabinet(&world));
+            let seen = posterior(&a);
+            assert_ne!(seen, before, "the walk is evidence");
+            // The world then runs the walk, or a grab that fails (the plate is out of reach).
+            let grab = world.index_of(Some(&ScriptLine::new(Verb::Grab, "plate", 31)));
+            let done = if fails { grab } else { cabinet(&world) };
+            let errors = world.step([done, x]).unwrap();
+            assert_eq!(errors[0].is_some(), fails);
+            a.take_outcomes(&world);
+            assert_eq!(posterior(&a), if fails { before } else { seen }, "fails: {fails}");
+        }
+    }
+
+    #[test]
+    fn the_oracle_speaks_in_the_runner_and_cannot_be_driven() {
+        let config = HouseholdConfig::default();
+        let ep = builtin_episodes().unwrap().remove(0);
+        let world = World::new(ep.clone());
+        let e = AssistantPolicy::new(&world, HouseholdMethod::Oracle, &config, 0).unwrap_err();
+        assert!(e.to_string().contains("reads the simulated human's mind"), "{e}");
+        assert!(AssistantPolicy::new(&world, HouseholdMethod::Single, &config, 0).is_err());
+        let said: u32 = builtin_episodes()
+            .unwrap()
+            .iter()
+            .take(3)
+            .map(|ep| run_episode(ep, 0, HouseholdMethod::Oracle, 0, 0, &config).0.utterances)
+            .sum();
+        assert!(said > 0, "the oracle told the human something");
+    }
+
     #[test]
     fn views_show_rooms_and_the_own_room_and_bad_actions_change_nothing() {
         let ep = builtin_episodes().unwrap().remove(0);

@@ -17,6 +17,7 @@ use super::goal::GoalSpace;
 use super::goal::{PlaceRelation, Predicate};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{observation, Layout, Observation, PlaceKind, CHARACTERS};
+use super::message::{location_name, object_name, parse_location_name, parse_object_name};
 use super::planner::{action_values, PlanInput, Task};
 
 /// One step's view of the household for GOMA's planner calls.
@@ -239,31 +240,33 @@ impl HouseholdVocabulary<'_> {
 
 impl Vocabulary for HouseholdVocabulary<'_> {
     fn factor_name(&self, factor: usize) -> String {
-        format!("{}_{}", self.layout.object_class[factor], self.layout.objects[factor])
+        object_name(&self.layout.object_class[factor], self.layout.objects[factor])
     }
 
     fn value_name(&self, factor: usize, value: usize) -> String {
+        let (class, id) = (&self.layout.object_class[factor], self.layout.objects[factor]);
         match self.layout.places.get(value) {
-            Some(p) => format!("{}_{}_{}", self.relation(value).word(), self.factor_name(factor), p.id),
+            Some(p) => location_name(self.relation(value), class, id, p.id),
             None => format!("held_{}_{}", self.factor_name(factor), CHARACTERS[value - self.layout.places.len()]),
         }
     }
 
     fn parse_factor(&self, name: &str) -> Option<usize> {
-        let (_, id) = name.rsplit_once('_')?;
-        let i = self.layout.object_of_node(id.parse().ok()?)?;
+        let (_, id) = parse_object_name(name).ok()?;
+        let i = self.layout.object_of_node(id)?;
         (self.factor_name(i) == name).then_some(i)
     }
 
+    /// The messages' location names (one parser with [`super::message::Message::parse`]), and
+    /// `held_plate_459_1` for an object in a character's hands.
     fn parse_value(&self, name: &str) -> Option<(usize, usize)> {
-        let (rest, place) = name.rsplit_once('_')?;
-        let (_, obj) = rest.split_once('_')?;
-        let factor = self.parse_factor(obj)?;
-        let place_id: NodeId = place.parse().ok()?;
-        let value = if rest.starts_with("held_") {
-            self.layout.held_value(CHARACTERS.iter().position(|&c| c == place_id)?)
+        let (factor, value) = if let Some(rest) = name.strip_prefix("held_") {
+            let (obj, who) = rest.rsplit_once('_')?;
+            let who: NodeId = who.parse().ok()?;
+            (self.parse_factor(obj)?, self.layout.held_value(CHARACTERS.iter().position(|&c| c == who)?))
         } else {
-            self.layout.place_of_node(place_id)?
+            let (_, obj, place) = parse_location_name(name).ok()?;
+            (self.parse_factor(obj)?, self.layout.place_of_node(place)?)
         };
         (self.value_name(factor, value) == name).then_some((factor, value))
     }

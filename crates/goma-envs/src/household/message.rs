@@ -51,11 +51,11 @@ impl Message {
                 let parts: Vec<String> = preds.iter().map(ToString::to_string).collect();
                 format!("request_help {}", parts.join(" "))
             }
-            Self::AskInfo { class, object } => format!("ask_info {class}_{object}"),
+            Self::AskInfo { class, object } => format!("ask_info {}", object_name(class, *object)),
             Self::ShareInfo { class, object, relation, place, .. } => {
-                format!("share_info {}_{class}_{object}_{place}", relation.word())
+                format!("share_info {}", location_name(*relation, class, *object, *place))
             }
-            Self::DontKnow { class, object } => format!("dont_know {class}_{object}"),
+            Self::DontKnow { class, object } => format!("dont_know {}", object_name(class, *object)),
         }
     }
 
@@ -101,8 +101,7 @@ impl Message {
         let (kind, rest) = text.split_once(' ').ok_or_else(|| format!("`{text}`: expected `<kind> <argument>`"))?;
         let rest = rest.trim();
         let object = |arg: &str| -> Result<(String, NodeId), String> {
-            let (class, id) = arg.rsplit_once('_').ok_or_else(|| format!("`{arg}` is not <class>_<id>"))?;
-            let id: NodeId = id.parse().map_err(|_| format!("`{arg}`: `{id}` is not a node id"))?;
+            let (class, id) = parse_object_name(arg)?;
             match class_of(id) {
                 Some(c) if c == class => Ok((c, id)),
                 Some(c) => Err(format!("`{arg}`: node {id} is a {c}, not a {class}")),
@@ -130,19 +129,42 @@ impl Message {
             "ask_info" => object(rest).map(|(class, object)| Self::AskInfo { class, object }),
             "dont_know" => object(rest).map(|(class, object)| Self::DontKnow { class, object }),
             "share_info" => {
-                let (rel, rest2) =
-                    rest.split_once('_').ok_or_else(|| format!("`{rest}` is not <rel>_<class>_<id>_<place>"))?;
-                let relation = PlaceRelation::parse(rel)
-                    .ok_or_else(|| format!("`{rest}`: relation `{rel}` is neither `on` nor `inside`"))?;
-                let (obj, place) = rest2.rsplit_once('_').ok_or_else(|| format!("`{rest}` has no place id"))?;
+                let (relation, obj, place) = parse_location_name(rest)?;
                 let (class, object) = object(obj)?;
-                let place: NodeId = place.parse().map_err(|_| format!("`{rest}`: `{place}` is not a node id"))?;
                 let place_class = class_of(place).ok_or_else(|| format!("`{rest}`: no node {place}"))?;
                 Ok(Self::ShareInfo { class, object, relation, place_class, place })
             }
             other => Err(format!("`{other}` is not a message kind (request_help, ask_info, share_info, dont_know)")),
         }
     }
+}
+
+/// The name of an object in messages (and of a sub-state in GOMA's): `plate_459`.
+pub fn object_name(class: &str, id: NodeId) -> String {
+    format!("{class}_{id}")
+}
+
+/// The name of an object's location in messages (and of a sub-state's value in GOMA's):
+/// `inside_plate_459_306`.
+pub fn location_name(relation: PlaceRelation, class: &str, id: NodeId, place: NodeId) -> String {
+    format!("{}_{}_{place}", relation.word(), object_name(class, id))
+}
+
+/// `plate_459` back to (`plate`, 459); the error says what is wrong.
+pub(crate) fn parse_object_name(name: &str) -> Result<(&str, NodeId), String> {
+    let (class, id) = name.rsplit_once('_').ok_or_else(|| format!("`{name}` is not <class>_<id>"))?;
+    let id = id.parse().map_err(|_| format!("`{name}`: `{id}` is not a node id"))?;
+    Ok((class, id))
+}
+
+/// `inside_plate_459_306` back to (inside, `plate_459`, 306); the error says what is wrong.
+pub(crate) fn parse_location_name(name: &str) -> Result<(PlaceRelation, &str, NodeId), String> {
+    let (rel, rest) = name.split_once('_').ok_or_else(|| format!("`{name}` is not <rel>_<class>_<id>_<place>"))?;
+    let relation =
+        PlaceRelation::parse(rel).ok_or_else(|| format!("`{name}`: relation `{rel}` is neither `on` nor `inside`"))?;
+    let (obj, place) = rest.rsplit_once('_').ok_or_else(|| format!("`{name}` has no place id"))?;
+    let place = place.parse().map_err(|_| format!("`{name}`: `{place}` is not a node id"))?;
+    Ok((relation, obj, place))
 }
 
 impl fmt::Display for Message {

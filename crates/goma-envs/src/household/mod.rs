@@ -13,7 +13,7 @@ pub mod goma;
 pub mod graph;
 pub mod layout;
 pub mod message;
-pub mod oracle;
+pub(crate) mod oracle;
 pub mod planner;
 pub mod runner;
 pub mod script;

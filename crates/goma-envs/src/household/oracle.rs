@@ -16,7 +16,7 @@ use goma_core::Belief;
 /// The oracle's message this step: `(object index, share_info)`, or None when the human lacks
 /// nothing the assistant (belief `assistant`, knowledge below `h_max`) could tell. `told` marks
 /// objects already talked about.
-pub fn oracle_share(
+pub(crate) fn oracle_share(
     layout: &Layout,
     graph: &SceneGraph,
     human: &SimHuman,

@@ -303,3 +303,94 @@ impl Speaker for Oracle {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::household::agents::HouseholdConfig;
+    use crate::household::episode::load_episode;
+    use crate::household::goal::{goal_classes, Predicate};
+
+    /// The tiny kitchen, its layout, and an assistant that knows where everything is and has
+    /// heard the request for one fork on the table.
+    fn asked_for_a_fork() -> (SceneGraph, Layout, Helper) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json");
+        let graph = load_episode(&path).unwrap().graph;
+        let layout = Layout::new(&graph, &goal_classes());
+        let config = HouseholdConfig { assistant_p_known: 1.0, ..HouseholdConfig::default() };
+        let mut helper = Helper::new(&layout, &graph, config.clone(), 7);
+        let request = Message::RequestHelp(vec![Predicate::parse("on_cutleryfork_20", 1).unwrap()]);
+        helper.hear(&layout, &graph, &request, &config.goma);
+        (graph, layout, helper)
+    }
+
+    fn at<'a>(layout: &'a Layout, graph: &'a SceneGraph, t: u32) -> Scene<'a> {
+        Scene { layout, graph, human_at: None, t }
+    }
+
+    #[test]
+    fn goal_agnostic_shares_only_known_locations_the_human_has_not_seen() {
+        let (graph, layout, mut helper) = asked_for_a_fork();
+        let mut s = GoalAgnostic::new(&layout, &graph, 0.0, 7);
+        // The human was with the assistant when it saw every tracked object but plate 31.
+        let plate = layout.object_of_node(31).unwrap();
+        let seen = (0..layout.objects.len())
+            .filter(|&i| i != plate)
+            .map(|i| (i, layout.locate(&graph, layout.objects[i]).unwrap()))
+            .collect();
+        s.observe(
+            &at(&layout, &graph, 0),
+            &helper,
+            &Observation { seen, co_located: vec![0], ..Observation::default() },
+        );
+        for o in &mut s.others {
+            o.known = false;
+        }
+        let mut said = Vec::new();
+        for t in 0..30 {
+            let speech = s.speak(&at(&layout, &graph, t), &helper, None);
+            helper.record(&speech);
+            said.extend(speech.messages);
+        }
+        let cabinet = layout.place_of_node(24).unwrap();
+        assert_eq!(said, share_message(&layout, &graph, 31, cabinet).into_iter().collect::<Vec<_>>());
+        assert!(helper.talked_about()[plate], "what it shared is marked as said");
+    }
+
+    #[test]
+    fn coela_reports_its_own_finds_at_most_four_times_four_steps_apart() {
+        let (graph, layout, helper) = asked_for_a_fork();
+        let mut s = Coela::new(&layout, &helper);
+        // Finding the fork (its own sub-goal) is reported; finding a plate is not.
+        s.known_last_step = vec![false; layout.objects.len()];
+        let (fork, plate) = (layout.object_of_node(32).unwrap(), layout.object_of_node(30).unwrap());
+        let loc = |i: usize| layout.locate(&graph, layout.objects[i]).unwrap();
+        let obs = Observation { seen: vec![(fork, loc(fork)), (plate, loc(plate))], ..Observation::default() };
+        s.observe(&at(&layout, &graph, 0), &helper, &obs);
+        assert_eq!(s.events, share_message(&layout, &graph, 32, loc(fork)).into_iter().collect::<Vec<_>>());
+        s.events.extend(std::iter::repeat_n(s.events[0].clone(), 5));
+        let spoke: Vec<u32> =
+            (0..30).filter(|&t| !s.speak(&at(&layout, &graph, t), &helper, None).messages.is_empty()).collect();
+        assert_eq!(spoke, [0, 4, 8, 12]);
+    }
+
+    #[test]
+    fn goma_is_silent_once_everything_was_said() {
+        let (graph, layout, mut helper) = asked_for_a_fork();
+        let mut g = Goma::default();
+        g.speak(&at(&layout, &graph, 0), &helper, None);
+        assert!(g.scores().len() > 1, "something to score at first: {:?}", g.scores());
+        let all = Speech { about: (0..layout.objects.len()).map(|i| (i, true)).collect(), ..Speech::default() };
+        helper.record(&all);
+        let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
+        assert!(speech.messages.is_empty());
+        assert!(g.scores().iter().all(|s| s.utterance == "none"), "{:?}", g.scores());
+    }
+
+    #[test]
+    fn the_oracle_reads_the_human_or_says_nothing() {
+        let (graph, layout, helper) = asked_for_a_fork();
+        assert!(Oracle.reads_the_human() && !Goma::default().reads_the_human());
+        assert!(Oracle.speak(&at(&layout, &graph, 0), &helper, None).messages.is_empty());
+    }
+}
