@@ -9,11 +9,11 @@ gen_household.py). Default: the built-in data of this repository.
 
 Graphs are read the way goma loads them (crates/goma-envs/src/household/episode.rs): floor, wall,
 ceiling and character nodes dropped, INSIDE reduced to the innermost parent. Places are counted the
-way goma's `Layout` counts them (world.rs): non-grabbable, non-door, non-room nodes that are
+way goma's `Layout` counts them (layout.rs): non-grabbable, non-door, non-room nodes that are
 CONTAINERS + CAN_OPEN ("openable"), CONTAINERS only ("open container") or SURFACES only
 ("surface"). A goal-class object's location is its innermost non-room INSIDE parent, else its ON
 parent, else the room floor; it is "hidden" when it is inside a CLOSED container (directly or
-through what it stands on or in, as world.rs `hidden`).
+through what it stands on or in, as layout.rs `hidden`).
 
 Apartment rows are per apartment (real episodes of one env_id share the furniture but not the
 object placement, so each apartment's value is the mean over its episodes), reported as

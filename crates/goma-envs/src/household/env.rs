@@ -475,7 +475,7 @@ impl AssistantPolicy {
         v
     }
 
-    /// What one GOMA decision would read now (after [`AssistantPolicy::perceive`]), owned.
+    /// What one GOMA decision would read now (after it perceived this step), owned.
     pub fn snapshot(&self, world: &World) -> Option<DecisionSnapshot> {
         self.assistant.snapshot(&self.layout, &world.graph, self.human_at, world.t)
     }

@@ -1,5 +1,7 @@
 //! The VirtualHome-style household: real WAH scene graphs, the reference executor, partial
-//! observation, the simulated human, the assistant's shared machinery and the episode runner.
+//! observation ([`layout`]), the simulated human, the assistant ([`assistant::Helper`]) and
+//! what each method says ([`speaker`]), the step API ([`env`](mod@env)) and the episode runner, a loop
+//! over it ([`runner`]).
 
 pub mod agents;
 pub mod assistant;

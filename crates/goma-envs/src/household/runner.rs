@@ -1,5 +1,7 @@
-//! The household episode loop: both agents observe, speak and act once per step; messages arrive
-//! at the next step; the episode ends when the goal holds or after 100 steps.
+//! The household episode runner and its methods: both agents observe, speak and act once per
+//! step; messages arrive at the next step; the episode ends when the goal holds or after 100
+//! steps. The loop is the step API's ([`super::env`]), with the simulated human shown to a
+//! speaker that reads it.
 
 use std::fmt;
 use std::str::FromStr;
@@ -37,7 +39,7 @@ pub enum HouseholdMethod {
     /// GOMA: KL-scored sharing and requesting.
     Goma,
     /// Reference bound, not a real assistant: reads the human's goal, belief and guesses and
-    /// tells it, one a step, where an object it lacks is (see [`super::oracle`]).
+    /// tells it, one a step, where an object it lacks is (see [`super::speaker::Oracle`]).
     Oracle,
 }
 

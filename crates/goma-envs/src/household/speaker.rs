@@ -285,7 +285,7 @@ impl Speaker for Goma {
 }
 
 /// The `oracle` reference: reads the simulated human's goal, belief and guesses, and tells it,
-/// one a step, where an object it lacks is (see [`super::oracle`]). Silent without the human.
+/// one a step, where an object it lacks is (its rule is in the crate-private `oracle` module). Silent without the human.
 #[derive(Debug, Default)]
 pub struct Oracle;
 
