@@ -379,7 +379,7 @@ impl AssistantPolicy {
             }
             if let (Some(l), true) = &world.last[1] {
                 self.assistant.acted(l);
-                let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+                let scene = scene(&self.layout, world, self.human_at);
                 self.speaker.acted(&scene, l);
             }
         }
@@ -430,7 +430,7 @@ impl AssistantPolicy {
 
     /// Perceive: the helper's belief and particles, then its speaker's watch.
     pub(crate) fn perceive(&mut self, world: &World) {
-        let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+        let scene = scene(&self.layout, world, self.human_at);
         let obs = self.assistant.perceive(scene.layout, scene.graph, scene.human_at, scene.t);
         self.speaker.observe(&scene, &self.assistant, &obs);
     }
@@ -443,7 +443,7 @@ impl AssistantPolicy {
         human_action: usize,
         insight: Option<&SimHuman>,
     ) -> (usize, Vec<Message>) {
-        let scene = Scene { layout: &self.layout, graph: &world.graph, human_at: self.human_at, t: world.t };
+        let scene = scene(&self.layout, world, self.human_at);
         let (layout, graph, t) = (scene.layout, scene.graph, scene.t);
         // Nothing to talk about before the human has said what it wants.
         let speech = if self.assistant.request.is_empty() {
@@ -497,6 +497,11 @@ impl AssistantPolicy {
             scores: self.top_scores(usize::MAX),
         }
     }
+}
+
+/// Where the assistant stands in `world`: what its speaker sees.
+fn scene<'a>(layout: &'a Layout, world: &'a World, human_at: Option<NodeId>) -> Scene<'a> {
+    Scene { layout, graph: &world.graph, human_at, t: world.t }
 }
 
 /// The assistant's mind as plain data ([`AssistantPolicy::report`]; `HouseholdAssistant.mind()`
