@@ -8,16 +8,17 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
-use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Vocabulary};
+use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Utterance, Vocabulary};
 
 use super::agents::tasks_with_need;
 use super::belief::observe_into;
 use super::executor::ScriptLine;
+use super::goal::GoalSpace;
 use super::goal::{PlaceRelation, Predicate};
-use super::goals::GoalSpace;
 use super::graph::{NodeId, SceneGraph};
+use super::layout::{observation, Layout, Observation, PlaceKind, CHARACTERS};
+use super::message::{location_name, object_name, parse_location_name, parse_object_name};
 use super::planner::{action_values, PlanInput, Task};
-use super::world::{Layout, Observation, PlaceKind, CHARACTERS};
 
 /// One step's view of the household for GOMA's planner calls.
 pub struct HouseholdView<'a> {
@@ -95,34 +96,11 @@ impl HouseholdView<'_> {
         self.tasks(agent, self.robot_belief, goal).into_iter().map(|t| t.predicate.class).collect()
     }
 
-    /// The observation the human would make if the world were `state`.
+    /// The observation the human would make if the world were `state` (the one observation
+    /// model, [`observation`], on imagined locations: an object is in view where its place is).
     pub fn human_observation(&self, state: &[usize]) -> Observation {
-        let seat = 0;
-        let room = self.graph.room_of(CHARACTERS[seat]).unwrap_or(0);
-        let other_here = self.graph.room_of(CHARACTERS[1]) == Some(room);
-        let closed = |id: NodeId| self.graph.node(id).is_some_and(super::graph::Node::is_closed);
-        let mut seen = Vec::new();
-        for (i, &v) in state.iter().enumerate() {
-            let visible = match self.layout.holder_seat(v) {
-                Some(s) => s == seat || other_here,
-                None => {
-                    let p = &self.layout.places[v];
-                    p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id))
-                }
-            };
-            if visible {
-                seen.push((i, v));
-            }
-        }
-        let open_places = self
-            .layout
-            .places
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| p.room == room && !(p.kind == PlaceKind::Openable && closed(p.id)))
-            .map(|(i, _)| i)
-            .collect();
-        Observation { room, seen, open_places, co_located: if other_here { vec![1] } else { vec![] } }
+        let in_view = |room, _, v| self.layout.place_in_view(self.graph, v, room);
+        observation(self.layout, self.graph, 0, state.iter().copied().enumerate(), in_view)
     }
 }
 
@@ -204,23 +182,39 @@ impl GomaDomain for HouseholdView<'_> {
         h.finish()
     }
 
+    /// A pruning hint: only objects of the classes `agent` works on now under `goal` can
+    /// change its plan.
     fn relevant(&self, agent: Agent, factor: usize, goal: GoalId) -> bool {
-        let value = self.robot_belief.factor(factor).argmax();
-        // Objects in someone's hands are not shared as locations; nothing is said twice.
-        if self.skip.get(factor).copied().unwrap_or(false) || self.layout.holder_seat(value).is_some() {
+        self.classes(agent, goal).contains(&self.layout.object_class[factor])
+    }
+
+    /// The household's speaking rules (whatever the goal): nothing is said twice; objects in
+    /// someone's hands are neither shared as locations nor asked about; and a share tells the
+    /// human nothing it sees where it stands, nor about the request's objects while the
+    /// assistant still works on the request.
+    fn may_say(&self, utterance: &Utterance) -> bool {
+        let Some(factor) = utterance.factor() else { return true };
+        if self.skip.get(factor).copied().unwrap_or(false) {
             return false;
+        }
+        let value = match utterance {
+            Utterance::Share { value, .. } => value.argmax(),
+            _ => self.robot_belief.factor(factor).argmax(),
+        };
+        if self.layout.holder_seat(value).is_some() {
+            return false;
+        }
+        if !matches!(utterance, Utterance::Share { .. }) {
+            return true;
         }
         // The human sees what is where it stands (it walked there to look) without being told.
-        if agent == Agent::Human && self.at[0].is_some() && self.layout.places.get(value).map(|p| p.id) == self.at[0] {
+        if self.at[0].is_some() && self.layout.places.get(value).map(|p| p.id) == self.at[0] {
             return false;
         }
-        let class = &self.layout.object_class[factor];
         // While the assistant still works on the request, objects of the request are its own to
         // fetch: telling the human about them could only make both go for them.
-        if agent == Agent::Human && self.request.iter().any(|p| &p.class == class) && self.robot_on_request() {
-            return false;
-        }
-        self.classes(agent, goal).contains(class)
+        let class = &self.layout.object_class[factor];
+        !(self.request.iter().any(|p| &p.class == class) && self.robot_on_request())
     }
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
@@ -246,31 +240,33 @@ impl HouseholdVocabulary<'_> {
 
 impl Vocabulary for HouseholdVocabulary<'_> {
     fn factor_name(&self, factor: usize) -> String {
-        format!("{}_{}", self.layout.object_class[factor], self.layout.objects[factor])
+        object_name(&self.layout.object_class[factor], self.layout.objects[factor])
     }
 
     fn value_name(&self, factor: usize, value: usize) -> String {
+        let (class, id) = (&self.layout.object_class[factor], self.layout.objects[factor]);
         match self.layout.places.get(value) {
-            Some(p) => format!("{}_{}_{}", self.relation(value).word(), self.factor_name(factor), p.id),
+            Some(p) => location_name(self.relation(value), class, id, p.id),
             None => format!("held_{}_{}", self.factor_name(factor), CHARACTERS[value - self.layout.places.len()]),
         }
     }
 
     fn parse_factor(&self, name: &str) -> Option<usize> {
-        let (_, id) = name.rsplit_once('_')?;
-        let i = self.layout.object_of_node(id.parse().ok()?)?;
+        let (_, id) = parse_object_name(name).ok()?;
+        let i = self.layout.object_of_node(id)?;
         (self.factor_name(i) == name).then_some(i)
     }
 
+    /// The messages' location names (one parser with [`super::message::Message::parse`]), and
+    /// `held_plate_459_1` for an object in a character's hands.
     fn parse_value(&self, name: &str) -> Option<(usize, usize)> {
-        let (rest, place) = name.rsplit_once('_')?;
-        let (_, obj) = rest.split_once('_')?;
-        let factor = self.parse_factor(obj)?;
-        let place_id: NodeId = place.parse().ok()?;
-        let value = if rest.starts_with("held_") {
-            self.layout.held_value(CHARACTERS.iter().position(|&c| c == place_id)?)
+        let (factor, value) = if let Some(rest) = name.strip_prefix("held_") {
+            let (obj, who) = rest.rsplit_once('_')?;
+            let who: NodeId = who.parse().ok()?;
+            (self.parse_factor(obj)?, self.layout.held_value(CHARACTERS.iter().position(|&c| c == who)?))
         } else {
-            self.layout.place_of_node(place_id)?
+            let (_, obj, place) = parse_location_name(name).ok()?;
+            (self.parse_factor(obj)?, self.layout.place_of_node(place)?)
         };
         (self.value_name(factor, value) == name).then_some((factor, value))
     }

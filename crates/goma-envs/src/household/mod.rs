@@ -1,5 +1,7 @@
 //! The VirtualHome-style household: real WAH scene graphs, the reference executor, partial
-//! observation, the simulated human, the assistant's shared machinery and the episode runner.
+//! observation ([`layout`]), the simulated human, the assistant ([`assistant::Helper`]) and
+//! what each method says ([`speaker`]), the step API ([`env`](mod@env)) and the episode runner, a loop
+//! over it ([`runner`]).
 
 pub mod agents;
 pub mod assistant;
@@ -9,15 +11,15 @@ pub mod env;
 pub mod episode;
 pub mod executor;
 pub mod goal;
-pub mod goals;
 pub mod goma;
 pub mod graph;
+pub mod layout;
 pub mod message;
-pub mod oracle;
+pub(crate) mod oracle;
 pub mod planner;
 pub mod runner;
 pub mod script;
-pub mod world;
+pub mod speaker;
 
 pub use builtin::builtin_episodes;
 pub use episode::{load_episode, load_episodes, Episode};

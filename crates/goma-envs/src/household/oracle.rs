@@ -9,14 +9,14 @@
 
 use super::agents::{share_message, SimHuman};
 use super::graph::SceneGraph;
+use super::layout::{Layout, PlaceKind};
 use super::message::Message;
-use super::world::{Layout, PlaceKind};
 use goma_core::Belief;
 
 /// The oracle's message this step: `(object index, share_info)`, or None when the human lacks
 /// nothing the assistant (belief `assistant`, knowledge below `h_max`) could tell. `told` marks
 /// objects already talked about.
-pub fn oracle_share(
+pub(crate) fn oracle_share(
     layout: &Layout,
     graph: &SceneGraph,
     human: &SimHuman,
