@@ -255,6 +255,19 @@ impl ProgressBelief {
         self.waited = if a == Action::Stay { self.waited.saturating_add(1) } else { 0 };
     }
 
+    /// The shared planner's best action for the believer on its picture of `kitchen`, having
+    /// passed `plates_sent` plates, working its items in `order` (empty: by index).
+    pub(crate) fn best_action(
+        &self,
+        plan: &WorkSplit,
+        kitchen: &Kitchen,
+        plates_sent: usize,
+        order: &[usize],
+    ) -> Action {
+        let ctx = Ctx { world: Some(self.picture(plan, kitchen)), plates_sent, order: order.to_vec() };
+        best_action(&action_values(kitchen, plan, self.seat, &ctx))
+    }
+
     /// The believer's picture of `kitchen`: its room as it is, the other from the sample
     /// ([`super::rollout::picture`]).
     pub fn picture(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Kitchen {
@@ -332,18 +345,9 @@ impl SimCook {
             .collect()
     }
 
-    /// The planner's context for this agent now.
-    pub(crate) fn ctx(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Ctx {
-        Ctx {
-            world: Some(self.belief.picture(plan, kitchen)),
-            plates_sent: self.plates_sent,
-            order: self.order.clone(),
-        }
-    }
-
     /// Its action: the planner's best, or a dawdle.
     pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Action {
-        let a = best_action(&action_values(kitchen, plan, self.seat, &self.ctx(plan, kitchen)));
+        let a = self.belief.best_action(plan, kitchen, self.plates_sent, &self.order);
         let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
         self.belief.note_action(a);
         a

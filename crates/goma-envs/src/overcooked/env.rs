@@ -20,7 +20,6 @@ use serde::Serialize;
 use super::agents::{plates_passed, KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
 use super::kitchen::{Action, Event, Kitchen};
 use super::level::Level;
-use super::planner::{action_values, best_action, Ctx};
 use super::runner::{seat_seed, OvercookedMethod};
 use super::speaker::{Now, Speaker};
 use super::work::{WorkSplit, ASSISTANT};
@@ -312,8 +311,7 @@ impl KitchenAssistantPolicy {
         let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t() };
         self.speaker.observe(&now);
         let says = self.speaker.speak(&now);
-        let ctx = Ctx { world: Some(self.belief.picture(plan, kitchen)), plates_sent, order: Vec::new() };
-        let a = best_action(&action_values(kitchen, plan, ASSISTANT, &ctx));
+        let a = self.belief.best_action(plan, kitchen, plates_sent, &[]);
         self.belief.note_action(a);
         (a, says)
     }
