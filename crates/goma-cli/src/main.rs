@@ -58,11 +58,11 @@ struct EpisodeArgs {
 }
 
 /// Print a step log, one JSON object a line, then the episode's record.
-fn print_episode(log: &[serde_json::Value], record: &EpisodeRecord) -> Result<()> {
+fn print_episode(log: &[String], record: &EpisodeRecord) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     for step in log {
-        writeln!(out, "{}", serde_json::to_string(step)?)?;
+        writeln!(out, "{step}")?;
     }
     writeln!(out, "{}", serde_json::to_string(record)?)?;
     Ok(())

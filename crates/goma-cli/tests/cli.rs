@@ -203,8 +203,11 @@ fn overcooked_run_prints_the_step_log_and_the_same_record_as_eval() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lines: Vec<serde_json::Value> =
-        String::from_utf8(out.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let text = String::from_utf8(out.stdout).unwrap();
+    // A step's fields come in the order of the step log's type, `t` first (a JSON value would
+    // sort them): the lines are what the runner logged, not a re-encoding.
+    assert!(text.starts_with("{\"t\":0,\"actions\":"), "{}", &text[..40.min(text.len())]);
+    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     let (record, steps) = lines.split_last().unwrap();
     assert_eq!(record, &expected);
     assert_eq!(steps.len() as u64, record["steps"].as_u64().unwrap());

@@ -46,4 +46,4 @@ pub use mind::{
 };
 pub use policy::{kl, Policy};
 pub use seed::{derive_seed, seeded_rng, Rng};
-pub use utterance::{Utterance, Vocabulary};
+pub use utterance::{Utterance, UtteranceError, Vocabulary};

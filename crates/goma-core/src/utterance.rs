@@ -41,27 +41,43 @@ impl Utterance {
     }
 
     /// Parse the symbolic form back. A shared value is certain (a delta on the named value).
-    pub fn parse(text: &str, vocabulary: &impl Vocabulary) -> Result<Self, String> {
+    pub fn parse(text: &str, vocabulary: &impl Vocabulary) -> Result<Self, UtteranceError> {
         let text = text.trim();
         if text == "none" {
             return Ok(Self::None);
         }
-        let (kind, arg) =
-            text.split_once(' ').ok_or_else(|| format!("`{text}`: expected `share_info X`, `ask_info X` or `none`"))?;
+        let (kind, arg) = text.split_once(' ').ok_or_else(|| UtteranceError::Form(text.to_string()))?;
         let arg = arg.trim();
         match kind {
             "share_info" => {
                 let (factor, v) =
-                    vocabulary.parse_value(arg).ok_or_else(|| format!("`{arg}` names no known sub-state value"))?;
+                    vocabulary.parse_value(arg).ok_or_else(|| UtteranceError::NoValue(arg.to_string()))?;
                 Ok(Self::Share { factor, value: Categorical::delta(vocabulary.domain_size(factor), v) })
             }
             "ask_info" => {
-                let factor = vocabulary.parse_factor(arg).ok_or_else(|| format!("`{arg}` names no known sub-state"))?;
+                let factor = vocabulary.parse_factor(arg).ok_or_else(|| UtteranceError::NoFactor(arg.to_string()))?;
                 Ok(Self::Request { factor })
             }
-            other => Err(format!("`{other}` is not an utterance kind (share_info, ask_info, none)")),
+            other => Err(UtteranceError::Kind(other.to_string())),
         }
     }
+}
+
+/// Why a text is not an utterance; each variant carries the part not understood.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum UtteranceError {
+    /// Not `kind argument` (nor `none`).
+    #[error("`{0}`: expected `share_info X`, `ask_info X` or `none`")]
+    Form(String),
+    /// A `share_info` whose argument names no sub-state value.
+    #[error("`{0}` names no known sub-state value")]
+    NoValue(String),
+    /// An `ask_info` whose argument names no sub-state.
+    #[error("`{0}` names no known sub-state")]
+    NoFactor(String),
+    /// A kind other than `share_info`, `ask_info` and `none`.
+    #[error("`{0}` is not an utterance kind (share_info, ask_info, none)")]
+    Kind(String),
 }
 
 /// How a domain names its sub-states and their values in messages.

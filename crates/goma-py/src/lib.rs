@@ -60,11 +60,14 @@ fn run_episode(
         let s = self::settings(settings)?;
         let scenarios = d.scenarios(path.as_deref(), scenario.as_deref()).map_err(PyGomaError::from)?;
         let out = py.detach(|| scenarios.run_episode(0, method, run, seed, &s)).map_err(PyGomaError::from)?;
-        let mut doc = record_json(&out.record);
+        let record = from_json(py, &record_json(&out.record))?;
         if log {
-            doc["log"] = serde_json::Value::Array(out.log);
+            let json = py.import("json")?;
+            let steps: Vec<Py<PyAny>> =
+                out.log.iter().map(|s| Ok(json.call_method1("loads", (s,))?.unbind())).collect::<PyResult<_>>()?;
+            record.bind(py).set_item("log", steps)?;
         }
-        from_json(py, &doc)
+        Ok(record)
     })
 }
 

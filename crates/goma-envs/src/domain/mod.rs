@@ -83,8 +83,9 @@ pub trait Scenarios: Send + Sync {
 pub struct EpisodeRun {
     /// The record (a line of `episodes.jsonl`).
     pub record: EpisodeRecord,
-    /// One JSON object a step (what `goma ... run` prints).
-    pub log: Vec<serde_json::Value>,
+    /// One JSON object a step, as text with the step's fields in their order (what `goma ...
+    /// run` prints, one a line).
+    pub log: Vec<String>,
 }
 
 /// Every domain, in report order.
@@ -100,9 +101,10 @@ pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
         .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
 }
 
-/// Each step of a log as JSON.
-fn log_json<S: serde::Serialize>(steps: &[S]) -> Vec<serde_json::Value> {
-    steps.iter().map(|s| serde_json::to_value(s).unwrap_or_default()).collect()
+/// Each step of a log as one line of JSON (serialized directly, so the fields keep the order
+/// of the step type: a `serde_json::Value` would sort them).
+fn log_json<S: serde::Serialize>(steps: &[S]) -> Vec<String> {
+    steps.iter().map(|s| serde_json::to_string(s).unwrap_or_default()).collect()
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@
 //! step it dawdles (stays) with probability [`KitchenConfig::dawdle`].
 
 use goma_core::belief::{Belief, Categorical};
-use goma_core::utterance::{Utterance, Vocabulary};
+use goma_core::utterance::{Utterance, UtteranceError, Vocabulary};
 
 use crate::error::MessageError;
 use goma_core::{seeded_rng, Rng};
@@ -97,26 +97,23 @@ impl KitchenMessage {
     /// ([`Utterance::parse`] over the work split's vocabulary); the error names the message and
     /// what was not understood, in the kitchen's words.
     pub fn parse(text: &str, plan: &WorkSplit) -> Result<KitchenMessage, MessageError> {
-        let parsed = Utterance::parse(text, plan).ok();
-        parsed
-            .as_ref()
-            .and_then(KitchenMessage::from_utterance)
-            .ok_or_else(|| MessageError::new(text, not_understood(text, plan)))
+        let bad = |reason: String| MessageError::new(text, reason);
+        let utterance = Utterance::parse(text, plan).map_err(|e| bad(not_understood(&e, plan)))?;
+        KitchenMessage::from_utterance(&utterance)
+            .ok_or_else(|| bad("expected `share_info <item>_<stage>` or `ask_info <item>`".to_string()))
     }
 }
 
-/// Why `text` is not a kitchen message, naming the part not understood (the utterance parser
-/// only says that it failed).
-fn not_understood(text: &str, plan: &WorkSplit) -> String {
+/// What the utterance parser did not understand, in the kitchen's words.
+fn not_understood(e: &UtteranceError, plan: &WorkSplit) -> String {
     let items = plan.items.iter().map(|it| it.name.as_str()).collect::<Vec<_>>().join(", ");
-    match text.trim().split_once(' ') {
-        None => "expected `share_info <item>_<stage>` or `ask_info <item>`".to_string(),
-        Some(("share_info", arg)) => format!(
-            "`{}` is not <item>_<stage> (items: {items}; stages: fresh, held, cooking, ready, assembled)",
-            arg.trim()
-        ),
-        Some(("ask_info", arg)) => format!("no item `{}` (items: {items})", arg.trim()),
-        Some((other, _)) => format!("unknown kind `{other}` (expected share_info or ask_info)"),
+    match e {
+        UtteranceError::Form(_) => "expected `share_info <item>_<stage>` or `ask_info <item>`".to_string(),
+        UtteranceError::NoValue(arg) => {
+            format!("`{arg}` is not <item>_<stage> (items: {items}; stages: fresh, held, cooking, ready, assembled)")
+        }
+        UtteranceError::NoFactor(arg) => format!("no item `{arg}` (items: {items})"),
+        UtteranceError::Kind(other) => format!("unknown kind `{other}` (expected share_info or ask_info)"),
     }
 }
 
