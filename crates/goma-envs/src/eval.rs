@@ -16,6 +16,32 @@ pub fn stable_hash(name: &str) -> u64 {
     name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
+/// `Display` (the method's name) and `FromStr` (by name, an [`UnknownName`] listing every
+/// name otherwise) for a domain's method enum with `ALL` and `name()`.
+///
+/// [`UnknownName`]: crate::error::UnknownName
+macro_rules! method_names {
+    ($method:ty, $kind:literal) => {
+        impl std::fmt::Display for $method {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl std::str::FromStr for $method {
+            type Err = crate::error::UnknownName;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                Self::ALL
+                    .iter()
+                    .copied()
+                    .find(|m| m.name() == s)
+                    .ok_or_else(|| crate::error::UnknownName::new($kind, s, Self::ALL.iter().map(|m| m.name())))
+            }
+        }
+    };
+}
+pub(crate) use method_names;
+
 /// One episode's outcome (one line of `episodes.jsonl`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {

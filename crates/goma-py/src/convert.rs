@@ -41,12 +41,3 @@ pub fn type_name(v: &Bound<'_, PyAny>) -> String {
 pub fn from_json(py: Python<'_>, doc: &serde_json::Value) -> PyResult<Py<PyAny>> {
     Ok(py.import("json")?.call_method1("loads", (doc.to_string(),))?.unbind())
 }
-
-/// `seat` when the two-seat `world` has it, else an `ActionError`.
-pub fn seat_checked(seat: usize, world: &str) -> PyResult<usize> {
-    if seat < 2 {
-        Ok(seat)
-    } else {
-        Err(PyGomaError::from(goma_envs::ActionError::NoSeat { seat, world: world.to_string(), seats: 2 }).into())
-    }
-}

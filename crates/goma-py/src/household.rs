@@ -8,27 +8,16 @@ use std::path::PathBuf;
 
 use goma_envs::household::env::LikelihoodError;
 use goma_envs::household::{self, Episode, HouseholdMethod};
-use goma_envs::ActionError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{from_json, seat_checked, settings, type_name};
+use crate::convert::{from_json, settings, type_name};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first episode of `path`, else the built-in `scenario`, else the first built-in.
 fn first_episode(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Episode> {
-    let all = match path {
-        Some(p) => household::load_episodes(&p).map_err(PyGomaError::from)?,
-        None => household::builtin_episodes().map_err(PyGomaError::from)?,
-    };
-    let names: Vec<String> = all.iter().map(|e| e.name.clone()).collect();
-    match scenario {
-        None => Ok(all.into_iter().next().expect("load_episodes gives at least one episode")),
-        Some(name) => all
-            .into_iter()
-            .find(|e| e.name == name)
-            .ok_or_else(|| PyGomaError::from(goma_envs::UnknownName::new("household scenario", name, names)).into()),
-    }
+    let episodes = goma_envs::domain::select_episodes(path.as_deref(), scenario).map_err(PyGomaError::from)?;
+    Ok(episodes.into_iter().next().expect("at least one episode is selected, or an error"))
 }
 
 /// Add the classes to the module.
@@ -64,22 +53,12 @@ impl HouseholdWorld {
     /// assistant (1); returns each seat's failure message (None: done). A failed action changes
     /// nothing; an index out of range is an `ActionError` and nothing is done.
     fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
-        if actions.len() != 2 {
-            return Err(PyGomaError::from(ActionError::SeatCount { expected: 2, got: actions.len() }).into());
-        }
-        let mut idx = [0usize; 2];
-        for (seat, &a) in actions.iter().enumerate() {
-            let count = self.world.actions.len() + 1;
-            idx[seat] = usize::try_from(a).map_err(|_| {
-                PyGomaError::from(ActionError::OutOfRange { seat, action: a, count, names: String::new() })
-            })?;
-        }
-        Ok(self.world.step(idx).map(Vec::from).map_err(PyGomaError::from)?)
+        Ok(self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?)
     }
 
     /// Seat `seat`'s view: `len(node_ids) * 4` codes (seen, held by, openness, room).
     fn view(&self, seat: usize) -> PyResult<Vec<i64>> {
-        Ok(self.world.view(seat_checked(seat, "world")?))
+        Ok(self.world.view_checked(seat).map_err(PyGomaError::from)?)
     }
 
     /// The actions, as VirtualHome script lines (index i + 1 of a step; 0 does nothing).
@@ -129,17 +108,6 @@ impl HouseholdWorld {
     }
 }
 
-/// Parse household messages against `world`'s graph, naming the first not understood.
-fn household_messages(heard: &[String], world: &household::env::World) -> PyResult<Vec<household::Message>> {
-    heard
-        .iter()
-        .map(|m| {
-            household::Message::parse(m, |id| world.graph.node(id).map(|n| n.class_name.clone()))
-                .map_err(|e| PyGomaError::from(e).into())
-        })
-        .collect()
-}
-
 /// The household's simulated human (its goal, its belief, its planner) as a policy for seat 0
 /// of a [`HouseholdWorld`]; seeded as in episode `run` of base seed `seed`. With
 /// `asks_for_help` it asks the assistant for help at the first step, as in a team episode.
@@ -178,7 +146,7 @@ impl HouseholdHuman {
     /// action index and what it says (the request at the first step, answers).
     #[pyo3(signature = (world, heard = Vec::new()))]
     fn step(&mut self, world: &HouseholdWorld, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
-        let heard = household_messages(&heard, &world.world)?;
+        let heard = world.world.parse_messages(&heard).map_err(PyGomaError::from)?;
         guarded(|| {
             let (a, says) = self.policy.step(&world.world, &heard);
             Ok((a, says.iter().map(household::Message::symbolic).collect()))
@@ -229,7 +197,7 @@ impl HouseholdAssistant {
         heard: Vec<String>,
         human_action: usize,
     ) -> PyResult<(usize, Vec<String>)> {
-        let heard = household_messages(&heard, &world.world)?;
+        let heard = world.world.parse_messages(&heard).map_err(PyGomaError::from)?;
         let cb = self.message_likelihood.as_ref().map(|c| c.clone_ref(py));
         let mut hook = |m: &household::Message,
                         goals: &[Vec<household::Predicate>]|

@@ -17,11 +17,9 @@ use crate::errors::{guarded, PyGomaError};
 
 /// The first level of `path`, else the built-in `scenario`, else Burger.
 fn first_level(scenario: Option<&str>, path: Option<PathBuf>) -> PyResult<Level> {
-    let levels = match path {
-        Some(p) => Level::load_all(&p).map_err(PyGomaError::from)?,
-        None => vec![overcooked::builtin_level(scenario.unwrap_or("burger")).map_err(PyGomaError::from)?],
-    };
-    Ok(levels.into_iter().next().expect("load_all gives at least one level"))
+    let name = if path.is_none() { Some(scenario.unwrap_or("burger")) } else { scenario };
+    let levels = goma_envs::domain::select_levels(path.as_deref(), name).map_err(PyGomaError::from)?;
+    Ok(levels.into_iter().next().expect("at least one level is selected, or an error"))
 }
 
 /// Add the classes to the module.

@@ -26,18 +26,24 @@ impl Domain for Household {
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
-        let all = match path {
-            Some(p) => household::load_episodes(p)?,
-            None => household::builtin_episodes()?,
-        };
-        let Some(name) = name else { return Ok(Box::new(Episodes(all))) };
-        let names: Vec<String> = all.iter().map(|e| e.name.clone()).collect();
-        let found: Vec<Episode> = all.into_iter().filter(|e| e.name == name).collect();
-        if found.is_empty() {
-            return Err(UnknownName::new("household scenario", name, names).into());
-        }
-        Ok(Box::new(Episodes(found)))
+        Ok(Box::new(Episodes(select_episodes(path, name)?)))
     }
+}
+
+/// The episodes of `path` (a file or a folder) when given, else the built-in ones; with
+/// `name`, only the one of that name (an error naming the known ones when there is none).
+pub fn select_episodes(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Episode>, Error> {
+    let all = match path {
+        Some(p) => household::load_episodes(p)?,
+        None => household::builtin_episodes()?,
+    };
+    let Some(name) = name else { return Ok(all) };
+    let names: Vec<String> = all.iter().map(|e| e.name.clone()).collect();
+    let found: Vec<Episode> = all.into_iter().filter(|e| e.name == name).collect();
+    if found.is_empty() {
+        return Err(UnknownName::new("household scenario", name, names).into());
+    }
+    Ok(found)
 }
 
 struct Episodes(Vec<Episode>);

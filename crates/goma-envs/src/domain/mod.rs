@@ -13,6 +13,8 @@ mod household;
 mod overcooked;
 
 pub use bench::{BenchPlan, BenchRow};
+pub use household::select_episodes;
+pub use overcooked::select_levels;
 
 /// What a domain is called and what it runs by default.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -26,22 +26,27 @@ impl Domain for Overcooked {
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
-        let levels = match (path, name) {
-            (Some(p), None) => Level::load_all(p)?,
-            (Some(p), Some(name)) => {
-                let all = Level::load_all(p)?;
-                let names: Vec<String> = all.iter().map(|l| l.name().to_string()).collect();
-                let found: Vec<Level> = all.into_iter().filter(|l| l.name() == name).collect();
-                if found.is_empty() {
-                    return Err(UnknownName::new("level", name, names).into());
-                }
-                found
-            }
-            (None, Some(name)) => vec![overcooked::builtin_level(name)?],
-            (None, None) => overcooked::builtin_levels()?,
-        };
-        Ok(Box::new(Levels(levels)))
+        Ok(Box::new(Levels(select_levels(path, name)?)))
     }
+}
+
+/// The levels of `path` (a file or a folder) when given, else the built-in recipes; with
+/// `name`, only the one of that name (an error naming the known ones when there is none).
+pub fn select_levels(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Level>, Error> {
+    let Some(p) = path else {
+        return Ok(match name {
+            Some(name) => vec![overcooked::builtin_level(name)?],
+            None => overcooked::builtin_levels()?,
+        });
+    };
+    let all = Level::load_all(p)?;
+    let Some(name) = name else { return Ok(all) };
+    let names: Vec<String> = all.iter().map(|l| l.name().to_string()).collect();
+    let found: Vec<Level> = all.into_iter().filter(|l| l.name() == name).collect();
+    if found.is_empty() {
+        return Err(UnknownName::new("level", name, names).into());
+    }
+    Ok(found)
 }
 
 struct Levels(Vec<Level>);

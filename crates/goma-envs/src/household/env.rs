@@ -151,6 +151,41 @@ impl World {
         Ok(errors)
     }
 
+    /// [`World::step`] with the actions as given from outside (one signed index per seat):
+    /// a wrong number of actions or a negative index is an [`ActionError`](crate::error::ActionError)
+    /// and nothing is done.
+    pub fn step_indices(&mut self, actions: &[i64]) -> Result<[Option<String>; 2], crate::error::ActionError> {
+        if actions.len() != SEATS.len() {
+            return Err(crate::error::ActionError::SeatCount { expected: SEATS.len(), got: actions.len() });
+        }
+        let mut idx = [0usize; 2];
+        for (seat, &a) in actions.iter().enumerate() {
+            idx[seat] = usize::try_from(a).map_err(|_| crate::error::ActionError::OutOfRange {
+                seat,
+                action: a,
+                count: self.actions.len() + 1,
+                names: String::new(),
+            })?;
+        }
+        self.step(idx)
+    }
+
+    /// Seat `seat`'s view ([`World::view`]), or an [`ActionError`](crate::error::ActionError)
+    /// for a seat the world does not have.
+    pub fn view_checked(&self, seat: usize) -> Result<Vec<i64>, crate::error::ActionError> {
+        if seat < SEATS.len() {
+            Ok(self.view(seat))
+        } else {
+            Err(crate::error::ActionError::NoSeat { seat, world: "world".into(), seats: SEATS.len() })
+        }
+    }
+
+    /// Symbolic messages parsed against this world's graph; the error names the first one
+    /// not understood.
+    pub fn parse_messages(&self, texts: &[String]) -> Result<Vec<Message>, crate::error::MessageError> {
+        texts.iter().map(|m| Message::parse(m, |id| self.graph.node(id).map(|n| n.class_name.clone()))).collect()
+    }
+
     /// Whether the goal holds.
     pub fn goal_satisfied(&self) -> bool {
         goal_satisfied(&self.episode.goal, &self.graph)

@@ -3,9 +3,6 @@
 //! steps. The loop is the step API's ([`super::env`]), with the simulated human shown to a
 //! speaker that reads it.
 
-use std::fmt;
-use std::str::FromStr;
-
 use goma_core::derive_seed;
 use serde::Serialize;
 
@@ -80,22 +77,7 @@ impl HouseholdMethod {
     }
 }
 
-impl fmt::Display for HouseholdMethod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for HouseholdMethod {
-    type Err = crate::error::UnknownName;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| crate::error::UnknownName::new("household method", s, Self::ALL.iter().map(|m| m.name())))
-    }
-}
+crate::eval::method_names!(HouseholdMethod, "household method");
 
 /// One step of an episode, for inspection.
 #[derive(Debug, Clone, Serialize)]

@@ -26,9 +26,6 @@
 //! list. Records carry `coldness` ([`EpisodeRecord::coldness`]); failed episodes count the
 //! step limit as their length.
 
-use std::fmt;
-use std::str::FromStr;
-
 use goma_core::derive_seed;
 use serde::Serialize;
 
@@ -105,22 +102,7 @@ impl OvercookedMethod {
     }
 }
 
-impl fmt::Display for OvercookedMethod {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for OvercookedMethod {
-    type Err = crate::error::UnknownName;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| crate::error::UnknownName::new("overcooked method", s, Self::ALL.iter().map(|m| m.name())))
-    }
-}
+crate::eval::method_names!(OvercookedMethod, "overcooked method");
 
 /// One step of an episode, for inspection.
 #[derive(Debug, Clone, Serialize)]
