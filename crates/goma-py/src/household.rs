@@ -63,13 +63,13 @@ impl HouseholdWorld {
 
     /// The actions, as VirtualHome script lines (index i + 1 of a step; 0 does nothing).
     fn action_names(&self) -> Vec<String> {
-        self.world.actions.iter().map(ToString::to_string).collect()
+        self.world.actions().iter().map(ToString::to_string).collect()
     }
 
     /// The node ids, in the order of view rows.
     #[getter]
     fn node_ids(&self) -> Vec<u32> {
-        self.world.nodes.clone()
+        self.world.nodes().to_vec()
     }
     /// Each node's class name, by id.
     #[getter]

@@ -71,21 +71,41 @@ pub fn action_list(graph: &SceneGraph) -> Vec<ScriptLine> {
     out
 }
 
-/// An episode played step by step: the graph, its action list and step count.
-#[derive(Debug, Clone)]
-pub struct World {
-    /// The episode (start graph and goal).
-    pub episode: Episode,
-    /// The graph now.
-    pub graph: SceneGraph,
-    /// The numbered actions (see the module docs).
-    pub actions: Vec<ScriptLine>,
-    /// The node ids, in the order of view rows.
-    pub nodes: Vec<NodeId>,
+/// What stays fixed while an episode is played, shared by every copy of its [`World`]: the
+/// view rows and the numbered actions — thousands of script lines in a real apartment, so they
+/// are built only when someone asks for actions by number (the batch runner never does).
+#[derive(Debug)]
+struct Fixed {
+    table: std::sync::OnceLock<ActionTable>,
+    nodes: Vec<NodeId>,
     /// The room nodes, in id order (a view's room code is 1 + an index here).
     rooms: Vec<NodeId>,
-    /// Index of each action line in `actions`.
+}
+
+/// The numbered actions and the number of each.
+#[derive(Debug)]
+struct ActionTable {
+    lines: Vec<ScriptLine>,
     index: HashMap<ScriptLine, usize>,
+}
+
+impl ActionTable {
+    fn of(graph: &SceneGraph) -> Self {
+        let lines = action_list(graph);
+        let index = lines.iter().enumerate().map(|(i, l)| (l.clone(), i)).collect();
+        Self { lines, index }
+    }
+}
+
+/// An episode played step by step: the graph, its action list and step count. A clone shares
+/// the episode and the action list (cheap: start many runs of one episode from one `World`).
+#[derive(Debug, Clone)]
+pub struct World {
+    fixed: std::sync::Arc<Fixed>,
+    /// The episode (start graph and goal).
+    pub episode: std::sync::Arc<Episode>,
+    /// The graph now.
+    pub graph: SceneGraph,
     /// Steps taken.
     pub t: u32,
     /// Each seat's last action and whether it succeeded.
@@ -96,13 +116,27 @@ impl World {
     /// The episode at its start.
     pub fn new(episode: Episode) -> World {
         let graph = episode.graph.clone();
-        let actions = action_list(&graph);
         let mut nodes: Vec<NodeId> = graph.nodes().iter().map(|n| n.id).collect();
         nodes.sort_unstable();
         let rooms =
             nodes.iter().copied().filter(|&id| graph.node(id).is_some_and(super::graph::Node::is_room)).collect();
-        let index = actions.iter().enumerate().map(|(i, l)| (l.clone(), i)).collect();
-        World { episode, graph, actions, nodes, rooms, index, t: 0, last: [(None, false), (None, false)] }
+        let episode = std::sync::Arc::new(episode);
+        let fixed = std::sync::Arc::new(Fixed { table: std::sync::OnceLock::new(), nodes, rooms });
+        World { fixed, episode, graph, t: 0, last: [(None, false), (None, false)] }
+    }
+
+    /// The numbered actions (index `i + 1` of a step is `actions()[i]`; see the module docs).
+    pub fn actions(&self) -> &[ScriptLine] {
+        &self.table().lines
+    }
+
+    fn table(&self) -> &ActionTable {
+        self.fixed.table.get_or_init(|| ActionTable::of(&self.episode.graph))
+    }
+
+    /// The node ids, in the order of view rows.
+    pub fn nodes(&self) -> &[NodeId] {
+        &self.fixed.nodes
     }
 
     /// Back to the start (the action list and views stay what they are: they follow the
@@ -122,33 +156,32 @@ impl World {
     /// failure message (`None`: it did it, or did nothing). Out-of-range indices are errors of
     /// the caller, reported as `Err` with nothing done.
     pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::error::ActionError> {
-        for (seat, &a) in actions.iter().enumerate() {
-            if a > self.actions.len() {
-                return Err(crate::error::ActionError::OutOfRange {
-                    seat,
-                    action: i64::try_from(a).unwrap_or(i64::MAX),
-                    count: self.actions.len() + 1,
-                    names: String::new(),
-                });
-            }
+        let count = self.actions().len();
+        if let Some((seat, &a)) = actions.iter().enumerate().find(|(_, &a)| a > count) {
+            return Err(crate::error::ActionError::OutOfRange {
+                seat,
+                action: i64::try_from(a).unwrap_or(i64::MAX),
+                count: count + 1,
+                names: String::new(),
+            });
         }
+        let lines = actions.map(|a| a.checked_sub(1).map(|i| self.actions()[i].clone()));
+        Ok(self.step_lines(lines))
+    }
+
+    /// Do each seat's script line (`None`: nothing), the human first; returns each seat's
+    /// failure message. A line that cannot be done now fails and changes nothing.
+    pub fn step_lines(&mut self, lines: [Option<ScriptLine>; 2]) -> [Option<String>; 2] {
         let mut errors = [None, None];
-        for seat in 0..2 {
-            let chosen = actions[seat].checked_sub(1).map(|i| self.actions[i].clone());
-            let ok = match &chosen {
-                Some(l) => match execute(&mut self.graph, SEATS[seat], l) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        errors[seat] = Some(e.to_string());
-                        false
-                    }
-                },
-                None => true,
-            };
-            self.last[seat] = (chosen, ok);
+        for (seat, chosen) in lines.into_iter().enumerate() {
+            let outcome = chosen.as_ref().map_or(Ok(()), |l| execute(&mut self.graph, SEATS[seat], l));
+            if let Err(e) = &outcome {
+                errors[seat] = Some(e.to_string());
+            }
+            self.last[seat] = (chosen, outcome.is_ok());
         }
         self.t += 1;
-        Ok(errors)
+        errors
     }
 
     /// [`World::step`] with the actions as given from outside (one signed index per seat):
@@ -163,7 +196,7 @@ impl World {
             idx[seat] = usize::try_from(a).map_err(|_| crate::error::ActionError::OutOfRange {
                 seat,
                 action: a,
-                count: self.actions.len() + 1,
+                count: self.actions().len() + 1,
                 names: String::new(),
             })?;
         }
@@ -201,8 +234,8 @@ impl World {
         let me = SEATS[seat.min(1)];
         let other = SEATS[1 - seat.min(1)];
         let room = self.graph.room_of(me);
-        let mut out = Vec::with_capacity(self.nodes.len() * VIEW_FIELDS);
-        for &id in &self.nodes {
+        let mut out = Vec::with_capacity(self.fixed.nodes.len() * VIEW_FIELDS);
+        for &id in &self.fixed.nodes {
             let Some(n) = self.graph.node(id) else {
                 out.extend([0; VIEW_FIELDS]);
                 continue;
@@ -224,7 +257,7 @@ impl World {
                 2
             };
             let in_room =
-                self.graph.room_of(id).and_then(|r| self.rooms.iter().position(|&x| x == r)).map_or(0, |i| i + 1);
+                self.graph.room_of(id).and_then(|r| self.fixed.rooms.iter().position(|&x| x == r)).map_or(0, |i| i + 1);
             if seen {
                 out.extend([1, held, open, in_room as i64]);
             } else {
@@ -236,7 +269,7 @@ impl World {
 
     /// The index of `line` in the action list (0 for none, or one the list lacks).
     pub fn index_of(&self, line: Option<&ScriptLine>) -> usize {
-        line.and_then(|l| self.index.get(l)).map_or(0, |i| i + 1)
+        line.and_then(|l| self.table().index.get(l)).map_or(0, |i| i + 1)
     }
 }
 
@@ -272,6 +305,12 @@ impl HumanPolicy {
     /// Perceive, take in `heard` (the assistant's messages of the last step), and return its
     /// action index and what it says (the request at the first step, answers to questions).
     pub fn step(&mut self, world: &World, heard: &[Message]) -> (usize, Vec<Message>) {
+        let (line, says) = self.step_line(world, heard);
+        (world.index_of(line.as_ref()), says)
+    }
+
+    /// [`HumanPolicy::step`] with the action as a script line (`None`: nothing).
+    pub fn step_line(&mut self, world: &World, heard: &[Message]) -> (Option<ScriptLine>, Vec<Message>) {
         if self.seen_step.is_some_and(|s| s < world.t) {
             if let (Some(l), true) = &world.last[0] {
                 self.human.body.moved(l);
@@ -287,8 +326,7 @@ impl HumanPolicy {
             says.push(self.human.request_help());
         }
         says.extend(self.human.answers(&self.layout, &world.graph));
-        let line = self.human.act(&self.layout, &world.graph);
-        (world.index_of(line.as_ref()), says)
+        (self.human.act(&self.layout, &world.graph), says)
     }
 
     /// The simulated human itself (for the `oracle` reference, which reads its mind).
@@ -471,13 +509,25 @@ impl AssistantPolicy {
     }
 
     /// After [`AssistantPolicy::perceive`]: speak (`insight` is the simulated human, for a
-    /// speaker that reads it), act, and watch the human's action `human_action`.
+    /// speaker that reads it), act, and watch the human's action index `human_action`.
     pub(crate) fn respond(
         &mut self,
         world: &World,
         human_action: usize,
         insight: Option<&SimHuman>,
     ) -> (usize, Vec<Message>) {
+        let human_line = human_action.checked_sub(1).and_then(|i| world.actions().get(i)).cloned();
+        let (line, says) = self.respond_line(world, human_line.as_ref(), insight);
+        (world.index_of(line.as_ref()), says)
+    }
+
+    /// [`AssistantPolicy::respond`] with the actions as script lines.
+    pub(crate) fn respond_line(
+        &mut self,
+        world: &World,
+        human_line: Option<&ScriptLine>,
+        insight: Option<&SimHuman>,
+    ) -> (Option<ScriptLine>, Vec<Message>) {
         let scene = scene(&self.layout, world, self.human_at);
         let (layout, graph, t) = (scene.layout, scene.graph, scene.t);
         // Nothing to talk about before the human has said what it wants.
@@ -491,14 +541,13 @@ impl AssistantPolicy {
         // Goal inference scores the human's action in the state it was chosen in; the assistant
         // sees the human's actions in its own room, and its walks anywhere (it tracks where the
         // human is). The checkpoint goes back if the action then fails.
-        let human_line = human_action.checked_sub(1).and_then(|i| world.actions.get(i));
         if let Some(h) = human_line {
             if h.verb == Verb::Walk || graph.room_of(HUMAN_ID) == graph.room_of(ASSISTANT_ID) {
                 self.saved_goals = self.assistant.mind.as_ref().map(goma_core::Mind::checkpoint);
                 self.assistant.see_human_act(layout, graph, self.human_at, h, t);
             }
         }
-        (world.index_of(line.as_ref()), speech.messages)
+        (line, speech.messages)
     }
 
     /// The best-scored candidate utterances of the last decision, best first (all of them, or
@@ -706,13 +755,13 @@ mod tests {
         let ep = builtin_episodes().unwrap().remove(0);
         let mut world = World::new(ep);
         let v = world.view(0);
-        assert_eq!(v.len(), world.nodes.len() * VIEW_FIELDS);
+        assert_eq!(v.len(), world.nodes().len() * VIEW_FIELDS);
         let seen = v.chunks(VIEW_FIELDS).filter(|r| r[0] == 1).count();
-        assert!(seen > 0 && seen < world.nodes.len());
-        assert!(world.step([world.actions.len() + 1, 0]).is_err());
+        assert!(seen > 0 && seen < world.nodes().len());
+        assert!(world.step([world.actions().len() + 1, 0]).is_err());
         assert_eq!(world.t, 0);
         // Grabbing something far away fails with the executor's message, and the graph stays.
-        let grab = world.actions.iter().position(|l| l.verb == Verb::Grab).unwrap() + 1;
+        let grab = world.actions().iter().position(|l| l.verb == Verb::Grab).unwrap() + 1;
         let before = world.graph.clone();
         let errors = world.step([grab, 0]).unwrap();
         assert!(errors[0].is_some());

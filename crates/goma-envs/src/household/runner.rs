@@ -126,8 +126,20 @@ pub fn run_episode_with(
     config: &HouseholdConfig,
     hook: &mut AssistantHook<'_>,
 ) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
-    let ep_seed = episode_seed(episode, run, seed);
-    let mut world = World::new(episode.clone());
+    play(World::new(episode.clone()), method, run, seed, config, hook)
+}
+
+/// Play `world` (an episode at its start) to the end: the loop behind [`run_episode_with`].
+fn play(
+    mut world: World,
+    method: HouseholdMethod,
+    run: u32,
+    seed: u64,
+    config: &HouseholdConfig,
+    hook: &mut AssistantHook<'_>,
+) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
+    let episode = std::sync::Arc::clone(&world.episode);
+    let ep_seed = episode_seed(&episode, run, seed);
     let mut human = if method.is_team() {
         HumanPolicy::with_assistant(&world, config, ep_seed)
     } else {
@@ -138,18 +150,18 @@ pub fn run_episode_with(
     let mut utterances = 0u32;
     let mut log = Vec::new();
     while !world.is_done() {
-        let (h, human_says) = human.step(&world, &to_human);
+        let (h, human_says) = human.step_line(&world, &to_human);
         let (a, assistant_says) = match assistant.as_mut() {
             Some(p) => {
                 p.listen(&world, &to_assistant);
                 p.perceive(&world);
                 hook(&world, p);
-                p.respond(&world, h, Some(human.human()))
+                p.respond_line(&world, h.as_ref(), Some(human.human()))
             }
-            None => (0, Vec::new()),
+            None => (None, Vec::new()),
         };
         let t = world.t;
-        let errors = world.step([h, a]).expect("the policies choose listed actions");
+        let errors = world.step_lines([h, a]);
         if let Some(p) = assistant.as_mut() {
             p.take_outcomes(&world);
         }
@@ -247,7 +259,9 @@ pub fn evaluate(
     progress: &(dyn Fn() + Sync),
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
+    // One world per scenario, cloned for each of its runs (they share its action list).
+    let worlds: Vec<World> = episodes.iter().map(|e| World::new(e.clone())).collect();
     crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, progress, |s, m, r| {
-        Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
+        Ok::<_, std::convert::Infallible>(play(worlds[s].clone(), m, r, seed, config, &mut |_, _| {}).0)
     })
 }
