@@ -259,9 +259,7 @@ pub fn evaluate(
     progress: &(dyn Fn() + Sync),
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
-    // One world per scenario, cloned for each of its runs (they share its action list).
-    let worlds: Vec<World> = episodes.iter().map(|e| World::new(e.clone())).collect();
     crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, progress, |s, m, r| {
-        Ok::<_, std::convert::Infallible>(play(worlds[s].clone(), m, r, seed, config, &mut |_, _| {}).0)
+        Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }
