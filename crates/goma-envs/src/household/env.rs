@@ -158,15 +158,14 @@ impl World {
     pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::error::ActionError> {
         let count = self.actions().len();
         if let Some((seat, &a)) = actions.iter().enumerate().find(|(_, &a)| a > count) {
-            return Err(crate::error::ActionError::OutOfRange {
-                seat,
-                action: i64::try_from(a).unwrap_or(i64::MAX),
-                count: count + 1,
-                names: String::new(),
-            });
+            return Err(self.out_of_range(seat, i64::try_from(a).unwrap_or(i64::MAX)));
         }
         let lines = actions.map(|a| a.checked_sub(1).map(|i| self.actions()[i].clone()));
         Ok(self.step_lines(lines))
+    }
+
+    fn out_of_range(&self, seat: usize, action: i64) -> crate::error::ActionError {
+        crate::error::ActionError::OutOfRange { seat, action, count: self.actions().len() + 1, names: String::new() }
     }
 
     /// Do each seat's script line (`None`: nothing), the human first; returns each seat's
@@ -193,12 +192,7 @@ impl World {
         }
         let mut idx = [0usize; 2];
         for (seat, &a) in actions.iter().enumerate() {
-            idx[seat] = usize::try_from(a).map_err(|_| crate::error::ActionError::OutOfRange {
-                seat,
-                action: a,
-                count: self.actions().len() + 1,
-                names: String::new(),
-            })?;
+            idx[seat] = usize::try_from(a).map_err(|_| self.out_of_range(seat, a))?;
         }
         self.step(idx)
     }

@@ -126,20 +126,8 @@ pub fn run_episode_with(
     config: &HouseholdConfig,
     hook: &mut AssistantHook<'_>,
 ) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
-    play(World::new(episode.clone()), method, run, seed, config, hook)
-}
-
-/// Play `world` (an episode at its start) to the end: the loop behind [`run_episode_with`].
-fn play(
-    mut world: World,
-    method: HouseholdMethod,
-    run: u32,
-    seed: u64,
-    config: &HouseholdConfig,
-    hook: &mut AssistantHook<'_>,
-) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
-    let episode = std::sync::Arc::clone(&world.episode);
-    let ep_seed = episode_seed(&episode, run, seed);
+    let mut world = World::new(episode.clone());
+    let ep_seed = episode_seed(episode, run, seed);
     let mut human = if method.is_team() {
         HumanPolicy::with_assistant(&world, config, ep_seed)
     } else {
