@@ -42,7 +42,7 @@ pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
 pub use mind::{
     Agent, BoltzmannActions, ConfigError, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig, GomaDomain, Mind,
-    Scored,
+    Planned, Scored, TeamCost, ValueDecision,
 };
 pub use policy::{kl, Policy};
 pub use seed::{derive_seed, seeded_rng, Rng};

@@ -16,6 +16,9 @@ use crate::policy::{kl, Policy};
 use crate::seed::{derive_seed, seeded_rng, Rng};
 use crate::utterance::Utterance;
 
+mod value;
+pub use value::{Planned, TeamCost, ValueDecision};
+
 /// Whose plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Agent {
