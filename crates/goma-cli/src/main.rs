@@ -150,6 +150,15 @@ struct GomaArgs {
     /// Tell the assistant the human's whole goal (the paper's condition 1) instead of inferring it.
     #[arg(long)]
     known_goal: bool,
+    /// Household: who knows which objects' locations at the start: random (each object
+    /// independently, the authors' code) or complementary (each agent knows the other's part of
+    /// the goal, the paper's Fig. 5).
+    #[arg(long)]
+    knowledge: Option<goma_envs::household::agents::Knowledge>,
+    /// Overcooked: how agents time hot items: eager (against the other room's stages they know;
+    /// the paper's) or prior (against a prior model of the other room).
+    #[arg(long)]
+    planner: Option<goma_envs::overcooked::agents::Planner>,
 }
 
 impl GomaArgs {
@@ -164,6 +173,8 @@ impl GomaArgs {
             human_knows: self.human_knows,
             assistant_knows: self.assistant_knows,
             known_goal: self.known_goal,
+            knowledge: self.knowledge,
+            planner: self.planner,
             dawdle,
             ask_every,
         }

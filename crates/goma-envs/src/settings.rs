@@ -24,6 +24,10 @@ pub struct Settings {
     pub assistant_knows: Option<f64>,
     /// Household: tell the assistant the human's whole goal (condition 1) instead of inferring it.
     pub known_goal: bool,
+    /// Household: who knows where which objects are at the start (`random`).
+    pub knowledge: Option<household::agents::Knowledge>,
+    /// Overcooked: how agents time hot items against the other room (`eager`).
+    pub planner: Option<overcooked::agents::Planner>,
     /// Overcooked: probability a step that the simulated human dawdles (0.1).
     pub dawdle: Option<f64>,
     /// Overcooked: `heur-comm` asks every this many steps (5).
@@ -31,7 +35,7 @@ pub struct Settings {
 }
 
 /// The names [`Settings::set`] takes.
-pub const SETTING_NAMES: [&str; 10] = [
+pub const SETTING_NAMES: [&str; 12] = [
     "particles",
     "beta",
     "epsilon",
@@ -40,17 +44,21 @@ pub const SETTING_NAMES: [&str; 10] = [
     "human_knows",
     "assistant_knows",
     "known_goal",
+    "knowledge",
+    "planner",
     "dawdle",
     "ask_every",
 ];
 
 /// A value given for a setting.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum SettingValue {
     /// A number.
     Number(f64),
     /// A truth value.
     Bool(bool),
+    /// A name (`knowledge`, `planner`).
+    Text(String),
 }
 
 fn probability(name: &str, v: f64) -> Result<f64, SettingsError> {
@@ -69,6 +77,13 @@ impl Settings {
             SettingValue::Bool(_) => {
                 Err(SettingsError::value(name, format!("{name} takes a number, not a truth value")))
             }
+            SettingValue::Text(ref t) => {
+                Err(SettingsError::value(name, format!("{name} takes a number, not the text `{t}`")))
+            }
+        };
+        let text = || match value {
+            SettingValue::Text(ref t) => Ok(t.as_str()),
+            _ => Err(SettingsError::value(name, format!("{name} takes a name"))),
         };
         let count = |v: f64| -> Result<u64, SettingsError> {
             if v.fract() == 0.0 && (0.0..=1e9).contains(&v) {
@@ -89,10 +104,10 @@ impl Settings {
             "dawdle" => self.dawdle = Some(number()?),
             "known_goal" => match value {
                 SettingValue::Bool(b) => self.known_goal = b,
-                SettingValue::Number(_) => {
-                    return Err(SettingsError::value(name, "known_goal takes a truth value"));
-                }
+                _ => return Err(SettingsError::value(name, "known_goal takes a truth value")),
             },
+            "knowledge" => self.knowledge = Some(text()?.parse()?),
+            "planner" => self.planner = Some(text()?.parse()?),
             other => return Err(UnknownName::new("setting", other, SETTING_NAMES).into()),
         }
         Ok(())
@@ -122,6 +137,9 @@ impl Settings {
     pub fn household(&self) -> Result<household::agents::HouseholdConfig, SettingsError> {
         let mut c = household::agents::HouseholdConfig { goma: self.goma()?, ..Default::default() };
         c.known_goal = self.known_goal;
+        if let Some(k) = self.knowledge {
+            c.knowledge = k;
+        }
         if let Some(v) = self.human_knows {
             c.human_p_known = probability("human_knows", v)?;
         }
@@ -134,6 +152,9 @@ impl Settings {
     /// The Overcooked settings.
     pub fn overcooked(&self) -> Result<overcooked::agents::KitchenConfig, SettingsError> {
         let mut c = overcooked::agents::KitchenConfig { goma: self.goma()?, ..Default::default() };
+        if let Some(p) = self.planner {
+            c.planner = p;
+        }
         if let Some(v) = self.dawdle {
             c.dawdle = probability("dawdle", v)?;
         }
@@ -157,6 +178,13 @@ mod tests {
         assert_eq!(s.overcooked().unwrap().goma.particles, 20);
         assert!((s.overcooked().unwrap().dawdle - 0.3).abs() < 1e-12);
         assert!(s.household().unwrap().known_goal);
+        s.set("knowledge", SettingValue::Text("complementary".into())).unwrap();
+        s.set("planner", SettingValue::Text("prior".into())).unwrap();
+        assert_eq!(s.household().unwrap().knowledge, household::agents::Knowledge::Complementary);
+        assert_eq!(s.overcooked().unwrap().planner, overcooked::agents::Planner::Prior);
+        let e = s.set("planner", SettingValue::Text("lazy".into())).unwrap_err().to_string();
+        assert!(e.contains("unknown planner `lazy`") && e.contains("eager"), "{e}");
+        assert!(s.set("knowledge", SettingValue::Number(1.0)).unwrap_err().to_string().contains("takes a name"));
         let e = s.set("particels", SettingValue::Number(1.0)).unwrap_err().to_string();
         assert!(e.contains("unknown setting `particels`"), "{e}");
         assert!(s.set("particles", SettingValue::Number(2.5)).unwrap_err().to_string().contains("whole number"));

@@ -16,9 +16,11 @@ pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
         let name: String = key.extract().map_err(|_| bad_setting("?", "setting names must be strings"))?;
         let v = if value.is_instance_of::<PyBool>() {
             SettingValue::Bool(value.extract::<bool>()?)
+        } else if let Ok(text) = value.extract::<String>() {
+            SettingValue::Text(text)
         } else {
             let n: f64 = value.extract().map_err(|_| {
-                bad_setting(&name, format!("setting `{name}`: expected a number, got {}", type_name(&value)))
+                bad_setting(&name, format!("setting `{name}`: expected a number or a name, got {}", type_name(&value)))
             })?;
             SettingValue::Number(n)
         };

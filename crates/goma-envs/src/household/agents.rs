@@ -12,6 +12,34 @@ use super::layout::{observe, Layout, Observation, PlaceKind, CHARACTERS};
 use super::message::Message;
 use super::planner::{plan, Plan, PlanInput, Task};
 
+/// Who knows where which objects are at the start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Knowledge {
+    /// Each agent knows each object's location independently, with probability
+    /// `human_p_known` / `assistant_p_known` (the authors' code: 0.15 / 0.85).
+    #[default]
+    Random,
+    /// The paper's Fig. 5 condition: each agent knows where the objects of the *other* agent's
+    /// part of the goal are and none of its own part (the request is the assistant's part, the
+    /// rest the human's); other objects as in `Random`.
+    Complementary,
+}
+
+impl Knowledge {
+    /// Every condition.
+    pub const ALL: [Knowledge; 2] = [Knowledge::Random, Knowledge::Complementary];
+
+    /// The condition's name (`random`, `complementary`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Knowledge::Random => "random",
+            Knowledge::Complementary => "complementary",
+        }
+    }
+}
+
+crate::eval::method_names!(Knowledge, "knowledge condition");
+
 /// Settings of the household agents, with the paper's defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HouseholdConfig {
@@ -19,6 +47,8 @@ pub struct HouseholdConfig {
     pub human_p_known: f64,
     /// Probability the assistant knows an object's location at the start (0.85).
     pub assistant_p_known: f64,
+    /// Who knows what at the start (`random`).
+    pub knowledge: Knowledge,
     /// Entropy below which a location counts as known (nats).
     pub h_max: f64,
     /// A* expansion budget of the plan an agent acts on.
@@ -41,6 +71,7 @@ impl Default for HouseholdConfig {
         Self {
             human_p_known: 0.15,
             assistant_p_known: 0.85,
+            knowledge: Knowledge::Random,
             h_max: 0.1,
             max_expansions: 4000,
             value_expansions: 150,

@@ -29,9 +29,38 @@ use super::planner::{action_values, best_action, Ctx};
 use super::rollout::picture_after;
 use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 
+/// How an agent times the items it cooks against the other room's work.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Planner {
+    /// The paper's condition (gym-cooking's planner knows nothing of cooling): a hot item is
+    /// timed only against the other room's stages the agent *knows* (heard or seen, belief
+    /// entropy below `H_max`); otherwise it is started as soon as it can be.
+    #[default]
+    Eager,
+    /// Hot items are timed against a prior model of the other room's progress.
+    Prior,
+}
+
+impl Planner {
+    /// Every planner.
+    pub const ALL: [Planner; 2] = [Planner::Eager, Planner::Prior];
+
+    /// The planner's name (`eager`, `prior`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Planner::Eager => "eager",
+            Planner::Prior => "prior",
+        }
+    }
+}
+
+crate::eval::method_names!(Planner, "planner");
+
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KitchenConfig {
+    /// How agents time hot items against the other room (`eager`, the paper's).
+    pub planner: Planner,
     /// Probability per step that the simulated human dawdles (stays instead of acting), 0.1.
     pub dawdle: f64,
     /// `heur-comm` asks about the human's progress every this many steps (5).
@@ -42,7 +71,7 @@ pub struct KitchenConfig {
 
 impl Default for KitchenConfig {
     fn default() -> Self {
-        Self { dawdle: 0.1, ask_every: 5, goma: goma_core::GomaConfig::default() }
+        Self { planner: Planner::Eager, dawdle: 0.1, ask_every: 5, goma: goma_core::GomaConfig::default() }
     }
 }
 
