@@ -9,7 +9,8 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
-use goma_envs::eval::{Batch, EpisodeRecord, MethodSummary};
+use goma_envs::eval::{self, Batch, EpisodeRecord};
+use goma_envs::grid::{Condition, GridPlan};
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
@@ -26,6 +27,10 @@ struct Cli {
 enum Command {
     /// Run methods on scenarios and report success, steps, speedup, cost and utterances.
     Eval(EvalArgs),
+    /// Run the same methods under several conditions (default: the paper-condition grid) and
+    /// print, per condition, each method's cost, utterances, share of each reference's bound
+    /// and its cost against no-comm.
+    Grid(GridArgs),
     /// Benchmark GOMA decisions: household, one decision on fixed mid-episode states;
     /// overcooked, the simulated human's and GOMA's decision time per step of GOMA episodes.
     Bench(BenchArgs),
@@ -182,6 +187,41 @@ impl GomaArgs {
 }
 
 #[derive(clap::Args)]
+struct GridArgs {
+    /// A condition, `DOMAIN[:NAME=VALUE,...]` with setting names as in Python (e.g.
+    /// `household:human_knows=0.5,assistant_knows=1`, `overcooked:planner=prior`); repeat the flag
+    /// for more. Default: household random at human_knows 0, 0.15, 0.5 x assistant_knows 0.5,
+    /// 0.85, 1; household complementary; overcooked eager and prior.
+    #[arg(long = "condition")]
+    conditions: Vec<String>,
+    /// Comma-separated methods for every condition (default: no-comm, goma, goma-value and the
+    /// domain's references).
+    #[arg(long, value_delimiter = ',')]
+    methods: Option<Vec<String>>,
+    /// Runs per scenario (household 3, overcooked 10).
+    #[arg(long, alias = "seeds")]
+    runs: Option<u32>,
+    /// Household: a WAH episode file or a folder of them (default: the built-in scenarios).
+    #[arg(long)]
+    episodes: Option<PathBuf>,
+    /// Overcooked: a level file or a folder of them (default: the built-in recipes).
+    #[arg(long)]
+    levels: Option<PathBuf>,
+    /// Base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Print the table as Markdown.
+    #[arg(long)]
+    markdown: bool,
+    /// Write `grid.json` and each condition's `episodes.jsonl` and `summary.json` under this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
 struct BenchArgs {
     /// Domain to benchmark: household or overcooked.
     domain: String,
@@ -236,6 +276,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval(&args),
         Command::Household { command } => household(command),
         Command::Overcooked { command } => overcooked(command),
+        Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
     };
     match result {
@@ -330,7 +371,8 @@ fn eval(args: &EvalArgs) -> Result<()> {
         let batch = with_progress(d.name(), total, |progress| {
             pool.install(|| scenarios.evaluate(&methods, runs, args.seed, &settings, progress))
         })?;
-        print_table(&batch.domain, &batch.table, &methods);
+        print_table(&batch, &methods);
+        print_bounds(&batch.bounds);
         print_tests(&batch.tests);
         batches.push(batch);
     }
@@ -369,22 +411,41 @@ fn with_progress(
     Ok(batch)
 }
 
-/// Episodes one batch runs: `single` is added when missing.
+/// Episodes one batch runs: `single` is added when missing, and `no-comm` when a reference
+/// method runs without it.
 fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
-    let methods = names.len() + usize::from(!names.iter().any(|m| m == "single"));
+    let has = |m: &str| names.iter().any(|n| n == m);
+    let silent = eval::REFERENCES.iter().any(|r| has(r)) && !has(eval::SILENT);
+    let methods = names.len() + usize::from(!has("single")) + usize::from(silent);
     scenarios * methods * runs as usize
 }
 
-fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSummary>, order: &[String]) {
-    println!("{domain}");
+/// A captured share as a percentage (`-` when the reference gained nothing).
+fn percent(share: Option<f64>) -> String {
+    share.map_or_else(|| "-".to_string(), |c| format!("{:.0}%", 100.0 * c))
+}
+
+/// The per-method table, with one "captured" column per reference that ran.
+fn print_table(batch: &Batch, order: &[String]) {
+    println!("{}", batch.domain);
+    let refs: Vec<&String> = batch.bounds.keys().collect();
+    let head = refs.iter().map(|r| format!(" {:>14}", format!("of {r}"))).collect::<Vec<_>>().concat();
     println!(
-        "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7} {:>8}",
+        "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7} {:>8}{head}",
         "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter.", "cold"
     );
     for m in order {
-        if let Some(s) = table.get(m) {
+        if let Some(s) = batch.table.get(m) {
+            let captured = refs
+                .iter()
+                .map(|r| {
+                    let c = batch.bounds[*r].captured.get(m).copied().flatten();
+                    format!(" {:>14}", if *r == m { "bound".to_string() } else { percent(c) })
+                })
+                .collect::<Vec<_>>()
+                .concat();
             println!(
-                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2} {:>8}",
+                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2} {:>8}{captured}",
                 m,
                 s.episodes,
                 100.0 * s.success_rate,
@@ -400,13 +461,34 @@ fn print_table(domain: &str, table: &std::collections::BTreeMap<String, MethodSu
     }
 }
 
+/// One line per reference: its gain over no-comm (the bound) and that gain's p-value.
+fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bound>) {
+    for (reference, b) in bounds {
+        println!(
+            "bound: {reference} gains {:.2} cost over {} (p = {}); \"of {reference}\" is the share of it each method gets",
+            b.gain,
+            eval::SILENT,
+            p_value(b.gain_p)
+        );
+    }
+}
+
+/// A p-value as the tables print it.
+fn p_value(p: f64) -> String {
+    if p < 1e-15 {
+        "<1e-15".to_string()
+    } else {
+        format!("{p:.3e}")
+    }
+}
+
 fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::PairedTest>) {
     if tests.is_empty() {
         return;
     }
     println!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
     for (name, t) in tests {
-        let fmt = |p: f64| if p < 1e-15 { "<1e-15".to_string() } else { format!("{p:.3e}") };
+        let fmt = p_value;
         let cold = t.coldness_p.map(|p| format!(" coldness p = {:<10}", fmt(p))).unwrap_or_default();
         println!(
             "  {name:<24} steps p = {:<10} cost p = {:<10}{cold} ({} pairs)",
@@ -426,6 +508,120 @@ fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
     let p = dir.join("summary.json");
     let doc = goma_envs::eval::summary_json(batches);
     fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
+        .with_context(|| format!("{}: cannot write", p.display()))?;
+    Ok(())
+}
+
+fn grid(args: &GridArgs) -> Result<()> {
+    let conditions = if args.conditions.is_empty() {
+        goma_envs::grid::paper_grid()
+    } else {
+        args.conditions.iter().map(|c| Condition::parse(c).context("--condition")).collect::<Result<_>>()?
+    };
+    let mut sources = Vec::new();
+    if let Some(p) = &args.episodes {
+        sources.push(("household", p.as_path()));
+    }
+    if let Some(p) = &args.levels {
+        sources.push(("overcooked", p.as_path()));
+    }
+    let plan = GridPlan { methods: args.methods.clone(), runs: args.runs, seed: args.seed, sources };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start worker threads")?;
+    let bar = ProgressBar::new(conditions.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("grid [{bar:30}] {pos}/{len} conditions, {elapsed} {msg}")
+            .expect("valid template"),
+    );
+    let start = Instant::now();
+    let mut done = Vec::new();
+    let result = pool.install(|| {
+        goma_envs::grid::run_grid(&conditions, &plan, &mut |c, b| {
+            bar.inc(1);
+            bar.set_message(c.to_string());
+            done.push((c.clone(), b.clone()));
+        })
+    });
+    bar.finish_and_clear();
+    eprintln!("grid: {} conditions in {:.2} s", done.len(), start.elapsed().as_secs_f64());
+    print_grid(&done, args.markdown);
+    if let Some(dir) = &args.out {
+        write_grid(dir, &done)?;
+    }
+    result.map(|_| ()).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// One row per (condition, method): cost, utterances, coldness, share of each reference's
+/// bound, and the cost difference to no-comm with its paired p-value.
+fn print_grid(done: &[(Condition, Batch)], markdown: bool) {
+    let head = ["condition", "method", "cost", "utter.", "cold", "of oracle", "of stage-oracle", "vs no-comm (p)"];
+    let mut rows = vec![head.map(str::to_string).to_vec()];
+    for (c, b) in done {
+        let silent = b.table.get(eval::SILENT).map(|s| s.cost_mean);
+        for (m, s) in order_of(b) {
+            let of = |r: &str| match b.bounds.get(r) {
+                Some(_) if r == m => format!("{:.2} gain (p {})", b.bounds[r].gain, p_value(b.bounds[r].gain_p)),
+                Some(bound) => percent(bound.captured.get(m).copied().flatten()),
+                None => "-".to_string(),
+            };
+            let versus = match (silent, b.tests.get(&format!("{m}_vs_{}", eval::SILENT))) {
+                (Some(base), Some(t)) => format!("{:+.2} ({})", s.cost_mean - base, p_value(t.cost_p)),
+                _ => "-".to_string(),
+            };
+            rows.push(vec![
+                c.to_string(),
+                m.to_string(),
+                format!("{:.2}", s.cost_mean),
+                format!("{:.2}", s.utterances_mean),
+                s.coldness_mean.map_or_else(|| "-".to_string(), |v| format!("{v:.2}")),
+                of("oracle"),
+                of("stage-oracle"),
+                versus,
+            ]);
+        }
+    }
+    print_rows(&rows, markdown);
+}
+
+/// A batch's methods in the order they ran.
+fn order_of(b: &Batch) -> Vec<(&str, &goma_envs::eval::MethodSummary)> {
+    let mut seen: Vec<&str> = Vec::new();
+    for r in &b.records {
+        if !seen.contains(&r.method.as_str()) {
+            seen.push(&r.method);
+        }
+    }
+    seen.into_iter().filter_map(|m| b.table.get(m).map(|s| (m, s))).collect()
+}
+
+/// Rows as aligned columns, or as a Markdown table.
+fn print_rows(rows: &[Vec<String>], markdown: bool) {
+    let widths: Vec<usize> =
+        (0..rows[0].len()).map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0)).collect();
+    for (k, r) in rows.iter().enumerate() {
+        if markdown {
+            println!("| {} |", r.join(" | "));
+            if k == 0 {
+                println!("|{}|", vec!["---"; r.len()].join("|"));
+            }
+        } else {
+            let cells: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
+            println!("{}", cells.join("  ").trim_end());
+        }
+    }
+}
+
+fn write_grid(dir: &Path, done: &[(Condition, Batch)]) -> Result<()> {
+    let mut entries = Vec::new();
+    for (c, b) in done {
+        write_outputs(&dir.join(c.slug()), std::slice::from_ref(b))?;
+        entries
+            .push(serde_json::json!({ "condition": c.to_string(), "domain": b.domain, "summary": b.summary_json() }));
+    }
+    let p = dir.join("grid.json");
+    fs::write(&p, serde_json::to_string_pretty(&serde_json::json!({ "conditions": entries }))? + "\n")
         .with_context(|| format!("{}: cannot write", p.display()))?;
     Ok(())
 }

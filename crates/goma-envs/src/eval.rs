@@ -148,18 +148,41 @@ pub struct PairedTest {
     pub pairs: usize,
 }
 
-/// `goma_vs_<method>` for every other method present, when `goma` is.
+/// The methods whose paired tests a report carries: the paper's speaker and ours.
+pub const TESTED: [&str; 2] = ["goma", "goma-value"];
+
+/// The reference methods (free, perfect information of some kind) whose gain over `no-comm`
+/// bounds what a speaker can win.
+pub const REFERENCES: [&str; 2] = ["oracle", "stage-oracle"];
+
+/// The method bounds are measured from: the same team, silent.
+pub const SILENT: &str = "no-comm";
+
+/// Records of method `m` by (scenario, run).
+fn by_pair<'a>(records: &'a [EpisodeRecord], m: &str) -> BTreeMap<(&'a str, u32), &'a EpisodeRecord> {
+    records.iter().filter(|r| r.method == m).map(|r| ((r.scenario.as_str(), r.run), r)).collect()
+}
+
+/// `<speaker>_vs_<method>` for each of [`TESTED`] present and every other method present
+/// (`goma-value_vs_goma` is left out: `goma_vs_goma-value` is the same test).
 pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<String, PairedTest> {
     let mut out = BTreeMap::new();
-    if !methods.iter().any(|m| m == "goma") {
-        return out;
+    for (k, speaker) in TESTED.iter().enumerate() {
+        if methods.iter().any(|m| m == speaker) {
+            let others: Vec<&String> =
+                methods.iter().filter(|m| m != speaker && !TESTED[..k].contains(&m.as_str())).collect();
+            out.extend(paired_tests_of(records, speaker, &others));
+        }
     }
-    let by = |m: &str| -> BTreeMap<(&str, u32), &EpisodeRecord> {
-        records.iter().filter(|r| r.method == m).map(|r| ((r.scenario.as_str(), r.run), r)).collect()
-    };
-    let goma = by("goma");
-    for m in methods.iter().filter(|m| *m != "goma") {
-        let other = by(m);
+    out
+}
+
+/// `<speaker>_vs_<method>` for each of `others`.
+fn paired_tests_of(records: &[EpisodeRecord], speaker: &str, others: &[&String]) -> BTreeMap<String, PairedTest> {
+    let mut out = BTreeMap::new();
+    let goma = by_pair(records, speaker);
+    for m in others {
+        let other = by_pair(records, m);
         let pairs: Vec<(&EpisodeRecord, &EpisodeRecord)> =
             goma.iter().filter_map(|(k, g)| other.get(k).map(|o| (*g, *o))).collect();
         let col = |f: &dyn Fn(&EpisodeRecord) -> f64, first: bool| -> Vec<f64> {
@@ -169,7 +192,7 @@ pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<S
         let cost = |r: &EpisodeRecord| r.cost;
         let cold = |r: &EpisodeRecord| r.coldness.unwrap_or(0.0);
         out.insert(
-            format!("goma_vs_{m}"),
+            format!("{speaker}_vs_{m}"),
             PairedTest {
                 steps_p: wilcoxon_signed_rank_p(&col(&steps, true), &col(&steps, false)),
                 cost_p: wilcoxon_signed_rank_p(&col(&cost, true), &col(&cost, false)),
@@ -183,6 +206,42 @@ pub fn paired_tests(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<S
     out
 }
 
+/// How much a reference wins over silence, and how much of that each method gets.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Bound {
+    /// `cost(no-comm) − cost(reference)`, means over the same episodes.
+    pub gain: f64,
+    /// Two-sided Wilcoxon signed-rank p-value of the reference's cost against no-comm's.
+    pub gain_p: f64,
+    /// Per method: `(cost(no-comm) − cost(method)) / gain` (`null` when the gain is 0).
+    pub captured: BTreeMap<String, Option<f64>>,
+}
+
+/// One [`Bound`] per reference method present ([`REFERENCES`]), measured from [`SILENT`]
+/// (which `records` must hold); `captured` for every other method of `methods`.
+pub fn bounds(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<String, Bound> {
+    let mut out = BTreeMap::new();
+    let silent = by_pair(records, SILENT);
+    let mean_cost = |m: &str| mean(&records.iter().filter(|r| r.method == m).map(|r| r.cost).collect::<Vec<_>>());
+    if silent.is_empty() {
+        return out;
+    }
+    let base = mean_cost(SILENT);
+    for reference in REFERENCES.iter().filter(|r| methods.iter().any(|m| m == *r)) {
+        let pairs: Vec<(f64, f64)> =
+            by_pair(records, reference).iter().filter_map(|(k, r)| silent.get(k).map(|s| (r.cost, s.cost))).collect();
+        let (ours, theirs): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+        let gain = base - mean_cost(reference);
+        let captured = methods
+            .iter()
+            .filter(|m| *m != reference)
+            .map(|m| (m.clone(), (gain.abs() > 1e-9).then(|| (base - mean_cost(m)) / gain)))
+            .collect();
+        out.insert((*reference).to_string(), Bound { gain, gain_p: wilcoxon_signed_rank_p(&ours, &theirs), captured });
+    }
+    out
+}
+
 /// One domain's evaluation: its records, the per-method table and GOMA's paired tests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Batch {
@@ -192,18 +251,26 @@ pub struct Batch {
     pub records: Vec<EpisodeRecord>,
     /// Per requested method.
     pub table: BTreeMap<String, MethodSummary>,
-    /// `goma_vs_<method>`, when `goma` was requested.
+    /// `goma_vs_<method>` and `goma-value_vs_<method>`, when those were requested.
     pub tests: BTreeMap<String, PairedTest>,
+    /// Per reference method requested ([`REFERENCES`]): its gain over no-comm and what each
+    /// method captures of it.
+    pub bounds: BTreeMap<String, Bound>,
 }
 
 impl Batch {
-    /// This domain's entry of `summary.json`: `{"methods": table, "tests": tests}`.
+    /// This domain's entry of `summary.json`: `{"methods": table, "tests": tests}`, and
+    /// `"bounds"` when a reference method ran.
     pub fn summary_json(&self) -> serde_json::Value {
-        serde_json::json!({ "methods": self.table, "tests": self.tests })
+        let mut doc = serde_json::json!({ "methods": self.table, "tests": self.tests });
+        if !self.bounds.is_empty() {
+            doc["bounds"] = serde_json::json!(self.bounds);
+        }
+        doc
     }
 }
 
-/// `summary.json` of some domains' batches: `{"domains": {<domain>: {methods, tests}}}`.
+/// `summary.json` of some domains' batches: `{"domains": {<domain>: {methods, tests[, bounds]}}}`.
 pub fn summary_json(batches: &[Batch]) -> serde_json::Value {
     let domains: serde_json::Map<String, serde_json::Value> =
         batches.iter().map(|b| (b.domain.clone(), b.summary_json())).collect();
@@ -240,7 +307,8 @@ pub enum BatchError {
 }
 
 /// Every (scenario, method, run) episode of one domain, in parallel on the current rayon pool.
-/// `single` is run too when missing (speedup needs it) and left out of the records again.
+/// `single` is run too when missing (speedup needs it), and `no-comm` when a reference method
+/// is requested without it (bounds need it); both are left out of the records again.
 /// `progress` is called once per finished episode (from worker threads). Records come out in
 /// (scenario, method, run) order whatever the number of threads.
 pub fn run_batch<M, E>(
@@ -266,6 +334,11 @@ where
     if !all_methods.contains(&single) {
         all_methods.insert(0, single);
     }
+    if names.iter().any(|m| REFERENCES.contains(&m.as_str())) && !names.iter().any(|m| m == SILENT) {
+        if let Ok(silent) = SILENT.parse() {
+            all_methods.insert(1, silent);
+        }
+    }
     let jobs: Vec<(usize, M, u32)> = (0..scenarios.len())
         .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
         .collect();
@@ -279,7 +352,85 @@ where
         })
         .collect::<Result<_, _>>()?;
     let table = summarize(&records, names);
+    let bounds = bounds(&records, names);
     records.retain(|r| names.contains(&r.method));
     let tests = paired_tests(&records, names);
-    Ok(Batch { domain: domain.to_string(), records, table, tests })
+    Ok(Batch { domain: domain.to_string(), records, table, tests, bounds })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(scenario: &str, method: &str, run: u32, cost: f64) -> EpisodeRecord {
+        EpisodeRecord {
+            domain: "test".into(),
+            scenario: scenario.into(),
+            method: method.into(),
+            run,
+            seed: 0,
+            steps: cost as u32,
+            utterances: 0,
+            cost,
+            success: true,
+            coldness: None,
+        }
+    }
+
+    /// Twelve matched episodes: no-comm costs 20 + r, the oracle 4 less, goma 1 less, goma-value 2
+    /// less, and every speaker 0.5 less again in one run of three.
+    fn records() -> Vec<EpisodeRecord> {
+        let mut out = Vec::new();
+        for run in 0..12 {
+            let base = 20.0 + f64::from(run);
+            for (m, saved) in [("no-comm", 0.0), ("oracle", 4.0), ("goma", 1.0), ("goma-value", 2.0)] {
+                out.push(record("a", m, run, base - saved - if run % 3 == 0 && m != "no-comm" { 0.5 } else { 0.0 }));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn bounds_give_the_references_gain_and_what_each_method_captures() {
+        let names: Vec<String> = ["no-comm", "goma", "goma-value", "oracle"].map(String::from).to_vec();
+        let b = bounds(&records(), &names);
+        assert_eq!(b.keys().collect::<Vec<_>>(), ["oracle"], "only references that ran");
+        let o = &b["oracle"];
+        assert!((o.gain - (4.0 + 1.0 / 6.0)).abs() < 1e-9, "{}", o.gain);
+        assert!(o.gain_p < 0.01, "twelve consistent pairs: {}", o.gain_p);
+        let goma = o.captured["goma"].unwrap();
+        assert!((goma - (1.0 + 1.0 / 6.0) / (4.0 + 1.0 / 6.0)).abs() < 1e-9, "{goma}");
+        assert!(o.captured["goma-value"].unwrap() > goma);
+        assert_eq!(o.captured["no-comm"], Some(0.0));
+        assert!(!o.captured.contains_key("oracle"));
+        let no_reference: Vec<String> = ["no-comm", "goma"].map(String::from).to_vec();
+        assert!(bounds(&records(), &no_reference).is_empty());
+        // A reference that wins nothing has no captured share to give.
+        let flat: Vec<EpisodeRecord> = records()
+            .into_iter()
+            .filter(|r| r.method == "no-comm")
+            .flat_map(|r| [r.clone(), EpisodeRecord { method: "oracle".into(), ..r }])
+            .collect();
+        let f = &bounds(&flat, &["no-comm".to_string(), "oracle".to_string()])["oracle"];
+        assert_eq!((f.gain, f.captured["no-comm"]), (0.0, None));
+    }
+
+    #[test]
+    fn both_speakers_are_tested_against_every_other_method_once() {
+        let names: Vec<String> = ["no-comm", "goma", "goma-value", "oracle"].map(String::from).to_vec();
+        let t = paired_tests(&records(), &names);
+        let keys: Vec<&str> = t.keys().map(String::as_str).collect();
+        assert_eq!(
+            keys,
+            [
+                "goma-value_vs_no-comm",
+                "goma-value_vs_oracle",
+                "goma_vs_goma-value",
+                "goma_vs_no-comm",
+                "goma_vs_oracle"
+            ]
+        );
+        assert!(t["goma-value_vs_no-comm"].cost_p < 0.01);
+        assert_eq!(t["goma_vs_no-comm"].pairs, 12);
+    }
 }

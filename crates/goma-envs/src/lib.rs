@@ -8,6 +8,7 @@
 pub mod domain;
 pub mod error;
 pub mod eval;
+pub mod grid;
 pub mod household;
 pub mod overcooked;
 pub mod settings;

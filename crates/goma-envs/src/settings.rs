@@ -71,8 +71,8 @@ fn probability(name: &str, v: f64) -> Result<f64, SettingsError> {
 
 impl Settings {
     /// Set the setting called `name` (one of [`SETTING_NAMES`]).
-    pub fn set(&mut self, name: &str, value: SettingValue) -> Result<(), SettingsError> {
-        let number = || match value {
+    pub fn set(&mut self, name: &str, value: &SettingValue) -> Result<(), SettingsError> {
+        let number = || match *value {
             SettingValue::Number(v) => Ok(v),
             SettingValue::Bool(_) => {
                 Err(SettingsError::value(name, format!("{name} takes a number, not a truth value")))
@@ -81,7 +81,7 @@ impl Settings {
                 Err(SettingsError::value(name, format!("{name} takes a number, not the text `{t}`")))
             }
         };
-        let text = || match value {
+        let text = || match *value {
             SettingValue::Text(ref t) => Ok(t.as_str()),
             _ => Err(SettingsError::value(name, format!("{name} takes a name"))),
         };
@@ -102,7 +102,7 @@ impl Settings {
             "human_knows" => self.human_knows = Some(number()?),
             "assistant_knows" => self.assistant_knows = Some(number()?),
             "dawdle" => self.dawdle = Some(number()?),
-            "known_goal" => match value {
+            "known_goal" => match *value {
                 SettingValue::Bool(b) => self.known_goal = b,
                 _ => return Err(SettingsError::value(name, "known_goal takes a truth value")),
             },
@@ -172,26 +172,26 @@ mod tests {
     #[test]
     fn settings_by_name_reach_the_configs_and_bad_ones_are_named() {
         let mut s = Settings::default();
-        s.set("particles", SettingValue::Number(20.0)).unwrap();
-        s.set("dawdle", SettingValue::Number(0.3)).unwrap();
-        s.set("known_goal", SettingValue::Bool(true)).unwrap();
+        s.set("particles", &SettingValue::Number(20.0)).unwrap();
+        s.set("dawdle", &SettingValue::Number(0.3)).unwrap();
+        s.set("known_goal", &SettingValue::Bool(true)).unwrap();
         assert_eq!(s.overcooked().unwrap().goma.particles, 20);
         assert!((s.overcooked().unwrap().dawdle - 0.3).abs() < 1e-12);
         assert!(s.household().unwrap().known_goal);
-        s.set("knowledge", SettingValue::Text("complementary".into())).unwrap();
-        s.set("planner", SettingValue::Text("prior".into())).unwrap();
+        s.set("knowledge", &SettingValue::Text("complementary".into())).unwrap();
+        s.set("planner", &SettingValue::Text("prior".into())).unwrap();
         assert_eq!(s.household().unwrap().knowledge, household::agents::Knowledge::Complementary);
         assert_eq!(s.overcooked().unwrap().planner, overcooked::agents::Planner::Prior);
-        let e = s.set("planner", SettingValue::Text("lazy".into())).unwrap_err().to_string();
+        let e = s.set("planner", &SettingValue::Text("lazy".into())).unwrap_err().to_string();
         assert!(e.contains("unknown planner `lazy`") && e.contains("eager"), "{e}");
-        assert!(s.set("knowledge", SettingValue::Number(1.0)).unwrap_err().to_string().contains("takes a name"));
-        let e = s.set("particels", SettingValue::Number(1.0)).unwrap_err().to_string();
+        assert!(s.set("knowledge", &SettingValue::Number(1.0)).unwrap_err().to_string().contains("takes a name"));
+        let e = s.set("particels", &SettingValue::Number(1.0)).unwrap_err().to_string();
         assert!(e.contains("unknown setting `particels`"), "{e}");
-        assert!(s.set("particles", SettingValue::Number(2.5)).unwrap_err().to_string().contains("whole number"));
-        s.set("beta", SettingValue::Number(-1.0)).unwrap();
+        assert!(s.set("particles", &SettingValue::Number(2.5)).unwrap_err().to_string().contains("whole number"));
+        s.set("beta", &SettingValue::Number(-1.0)).unwrap();
         assert!(s.goma().unwrap_err().to_string().contains("beta"));
         let mut t = Settings::default();
-        t.set("human_knows", SettingValue::Number(1.5)).unwrap();
+        t.set("human_knows", &SettingValue::Number(1.5)).unwrap();
         assert!(t.household().unwrap_err().to_string().contains("human_knows"));
     }
 }

@@ -24,7 +24,7 @@ pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
             })?;
             SettingValue::Number(n)
         };
-        s.set(&name, v).map_err(PyGomaError::from)?;
+        s.set(&name, &v).map_err(PyGomaError::from)?;
     }
     Ok(s)
 }
