@@ -371,7 +371,7 @@ fn eval(args: &EvalArgs) -> Result<()> {
         let batch = with_progress(d.name(), total, |progress| {
             pool.install(|| scenarios.evaluate(&methods, runs, args.seed, &settings, progress))
         })?;
-        print_table(&batch, &methods);
+        print_table(&batch, &eval::with_silent(&methods));
         print_bounds(&batch.bounds);
         print_tests(&batch.tests);
         batches.push(batch);
@@ -414,9 +414,8 @@ fn with_progress(
 /// Episodes one batch runs: `single` is added when missing, and `no-comm` when a reference
 /// method runs without it.
 fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
-    let has = |m: &str| names.iter().any(|n| n == m);
-    let silent = eval::REFERENCES.iter().any(|r| has(r)) && !has(eval::SILENT);
-    let methods = names.len() + usize::from(!has("single")) + usize::from(silent);
+    let names = eval::with_silent(names);
+    let methods = names.len() + usize::from(!names.iter().any(|m| m == "single"));
     scenarios * methods * runs as usize
 }
 

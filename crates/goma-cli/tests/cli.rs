@@ -218,3 +218,36 @@ fn overcooked_run_prints_the_step_log_and_the_same_record_as_eval() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("soup"));
 }
+
+#[test]
+fn grid_writes_each_conditions_bounds_and_names_a_bad_condition() {
+    let d = temp("grid");
+    let st = goma()
+        .args(["grid", "--condition", "overcooked:planner=prior", "--condition", "overcooked:planner=prior,dawdle=0.3"])
+        .args(["--methods", "goma,oracle", "--runs", "2", "--markdown", "--out"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let table = String::from_utf8(st.stdout).unwrap();
+    assert!(table.starts_with("| condition | method | cost |"), "{table}");
+    assert!(table.contains("| overcooked:planner=prior,dawdle=0.3 | goma |"), "{table}");
+    let grid: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("grid.json")).unwrap()).unwrap();
+    let conditions = grid["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 2);
+    let bound = &conditions[1]["summary"]["bounds"]["oracle"];
+    let gain = bound["gain"].as_f64().unwrap();
+    let captured = bound["captured"]["goma"].as_f64().unwrap();
+    let methods = &conditions[1]["summary"]["methods"];
+    let nc = methods["no-comm"]["cost_mean"].as_f64().unwrap();
+    assert!((captured * gain - (nc - methods["goma"]["cost_mean"].as_f64().unwrap())).abs() < 1e-9);
+    assert!(bound["gain_p"].as_f64().unwrap() <= 1.0);
+    // no-comm was not asked for, but the bound is measured from it: it runs and is reported.
+    let records = std::fs::read_to_string(d.join("overcooked-planner=prior-dawdle=0.3/episodes.jsonl")).unwrap();
+    assert_eq!(records.lines().count(), 24, "4 recipes x 3 methods x 2 runs");
+    assert!(records.contains("\"no-comm\""));
+    let bad = goma().args(["grid", "--condition", "overcooked:cooks=3"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--condition") && err.contains("unknown setting `cooks`"), "{err}");
+}

@@ -306,9 +306,19 @@ pub enum BatchError {
     },
 }
 
+/// The methods a batch reports: `names`, and [`SILENT`] too (first, after `single`) when a
+/// reference method is among them without it, since its bound is measured from it.
+pub fn with_silent(names: &[String]) -> Vec<String> {
+    let mut out = names.to_vec();
+    if names.iter().any(|m| REFERENCES.contains(&m.as_str())) && !names.iter().any(|m| m == SILENT) {
+        out.insert(usize::from(names.first().is_some_and(|m| m == "single")), SILENT.to_string());
+    }
+    out
+}
+
 /// Every (scenario, method, run) episode of one domain, in parallel on the current rayon pool.
-/// `single` is run too when missing (speedup needs it), and `no-comm` when a reference method
-/// is requested without it (bounds need it); both are left out of the records again.
+/// `single` is run too when missing (speedup needs it) and left out of the records again;
+/// `no-comm` joins the methods when a reference runs ([`with_silent`]).
 /// `progress` is called once per finished episode (from worker threads). Records come out in
 /// (scenario, method, run) order whatever the number of threads.
 pub fn run_batch<M, E>(
@@ -325,6 +335,7 @@ where
     E: Into<crate::error::Error>,
 {
     use rayon::prelude::*;
+    let names = &with_silent(names);
     let methods: Vec<M> =
         names.iter().map(|m| m.parse().map_err(BatchError::UnknownMethod)).collect::<Result<_, _>>()?;
     if methods.is_empty() {
@@ -333,11 +344,6 @@ where
     let mut all_methods = methods;
     if !all_methods.contains(&single) {
         all_methods.insert(0, single);
-    }
-    if names.iter().any(|m| REFERENCES.contains(&m.as_str())) && !names.iter().any(|m| m == SILENT) {
-        if let Ok(silent) = SILENT.parse() {
-            all_methods.insert(1, silent);
-        }
     }
     let jobs: Vec<(usize, M, u32)> = (0..scenarios.len())
         .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
