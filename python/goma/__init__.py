@@ -11,8 +11,9 @@ same seed gives the same records::
     result["summary"]["domains"]["overcooked"]["methods"]["goma"]["cost_mean"]
 
 GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
-(household: ``human_knows``, ``assistant_knows``, ``known_goal``; Overcooked: ``dawdle``,
-``ask_every``) are keyword arguments. Every error is a :class:`GomaError`. PettingZoo
+(household: ``human_knows``, ``assistant_knows``, ``known_goal``, ``knowledge="random"`` or
+``"complementary"``; Overcooked: ``planner="eager"`` or ``"prior"``, ``dawdle``, ``ask_every``) are
+keyword arguments. Every error is a :class:`GomaError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
 natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """
@@ -75,7 +76,7 @@ def run_episode(
     run: int = 0,
     seed: int = 0,
     log: bool = False,
-    **settings: Union[float, int, bool],
+    **settings: Union[float, int, bool, str],
 ) -> Dict[str, Any]:
     """Run one episode and return its record, as one line of ``episodes.jsonl``.
 
@@ -104,12 +105,13 @@ def evaluate(
     seed: int = 0,
     path: Optional[PathLike] = None,
     jobs: Optional[int] = None,
-    **settings: Union[float, int, bool],
+    **settings: Union[float, int, bool, str],
 ) -> Dict[str, Any]:
     """Evaluate methods as ``goma eval`` does and return ``{"records": [...], "summary": {...}}``.
 
     ``records`` are the lines of ``episodes.jsonl`` and ``summary`` the document of
-    ``summary.json`` (per-method table and GOMA's paired tests). Both domains when ``domain`` is
+    ``summary.json`` (per-method table, the paired tests of ``goma`` and ``goma-value``, and the
+``bounds`` of the reference methods that ran). Both domains when ``domain`` is
     None; ``methods`` default to the domain's methods, ``runs`` to 3 (household) or 10
     (Overcooked); ``path`` is a level or episode file or folder; ``jobs`` threads (all cores
     when None — the records do not depend on it).

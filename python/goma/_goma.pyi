@@ -66,7 +66,7 @@ class OvercookedHuman:
         *,
         run: int = 0,
         seed: int = 0,
-        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
     ) -> "OvercookedHuman": ...
     def step(self, kitchen: OvercookedKitchen, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
     def act(self, kitchen: OvercookedKitchen) -> int: ...
@@ -80,7 +80,7 @@ class OvercookedAssistant:
         *,
         run: int = 0,
         seed: int = 0,
-        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
     ) -> "OvercookedAssistant": ...
     def step(self, kitchen: OvercookedKitchen, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
     @property
@@ -120,7 +120,7 @@ class HouseholdHuman:
         run: int = 0,
         seed: int = 0,
         asks_for_help: bool = False,
-        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
     ) -> "HouseholdHuman": ...
     def act(self, world: HouseholdWorld) -> int: ...
     def step(self, world: HouseholdWorld, heard: List[str] = ...) -> Tuple[int, List[str]]: ...
@@ -134,7 +134,7 @@ class HouseholdAssistant:
         *,
         run: int = 0,
         seed: int = 0,
-        settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
         message_likelihood: Optional[Callable[[str, List[List[str]]], Optional[List[float]]]] = None,
     ) -> "HouseholdAssistant": ...
     def step(
@@ -154,7 +154,7 @@ def run_episode(
     path: Optional[str] = None,
     run: int = 0,
     seed: int = 0,
-    settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+    settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
     log: bool = False,
 ) -> Dict[str, Any]: ...
 def evaluate(
@@ -165,5 +165,5 @@ def evaluate(
     seed: int = 0,
     path: Optional[str] = None,
     jobs: Optional[int] = None,
-    settings: Optional[Dict[str, Union[float, int, bool]]] = None,
+    settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
 ) -> Dict[str, Any]: ...

@@ -119,3 +119,15 @@ def test_other_python_threads_run_while_episodes_are_played() -> None:
     assert len(result["r"]["records"]) == 24
     # With the GIL held through the evaluation this loop could not have run meanwhile.
     assert ticks > 200_000, ticks
+
+
+def test_named_settings_and_bounds_reach_python(goma_bin: Path, tmp_path: Path) -> None:
+    args = ("--runs", "2", "--methods", "goma,oracle", "--planner", "prior", "--out", str(tmp_path))
+    out = cli(goma_bin, "eval", "overcooked", *args)
+    assert out.returncode == 0, out.stderr
+    got = goma.evaluate("overcooked", ["goma", "oracle"], runs=2, planner="prior")
+    assert got["summary"] == json.loads((tmp_path / "summary.json").read_text())
+    bound = got["summary"]["domains"]["overcooked"]["bounds"]["oracle"]
+    assert set(bound) == {"gain", "gain_p", "captured"} and "goma" in bound["captured"]
+    with pytest.raises(goma.GomaError, match="unknown planner `lazy`"):
+        goma.evaluate("overcooked", ["goma"], runs=1, planner="lazy")
