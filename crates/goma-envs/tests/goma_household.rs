@@ -128,7 +128,7 @@ fn assistant_asked_for_a_fork() -> (goma_envs::household::SceneGraph, Layout, go
     let graph = load_episode(&common::tiny_episode_path()).unwrap().graph;
     let layout = Layout::new(&graph, &goal_classes());
     let config = HouseholdConfig::default();
-    let mut a = Helper::new(&layout, &graph, config.clone(), 7);
+    let mut a = Helper::new(&layout, &graph, config.clone(), &[], 7);
     a.hear(&layout, &graph, &Message::RequestHelp(vec![fork_on_table(1)]), &config.goma);
     (graph, layout, a)
 }

@@ -99,10 +99,18 @@ pub struct Body {
 }
 
 impl Body {
-    /// A body with an initial belief drawn with `p_known`.
-    pub fn new(seat: usize, layout: &Layout, graph: &SceneGraph, p_known: f64, seed: u64) -> Self {
+    /// A body with an initial belief drawn with `p_known` where `forced` does not settle it
+    /// ([`starting_knowledge`]).
+    pub fn new(
+        seat: usize,
+        layout: &Layout,
+        graph: &SceneGraph,
+        p_known: f64,
+        forced: &[Option<bool>],
+        seed: u64,
+    ) -> Self {
         let mut rng = seeded_rng(seed);
-        let belief = LocationBelief::initial(layout, graph, p_known, &mut rng);
+        let belief = LocationBelief::initial(layout, graph, p_known, forced, &mut rng);
         // One random stream per object: what happens to one object's belief (a message, a
         // sighting) never changes where the agent imagines the others (common random numbers
         // across methods, so paired comparisons measure the method, not the noise).
@@ -255,6 +263,63 @@ pub fn hear_location(body: &mut Body, layout: &Layout, msg: &Message) {
     }
 }
 
+/// The step-0 request rule of the simulated human: a random non-empty subset of `goal` (each
+/// predicate with probability 1/2; the whole goal never, unless it has one predicate).
+fn draw_request(goal: &[Predicate], rng: &mut Rng) -> Vec<Predicate> {
+    let n = goal.len();
+    let mut chosen: Vec<Predicate> = Vec::new();
+    for p in goal {
+        if rng.random_bool(0.5) {
+            chosen.push(p.clone());
+        }
+    }
+    if chosen.is_empty() || (chosen.len() == n && n > 1) {
+        let k = rng.random_range(0..n);
+        chosen = vec![goal[k].clone()];
+    }
+    chosen
+}
+
+/// The request the human of the episode with seed `seed` makes under
+/// [`Knowledge::Complementary`]: drawn by the usual rule from a stream of its own before the
+/// episode starts, since who knows what depends on it (under `Random` the human draws it at
+/// step 0 from its own stream, as it always did).
+pub fn complementary_request(goal: &[Predicate], seed: u64) -> Vec<Predicate> {
+    draw_request(goal, &mut seeded_rng(derive_seed(seed, &[9])))
+}
+
+/// What `seat` (0 human, 1 assistant) knows at the start whatever the draw, per tracked object
+/// (`None`: drawn with the seat's probability), when the goal splits into `request` (the
+/// assistant's part) and the rest (the human's). Under [`Knowledge::Complementary`] each agent
+/// knows every object of the other's part and none of its own, by class; a class named in both
+/// parts, and every other class, is left to the draw. Under `Random` nothing is forced.
+pub fn starting_knowledge(
+    layout: &Layout,
+    knowledge: Knowledge,
+    goal: &[Predicate],
+    request: &[Predicate],
+    seat: usize,
+) -> Vec<Option<bool>> {
+    let n = layout.objects.len();
+    if knowledge == Knowledge::Random {
+        return vec![None; n];
+    }
+    let in_request = |c: &str| request.iter().any(|p| p.class == c);
+    let in_own = |c: &str| goal.iter().any(|p| p.class == c && !request.contains(p));
+    (0..n)
+        .map(|i| {
+            let c = layout.object_class[i].as_str();
+            match (in_request(c), in_own(c)) {
+                // The assistant's part: the human knows it, the assistant does not.
+                (true, false) => Some(seat == 0),
+                // The human's part: the assistant knows it, the human does not.
+                (false, true) => Some(seat == 1),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
 /// The simulated human: plans on its belief, searches when it does not know, asks for help at
 /// step 0 with a subset of its goal, answers location questions and takes in shared locations.
 #[derive(Debug)]
@@ -266,30 +331,31 @@ pub struct SimHuman {
     /// What it asked the assistant to do (empty when alone).
     pub delegated: Vec<Predicate>,
     pending_answers: Vec<NodeId>,
+    /// The request settled before the episode (the complementary condition), if any.
+    planned_request: Option<Vec<Predicate>>,
     config: HouseholdConfig,
 }
 
 impl SimHuman {
-    /// A human with goal `goal`, seeded.
+    /// A human with goal `goal`, seeded with the episode's seed; what it knows at the start
+    /// follows `config.knowledge` ([`starting_knowledge`]). Under the complementary condition its
+    /// request is settled here ([`complementary_request`]), and it knows the same with or
+    /// without an assistant.
     pub fn new(layout: &Layout, graph: &SceneGraph, goal: Goal, config: HouseholdConfig, seed: u64) -> Self {
-        let body = Body::new(0, layout, graph, config.human_p_known, derive_seed(seed, &[0]));
-        Self { body, goal, delegated: Vec::new(), pending_answers: Vec::new(), config }
+        let planned_request =
+            (config.knowledge == Knowledge::Complementary).then(|| complementary_request(&goal, seed));
+        let forced = starting_knowledge(layout, config.knowledge, &goal, planned_request.as_deref().unwrap_or(&[]), 0);
+        let body = Body::new(0, layout, graph, config.human_p_known, &forced, derive_seed(seed, &[0]));
+        Self { body, goal, delegated: Vec::new(), pending_answers: Vec::new(), planned_request, config }
     }
 
-    /// The step-0 request: a random non-empty subset of the goal (the whole goal never).
+    /// The step-0 request: a random non-empty subset of the goal (the whole goal never), the one
+    /// settled before the episode under the complementary condition.
     pub fn request_help(&mut self) -> Message {
-        let n = self.goal.len();
-        let mut chosen: Vec<Predicate> = Vec::new();
-        let rng = self.body.rng();
-        for p in &self.goal {
-            if rng.random_bool(0.5) {
-                chosen.push(p.clone());
-            }
-        }
-        if chosen.is_empty() || (chosen.len() == n && n > 1) {
-            let k = self.body.rng().random_range(0..n);
-            chosen = vec![self.goal[k].clone()];
-        }
+        let chosen = match &self.planned_request {
+            Some(r) => r.clone(),
+            None => draw_request(&self.goal, self.body.rng()),
+        };
         self.delegated.clone_from(&chosen);
         Message::RequestHelp(chosen)
     }

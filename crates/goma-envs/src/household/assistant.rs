@@ -8,7 +8,7 @@
 use goma_core::{derive_seed, seeded_rng, Belief, Categorical, GoalPosterior, GomaConfig, Mind, Utterance};
 use rand::RngExt;
 
-use super::agents::{hear_location, Body, HouseholdConfig};
+use super::agents::{complementary_request, hear_location, starting_knowledge, Body, HouseholdConfig, Knowledge};
 use super::executor::{ScriptLine, Verb};
 use super::goal::{GoalSpace, PlaceRelation, Predicate, RequestLikelihood};
 use super::goma::HouseholdView;
@@ -38,9 +38,16 @@ pub struct Helper {
 }
 
 impl Helper {
-    /// An assistant with its settings, seeded.
-    pub fn new(layout: &Layout, graph: &SceneGraph, config: HouseholdConfig, seed: u64) -> Self {
-        let body = Body::new(1, layout, graph, config.assistant_p_known, derive_seed(seed, &[1]));
+    /// An assistant with its settings, seeded with the episode's seed, in the episode with goal
+    /// `goal` (which only decides what it knows at the start under the complementary condition:
+    /// [`starting_knowledge`]; it learns the goal from the request like any assistant).
+    pub fn new(layout: &Layout, graph: &SceneGraph, config: HouseholdConfig, goal: &[Predicate], seed: u64) -> Self {
+        let request = match config.knowledge {
+            Knowledge::Random => Vec::new(),
+            Knowledge::Complementary => complementary_request(goal, seed),
+        };
+        let forced = starting_knowledge(layout, config.knowledge, goal, &request, 1);
+        let body = Body::new(1, layout, graph, config.assistant_p_known, &forced, derive_seed(seed, &[1]));
         let n = layout.objects.len();
         let prior = body.belief.prior().clone();
         Self {
@@ -99,12 +106,17 @@ impl Helper {
             Message::RequestHelp(preds) => {
                 self.request.clone_from(preds);
                 self.goal_space = GoalSpace::from_request(graph, preds);
+                // The particles' human knows what the condition says it knows of the request
+                // (the assistant's part, under the complementary condition) and the rest with
+                // the human's probability, as the simulated human is drawn.
+                let forced = starting_knowledge(layout, self.config.knowledge, preds, preds, 0);
                 let mut particles = Vec::with_capacity(goma.particles);
                 for l in 0..goma.particles {
                     let mut rng = seeded_rng(derive_seed(self.seed, &[3, l as u64]));
                     let mut b = Belief::new(vec![self.prior.clone(); layout.objects.len()]);
                     for i in 0..layout.objects.len() {
-                        if rng.random_bool(self.config.human_p_known) {
+                        let drawn = rng.random_bool(self.config.human_p_known);
+                        if forced[i].unwrap_or(drawn) {
                             let v = self.body.belief.belief.factor(i).sample(&mut rng);
                             b.factor_mut(i).observe(v);
                         }

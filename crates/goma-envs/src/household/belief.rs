@@ -48,11 +48,15 @@ impl LocationBelief {
         Self { belief: Belief::new(vec![prior.clone(); layout.objects.len()]), prior }
     }
 
-    /// The initial belief: each object's true location is known with probability `p_known`.
-    pub fn initial(layout: &Layout, graph: &SceneGraph, p_known: f64, rng: &mut Rng) -> Self {
+    /// The initial belief: each object's true location is known with probability `p_known`,
+    /// unless `forced` settles it (`Some(known)`; see [`super::agents::starting_knowledge`]).
+    /// Every object draws from `rng` either way, so a forced object leaves the others' draws
+    /// as they are without it.
+    pub fn initial(layout: &Layout, graph: &SceneGraph, p_known: f64, forced: &[Option<bool>], rng: &mut Rng) -> Self {
         let mut b = Self::uninformed(layout);
         for (i, &o) in layout.objects.iter().enumerate() {
-            let known = rng.random_bool(p_known.clamp(0.0, 1.0));
+            let drawn = rng.random_bool(p_known.clamp(0.0, 1.0));
+            let known = forced.get(i).copied().flatten().unwrap_or(drawn);
             if let (true, Some(v)) = (known, layout.locate(graph, o)) {
                 b.belief.factor_mut(i).observe(v);
             }

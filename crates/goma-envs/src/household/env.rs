@@ -376,7 +376,7 @@ impl AssistantPolicy {
         seed: u64,
     ) -> Option<AssistantPolicy> {
         let layout = world.layout();
-        let assistant = Helper::new(&layout, &world.graph, config.clone(), seed);
+        let assistant = Helper::new(&layout, &world.graph, config.clone(), &world.episode.goal, seed);
         let speaker = method.speaker(&layout, &world.graph, &assistant, seed)?;
         Some(AssistantPolicy {
             layout,

@@ -318,7 +318,7 @@ mod tests {
         let graph = load_episode(&path).unwrap().graph;
         let layout = Layout::new(&graph, &goal_classes());
         let config = HouseholdConfig { assistant_p_known: 1.0, ..HouseholdConfig::default() };
-        let mut helper = Helper::new(&layout, &graph, config.clone(), 7);
+        let mut helper = Helper::new(&layout, &graph, config.clone(), &[], 7);
         let request = Message::RequestHelp(vec![Predicate::parse("on_cutleryfork_20", 1).unwrap()]);
         helper.hear(&layout, &graph, &request, &config.goma);
         (graph, layout, helper)
