@@ -11,13 +11,13 @@ use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
 use rand::RngExt;
 use serde::Serialize;
 
-use super::agents::{share_message, SimHuman};
+use super::agents::{share_message, Knowledge, SimHuman};
 use super::assistant::Helper;
 use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{visible_objects, Layout, Observation};
 use super::message::Message;
-use super::oracle::oracle_share;
+use super::oracle::{oracle_ask, oracle_share};
 
 /// Fewest steps between two CoELA messages.
 pub const COELA_GAP: u32 = 4;
@@ -285,18 +285,28 @@ impl Speaker for Goma {
 }
 
 /// The `oracle` reference: reads the simulated human's goal, belief and guesses, and tells it,
-/// one a step, where an object it lacks is (its rule is in the crate-private `oracle` module). Silent without the human.
+/// one a step, where an object it lacks is; under the complementary condition it also asks it,
+/// one a step, where an object the assistant lacks is, when the human knows (its rules are in
+/// the crate-private `oracle` module). Silent without the human.
 #[derive(Debug, Default)]
 pub struct Oracle;
 
 impl Speaker for Oracle {
     fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, insight: Option<&SimHuman>) -> Speech {
         let Some(human) = insight else { return Speech::default() };
-        let told = helper.talked_about();
-        match oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, helper.config.h_max) {
-            Some((i, m)) => Speech { messages: vec![m], about: vec![(i, true)], said: Utterance::None },
-            None => Speech::default(),
+        let (told, h_max) = (helper.talked_about(), helper.config.h_max);
+        let mut speech = Speech::default();
+        let share = oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, h_max);
+        let ask = (helper.config.knowledge == Knowledge::Complementary)
+            .then(|| oracle_ask(scene.layout, scene.graph, human, helper, told, h_max))
+            .flatten();
+        for (said, shared) in [(share, true), (ask, false)] {
+            if let Some((i, m)) = said {
+                speech.messages.push(m);
+                speech.about.push((i, shared));
+            }
         }
+        speech
     }
 
     fn reads_the_human(&self) -> bool {
