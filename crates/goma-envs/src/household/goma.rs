@@ -8,7 +8,7 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
-use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Utterance, Vocabulary};
+use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Planned, Rng, TeamCost, Utterance, Vocabulary};
 
 use super::agents::tasks_with_need;
 use super::belief::observe_into;
@@ -18,7 +18,7 @@ use super::goal::{PlaceRelation, Predicate};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{observation, Layout, Observation, PlaceKind, CHARACTERS};
 use super::message::{location_name, object_name, parse_location_name, parse_object_name};
-use super::planner::{action_values, PlanInput, Task};
+use super::planner::{action_values, plan, PlanInput, Task};
 
 /// One step's view of the household for GOMA's planner calls.
 pub struct HouseholdView<'a> {
@@ -49,10 +49,23 @@ pub struct HouseholdView<'a> {
     pub at_next_walk: bool,
 }
 
-/// A memo of action values keyed by everything the planner reads; safe to share across threads
-/// (equal inputs give equal outputs, so which thread fills an entry never changes a result).
+/// A memo of action values and plan costs keyed by everything the planner reads; safe to share
+/// across threads (equal inputs give equal outputs, so which thread fills an entry never
+/// changes a result).
 #[derive(Debug, Default)]
-pub struct PlanMemo(std::sync::Mutex<std::collections::HashMap<u64, Vec<(ScriptLine, f64)>>>);
+pub struct PlanMemo {
+    values: std::sync::Mutex<std::collections::HashMap<u64, Vec<(ScriptLine, f64)>>>,
+    costs: std::sync::Mutex<std::collections::HashMap<u64, f64>>,
+}
+
+/// What the planner reads of one agent beyond the view: its hands, the locations it plans on,
+/// which it knows, which it leaves alone.
+struct AgentInput {
+    hands: Vec<NodeId>,
+    locations: Vec<usize>,
+    known: Vec<bool>,
+    excluded: Vec<bool>,
+}
 
 impl HouseholdView<'_> {
     fn with_need(&self, belief: &Belief, seat: usize, preds: &[Predicate]) -> Vec<Task> {
@@ -104,15 +117,11 @@ impl HouseholdView<'_> {
     }
 }
 
-impl GomaDomain for HouseholdView<'_> {
-    type Action = ScriptLine;
-
-    fn action_values(&self, agent: Agent, belief: &Belief, sample: &[usize], goal: GoalId) -> Vec<(ScriptLine, f64)> {
-        let seat = usize::from(agent == Agent::Robot);
-        let tasks = self.tasks(agent, belief, goal);
-        if tasks.is_empty() {
-            return Vec::new();
-        }
+impl HouseholdView<'_> {
+    /// What the planner reads of `seat` planning toward `tasks` on (`belief`, `sample`): never
+    /// fetch from a target an object only sampled there, objects in hand are in hand, objects
+    /// the other seat holds are left alone.
+    fn agent_input(&self, seat: usize, belief: &Belief, sample: &[usize], tasks: &[Task]) -> AgentInput {
         let n = self.layout.objects.len();
         let known: Vec<bool> = (0..n).map(|i| belief.entropy(i) < self.h_max).collect();
         let excluded: Vec<bool> = (0..n).map(|i| self.layout.holder_seat(sample[i]) == Some(1 - seat)).collect();
@@ -130,36 +139,105 @@ impl GomaDomain for HouseholdView<'_> {
                 *loc = self.layout.held_value(seat);
             }
         }
-        // Only objects of the tasks' classes reach the planner: key the memo on those.
+        AgentInput { hands, locations, known, excluded }
+    }
+
+    /// The memo key of a planner call: only objects of the tasks' classes reach the planner.
+    fn plan_key(&self, seat: usize, tasks: &[Task], input: &AgentInput, at_next_walk: bool) -> u64 {
         let mut h = DefaultHasher::new();
-        (seat, self.at[seat], &hands, self.at_next_walk).hash(&mut h);
-        for t in &tasks {
+        (seat, self.at[seat], &input.hands, at_next_walk).hash(&mut h);
+        for t in tasks {
             (&t.predicate, t.need).hash(&mut h);
         }
-        for i in 0..n {
+        for i in 0..self.layout.objects.len() {
             if tasks.iter().any(|t| t.predicate.class == self.layout.object_class[i]) {
                 // Whether a location is known changes the plan everywhere (a guess costs
                 // GUESS_COST more), so it is part of the key.
-                (i, locations[i], known[i], excluded[i]).hash(&mut h);
+                (i, input.locations[i], input.known[i], input.excluded[i]).hash(&mut h);
             }
         }
-        let key = h.finish();
-        if let Some(v) = self.memo.0.lock().expect("plan memo").get(&key) {
-            return v.clone();
-        }
-        let values = action_values(&PlanInput {
+        h.finish()
+    }
+
+    fn plan_input<'b>(
+        &'b self,
+        seat: usize,
+        tasks: &'b [Task],
+        input: &'b AgentInput,
+        at_next_walk: bool,
+    ) -> PlanInput<'b> {
+        PlanInput {
             graph: self.graph,
             layout: self.layout,
             at: self.at[seat],
-            hands,
-            locations: &locations,
-            known: &known,
-            excluded: &excluded,
-            tasks: &tasks,
+            hands: input.hands.clone(),
+            locations: &input.locations,
+            known: &input.known,
+            excluded: &input.excluded,
+            tasks,
             max_expansions: self.max_expansions,
-            at_next_walk: self.at_next_walk,
-        });
-        self.memo.0.lock().expect("plan memo").insert(key, values.clone());
+            at_next_walk,
+        }
+    }
+
+    /// The steps the shared planner predicts `agent` needs for the work it does now under goal
+    /// `goal` ([`HouseholdView::tasks`]), planning on (`belief`, `sample`) from where it stands:
+    /// the cost of its best plan, a guessed location charged [`GUESS_COST`] more (the look that
+    /// may find nothing); the plan's cost plus the heuristic's bound on the rest when the search
+    /// budget runs out; 0 when it has nothing to do or nothing it can fetch.
+    ///
+    /// [`GUESS_COST`]: super::planner::GUESS_COST
+    pub fn plan_cost(&self, agent: Agent, belief: &Belief, sample: &[usize], goal: GoalId) -> f64 {
+        let seat = usize::from(agent == Agent::Robot);
+        let tasks = self.tasks(agent, belief, goal);
+        if tasks.is_empty() {
+            return 0.0;
+        }
+        let input = self.agent_input(seat, belief, sample, &tasks);
+        let key = self.plan_key(seat, &tasks, &input, false);
+        if let Some(&c) = self.memo.costs.lock().expect("plan memo").get(&key) {
+            return c;
+        }
+        let cost = plan(&self.plan_input(seat, &tasks, &input, false)).cost;
+        let cost = if cost.is_finite() { cost } else { 0.0 };
+        self.memo.costs.lock().expect("plan memo").insert(key, cost);
+        cost
+    }
+}
+
+/// GOMA-value's team cost in the household: the two agents act at once, one macro action each a
+/// step, and the episode ends when the goal holds, so the team's remaining steps are predicted
+/// as the *later* of the two agents' plan costs ([`HouseholdView::plan_cost`]): the human's on
+/// its belief and determinisation, the assistant's on its own, each toward the work it does now
+/// (the human its own part, the assistant the request; then the rest). `world` is not read: the
+/// planner's own model already prices a location an agent only guesses ([`GUESS_COST`] more
+/// than one it knows), and that is the only model of a guess the agents plan with.
+///
+/// [`GUESS_COST`]: super::planner::GUESS_COST
+impl TeamCost for HouseholdView<'_> {
+    fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, _world: &[usize], goal: GoalId) -> f64 {
+        let h = self.plan_cost(Agent::Human, human.belief, human.sample, goal);
+        let r = self.plan_cost(Agent::Robot, robot.belief, robot.sample, goal);
+        h.max(r)
+    }
+}
+
+impl GomaDomain for HouseholdView<'_> {
+    type Action = ScriptLine;
+
+    fn action_values(&self, agent: Agent, belief: &Belief, sample: &[usize], goal: GoalId) -> Vec<(ScriptLine, f64)> {
+        let seat = usize::from(agent == Agent::Robot);
+        let tasks = self.tasks(agent, belief, goal);
+        if tasks.is_empty() {
+            return Vec::new();
+        }
+        let input = self.agent_input(seat, belief, sample, &tasks);
+        let key = self.plan_key(seat, &tasks, &input, self.at_next_walk);
+        if let Some(v) = self.memo.values.lock().expect("plan memo").get(&key) {
+            return v.clone();
+        }
+        let values = action_values(&self.plan_input(seat, &tasks, &input, self.at_next_walk));
+        self.memo.values.lock().expect("plan memo").insert(key, values.clone());
         values
     }
 

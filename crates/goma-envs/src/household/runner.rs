@@ -35,6 +35,9 @@ pub enum HouseholdMethod {
     Coela,
     /// GOMA: KL-scored sharing and requesting.
     Goma,
+    /// GOMA-value (beyond the paper): GOMA's candidates scored by the team cost the shared
+    /// planner expects them to save, less their cost.
+    GomaValue,
     /// Reference bound, not a real assistant: reads the human's goal, belief and guesses and
     /// tells it, one a step, where an object it lacks is (see [`super::speaker::Oracle`]).
     Oracle,
@@ -42,7 +45,8 @@ pub enum HouseholdMethod {
 
 impl HouseholdMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 6] = [Self::Single, Self::NoComm, Self::GoalAgnostic, Self::Coela, Self::Goma, Self::Oracle];
+    pub const ALL: [Self; 7] =
+        [Self::Single, Self::NoComm, Self::GoalAgnostic, Self::Coela, Self::Goma, Self::GomaValue, Self::Oracle];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -52,6 +56,7 @@ impl HouseholdMethod {
             Self::GoalAgnostic => "goal-agnostic",
             Self::Coela => "coela",
             Self::Goma => "goma",
+            Self::GomaValue => "goma-value",
             Self::Oracle => "oracle",
         }
     }
@@ -72,6 +77,7 @@ impl HouseholdMethod {
             }
             Self::Coela => Box::new(speaker::Coela::new(layout, helper)),
             Self::Goma => Box::<speaker::Goma>::default(),
+            Self::GomaValue => Box::<speaker::GomaValue>::default(),
             Self::Oracle => Box::new(speaker::Oracle),
         })
     }

@@ -29,7 +29,8 @@ pub const COELA_MAX: u32 = 4;
 pub struct UtteranceScore {
     /// Symbolic form (`none`, `share_info …`, `ask_info …`).
     pub utterance: String,
-    /// `KL − C` (0 for none).
+    /// `KL − C` (0 for none); for `goma-value`, the team cost it is expected to save less its
+    /// cost.
     pub reward: f64,
 }
 
@@ -258,25 +259,60 @@ impl Speaker for Goma {
         let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
         let decision =
             mind.decide(&view, &helper.body.belief.belief, &helper.body.sample, helper.decision_seed(scene.t));
-        let vocab = super::goma::HouseholdVocabulary { layout };
-        self.scores = decision
-            .scores
-            .iter()
-            .map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward })
-            .collect();
-        let messages = match &decision.utterance {
-            Utterance::None => None,
-            Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
-            Utterance::Request { factor } => {
-                Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
-            }
-        };
-        let about = decision.utterance.factor().map(|n| (n, matches!(decision.utterance, Utterance::Share { .. })));
-        Speech {
-            messages: messages.into_iter().collect(),
-            about: about.into_iter().collect(),
-            said: decision.utterance,
+        self.scores = symbolic_scores(layout, &decision.scores);
+        utterance_speech(layout, graph, decision.utterance)
+    }
+
+    fn scores(&self) -> &[UtteranceScore] {
+        &self.scores
+    }
+}
+
+/// Scored utterances in their symbolic form.
+fn symbolic_scores(layout: &Layout, scores: &[goma_core::Scored]) -> Vec<UtteranceScore> {
+    let vocab = super::goma::HouseholdVocabulary { layout };
+    scores.iter().map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward }).collect()
+}
+
+/// GOMA's chosen utterance as the assistant's speech: the message, and the object talked about.
+fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -> Speech {
+    let messages = match &utterance {
+        Utterance::None => None,
+        Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
+        Utterance::Request { factor } => {
+            Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
         }
+    };
+    let about = utterance.factor().map(|n| (n, matches!(utterance, Utterance::Share { .. })));
+    Speech { messages: messages.into_iter().collect(), about: about.into_iter().collect(), said: utterance }
+}
+
+/// `goma-value`: GOMA's mind, particles and candidate utterances, each scored by the team cost
+/// the shared planner expects it to save, less the [`UTTERANCE_COST`] the team is charged for it
+/// (see [`goma_core::Mind::decide_by_value`] and the household's
+/// [`goma_core::TeamCost`] for [`super::goma::HouseholdView`]).
+///
+/// [`UTTERANCE_COST`]: crate::eval::UTTERANCE_COST
+#[derive(Debug, Default)]
+pub struct GomaValue {
+    scores: Vec<UtteranceScore>,
+}
+
+impl Speaker for GomaValue {
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, _: Option<&SimHuman>) -> Speech {
+        self.scores.clear();
+        let Some(mind) = helper.mind.as_ref() else { return Speech::default() };
+        let (layout, graph) = (scene.layout, scene.graph);
+        let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
+        let decision = mind.decide_by_value(
+            &view,
+            &helper.body.belief.belief,
+            &helper.body.sample,
+            crate::eval::UTTERANCE_COST,
+            helper.decision_seed(scene.t),
+        );
+        self.scores = symbolic_scores(layout, &decision.scores);
+        utterance_speech(layout, graph, decision.utterance)
     }
 
     fn scores(&self) -> &[UtteranceScore] {
