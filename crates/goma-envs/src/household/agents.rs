@@ -177,11 +177,8 @@ impl Body {
         let mut locations = self.sample.clone();
         // Never plan to fetch from a target an object only sampled there.
         for (i, loc) in locations.iter_mut().enumerate() {
-            let at_target = tasks.iter().any(|t| {
-                Some(*loc) == layout.place_of_node(t.predicate.target) && t.predicate.class == layout.object_class[i]
-            });
-            if at_target && !known[i] {
-                *loc = self.belief.belief.factor(i).argmax();
+            if !known[i] {
+                *loc = guess_off_targets(layout, self.belief.belief.factor(i), &layout.object_class[i], tasks, *loc);
             }
         }
         for (i, &o) in layout.objects.iter().enumerate() {
@@ -235,6 +232,35 @@ impl Body {
         }
         Message::DontKnow { class, object }
     }
+}
+
+/// Where an agent that does not know an object of class `class` plans to find it, given its
+/// committed guess `guess`: the guess, unless it is a target of `tasks` for that class (fetching
+/// from a target undoes a delivery, and what sits there already counts), then the most probable
+/// value of `belief` that is no such target (lowest index on ties); the guess itself when every
+/// value the belief allows is one. (Falling back to the plain most probable value, as before,
+/// could land on the target again: the object was then never looked for and both agents
+/// wandered until the step limit.)
+pub fn guess_off_targets(
+    layout: &Layout,
+    belief: &goma_core::Categorical,
+    class: &str,
+    tasks: &[Task],
+    guess: usize,
+) -> usize {
+    let is_target = |v: usize| {
+        tasks.iter().any(|t| t.predicate.class == class && layout.place_of_node(t.predicate.target) == Some(v))
+    };
+    if !is_target(guess) {
+        return guess;
+    }
+    let mut best: Option<usize> = None;
+    for (v, &p) in belief.probs().iter().enumerate() {
+        if p > 1e-12 && !is_target(v) && best.is_none_or(|b| p > belief.prob(b) + 1e-12) {
+            best = Some(v);
+        }
+    }
+    best.unwrap_or(guess)
 }
 
 /// `share_info` for an object at location value `value` (None for "in someone's hands").

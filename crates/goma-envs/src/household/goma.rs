@@ -10,7 +10,7 @@ use std::hash::{Hash, Hasher};
 
 use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Planned, Rng, TeamCost, Utterance, Vocabulary};
 
-use super::agents::tasks_with_need;
+use super::agents::{guess_off_targets, tasks_with_need};
 use super::belief::observe_into;
 use super::executor::ScriptLine;
 use super::goal::GoalSpace;
@@ -128,12 +128,8 @@ impl HouseholdView<'_> {
         let hands = self.graph.held_by(CHARACTERS[seat]);
         let mut locations = sample.to_vec();
         for (i, loc) in locations.iter_mut().enumerate() {
-            let at_target = tasks.iter().any(|t| {
-                Some(*loc) == self.layout.place_of_node(t.predicate.target)
-                    && t.predicate.class == self.layout.object_class[i]
-            });
-            if at_target && !known[i] {
-                *loc = belief.factor(i).argmax();
+            if !known[i] {
+                *loc = guess_off_targets(self.layout, belief.factor(i), &self.layout.object_class[i], tasks, *loc);
             }
             if hands.contains(&self.layout.objects[i]) {
                 *loc = self.layout.held_value(seat);
