@@ -728,6 +728,46 @@ mod tests {
     }
 
     #[test]
+    fn under_complementary_knowledge_each_agent_knows_exactly_the_others_part() {
+        use crate::household::agents::{complementary_request, Knowledge};
+        let config = HouseholdConfig { knowledge: Knowledge::Complementary, ..HouseholdConfig::default() };
+        let (mut own_parts, mut their_parts) = (0, 0);
+        for ep in builtin_episodes().unwrap() {
+            for run in 0..2 {
+                let seed = super::super::runner::episode_seed(&ep, run, 0);
+                let world = World::new(ep.clone());
+                let mut human = HumanPolicy::with_assistant(&world, &config, seed);
+                let a = AssistantPolicy::new(&world, HouseholdMethod::NoComm, &config, seed).unwrap();
+                let request = complementary_request(&ep.goal, seed);
+                let layout = world.layout();
+                let in_request = |c: &str| request.iter().any(|p| p.class == c);
+                let in_own = |c: &str| ep.goal.iter().any(|p| p.class == c && !request.contains(p));
+                let h_max = config.h_max;
+                for i in 0..layout.objects.len() {
+                    let c = layout.object_class[i].as_str();
+                    let (h, r) = (human.human().body.belief.knows(i, h_max), a.assistant.body.belief.knows(i, h_max));
+                    let o = layout.objects[i];
+                    match (in_request(c), in_own(c)) {
+                        (true, false) => {
+                            assert!(h && !r, "{} {c}({o}) of the request: human {h}, assistant {r}", ep.name);
+                            their_parts += 1;
+                        }
+                        (false, true) => {
+                            assert!(r && !h, "{} {c}({o}) of the human's part: human {h}, assistant {r}", ep.name);
+                            own_parts += 1;
+                        }
+                        _ => {}
+                    }
+                }
+                // (Checked before anyone looks around: what the agents see changes it.)
+                let (_, says) = human.step_line(&world, &[]);
+                assert_eq!(says[0], Message::RequestHelp(request), "the human asks for the settled part");
+            }
+        }
+        assert!(own_parts > 0 && their_parts > 0, "both parts were checked: {own_parts} {their_parts}");
+    }
+
+    #[test]
     fn the_oracle_speaks_in_the_runner_and_cannot_be_driven() {
         let config = HouseholdConfig::default();
         let ep = builtin_episodes().unwrap().remove(0);

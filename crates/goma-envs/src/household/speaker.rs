@@ -360,10 +360,15 @@ mod tests {
     /// The tiny kitchen, its layout, and an assistant that knows where everything is and has
     /// heard the request for one fork on the table.
     fn asked_for_a_fork() -> (SceneGraph, Layout, Helper) {
+        asked_for_a_fork_with(HouseholdConfig::default())
+    }
+
+    /// [`asked_for_a_fork`] with settings (the assistant still knows where everything is).
+    fn asked_for_a_fork_with(config: HouseholdConfig) -> (SceneGraph, Layout, Helper) {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json");
         let graph = load_episode(&path).unwrap().graph;
         let layout = Layout::new(&graph, &goal_classes());
-        let config = HouseholdConfig { assistant_p_known: 1.0, ..HouseholdConfig::default() };
+        let config = HouseholdConfig { assistant_p_known: 1.0, ..config };
         let mut helper = Helper::new(&layout, &graph, config.clone(), &[], 7);
         let request = Message::RequestHelp(vec![Predicate::parse("on_cutleryfork_20", 1).unwrap()]);
         helper.hear(&layout, &graph, &request, &config.goma);
@@ -431,6 +436,46 @@ mod tests {
         let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
         assert!(speech.messages.is_empty());
         assert!(g.scores().iter().all(|s| s.utterance == "none"), "{:?}", g.scores());
+    }
+
+    #[test]
+    fn goma_value_speaks_only_where_a_message_shortens_the_teams_plan() {
+        // The tiny kitchen's goal (two plates and a fork on the kitchen table) is known; the
+        // human asked for the fork; the particles' human knows where everything is but what is
+        // forgotten below.
+        let config = HouseholdConfig { human_p_known: 1.0, known_goal: true, ..HouseholdConfig::default() };
+        let (graph, layout, mut helper) = asked_for_a_fork_with(config);
+        helper.know_goal(
+            &load_episode(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json"))
+                .unwrap()
+                .goal,
+        );
+        let prior = helper.body.belief.prior().clone();
+        let h_max = helper.config.h_max;
+        let forget = |helper: &mut Helper, id: NodeId| {
+            let i = layout.object_of_node(id).unwrap();
+            helper.mind.as_mut().unwrap().forget(i, &prior, h_max);
+            i
+        };
+        // The human does not know where the wineglass is, but no plan of the team needs it: a
+        // share would change its belief and save nothing.
+        let glass = forget(&mut helper, 34);
+        let mut g = GomaValue::default();
+        let speech = g.speak(&at(&layout, &graph, 0), &helper, None);
+        assert!(speech.messages.is_empty(), "{:?}", g.scores());
+        let glass_name =
+            goma_core::Vocabulary::factor_name(&super::super::goma::HouseholdVocabulary { layout: &layout }, glass);
+        let glass_share = g.scores().iter().find(|s| s.utterance.contains(&glass_name)).expect("scored");
+        assert!((glass_share.reward + crate::eval::UTTERANCE_COST).abs() < 1e-9, "{glass_share:?}");
+        // Once it does not know where the plate in the living-room cabinet is either, telling it
+        // shortens the human's plan, the team's longer one, by more than the message costs.
+        let plate = forget(&mut helper, 31);
+        let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
+        assert_eq!(speech.about, vec![(plate, true)], "{:?}", g.scores());
+        assert_eq!(
+            speech.messages,
+            share_message(&layout, &graph, 31, layout.place_of_node(24).unwrap()).into_iter().collect::<Vec<_>>()
+        );
     }
 
     #[test]
