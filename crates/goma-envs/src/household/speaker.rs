@@ -11,13 +11,13 @@ use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
 use rand::RngExt;
 use serde::Serialize;
 
-use super::agents::{share_message, SimHuman};
+use super::agents::{share_message, Knowledge, SimHuman};
 use super::assistant::Helper;
 use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{visible_objects, Layout, Observation};
 use super::message::Message;
-use super::oracle::oracle_share;
+use super::oracle::{oracle_ask, oracle_share};
 
 /// Fewest steps between two CoELA messages.
 pub const COELA_GAP: u32 = 4;
@@ -29,7 +29,8 @@ pub const COELA_MAX: u32 = 4;
 pub struct UtteranceScore {
     /// Symbolic form (`none`, `share_info …`, `ask_info …`).
     pub utterance: String,
-    /// `KL − C` (0 for none).
+    /// `KL − C` (0 for none); for `goma-value`, the team cost it is expected to save less its
+    /// cost.
     pub reward: f64,
 }
 
@@ -258,25 +259,60 @@ impl Speaker for Goma {
         let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
         let decision =
             mind.decide(&view, &helper.body.belief.belief, &helper.body.sample, helper.decision_seed(scene.t));
-        let vocab = super::goma::HouseholdVocabulary { layout };
-        self.scores = decision
-            .scores
-            .iter()
-            .map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward })
-            .collect();
-        let messages = match &decision.utterance {
-            Utterance::None => None,
-            Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
-            Utterance::Request { factor } => {
-                Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
-            }
-        };
-        let about = decision.utterance.factor().map(|n| (n, matches!(decision.utterance, Utterance::Share { .. })));
-        Speech {
-            messages: messages.into_iter().collect(),
-            about: about.into_iter().collect(),
-            said: decision.utterance,
+        self.scores = symbolic_scores(layout, &decision.scores);
+        utterance_speech(layout, graph, decision.utterance)
+    }
+
+    fn scores(&self) -> &[UtteranceScore] {
+        &self.scores
+    }
+}
+
+/// Scored utterances in their symbolic form.
+fn symbolic_scores(layout: &Layout, scores: &[goma_core::Scored]) -> Vec<UtteranceScore> {
+    let vocab = super::goma::HouseholdVocabulary { layout };
+    scores.iter().map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward }).collect()
+}
+
+/// GOMA's chosen utterance as the assistant's speech: the message, and the object talked about.
+fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -> Speech {
+    let messages = match &utterance {
+        Utterance::None => None,
+        Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
+        Utterance::Request { factor } => {
+            Some(Message::AskInfo { class: layout.object_class[*factor].clone(), object: layout.objects[*factor] })
         }
+    };
+    let about = utterance.factor().map(|n| (n, matches!(utterance, Utterance::Share { .. })));
+    Speech { messages: messages.into_iter().collect(), about: about.into_iter().collect(), said: utterance }
+}
+
+/// `goma-value`: GOMA's mind, particles and candidate utterances, each scored by the team cost
+/// the shared planner expects it to save, less the [`UTTERANCE_COST`] the team is charged for it
+/// (see [`goma_core::Mind::decide_by_value`] and the household's
+/// [`goma_core::TeamCost`] for [`super::goma::HouseholdView`]).
+///
+/// [`UTTERANCE_COST`]: crate::eval::UTTERANCE_COST
+#[derive(Debug, Default)]
+pub struct GomaValue {
+    scores: Vec<UtteranceScore>,
+}
+
+impl Speaker for GomaValue {
+    fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, _: Option<&SimHuman>) -> Speech {
+        self.scores.clear();
+        let Some(mind) = helper.mind.as_ref() else { return Speech::default() };
+        let (layout, graph) = (scene.layout, scene.graph);
+        let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
+        let decision = mind.decide_by_value(
+            &view,
+            &helper.body.belief.belief,
+            &helper.body.sample,
+            crate::eval::UTTERANCE_COST,
+            helper.decision_seed(scene.t),
+        );
+        self.scores = symbolic_scores(layout, &decision.scores);
+        utterance_speech(layout, graph, decision.utterance)
     }
 
     fn scores(&self) -> &[UtteranceScore] {
@@ -285,18 +321,28 @@ impl Speaker for Goma {
 }
 
 /// The `oracle` reference: reads the simulated human's goal, belief and guesses, and tells it,
-/// one a step, where an object it lacks is (its rule is in the crate-private `oracle` module). Silent without the human.
+/// one a step, where an object it lacks is; under the complementary condition it also asks it,
+/// one a step, where an object the assistant lacks is, when the human knows (its rules are in
+/// the crate-private `oracle` module). Silent without the human.
 #[derive(Debug, Default)]
 pub struct Oracle;
 
 impl Speaker for Oracle {
     fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, insight: Option<&SimHuman>) -> Speech {
         let Some(human) = insight else { return Speech::default() };
-        let told = helper.talked_about();
-        match oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, helper.config.h_max) {
-            Some((i, m)) => Speech { messages: vec![m], about: vec![(i, true)], said: Utterance::None },
-            None => Speech::default(),
+        let (told, h_max) = (helper.talked_about(), helper.config.h_max);
+        let mut speech = Speech::default();
+        let share = oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, h_max);
+        let ask = (helper.config.knowledge == Knowledge::Complementary)
+            .then(|| oracle_ask(scene.layout, scene.graph, human, helper, told, h_max))
+            .flatten();
+        for (said, shared) in [(share, true), (ask, false)] {
+            if let Some((i, m)) = said {
+                speech.messages.push(m);
+                speech.about.push((i, shared));
+            }
         }
+        speech
     }
 
     fn reads_the_human(&self) -> bool {
@@ -314,11 +360,16 @@ mod tests {
     /// The tiny kitchen, its layout, and an assistant that knows where everything is and has
     /// heard the request for one fork on the table.
     fn asked_for_a_fork() -> (SceneGraph, Layout, Helper) {
+        asked_for_a_fork_with(HouseholdConfig::default())
+    }
+
+    /// [`asked_for_a_fork`] with settings (the assistant still knows where everything is).
+    fn asked_for_a_fork_with(config: HouseholdConfig) -> (SceneGraph, Layout, Helper) {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json");
         let graph = load_episode(&path).unwrap().graph;
         let layout = Layout::new(&graph, &goal_classes());
-        let config = HouseholdConfig { assistant_p_known: 1.0, ..HouseholdConfig::default() };
-        let mut helper = Helper::new(&layout, &graph, config.clone(), 7);
+        let config = HouseholdConfig { assistant_p_known: 1.0, ..config };
+        let mut helper = Helper::new(&layout, &graph, config.clone(), &[], 7);
         let request = Message::RequestHelp(vec![Predicate::parse("on_cutleryfork_20", 1).unwrap()]);
         helper.hear(&layout, &graph, &request, &config.goma);
         (graph, layout, helper)
@@ -385,6 +436,46 @@ mod tests {
         let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
         assert!(speech.messages.is_empty());
         assert!(g.scores().iter().all(|s| s.utterance == "none"), "{:?}", g.scores());
+    }
+
+    #[test]
+    fn goma_value_speaks_only_where_a_message_shortens_the_teams_plan() {
+        // The tiny kitchen's goal (two plates and a fork on the kitchen table) is known; the
+        // human asked for the fork; the particles' human knows where everything is but what is
+        // forgotten below.
+        let config = HouseholdConfig { human_p_known: 1.0, known_goal: true, ..HouseholdConfig::default() };
+        let (graph, layout, mut helper) = asked_for_a_fork_with(config);
+        helper.know_goal(
+            &load_episode(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json"))
+                .unwrap()
+                .goal,
+        );
+        let prior = helper.body.belief.prior().clone();
+        let h_max = helper.config.h_max;
+        let forget = |helper: &mut Helper, id: NodeId| {
+            let i = layout.object_of_node(id).unwrap();
+            helper.mind.as_mut().unwrap().forget(i, &prior, h_max);
+            i
+        };
+        // The human does not know where the wineglass is, but no plan of the team needs it: a
+        // share would change its belief and save nothing.
+        let glass = forget(&mut helper, 34);
+        let mut g = GomaValue::default();
+        let speech = g.speak(&at(&layout, &graph, 0), &helper, None);
+        assert!(speech.messages.is_empty(), "{:?}", g.scores());
+        let glass_name =
+            goma_core::Vocabulary::factor_name(&super::super::goma::HouseholdVocabulary { layout: &layout }, glass);
+        let glass_share = g.scores().iter().find(|s| s.utterance.contains(&glass_name)).expect("scored");
+        assert!((glass_share.reward + crate::eval::UTTERANCE_COST).abs() < 1e-9, "{glass_share:?}");
+        // Once it does not know where the plate in the living-room cabinet is either, telling it
+        // shortens the human's plan, the team's longer one, by more than the message costs.
+        let plate = forget(&mut helper, 31);
+        let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
+        assert_eq!(speech.about, vec![(plate, true)], "{:?}", g.scores());
+        assert_eq!(
+            speech.messages,
+            share_message(&layout, &graph, 31, layout.place_of_node(24).unwrap()).into_iter().collect::<Vec<_>>()
+        );
     }
 
     #[test]
