@@ -38,6 +38,23 @@ pub struct Helper {
 }
 
 impl Helper {
+    /// The oracle's grant under the complementary condition: the assistant is told, for free,
+    /// where the objects of its own part are (what the human knows of them), so the oracle
+    /// bounds what answers to requests can buy as well as shares. Nothing changes under `Random`.
+    pub fn told_what_the_human_knows_of_its_part(&mut self, layout: &Layout, graph: &SceneGraph, goal: &[Predicate]) {
+        if self.config.knowledge != Knowledge::Complementary {
+            return;
+        }
+        let request = complementary_request(goal, self.seed);
+        for (i, human_knows) in starting_knowledge(layout, self.config.knowledge, goal, &request, 0).iter().enumerate()
+        {
+            if let (Some(true), Some(place)) = (human_knows, layout.locate(graph, layout.objects[i])) {
+                self.body.belief.tell(i, place);
+            }
+        }
+        self.body.refresh_samples();
+    }
+
     /// An assistant with its settings, seeded with the episode's seed, in the episode with goal
     /// `goal` (which only decides what it knows at the start under the complementary condition:
     /// [`starting_knowledge`]; it learns the goal from the request like any assistant).

@@ -376,8 +376,11 @@ impl AssistantPolicy {
         seed: u64,
     ) -> Option<AssistantPolicy> {
         let layout = world.layout();
-        let assistant = Helper::new(&layout, &world.graph, config.clone(), &world.episode.goal, seed);
+        let mut assistant = Helper::new(&layout, &world.graph, config.clone(), &world.episode.goal, seed);
         let speaker = method.speaker(&layout, &world.graph, &assistant, seed)?;
+        if speaker.reads_the_human() {
+            assistant.told_what_the_human_knows_of_its_part(&layout, &world.graph, &world.episode.goal);
+        }
         Some(AssistantPolicy {
             layout,
             assistant,

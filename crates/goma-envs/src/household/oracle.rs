@@ -7,14 +7,14 @@
 //! telling it costs a message for little). Its steps and cost show what a speaker of
 //! `share_info` messages can reach on a scenario set.
 //!
-//! Under the complementary condition the human knows where the assistant's objects are, so the
-//! oracle reads that too: each step it also asks the human about one object the assistant lacks
-//! for its current task and would not find at its first guess, if the human knows where it is
-//! and it is hidden in a closed container (the same rule, the roles swapped). Its cost then
-//! bounds what shares and requests can buy alike.
+//! Under the complementary condition the human knows where the assistant's objects are, and the
+//! oracle's assistant is told that at the start, for free
+//! ([`Helper::told_what_the_human_knows_of_its_part`]): its cost then bounds what shares and
+//! answers to requests can buy alike.
+//!
+//! [`Helper::told_what_the_human_knows_of_its_part`]: super::assistant::Helper::told_what_the_human_knows_of_its_part
 
 use super::agents::{share_message, SimHuman};
-use super::assistant::Helper;
 use super::graph::SceneGraph;
 use super::layout::{Layout, PlaceKind};
 use super::message::Message;
@@ -68,59 +68,6 @@ pub(crate) fn oracle_share(
             }
         }
         return None; // only the group the human works on now
-    }
-    None
-}
-
-/// The oracle's question this step under the complementary condition: `(object index,
-/// ask_info)` about an object `helper` lacks for its current task (the request, then what it
-/// infers of the rest, as it acts), would not find at its first guess, and `human` knows the
-/// true location of in a closed container; None when there is none. `told` marks objects
-/// already talked about.
-pub(crate) fn oracle_ask(
-    layout: &Layout,
-    graph: &SceneGraph,
-    human: &SimHuman,
-    helper: &Helper,
-    told: &[bool],
-    h_max: f64,
-) -> Option<(usize, Message)> {
-    let n = layout.objects.len();
-    let body = &helper.body;
-    let assistant_knows = |i: usize| body.belief.knows(i, h_max);
-    for group in [helper.request.clone(), helper.inferred_extra()] {
-        let tasks = body.tasks(layout, graph, &group);
-        if tasks.iter().all(|t| t.need == 0) {
-            continue;
-        }
-        for task in tasks.iter().filter(|t| t.need > 0) {
-            let target = layout.place_of_node(task.predicate.target);
-            let usable = |i: usize, v: usize| {
-                layout.object_class[i] == task.predicate.class && Some(v) != target && layout.holder_seat(v).is_none()
-            };
-            let truth = |i: usize| layout.locate(graph, layout.objects[i]);
-            let known = (0..n).filter(|&i| assistant_knows(i) && usable(i, body.belief.belief.factor(i).argmax()));
-            let lucky = (0..n)
-                .filter(|&i| !assistant_knows(i) && truth(i).is_some_and(|v| usable(i, v) && body.sample[i] == v));
-            if (known.count() + lucky.count()) as u32 >= task.need {
-                continue;
-            }
-            let askable = (0..n).find(|&i| {
-                !told[i]
-                    && !assistant_knows(i)
-                    && human.body.belief.knows(i, h_max)
-                    && truth(i).is_some_and(|v| {
-                        usable(i, v)
-                            && human.body.belief.belief.factor(i).argmax() == v
-                            && layout.places[v].kind == PlaceKind::Openable
-                    })
-            });
-            if let Some(i) = askable {
-                let m = Message::AskInfo { class: layout.object_class[i].clone(), object: layout.objects[i] };
-                return Some((i, m));
-            }
-        }
-        return None; // only the group the assistant works on now
     }
     None
 }

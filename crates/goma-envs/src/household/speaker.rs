@@ -11,13 +11,13 @@ use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
 use rand::RngExt;
 use serde::Serialize;
 
-use super::agents::{share_message, Knowledge, SimHuman};
+use super::agents::{share_message, SimHuman};
 use super::assistant::Helper;
 use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{visible_objects, Layout, Observation};
 use super::message::Message;
-use super::oracle::{oracle_ask, oracle_share};
+use super::oracle::oracle_share;
 
 /// Fewest steps between two CoELA messages.
 pub const COELA_GAP: u32 = 4;
@@ -332,15 +332,9 @@ impl Speaker for Oracle {
         let Some(human) = insight else { return Speech::default() };
         let (told, h_max) = (helper.talked_about(), helper.config.h_max);
         let mut speech = Speech::default();
-        let share = oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, h_max);
-        let ask = (helper.config.knowledge == Knowledge::Complementary)
-            .then(|| oracle_ask(scene.layout, scene.graph, human, helper, told, h_max))
-            .flatten();
-        for (said, shared) in [(share, true), (ask, false)] {
-            if let Some((i, m)) = said {
-                speech.messages.push(m);
-                speech.about.push((i, shared));
-            }
+        if let Some((i, m)) = oracle_share(scene.layout, scene.graph, human, &helper.body.belief.belief, told, h_max) {
+            speech.messages.push(m);
+            speech.about.push((i, true));
         }
         speech
     }
