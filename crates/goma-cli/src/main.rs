@@ -91,8 +91,8 @@ struct EvalArgs {
     /// Domain to evaluate: household or overcooked (every domain when omitted).
     domain: Option<String>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
-    /// single,no-comm,heur-comm,goma; both also take `oracle`, and overcooked `stage-oracle`:
-    /// reference bounds not run by default).
+    /// single,no-comm,heur-comm,goma; overcooked also takes `goma-value`; both also take
+    /// `oracle`, and overcooked `stage-oracle`: reference bounds not run by default).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).

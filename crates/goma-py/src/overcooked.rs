@@ -164,8 +164,8 @@ impl OvercookedHuman {
     }
 }
 
-/// The assistant on seat 1 of an [`OvercookedKitchen`], driven step by step: `goma`, or the
-/// `no-comm` / `heur-comm` baselines (all share its action planner).
+/// The assistant on seat 1 of an [`OvercookedKitchen`], driven step by step: `goma`,
+/// `goma-value`, or the `no-comm` / `heur-comm` baselines (all share its action planner).
 #[pyclass(module = "goma._goma")]
 struct OvercookedAssistant {
     policy: KitchenAssistantPolicy,

@@ -26,7 +26,7 @@ use rand::RngExt;
 
 use super::kitchen::{Action, Event, Kitchen};
 use super::planner::{action_values, best_action, Ctx};
-use super::rollout::picture_after;
+use super::rollout::{fill_plate, picture_after};
 use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
 
 /// How an agent times the items it cooks against the other room's work.
@@ -55,6 +55,64 @@ impl Planner {
 }
 
 crate::eval::method_names!(Planner, "planner");
+
+impl Planner {
+    /// The stage of every item an agent on `seat` times its hot items against — **the one place
+    /// the two planners differ**. Its own items are at `sample` (it sees its room). For the other
+    /// seat's items, `prior` takes the committed sample of the belief (a guess drawn from the
+    /// prior progress model); `eager` takes an item's stage only where the agent *knows* it
+    /// (`belief` certain below `h_max`: heard, seen, or at a stage the prior does not leave) and
+    /// pictures every other item as assembled, so it holds nothing up and a hot item is started
+    /// as soon as it can be — gym-cooking's planner, which knows nothing of cooling, unless
+    /// what the agent knows of the other room says waiting pays.
+    pub fn timing_stages(
+        self,
+        plan: &WorkSplit,
+        seat: usize,
+        belief: &Belief,
+        sample: &[usize],
+        h_max: f64,
+    ) -> Vec<usize> {
+        match self {
+            Planner::Prior => sample.to_vec(),
+            Planner::Eager => sample
+                .iter()
+                .enumerate()
+                .map(|(j, &s)| {
+                    let theirs = plan.items.get(j).is_some_and(|it| it.processor != seat);
+                    if theirs && belief.entropy(j) >= h_max {
+                        Stage::Assembled as usize
+                    } else if theirs {
+                        belief.factor(j).argmax()
+                    } else {
+                        s
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// Seat `believer`'s picture of `kitchen` for timing its hot items, the other seat's room
+    /// rebuilt from `stages` ([`Planner::timing_stages`]) and played on for `waited` steps
+    /// ([`picture_after`]). For `eager`, an assembler also finds the other room's items it
+    /// pictures assembled on its plate ([`super::rollout::fill_plate`]), where they hold nothing up.
+    pub fn picture(
+        self,
+        kitchen: &Kitchen,
+        plan: &WorkSplit,
+        believer: usize,
+        stages: &[usize],
+        waited: u16,
+    ) -> Kitchen {
+        let mut k = picture_after(kitchen, plan, believer, stages, waited);
+        if self == Planner::Eager && believer == plan.assembler && kitchen.num_agents() > 1 {
+            let room = k.room_of_agent(believer);
+            let now = k.step_count();
+            fill_plate(&mut k, plan, room, now);
+        }
+        k
+    }
+}
 
 /// Settings of the Overcooked agents.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,6 +241,15 @@ pub struct ProgressBelief {
     /// Steps the believer has stood still while its sample of the other room stayed the same
     /// (its picture plays the other room on for that long, [`picture_after`]).
     pub waited: u16,
+    /// How it times hot items against the other room ([`Planner::timing_stages`]).
+    pub planner: Planner,
+    /// The entropy below which it counts an item as known (GOMA's `h_max`, for `eager`).
+    pub h_max: f64,
+}
+
+/// Every agent's belief at the start: every item fresh, and known.
+pub fn start_belief(plan: &WorkSplit) -> Belief {
+    Belief::new(vec![Categorical::delta(5, 0); plan.items.len()])
 }
 
 /// Whether `seat` sees item `j` once it is assembled: it is the assembler and the item is the
@@ -219,15 +286,17 @@ pub(crate) fn observe_progress(plan: &WorkSplit, seat: usize, belief: &mut Belie
 }
 
 impl ProgressBelief {
-    /// At the start every item is fresh, and both agents know it.
-    pub fn new(plan: &WorkSplit, seat: usize) -> Self {
-        let n = plan.items.len();
+    /// At the start every item is fresh, and both agents know it; hot items are timed with
+    /// `config`'s planner (and its `h_max`).
+    pub fn new(plan: &WorkSplit, seat: usize, config: &KitchenConfig) -> Self {
         Self {
             seat,
-            belief: Belief::new(vec![Categorical::delta(5, 0); n]),
-            sample: vec![0; n],
+            belief: start_belief(plan),
+            sample: vec![0; plan.items.len()],
             sees_all: false,
             waited: 0,
+            planner: config.planner,
+            h_max: config.goma.h_max,
         }
     }
 
@@ -294,13 +363,14 @@ impl ProgressBelief {
         best_action(&action_values(kitchen, plan, self.seat, &ctx))
     }
 
-    /// The believer's picture of `kitchen`: its room as it is, the other from the sample
-    /// ([`super::rollout::picture`]).
+    /// The believer's picture of `kitchen` for timing: its room as it is, the other from the
+    /// stages its planner times against ([`Planner::timing_stages`], [`Planner::picture`]).
     pub fn picture(&self, plan: &WorkSplit, kitchen: &Kitchen) -> Kitchen {
         if self.sees_all {
             return kitchen.clone();
         }
-        picture_after(kitchen, plan, self.seat, &self.sample, self.waited)
+        let stages = self.planner.timing_stages(plan, self.seat, &self.belief, &self.sample, self.h_max);
+        self.planner.picture(kitchen, plan, self.seat, &stages, self.waited)
     }
 }
 
@@ -337,7 +407,7 @@ impl SimCook {
         order.shuffle(&mut rng);
         Self {
             seat,
-            belief: ProgressBelief::new(plan, seat),
+            belief: ProgressBelief::new(plan, seat, config),
             order,
             plates_sent: 0,
             asked: Vec::new(),

@@ -257,7 +257,8 @@ pub struct KitchenAssistantPolicy {
 impl KitchenAssistantPolicy {
     /// The assistant with `method` for `world` (at its start), seeded as seat 1 of the episode
     /// with seed `episode_seed`. Only the methods one can drive from outside (`goma`,
-    /// `no-comm`, `heur-comm`); the references need the runner's [`Insight`] for both agents.
+    /// `goma-value`, `no-comm`, `heur-comm`); the references need the runner's [`Insight`] for
+    /// both agents.
     pub fn new(
         world: &KitchenWorld,
         method: OvercookedMethod,
@@ -268,7 +269,7 @@ impl KitchenAssistantPolicy {
         drivable.then(|| Self::with_insight(world, method, config, episode_seed)).flatten().ok_or_else(|| {
             Error::NotAnAssistant {
                 method: method.to_string(),
-                reason: "is not an assistant one can drive (expected goma, no-comm or heur-comm)".into(),
+                reason: "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)".into(),
             }
         })
     }
@@ -283,7 +284,7 @@ impl KitchenAssistantPolicy {
     ) -> Option<Self> {
         let seed = seat_seed(episode_seed, ASSISTANT);
         let speaker = method.speaker(world, config, seed)?;
-        let mut belief = ProgressBelief::new(world.plan(), ASSISTANT);
+        let mut belief = ProgressBelief::new(world.plan(), ASSISTANT, config);
         method.insight().grant(&mut belief);
         Some(Self {
             belief,
@@ -425,20 +426,27 @@ mod tests {
     }
 
     #[test]
-    fn only_goma_no_comm_and_heur_comm_are_assistants_to_drive() {
+    fn only_goma_goma_value_no_comm_and_heur_comm_are_assistants_to_drive() {
         let world = KitchenWorld::new(&builtin_level("burger").unwrap(), 2).unwrap();
         let config = KitchenConfig::default();
         for method in OvercookedMethod::ALL {
             let driven = KitchenAssistantPolicy::new(&world, method, &config, 0);
-            let drivable =
-                matches!(method, OvercookedMethod::Goma | OvercookedMethod::NoComm | OvercookedMethod::HeurComm);
+            let drivable = matches!(
+                method,
+                OvercookedMethod::Goma
+                    | OvercookedMethod::GomaValue
+                    | OvercookedMethod::NoComm
+                    | OvercookedMethod::HeurComm
+            );
             match driven {
                 Ok(_) => assert!(drivable, "{method}"),
                 Err(e) => {
                     assert!(!drivable, "{method}");
                     let text = e.to_string();
                     assert!(
-                        text.contains("is not an assistant one can drive (expected goma, no-comm or heur-comm)"),
+                        text.contains(
+                            "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)"
+                        ),
                         "{text}"
                     );
                 }

@@ -22,15 +22,16 @@ use std::sync::Mutex;
 
 use goma_core::belief::Belief;
 use goma_core::goal::{GoalId, GoalPosterior};
-use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind};
+use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind, Planned, TeamCost};
 use goma_core::utterance::Utterance;
 use goma_core::{derive_seed, seeded_rng, Rng};
 
-use super::agents::{observe_progress, KitchenMessage, ProgressBelief};
+use super::agents::{observe_progress, start_belief, KitchenConfig, KitchenMessage, Planner, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
 use super::planner::{self, Ctx};
-use super::rollout::{imagine_room, picture_after};
+use super::rollout::{fill_plate, imagine_room, picture_after, play_out};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
+use crate::eval::UTTERANCE_COST;
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;
@@ -48,14 +49,34 @@ pub struct KitchenDomain<'a> {
     /// Steps the assistant has stood still on an unchanged belief (see
     /// [`super::rollout::picture_after`]); 0 from [`KitchenDomain::new`].
     pub robot_waited: u16,
-    /// The human's costs-to-go by determinised state (they depend on nothing else).
+    /// The planner both agents time hot items with (the configured one; `eager` by default).
+    pub planner: Planner,
+    /// The entropy below which an agent counts an item as known (for `eager`).
+    pub h_max: f64,
+    /// Seed of the draws in [`TeamCost::team_cost`]'s predictions (the `prior` planner's
+    /// sample walk); the same for every prediction of a step.
+    pub seed: u64,
+    /// The human's costs-to-go by the stages it times against (they depend on nothing else).
     human_memo: Mutex<HashMap<Vec<usize>, ActionValues>>,
+    /// Team costs by their inputs (see [`TeamCost`] for [`KitchenDomain`]).
+    team_memo: Mutex<HashMap<Vec<u64>, f64>>,
 }
 
 impl<'a> KitchenDomain<'a> {
     /// The domain at one step.
     pub fn new(plan: &'a WorkSplit, kitchen: &'a Kitchen, template: &'a Kitchen, robot_ctx: Ctx) -> Self {
-        Self { plan, kitchen, template, robot_ctx, robot_waited: 0, human_memo: Mutex::new(HashMap::new()) }
+        Self {
+            plan,
+            kitchen,
+            template,
+            robot_ctx,
+            robot_waited: 0,
+            planner: Planner::default(),
+            h_max: GomaConfig::default().h_max,
+            seed: 0,
+            human_memo: Mutex::new(HashMap::new()),
+            team_memo: Mutex::new(HashMap::new()),
+        }
     }
 
     /// The whole kitchen as a human holding the determinised state `sample` pictures it (see
@@ -64,6 +85,11 @@ impl<'a> KitchenDomain<'a> {
         let mut k = self.template.clone();
         imagine_room(&mut k, self.plan, HUMAN, sample, true);
         imagine_room(&mut k, self.plan, ASSISTANT, sample, false);
+        if self.planner == Planner::Eager && self.plan.assembler == HUMAN {
+            let room = k.room_of_agent(HUMAN);
+            let now = k.step_count();
+            fill_plate(&mut k, self.plan, room, now);
+        }
         k
     }
 
@@ -75,22 +101,24 @@ impl<'a> KitchenDomain<'a> {
 impl GomaDomain for KitchenDomain<'_> {
     type Action = Action;
 
-    fn action_values(&self, agent: Agent, _belief: &Belief, sample: &[usize], _goal: GoalId) -> Vec<(Action, f64)> {
+    fn action_values(&self, agent: Agent, belief: &Belief, sample: &[usize], _goal: GoalId) -> Vec<(Action, f64)> {
         match agent {
             Agent::Robot => {
-                let world = picture_after(self.kitchen, self.plan, ASSISTANT, sample, self.robot_waited);
+                let stages = self.planner.timing_stages(self.plan, ASSISTANT, belief, sample, self.h_max);
+                let world = self.planner.picture(self.kitchen, self.plan, ASSISTANT, &stages, self.robot_waited);
                 let ctx = Ctx { world: Some(world), ..self.robot_ctx.clone() };
                 planner::action_values(self.kitchen, self.plan, ASSISTANT, &ctx)
             }
             Agent::Human => {
-                if let Some(q) = self.human_memo.lock().ok().and_then(|m| m.get(sample).cloned()) {
+                let stages = self.planner.timing_stages(self.plan, HUMAN, belief, sample, self.h_max);
+                if let Some(q) = self.human_memo.lock().ok().and_then(|m| m.get(&stages).cloned()) {
                     return q;
                 }
-                let world = self.human_world(sample);
+                let world = self.human_world(&stages);
                 let ctx = Ctx { world: Some(world.clone()), plates_sent: 0, order: Vec::new() };
                 let q = planner::action_values(&world, self.plan, HUMAN, &ctx);
                 if let Ok(mut m) = self.human_memo.lock() {
-                    m.insert(sample.to_vec(), q.clone());
+                    m.insert(stages, q.clone());
                 }
                 q
             }
@@ -110,6 +138,54 @@ impl GomaDomain for KitchenDomain<'_> {
     }
 }
 
+/// The team's remaining cost as the shared planner predicts it — GOMA-value's estimator
+/// ([`Mind::decide_by_value`]).
+///
+/// The kitchen taken as true is the assistant's picture ([`picture_after`]): its own room as it
+/// is, the human's rebuilt from `world` (the assistant's determinisation, with a request's
+/// answer in it). On it the rest of the episode is played out ([`play_out`]) with both agents
+/// on the configured planner, each timing its hot items on its own picture: the human from
+/// `human` (a particle of its belief, with a share merged in, and its determinisation; its
+/// preference order and plates passed unknown: index order, none), the assistant from `robot`
+/// (with a request's answer merged in). After each step each agent sees its own room and
+/// updates its belief of the other by the prior progress model ([`ProgressBelief::update`]),
+/// as the simulated agents do; nobody speaks, dawdles or errs. The cost is the paper's, in the
+/// units episodes are scored in: the steps until every dish is delivered (the step limit if
+/// one is missing) plus the delivered dishes' coldness (without utterances). The utterance is
+/// taken as heard from the first predicted step (in an episode it arrives one step later).
+/// Deterministic: the `prior` planner's sample walk draws from [`KitchenDomain::seed`], the same
+/// draws for every utterance of a step; predictions are memoised on their inputs.
+impl TeamCost for KitchenDomain<'_> {
+    fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, world: &[usize], _goal: GoalId) -> f64 {
+        let bits =
+            |b: &Belief| b.factors().iter().flat_map(|f| f.probs().iter().map(|p| p.to_bits())).collect::<Vec<_>>();
+        let as_u64 = |v: &[usize]| v.iter().map(|&x| x as u64).collect::<Vec<_>>();
+        let key = [bits(human.belief), as_u64(human.sample), bits(robot.belief), as_u64(robot.sample), as_u64(world)]
+            .join(&u64::MAX);
+        if let Some(c) = self.team_memo.lock().ok().and_then(|m| m.get(&key).copied()) {
+            return c;
+        }
+        let truth = picture_after(self.kitchen, self.plan, ASSISTANT, world, self.robot_waited);
+        let mind = |seat: usize, p: Planned<'_>, waited: u16| ProgressBelief {
+            seat,
+            belief: p.belief.clone(),
+            sample: p.sample.to_vec(),
+            sees_all: false,
+            waited,
+            planner: self.planner,
+            h_max: self.h_max,
+        };
+        let minds = [mind(HUMAN, human, 0), mind(ASSISTANT, robot, self.robot_waited)];
+        let mut plates = [0; 2];
+        plates[ASSISTANT] = self.robot_ctx.plates_sent;
+        let cost = play_out(&truth, self.plan, minds, plates, &mut seeded_rng(self.seed));
+        if let Ok(mut m) = self.team_memo.lock() {
+            m.insert(key, cost);
+        }
+        cost
+    }
+}
+
 /// The GOMA assistant's mind and what it said last.
 pub struct GomaAssistant {
     /// Particles of the human's belief.
@@ -118,16 +194,40 @@ pub struct GomaAssistant {
     pub template: Kitchen,
     said: Utterance,
     seed: u64,
+    /// How it scores utterances: by KL (`goma`) or by the team cost they save (`goma-value`).
+    scoring: Scoring,
+    /// The configured planner (both agents time hot items with it).
+    planner: Planner,
     /// The last decision's scores as `(symbolic, reward)`, best first (top 4).
     pub last_scores: Vec<(String, f64)>,
 }
 
+/// How a [`GomaAssistant`] scores candidate utterances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scoring {
+    /// Algorithm 1: `KL − C` ([`Mind::decide`]), the `goma` method.
+    Kl,
+    /// The team cost an utterance is expected to save, less [`UTTERANCE_COST`]
+    /// ([`Mind::decide_by_value`] with [`KitchenDomain`]'s [`TeamCost`]), the `goma-value` method.
+    Value,
+}
+
 impl GomaAssistant {
-    /// A mind whose particles all start with the human's initial belief.
-    pub fn new(plan: &WorkSplit, kitchen: &Kitchen, config: &GomaConfig, seed: u64) -> Self {
-        let start = ProgressBelief::new(plan, HUMAN).belief;
-        let mind = Mind::new(GoalPosterior::uniform(1), vec![start; config.particles.max(1)], config.clone(), seed);
-        Self { mind, template: kitchen.clone(), said: Utterance::None, seed, last_scores: Vec::new() }
+    /// A mind whose particles all start with the human's initial belief, scoring by `scoring`,
+    /// timing hot items (its own and, in its model, the human's) with `planner`.
+    pub fn new(plan: &WorkSplit, kitchen: &Kitchen, config: &KitchenConfig, scoring: Scoring, seed: u64) -> Self {
+        let goma = &config.goma;
+        let start = start_belief(plan);
+        let mind = Mind::new(GoalPosterior::uniform(1), vec![start; goma.particles.max(1)], goma.clone(), seed);
+        Self {
+            mind,
+            template: kitchen.clone(),
+            said: Utterance::None,
+            seed,
+            scoring,
+            planner: config.planner,
+            last_scores: Vec::new(),
+        }
     }
 
     /// One step: propagate the particles (with what was said last step), walk their samples of
@@ -142,6 +242,9 @@ impl GomaAssistant {
     ) -> Option<KitchenMessage> {
         let mut domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
         domain.robot_waited = belief.waited;
+        domain.planner = self.planner;
+        domain.h_max = self.mind.config().h_max;
+        domain.seed = derive_seed(self.seed, &[u64::from(t), 3]);
         let said = std::mem::replace(&mut self.said, Utterance::None);
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
         let seed = self.seed;
@@ -150,15 +253,23 @@ impl GomaAssistant {
             let hands = plan.hands(ASSISTANT, |j, s| f64::from(u8::from(sample[j] == s)));
             plan.items_of(ASSISTANT).map(|j| (j, plan.walk_sample(j, sample[j], hands, &mut rng))).collect()
         });
-        let decision =
-            self.mind.decide(&domain, &belief.belief, &belief.sample, derive_seed(self.seed, &[u64::from(t), 2]));
-        let mut scores: Vec<(String, f64)> =
-            decision.scores.iter().map(|s| (s.utterance.symbolic(plan), s.reward)).collect();
+        let seed = derive_seed(self.seed, &[u64::from(t), 2]);
+        let (utterance, scored) = match self.scoring {
+            Scoring::Kl => {
+                let d = self.mind.decide(&domain, &belief.belief, &belief.sample, seed);
+                (d.utterance, d.scores)
+            }
+            Scoring::Value => {
+                let d = self.mind.decide_by_value(&domain, &belief.belief, &belief.sample, UTTERANCE_COST, seed);
+                (d.utterance, d.scores)
+            }
+        };
+        let mut scores: Vec<(String, f64)> = scored.iter().map(|s| (s.utterance.symbolic(plan), s.reward)).collect();
         scores.sort_by(|a, b| b.1.total_cmp(&a.1));
         scores.truncate(4);
         self.last_scores = scores;
-        let message = KitchenMessage::from_utterance(&decision.utterance);
-        self.said = decision.utterance;
+        let message = KitchenMessage::from_utterance(&utterance);
+        self.said = utterance;
         message
     }
 }

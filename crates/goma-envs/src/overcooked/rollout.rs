@@ -22,13 +22,15 @@
 //! wrong picture of the other room (what messages fix) shows up as coldness (started too
 //! early) or as lost steps (started too late).
 
-use super::agents::plates_passed;
+use super::agents::{plates_passed, ProgressBelief};
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{Item, ItemState, Object};
 use super::planner::{action_values, best_action, Ctx};
 use super::recipe::Ingredient;
 use super::work::{Stage, WorkSplit};
+use super::MAX_STEPS;
+use goma_core::Rng;
 
 /// The prepared form of `ingredient`, done at step `now` if cooked.
 fn prepared(ingredient: Ingredient, hot: bool, now: u16) -> Object {
@@ -163,7 +165,7 @@ pub fn imagine_room(k: &mut Kitchen, plan: &WorkSplit, seat: usize, sample: &[us
 
 /// Put on a plate of `room` every task item whose ingredient is nowhere in `k` (merged onto the
 /// dish out of the believer's sight).
-fn fill_plate(k: &mut Kitchen, plan: &WorkSplit, room: usize, now: u16) {
+pub(crate) fn fill_plate(k: &mut Kitchen, plan: &WorkSplit, room: usize, now: u16) {
     let mut present: Vec<Ingredient> =
         k.all_objects().flat_map(|(_, o)| o.items().iter().map(|i| i.ingredient)).collect();
     let delivered: Vec<usize> = k.delivered().iter().map(|d| d.index).collect();
@@ -288,4 +290,35 @@ pub(crate) fn rollout(
         let steps = k.step_count() - start;
         Rollout { steps, cost: f64::from(steps) + f64::from(k.coldness()) }
     })
+}
+
+/// Play `world` to its end with both agents on the *gated* planner, each timing its hot items on
+/// its own picture of the kitchen: `minds[s]` is seat `s`'s belief of the other room, updated
+/// after every step from what that seat sees and the prior progress model
+/// ([`ProgressBelief::update`], its sample walk drawing from `rng`), with no messages. `plates`
+/// are the plates each seat passed so far. Returns the paper's cost of the rest of the episode
+/// without utterances: the steps until every dish is delivered (counted to the step limit
+/// [`MAX_STEPS`] when one is missing, as records count failed episodes) plus the delivered
+/// dishes' coldness.
+pub(crate) fn play_out(
+    world: &Kitchen,
+    plan: &WorkSplit,
+    mut minds: [ProgressBelief; 2],
+    mut plates: [usize; 2],
+    rng: &mut Rng,
+) -> f64 {
+    let mut k = world.clone();
+    let start = k.step_count();
+    while !k.is_done() {
+        let actions: Vec<Action> = minds.iter().map(|m| m.best_action(plan, &k, plates[m.seat.min(1)], &[])).collect();
+        let out = k.step(&actions);
+        for m in &mut minds {
+            let seat = m.seat.min(1);
+            plates[seat] += plates_passed(&k, &out.events, seat);
+            m.note_action(actions[seat]);
+            m.update(plan, &k, rng);
+        }
+    }
+    let end = if k.all_delivered() { k.step_count() } else { MAX_STEPS.max(start) };
+    f64::from(end - start) + f64::from(k.coldness())
 }

@@ -15,6 +15,9 @@
 //!   [`KitchenConfig::ask_every`] steps;
 //! - `goma`: GOMA's alignment optimizer ([`super::goma`]) picks at most one utterance a step
 //!   (L = 10 particles, C = 0.5 by default);
+//! - `goma-value`: the same mind, particles and candidate utterances, each scored by the team
+//!   cost (steps + coldness) the shared planner predicts it saves, less the 1 it costs
+//!   ([`super::goma::Scoring::Value`]);
 //! - references, not methods: `oracle` (both agents see the whole kitchen every step) and
 //!   `stage-oracle` (both are told the true stage of each other's items every step, for free:
 //!   the most any speaker of progress stages can convey, without paying for it): silent
@@ -31,7 +34,7 @@ use serde::Serialize;
 
 use super::agents::KitchenConfig;
 use super::env::{Insight, KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
-use super::goma::GomaAssistant;
+use super::goma::{GomaAssistant, Scoring};
 use super::kitchen::Action;
 use super::level::Level;
 use super::speaker::{HeuristicSpeaker, Silent, Speaker};
@@ -52,6 +55,8 @@ pub enum OvercookedMethod {
     HeurComm,
     /// GOMA.
     Goma,
+    /// GOMA-value: GOMA's mind and candidates, utterances scored by the team cost they save.
+    GomaValue,
     /// Reference bound, not a method: both agents see each other's progress every step, for free.
     Oracle,
     /// Reference bound, not a method: both agents are told the true stage of each other's items
@@ -61,8 +66,8 @@ pub enum OvercookedMethod {
 
 impl OvercookedMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 6] =
-        [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::Oracle, Self::StageOracle];
+    pub const ALL: [Self; 7] =
+        [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::GomaValue, Self::Oracle, Self::StageOracle];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -71,6 +76,7 @@ impl OvercookedMethod {
             Self::NoComm => "no-comm",
             Self::HeurComm => "heur-comm",
             Self::Goma => "goma",
+            Self::GomaValue => "goma-value",
             Self::Oracle => "oracle",
             Self::StageOracle => "stage-oracle",
         }
@@ -86,8 +92,9 @@ impl OvercookedMethod {
             Self::Single => None,
             Self::NoComm | Self::Oracle | Self::StageOracle => Some(Box::new(Silent)),
             Self::HeurComm => Some(Box::new(HeuristicSpeaker::new(plan, world.kitchen(), config))),
-            Self::Goma => {
-                Some(Box::new(GomaAssistant::new(plan, world.kitchen(), &config.goma, derive_seed(seed, &[7]))))
+            Self::Goma | Self::GomaValue => {
+                let scoring = if self == Self::Goma { Scoring::Kl } else { Scoring::Value };
+                Some(Box::new(GomaAssistant::new(plan, world.kitchen(), config, scoring, derive_seed(seed, &[7]))))
             }
         }
     }
@@ -97,7 +104,7 @@ impl OvercookedMethod {
         match self {
             Self::Oracle => Insight::SeesAll,
             Self::StageOracle => Insight::StageTruth,
-            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma => Insight::None,
+            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma | Self::GomaValue => Insight::None,
         }
     }
 }
