@@ -10,7 +10,10 @@
 //! the robot on `(b_R, s_R)`; for a share of sub-state `n` the human's belief and sample take the
 //! robot's value of `n`; for a request of `n` the robot's take particle `l`'s value where that
 //! human knows `n` (elsewhere the answer is "I don't know" and nothing changes). The reward is
-//! `E_l[c_l(∅) − c_l(u)] − cost(u)`.
+//! `E_l[c_l(∅) − c_l(u)] − cost(u)`. Both sides of a difference are predicted on the same
+//! world: for a request, the world the answer reveals (the robot's sample with particle `l`'s
+//! value of `n`) is taken as true for `c_l(∅)` as well, so the reward is what *knowing* the
+//! answer saves there, not the difference between two guesses of the world.
 
 use rayon::prelude::*;
 
@@ -56,6 +59,8 @@ enum Variant {
     Base,
     Share(usize),
     Request(usize),
+    /// Nothing said, on the world a request of the factor would reveal (its baseline).
+    Unasked(usize),
 }
 
 impl Mind {
@@ -83,7 +88,9 @@ impl Mind {
         let variants: Vec<Variant> = std::iter::once(Variant::Base)
             .chain(shares.iter().map(|&n| Variant::Share(n)))
             .chain(requests.iter().map(|&n| Variant::Request(n)))
+            .chain(requests.iter().map(|&n| Variant::Unasked(n)))
             .collect();
+        let candidates = 1 + shares.len() + requests.len();
         let l_count = self.particles.len();
         let jobs: Vec<(usize, Variant)> = (0..l_count).flat_map(|l| variants.iter().map(move |&v| (l, v))).collect();
         let costs: Vec<Option<f64>> = jobs
@@ -93,14 +100,20 @@ impl Mind {
         let planner_calls = costs.iter().filter(|c| c.is_some()).count();
         let cost = |l: usize, k: usize| costs[l * variants.len() + k];
         let mut scores = vec![Scored { utterance: Utterance::None, reward: 0.0 }];
-        for (k, v) in variants.iter().enumerate().skip(1) {
-            let saved: f64 =
-                (0..l_count).map(|l| cost(l, 0).unwrap_or(0.0) - cost(l, k).or(cost(l, 0)).unwrap_or(0.0)).sum::<f64>()
-                    / l_count.max(1) as f64;
+        for (k, v) in variants.iter().enumerate().take(candidates).skip(1) {
+            // A request's baseline is its twin `Unasked`, on the same world.
+            let base = if k > shares.len() { k + requests.len() } else { 0 };
+            let saved: f64 = (0..l_count)
+                .map(|l| match (cost(l, base), cost(l, k)) {
+                    (Some(before), Some(after)) => before - after,
+                    _ => 0.0,
+                })
+                .sum::<f64>()
+                / l_count.max(1) as f64;
             let utterance = match *v {
                 Variant::Share(n) => share(n, robot_belief),
                 Variant::Request(n) => Utterance::Request { factor: n },
-                Variant::Base => Utterance::None,
+                Variant::Base | Variant::Unasked(_) => Utterance::None,
             };
             scores.push(Scored { utterance, reward: saved - utterance_cost });
         }
@@ -122,6 +135,7 @@ impl Mind {
         let particle = &self.particles[l];
         let mut human = (particle.clone(), human_sample.to_vec());
         let mut own = (robot.belief.clone(), robot.sample.to_vec());
+        let mut world = robot.sample.to_vec();
         match variant {
             Variant::Base => {}
             Variant::Share(n) => {
@@ -131,16 +145,18 @@ impl Mind {
                 human.0 = particle.merge(n, robot.belief);
                 human.1[n] = robot.sample[n];
             }
-            Variant::Request(n) => {
+            Variant::Request(n) | Variant::Unasked(n) => {
                 if particle.entropy(n) >= self.config.h_max {
                     return None;
                 }
                 let v = particle.factor(n).argmax();
-                own.0.set_factor(n, Categorical::delta(own.0.factor(n).len(), v));
-                own.1[n] = v;
+                world[n] = v;
+                if matches!(variant, Variant::Request(_)) {
+                    own.0.set_factor(n, Categorical::delta(own.0.factor(n).len(), v));
+                    own.1[n] = v;
+                }
             }
         }
-        let world = own.1.clone();
         let cost = domain.team_cost(
             Planned { belief: &human.0, sample: &human.1 },
             Planned { belief: &own.0, sample: &own.1 },
@@ -225,5 +241,35 @@ mod tests {
         let d = mind.decide_by_value(&Asks, &robot, &[1, 0], 1.0, 3);
         assert_eq!(d.utterance, Utterance::Request { factor: 0 }, "{:?}", d.scores);
         assert!((d.scores.iter().find(|s| s.utterance == d.utterance).unwrap().reward - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_request_is_not_credited_with_the_difference_between_two_guesses_of_the_world() {
+        // The team's cost depends on the world alone (what the answer reveals), not on what the
+        // robot knows of it: asking saves nothing, however far the robot's guess is from the
+        // human's knowledge.
+        struct WorldOnly;
+        impl GomaDomain for WorldOnly {
+            type Action = u8;
+            fn action_values(&self, _: Agent, _: &Belief, _: &[usize], _: GoalId) -> Vec<(u8, f64)> {
+                vec![(0, 1.0)]
+            }
+            fn observe_human(&self, _: &mut Belief, _: &[usize], _: &mut Rng) {}
+        }
+        impl TeamCost for WorldOnly {
+            fn team_cost(&self, _: Planned<'_>, _: Planned<'_>, world: &[usize], _: GoalId) -> f64 {
+                if world[0] == 1 {
+                    10.0
+                } else {
+                    2.0
+                }
+            }
+        }
+        // The robot guesses sub-state 0 is 1 (costly); the human knows it is 0.
+        let robot = Belief::new(vec![Categorical::uniform(2), Categorical::delta(2, 0)]);
+        let d = wrong_human().decide_by_value(&WorldOnly, &robot, &[1, 0], 1.0, 3);
+        assert_eq!(d.utterance, Utterance::None, "{:?}", d.scores);
+        let ask = d.scores.iter().find(|s| s.utterance == Utterance::Request { factor: 0 }).expect("scored");
+        assert!((ask.reward + 1.0).abs() < 1e-12, "{:?}", d.scores);
     }
 }

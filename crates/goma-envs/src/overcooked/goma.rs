@@ -273,3 +273,66 @@ impl GomaAssistant {
         message
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overcooked::builtin_level;
+    use crate::overcooked::level::CellKind;
+    use crate::overcooked::object::{Item, ItemState, Object};
+    use crate::overcooked::work::Stage;
+    use goma_core::belief::Categorical;
+    use goma_core::utterance::Utterance;
+
+    /// GOMA-value's decision in the burger kitchen at its start, except for the human's patty:
+    /// in its hand (fresh) or already cooking. The assistant knows every stage; every particle
+    /// of the human knows its own items and nothing of the assistant's, and guesses (its
+    /// sample) that they are assembled, far ahead of the truth (fresh).
+    fn value_decision(planner: Planner, patty_cooking: bool) -> (Utterance, WorkSplit) {
+        let mut k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
+        let plan = WorkSplit::new(&k);
+        let template = k.clone();
+        let patty = plan.items.iter().position(|it| it.name == "patty").unwrap();
+        let fresh = k.set_object(plan.items[patty].source, None).unwrap();
+        if patty_cooking {
+            let room = k.room_of_agent(HUMAN);
+            let stoves = k.layout().cells_of_kind(CellKind::Stove);
+            let stove = stoves.iter().copied().find(|&p| k.rooms().in_room(p, room)).unwrap();
+            let ingredient = fresh.unwrap().items()[0].ingredient;
+            k.set_object(stove, Some(Object::single(Item { ingredient, state: ItemState::Cooking { left: 3 } }))).unwrap();
+        } else {
+            k.set_holding(HUMAN, fresh).unwrap();
+        }
+        let truth: Vec<usize> = plan.stages(&k).into_iter().map(|s| s as usize).collect();
+        let robot = Belief::new(truth.iter().map(|&s| Categorical::delta(5, s)).collect());
+        let mut human = robot.clone();
+        let mut guess = vec![0.0; 5];
+        guess[Stage::Assembled as usize] = 0.9;
+        guess[Stage::Ready as usize] = 0.1;
+        for j in plan.items_of(ASSISTANT) {
+            human.set_factor(j, Categorical::from_weights(guess.clone()).unwrap());
+        }
+        let mind = Mind::new(GoalPosterior::uniform(1), vec![human; 10], GomaConfig::default(), 5);
+        let mut domain = KitchenDomain::new(&plan, &k, &template, Ctx::default());
+        domain.planner = planner;
+        let d = mind.decide_by_value(&domain, &robot, &truth, UTTERANCE_COST, 11);
+        (d.utterance, plan)
+    }
+
+    #[test]
+    fn goma_value_speaks_where_a_share_shortens_the_teams_plan_and_is_silent_where_none_does() {
+        // About to cook the patty while the assistant's potato is still fresh: told so, the
+        // human (timing against its guess, `prior`) waits instead of letting the patty cool.
+        match value_decision(Planner::Prior, false) {
+            (Utterance::Share { factor, .. }, plan) => assert_eq!(plan.items[factor].name, "potato"),
+            (other, _) => panic!("expected a share of the potato, got {other:?}"),
+        }
+        // The same wrong guess once the patty is on the stove: no decision of the human's
+        // depends on it any more, so no message saves anything.
+        assert_eq!(value_decision(Planner::Prior, true).0, Utterance::None);
+        // An eager human forgets a share at its next step (the prior spreads it past h_max):
+        // one step of waiting saves one unit of coldness, no more than the message costs.
+        assert_eq!(value_decision(Planner::Eager, false).0, Utterance::None);
+        assert_eq!(value_decision(Planner::Eager, true).0, Utterance::None);
+    }
+}

@@ -557,7 +557,9 @@ mod tests {
     use super::*;
     use crate::overcooked::builtin_level;
     use crate::overcooked::rollout::picture;
+    use crate::overcooked::agents::{KitchenConfig, Planner, ProgressBelief};
     use crate::overcooked::work::{Stage, ASSISTANT, HUMAN};
+    use goma_core::belief::{Belief, Categorical};
 
     fn burger() -> (Kitchen, WorkSplit) {
         let k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
@@ -594,6 +596,43 @@ mod tests {
         }
         // Without a picture of the other room (alone, or inside a rollout) there is no gate.
         assert!(matches!(intent(&k, &plan, HUMAN, &Ctx::default()), Intent::Interact { .. }));
+    }
+
+    /// The human holding a fresh patty by a free stove, with `belief` of the assistant's items
+    /// (its sample of them: fresh, far behind) and `planner`: what it does next.
+    fn with_fresh_patty(planner: Planner, theirs: &Categorical) -> Intent {
+        let (mut k, plan) = burger();
+        let patty = item(&plan, "patty");
+        let fresh = k.set_object(plan.items[patty].source, None).unwrap();
+        k.set_holding(HUMAN, fresh).unwrap();
+        let config = KitchenConfig { planner, ..KitchenConfig::default() };
+        let mut human = ProgressBelief::new(&plan, HUMAN, &config);
+        human.sample = plan.stages(&k).into_iter().map(|s| s as usize).collect();
+        human.belief = Belief::new(human.sample.iter().map(|&s| Categorical::delta(5, s)).collect());
+        for j in plan.items_of(ASSISTANT) {
+            human.belief.set_factor(j, theirs.clone());
+        }
+        intent(&k, &plan, HUMAN, &Ctx { world: Some(human.picture(&plan, &k)), plates_sent: 0, order: Vec::new() })
+    }
+
+    #[test]
+    fn an_eager_agent_starts_a_hot_item_at_once_unless_it_knows_the_other_room_is_behind() {
+        let unknown = Categorical::uniform(5);
+        let known_fresh = Categorical::delta(5, Stage::Fresh as usize);
+        // Knowing nothing of the other room, the eager human puts the patty on the stove now.
+        match with_fresh_patty(Planner::Eager, &unknown) {
+            Intent::Interact { target } => {
+                let (k, _) = burger();
+                assert_eq!(k.layout().kind(target), Some(CellKind::Stove));
+            }
+            other => panic!("expected the stove, got {other:?}"),
+        }
+        // Knowing the other room has not started, it waits.
+        let known = with_fresh_patty(Planner::Eager, &known_fresh);
+        assert!(matches!(known, Intent::Gate { gain } if gain > 0.0), "{known:?}");
+        // The prior planner waits on its guess (the sample: fresh) even knowing nothing.
+        let prior = with_fresh_patty(Planner::Prior, &unknown);
+        assert!(matches!(prior, Intent::Gate { gain } if gain > 0.0), "{prior:?}");
     }
 
     #[test]
