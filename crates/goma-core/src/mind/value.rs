@@ -38,7 +38,8 @@ pub trait TeamCost: GomaDomain {
     /// The team's remaining cost (in the units the domain scores episodes in, without
     /// utterances) when the human plans on `human` and the robot on `robot`, toward goal `goal`.
     /// `world` is the state the prediction takes as true: the robot's sample, with the value a
-    /// request would bring in.
+    /// request would bring in. A non-finite cost means the domain cannot predict this case: a
+    /// particle with one on either side of a comparison counts as saving nothing.
     fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, world: &[usize], goal: GoalId) -> f64;
 }
 
@@ -105,7 +106,7 @@ impl Mind {
             let base = if k > shares.len() { k + requests.len() } else { 0 };
             let saved: f64 = (0..l_count)
                 .map(|l| match (cost(l, base), cost(l, k)) {
-                    (Some(before), Some(after)) => before - after,
+                    (Some(before), Some(after)) if before.is_finite() && after.is_finite() => before - after,
                     _ => 0.0,
                 })
                 .sum::<f64>()

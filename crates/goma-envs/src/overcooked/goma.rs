@@ -53,9 +53,6 @@ pub struct KitchenDomain<'a> {
     pub planner: Planner,
     /// The entropy below which an agent counts an item as known (for `eager`).
     pub h_max: f64,
-    /// Seed of the draws in [`TeamCost::team_cost`]'s predictions (the `prior` planner's
-    /// sample walk); the same for every prediction of a step.
-    pub seed: u64,
     /// The human's costs-to-go by the stages it times against (they depend on nothing else).
     human_memo: Mutex<HashMap<Vec<usize>, ActionValues>>,
     /// Team costs by their inputs (see [`TeamCost`] for [`KitchenDomain`]).
@@ -73,7 +70,6 @@ impl<'a> KitchenDomain<'a> {
             robot_waited: 0,
             planner: Planner::default(),
             h_max: GomaConfig::default().h_max,
-            seed: 0,
             human_memo: Mutex::new(HashMap::new()),
             team_memo: Mutex::new(HashMap::new()),
         }
@@ -150,11 +146,14 @@ impl GomaDomain for KitchenDomain<'_> {
 /// (with a request's answer merged in). After each step each agent sees its own room and
 /// updates its belief of the other by the prior progress model ([`ProgressBelief::update`]),
 /// as the simulated agents do; nobody speaks, dawdles or errs. The cost is the paper's, in the
-/// units episodes are scored in: the steps until every dish is delivered (the step limit if
-/// one is missing) plus the delivered dishes' coldness (without utterances). The utterance is
+/// units episodes are scored in: the steps until every dish is delivered plus the delivered
+/// dishes' coldness (without utterances); infinite — no prediction — when the planner cannot
+/// finish the imagined kitchen by the step limit (an artefact of a picture, e.g. an item
+/// pictured assembled out of sight; GOMA-value then counts that particle as saving nothing). The utterance is
 /// taken as heard from the first predicted step (in an episode it arrives one step later).
-/// Deterministic: the `prior` planner's sample walk draws from [`KitchenDomain::seed`], the same
-/// draws for every utterance of a step; predictions are memoised on their inputs.
+/// Deterministic (a `prior` agent's committed sample follows the prior's nominal trajectory,
+/// not draws: with draws, the saving of an utterance was one noisy sample, and the best of
+/// several noisy savings was said far too often); predictions are memoised on their inputs.
 impl TeamCost for KitchenDomain<'_> {
     fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, world: &[usize], _goal: GoalId) -> f64 {
         let bits =
@@ -178,7 +177,7 @@ impl TeamCost for KitchenDomain<'_> {
         let minds = [mind(HUMAN, human, 0), mind(ASSISTANT, robot, self.robot_waited)];
         let mut plates = [0; 2];
         plates[ASSISTANT] = self.robot_ctx.plates_sent;
-        let cost = play_out(&truth, self.plan, minds, plates, &mut seeded_rng(self.seed));
+        let cost = play_out(&truth, self.plan, minds, plates).unwrap_or(f64::INFINITY);
         if let Ok(mut m) = self.team_memo.lock() {
             m.insert(key, cost);
         }
@@ -244,7 +243,6 @@ impl GomaAssistant {
         domain.robot_waited = belief.waited;
         domain.planner = self.planner;
         domain.h_max = self.mind.config().h_max;
-        domain.seed = derive_seed(self.seed, &[u64::from(t), 3]);
         let said = std::mem::replace(&mut self.said, Utterance::None);
         self.mind.propagate(&domain, &belief.belief, &said, derive_seed(self.seed, &[u64::from(t), 0]));
         let seed = self.seed;
@@ -299,7 +297,8 @@ mod tests {
             let stoves = k.layout().cells_of_kind(CellKind::Stove);
             let stove = stoves.iter().copied().find(|&p| k.rooms().in_room(p, room)).unwrap();
             let ingredient = fresh.unwrap().items()[0].ingredient;
-            k.set_object(stove, Some(Object::single(Item { ingredient, state: ItemState::Cooking { left: 3 } }))).unwrap();
+            k.set_object(stove, Some(Object::single(Item { ingredient, state: ItemState::Cooking { left: 3 } })))
+                .unwrap();
         } else {
             k.set_holding(HUMAN, fresh).unwrap();
         }

@@ -555,9 +555,9 @@ pub(crate) fn best_action(values: &[(Action, f64)]) -> Action {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::overcooked::agents::{KitchenConfig, Planner, ProgressBelief};
     use crate::overcooked::builtin_level;
     use crate::overcooked::rollout::picture;
-    use crate::overcooked::agents::{KitchenConfig, Planner, ProgressBelief};
     use crate::overcooked::work::{Stage, ASSISTANT, HUMAN};
     use goma_core::belief::{Belief, Categorical};
 
