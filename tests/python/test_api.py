@@ -100,6 +100,11 @@ def test_errors_name_what_was_wrong_and_the_next_call_still_works(tmp_path: Path
     assert goma.run_episode("overcooked", "no-comm", scenario="burger")["success"]
 
 
+def test_goma_value_runs_from_python() -> None:
+    record = goma.run_episode("overcooked", "goma-value", scenario="burger")
+    assert record["method"] == "goma-value" and record["success"]
+
+
 def test_other_python_threads_run_while_episodes_are_played() -> None:
     import threading
 
