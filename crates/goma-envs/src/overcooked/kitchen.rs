@@ -244,6 +244,9 @@ pub struct KitchenLayout {
     agents: usize,
     rooms: Rooms,
     by_kind: [Vec<Pos>; CellKind::ALL.len()],
+    /// Walking distances from every walkable cell (row-major; empty rows elsewhere): the
+    /// planner asks for them many times a step, and the layout never changes.
+    walks: Vec<Vec<Option<u16>>>,
 }
 
 impl KitchenLayout {
@@ -260,7 +263,18 @@ impl KitchenLayout {
         }
         let rooms = Rooms::new(&level, agents == 1);
         let by_kind = CellKind::ALL.map(|k| level.cells_of_kind(k));
-        Ok(Self { level, agents, rooms, by_kind })
+        let mut layout = Self { level, agents, rooms, by_kind, walks: Vec::new() };
+        layout.walks = (0..layout.level.cells().len())
+            .map(|i| {
+                let p = layout.level.pos_of(i);
+                if layout.is_walkable(p) {
+                    layout.breadth_first(p)
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
+        Ok(layout)
     }
 
     /// The level.
@@ -301,6 +315,14 @@ impl KitchenLayout {
     /// Walking distances from `from` to every cell (row-major, `None` where unreachable),
     /// ignoring other agents.
     pub fn distances(&self, from: Pos) -> Vec<Option<u16>> {
+        match self.level.index(from).and_then(|i| self.walks.get(i)) {
+            Some(row) if !row.is_empty() => row.clone(),
+            _ => self.breadth_first(from),
+        }
+    }
+
+    /// [`KitchenLayout::distances`] by breadth-first search.
+    fn breadth_first(&self, from: Pos) -> Vec<Option<u16>> {
         let mut dist = vec![None; self.level.cells().len()];
         let Some(i) = self.level.index(from) else { return dist };
         dist[i] = Some(0);
