@@ -419,9 +419,13 @@ fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
     scenarios * methods * runs as usize
 }
 
-/// A captured share as a percentage (`-` when the reference gained nothing).
-fn percent(share: Option<f64>) -> String {
-    share.map_or_else(|| "-".to_string(), |c| format!("{:.0}%", 100.0 * c))
+/// A method's share of a bound as a percentage; `-` when the reference gained nothing (a share
+/// of no gain, or of a loss, means nothing; `summary.json` keeps the number).
+fn captured(bound: &goma_envs::eval::Bound, method: &str) -> String {
+    match bound.captured.get(method).copied().flatten() {
+        Some(c) if bound.gain > 0.0 => format!("{:.0}%", 100.0 * c + 0.0),
+        _ => "-".to_string(),
+    }
 }
 
 /// The per-method table, with one "captured" column per reference that ran.
@@ -437,10 +441,7 @@ fn print_table(batch: &Batch, order: &[String]) {
         if let Some(s) = batch.table.get(m) {
             let captured = refs
                 .iter()
-                .map(|r| {
-                    let c = batch.bounds[*r].captured.get(m).copied().flatten();
-                    format!(" {:>14}", if *r == m { "bound".to_string() } else { percent(c) })
-                })
+                .map(|r| format!(" {:>14}", if *r == m { "bound".to_string() } else { captured(&batch.bounds[*r], m) }))
                 .collect::<Vec<_>>()
                 .concat();
             println!(
@@ -562,7 +563,7 @@ fn print_grid(done: &[(Condition, Batch)], markdown: bool) {
         for (m, s) in order_of(b) {
             let of = |r: &str| match b.bounds.get(r) {
                 Some(_) if r == m => format!("{:.2} gain (p {})", b.bounds[r].gain, p_value(b.bounds[r].gain_p)),
-                Some(bound) => percent(bound.captured.get(m).copied().flatten()),
+                Some(bound) => captured(bound, m),
                 None => "-".to_string(),
             };
             let versus = match (silent, b.tests.get(&format!("{m}_vs_{}", eval::SILENT))) {

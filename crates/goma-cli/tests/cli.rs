@@ -251,3 +251,29 @@ fn grid_writes_each_conditions_bounds_and_names_a_bad_condition() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--condition") && err.contains("unknown setting `cooks`"), "{err}");
 }
+
+/// `goma eval` with `args` and `--jobs 1` / `--jobs 2`: both `episodes.jsonl`, which must match.
+fn same_for_any_jobs(tag: &str, args: &[&str]) -> String {
+    let d = temp(tag);
+    let mut outs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = d.join(jobs);
+        let st = goma().args(args).args(["--jobs", jobs, "--out"]).arg(&out).output().unwrap();
+        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        outs.push(std::fs::read_to_string(out.join("episodes.jsonl")).unwrap());
+    }
+    assert_eq!(outs[0], outs[1], "{args:?}: episodes.jsonl differs between --jobs 1 and --jobs 2");
+    outs.swap_remove(0)
+}
+
+#[test]
+fn the_new_conditions_and_goma_value_give_the_same_records_for_any_jobs() {
+    let household = ["eval", "household", "--knowledge", "complementary", "--runs", "1"];
+    let records =
+        same_for_any_jobs("complementary", &[&household[..], &["--methods", "no-comm,goma-value,oracle"]].concat());
+    assert_eq!(records.lines().count(), 75, "25 scenarios x 3 methods");
+    let kitchen =
+        ["eval", "overcooked", "--planner", "eager", "--runs", "1", "--methods", "no-comm,goma-value,stage-oracle"];
+    let records = same_for_any_jobs("eager", &kitchen);
+    assert_eq!(records.lines().count(), 12, "4 recipes x 3 methods");
+}
