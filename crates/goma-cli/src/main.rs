@@ -96,31 +96,18 @@ struct EvalArgs {
     /// Domain to evaluate: household or overcooked (every domain when omitted).
     domain: Option<String>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
-    /// single,no-comm,heur-comm,goma; overcooked also takes `goma-value`; both also take
-    /// `oracle`, and overcooked `stage-oracle`: reference bounds not run by default).
+    /// single,no-comm,heur-comm,goma; both also take `goma-value` and the reference `oracle`,
+    /// overcooked the reference `stage-oracle`; those are not run by default).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
-    /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).
-    #[arg(long, alias = "seeds")]
-    runs: Option<u32>,
-    /// A WAH episode file or a folder of them (default: the 25 built-in scenarios).
-    #[arg(long)]
-    episodes: Option<PathBuf>,
-    /// Overcooked: a level file or a folder of them (default: the 4 built-in recipes).
-    #[arg(long)]
-    levels: Option<PathBuf>,
+    #[command(flatten)]
+    batch: BatchArgs,
     /// Overcooked: probability per step that the simulated human dawdles (0.1).
     #[arg(long)]
     dawdle: Option<f64>,
     /// Overcooked: heur-comm asks the human's progress every this many steps (5).
     #[arg(long)]
     ask_every: Option<u32>,
-    /// Base seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    jobs: Option<usize>,
     /// Write episodes.jsonl and summary.json here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -186,6 +173,46 @@ impl GomaArgs {
     }
 }
 
+/// What every batch of episodes takes: runs, scenario files, seed, threads.
+#[derive(clap::Args)]
+struct BatchArgs {
+    /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).
+    #[arg(long, alias = "seeds")]
+    runs: Option<u32>,
+    /// Household: a WAH episode file or a folder of them (default: the 25 built-in scenarios).
+    #[arg(long)]
+    episodes: Option<PathBuf>,
+    /// Overcooked: a level file or a folder of them (default: the 4 built-in recipes).
+    #[arg(long)]
+    levels: Option<PathBuf>,
+    /// Base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+}
+
+impl BatchArgs {
+    /// The scenario file or folder given for domain `d` (by the flag it names), if any.
+    fn source(&self, domain: &str) -> Option<&Path> {
+        let flag = domain::find(domain).ok()?.about().scenario_flag;
+        match flag {
+            "episodes" => self.episodes.as_deref(),
+            "levels" => self.levels.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// A worker pool of `--jobs` threads (all cores without it).
+    fn pool(&self) -> Result<rayon::ThreadPool> {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(self.jobs.unwrap_or(0))
+            .build()
+            .context("cannot start worker threads")
+    }
+}
+
 #[derive(clap::Args)]
 struct GridArgs {
     /// A condition, `DOMAIN[:NAME=VALUE,...]` with setting names as in Python (e.g.
@@ -198,21 +225,8 @@ struct GridArgs {
     /// domain's references).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
-    /// Runs per scenario (household 3, overcooked 10).
-    #[arg(long, alias = "seeds")]
-    runs: Option<u32>,
-    /// Household: a WAH episode file or a folder of them (default: the built-in scenarios).
-    #[arg(long)]
-    episodes: Option<PathBuf>,
-    /// Overcooked: a level file or a folder of them (default: the built-in recipes).
-    #[arg(long)]
-    levels: Option<PathBuf>,
-    /// Base seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    jobs: Option<usize>,
+    #[command(flatten)]
+    batch: BatchArgs,
     /// Print the table as Markdown.
     #[arg(long)]
     markdown: bool,
@@ -341,35 +355,21 @@ fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, daw
     print_episode(&out.log, &out.record)
 }
 
-impl EvalArgs {
-    /// The scenario file or folder given for domain `d` (by the flag it names), if any.
-    fn source(&self, d: &dyn Domain) -> Option<&Path> {
-        match d.about().scenario_flag {
-            "episodes" => self.episodes.as_deref(),
-            "levels" => self.levels.as_deref(),
-            _ => None,
-        }
-    }
-}
-
 fn eval(args: &EvalArgs) -> Result<()> {
     let domains: Vec<&dyn Domain> = match &args.domain {
         Some(name) => vec![domain::find(name)?],
         None => domain::registry().to_vec(),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start worker threads")?;
+    let pool = args.batch.pool()?;
     let settings = args.goma.settings(args.dawdle, args.ask_every);
     let mut batches = Vec::new();
     for d in domains {
         let methods = args.methods.clone().unwrap_or_else(|| d.default_methods());
-        let scenarios = d.scenarios(args.source(d), None)?;
-        let runs = args.runs.unwrap_or_else(|| d.default_runs());
+        let scenarios = d.scenarios(args.batch.source(d.name()), None)?;
+        let runs = args.batch.runs.unwrap_or_else(|| d.default_runs());
         let total = batch_size(scenarios.names().len(), &methods, runs);
         let batch = with_progress(d.name(), total, |progress| {
-            pool.install(|| scenarios.evaluate(&methods, runs, args.seed, &settings, progress))
+            pool.install(|| scenarios.evaluate(&methods, runs, args.batch.seed, &settings, progress))
         })?;
         print_table(&batch, &eval::with_silent(&methods));
         print_bounds(&batch.bounds);
@@ -518,18 +518,11 @@ fn grid(args: &GridArgs) -> Result<()> {
     } else {
         args.conditions.iter().map(|c| Condition::parse(c).context("--condition")).collect::<Result<_>>()?
     };
-    let mut sources = Vec::new();
-    if let Some(p) = &args.episodes {
-        sources.push(("household", p.as_path()));
-    }
-    if let Some(p) = &args.levels {
-        sources.push(("overcooked", p.as_path()));
-    }
-    let plan = GridPlan { methods: args.methods.clone(), runs: args.runs, seed: args.seed, sources };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .context("cannot start worker threads")?;
+    let sources =
+        domain::registry().iter().filter_map(|d| args.batch.source(d.name()).map(|p| (d.name(), p))).collect();
+    let b = &args.batch;
+    let plan = GridPlan { methods: args.methods.clone(), runs: b.runs, seed: b.seed, sources };
+    let pool = b.pool()?;
     let bar = ProgressBar::new(conditions.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("grid [{bar:30}] {pos}/{len} conditions, {elapsed} {msg}")
