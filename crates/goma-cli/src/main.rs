@@ -16,6 +16,8 @@ use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
+mod plot;
+
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
 struct Cli {
@@ -43,6 +45,15 @@ enum Command {
     Overcooked {
         #[command(subcommand)]
         command: OvercookedCommand,
+    },
+    /// Draw the paper's Fig. 3 (speedup, cost, coldness per method, goma's paired tests marked)
+    /// from a `goma eval --out` folder, or one cost panel per condition from a `goma grid --out` one.
+    Plot {
+        /// The results folder (summary.json, or grid.json).
+        dir: PathBuf,
+        /// The picture, .svg or .png (default: DIR/fig3.svg; DIR/grid.svg for a grid).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -292,6 +303,7 @@ fn main() -> ExitCode {
         Command::Overcooked { command } => overcooked(command),
         Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
+        Command::Plot { dir, out } => plot::plot(&dir, out.as_deref()).map(|p| println!("{}", p.display())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

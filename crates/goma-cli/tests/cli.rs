@@ -277,3 +277,97 @@ fn the_new_conditions_and_goma_value_give_the_same_records_for_any_jobs() {
     let records = same_for_any_jobs("eager", &kitchen);
     assert_eq!(records.lines().count(), 12, "4 recipes x 3 methods");
 }
+
+/// Rectangles of one fill colour in an SVG: plotters writes each bar as one `<rect ... fill=C`.
+fn rects_of(svg: &str, fill: &str) -> usize {
+    svg.lines().filter(|l| l.starts_with("<rect") && l.contains(&format!("fill=\"{fill}\""))).count()
+}
+
+/// Width and height of an SVG's root element.
+fn svg_size(svg: &str) -> (u32, u32) {
+    let attr = |name: &str| -> u32 {
+        let start = svg.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        svg[start..].split('"').next().unwrap().parse().unwrap()
+    };
+    (attr("width"), attr("height"))
+}
+
+fn plot(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    goma().arg("plot").args(args).output().unwrap()
+}
+
+#[test]
+fn plot_draws_fig3_as_svg_and_png_and_a_grid() {
+    let d = temp("plot");
+    let st = goma()
+        .args(["eval", "overcooked", "--runs", "2", "--methods", "no-comm,goma,oracle", "--out"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let svg_path = d.join("f.svg");
+    let st = plot(&[d.as_os_str(), "--out".as_ref(), svg_path.as_os_str()]);
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    // Overcooked: speedup, cost and coldness panels, one bar per method in each.
+    assert_eq!(rects_of(&svg, "#D55E00"), 3, "goma's bars");
+    assert_eq!(rects_of(&svg, "#56B4E9"), 3, "no-comm's bars");
+    assert_eq!(rects_of(&svg, "#BBBBBB"), 3, "oracle's grey bars");
+    for text in ["speedup over single", "total cost (steps + utterances + coldness)", "coldness", "p&lt;0.001"] {
+        assert!(svg.contains(text), "no {text:?} in the SVG");
+    }
+    for method in ["no-comm", "goma", "oracle"] {
+        assert!(svg.contains(&format!("\n{method}\n")), "no label {method}");
+    }
+
+    // A significant test is marked; the default picture is DIR/fig3.svg.
+    let starred = d.join("starred");
+    std::fs::create_dir_all(&starred).unwrap();
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    summary["domains"]["overcooked"]["tests"]["goma_vs_no-comm"]["cost_p"] = serde_json::json!(1e-4);
+    summary["domains"]["overcooked"]["tests"]["goma_vs_no-comm"]["steps_p"] = serde_json::json!(0.003);
+    std::fs::write(starred.join("summary.json"), summary.to_string()).unwrap();
+    let st = plot(&[starred.as_os_str()]);
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let marked = std::fs::read_to_string(starred.join("fig3.svg")).unwrap();
+    assert!(marked.contains("\n***\n") && marked.contains("\n**\n"), "no p markers");
+
+    let png_path = d.join("f.png");
+    let st = plot(&[d.as_os_str(), "--out".as_ref(), png_path.as_os_str()]);
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let png = std::fs::read(&png_path).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes(png[i..i + 4].try_into().unwrap());
+    assert_eq!((be(16), be(20)), svg_size(&svg), "PNG and SVG of one figure differ in size");
+
+    // A grid folder: one cost panel per condition.
+    let grid = d.join("grid");
+    std::fs::create_dir_all(&grid).unwrap();
+    let one = |name: &str| serde_json::json!({"condition": name, "domain": "overcooked", "summary": summary["domains"]["overcooked"]});
+    let doc = serde_json::json!({"conditions": [one("overcooked"), one("overcooked:planner=prior")]});
+    std::fs::write(grid.join("grid.json"), doc.to_string()).unwrap();
+    let st = plot(&[grid.as_os_str()]);
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let svg = std::fs::read_to_string(grid.join("grid.svg")).unwrap();
+    assert_eq!(rects_of(&svg, "#D55E00"), 2, "goma's bar in each condition");
+    assert!(svg.contains("overcooked:planner=prior") && svg.contains("total cost"));
+}
+
+#[test]
+fn plot_names_a_bad_folder_file_or_format_with_exit_code_2() {
+    let d = temp("plot-bad");
+    let one_line = |st: std::process::Output, what: &str| {
+        assert_eq!(st.status.code(), Some(2));
+        let err = String::from_utf8(st.stderr).unwrap();
+        let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+        assert_eq!(lines.len(), 1, "{err}");
+        assert!(lines[0].starts_with("error: ") && lines[0].contains(what), "{err}");
+    };
+    one_line(plot(&[d.as_os_str()]), "no summary.json");
+    one_line(plot(&[d.join("missing").as_os_str()]), "no such folder");
+    std::fs::write(d.join("summary.json"), "{\"domains\": {\"overcooked\": {\"methods\": 3}}}").unwrap();
+    one_line(plot(&[d.as_os_str()]), "summary.json: malformed");
+    std::fs::write(d.join("summary.json"), "{\"domains\": {}}").unwrap();
+    one_line(plot(&[d.as_os_str(), "--out".as_ref(), d.join("f.gif").as_os_str()]), "unknown picture format");
+}
