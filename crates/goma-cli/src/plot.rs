@@ -80,7 +80,7 @@ fn colour(method: &str) -> RGBColor {
 /// The fill of reference bars.
 const REFERENCE_GREY: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
 const FONT: &str = "sans-serif";
-const PANEL_WIDTH: u32 = 400;
+const PANEL_WIDTH: u32 = 440;
 const SLOT_HEIGHT: u32 = 30;
 
 #[derive(Clone, Copy, PartialEq)]
@@ -196,8 +196,8 @@ struct Figure {
     note: Vec<String>,
 }
 
-const STAR_NOTE: &str =
-    "* p<0.05, ** p<0.01, *** p<0.001: paired Wilcoxon signed-rank test of goma against that method";
+const STAR_NOTE: &str = "* p<0.05, ** p<0.01, *** p<0.001: paired Wilcoxon signed-rank test";
+const REFERENCE_NOTE: &str = "Grey, below the line: references with free insight (oracle, stage-oracle).";
 
 fn fig3(summary: &Summary) -> Figure {
     let rows = summary
@@ -214,8 +214,10 @@ fn fig3(summary: &Summary) -> Figure {
         })
         .collect();
     let note = vec![
-        format!("{STAR_NOTE} (speedup: steps; cost; coldness)."),
-        "Bars: means; whiskers: 95% CI of speedup. Grey, below the line: references with free insight (oracle, stage-oracle).".to_string(),
+        STAR_NOTE.to_string(),
+        format!("of {TESTED} against that method (speedup: of steps; cost; coldness)."),
+        "Bars: means; whiskers: 95% confidence interval of speedup.".to_string(),
+        REFERENCE_NOTE.to_string(),
     ];
     Figure { rows, note }
 }
@@ -229,8 +231,10 @@ fn grid_figure(grid: &Grid) -> Figure {
         rows.push(it.by_ref().take(3).collect());
     }
     let note = vec![
-        format!("Mean total cost per condition. {STAR_NOTE} (cost)."),
-        "Grey, below the line: references with free insight (oracle, stage-oracle).".to_string(),
+        "Bars: mean total cost per condition.".to_string(),
+        STAR_NOTE.to_string(),
+        format!("of {TESTED}'s cost against that method's."),
+        REFERENCE_NOTE.to_string(),
     ];
     Figure { rows, note }
 }
@@ -324,8 +328,13 @@ fn panel_height(slots: usize) -> u32 {
 
 const NOTE_LINE: u32 = 22;
 
+/// Panels a row has room for: the longest row's, and at least two (room for the note).
+fn columns(figure: &Figure) -> usize {
+    figure.rows.iter().map(Vec::len).max().unwrap_or(1).max(2)
+}
+
 fn figure_size(figure: &Figure) -> (u32, u32) {
-    let cols = figure.rows.iter().map(Vec::len).max().unwrap_or(1) as u32;
+    let cols = columns(figure) as u32;
     let slots = figure.rows.iter().flatten().map(|p| p.slots.len()).max().unwrap_or(1);
     let rows = figure.rows.len() as u32;
     (cols * PANEL_WIDTH, rows * panel_height(slots) + NOTE_LINE * figure.note.len() as u32 + 12)
@@ -341,7 +350,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> R
     let (_, height) = root.dim_in_pixel();
     let note_height = NOTE_LINE * figure.note.len() as u32 + 12;
     let (plots, note) = root.split_vertically(height - note_height);
-    let cols = figure.rows.iter().map(Vec::len).max().unwrap_or(1);
+    let cols = columns(figure);
     let areas = plots.split_evenly((figure.rows.len(), cols));
     for (r, row) in figure.rows.iter().enumerate() {
         for (c, p) in row.iter().enumerate() {
