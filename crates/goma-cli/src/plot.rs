@@ -354,7 +354,9 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> R
     let areas = plots.split_evenly((figure.rows.len(), cols));
     for (r, row) in figure.rows.iter().enumerate() {
         for (c, p) in row.iter().enumerate() {
-            draw_panel(&areas[r * cols + c], p)?;
+            // Every bar as high as in the tallest panel.
+            let (area, _) = areas[r * cols + c].split_vertically(panel_height(p.slots.len()));
+            draw_panel(&area, p)?;
         }
     }
     let style = TextStyle::from((FONT, 17).into_font()).color(&BLACK);

@@ -369,5 +369,11 @@ fn plot_names_a_bad_folder_file_or_format_with_exit_code_2() {
     std::fs::write(d.join("summary.json"), "{\"domains\": {\"overcooked\": {\"methods\": 3}}}").unwrap();
     one_line(plot(&[d.as_os_str()]), "summary.json: malformed");
     std::fs::write(d.join("summary.json"), "{\"domains\": {}}").unwrap();
+    one_line(plot(&[d.as_os_str()]), "no methods to draw");
+    let goma_only = r#"{"domains": {"household": {"methods": {"goma": {"speedup_mean": 1.2, "speedup_ci95": [1.0, 1.4], "cost_mean": 20}}}}}"#;
+    std::fs::write(d.join("summary.json"), goma_only).unwrap();
+    let st = goma().arg("plot").arg(&d).env("GOMA_FONT", d.join("no-font.ttf")).output().unwrap();
+    one_line(st, "no-font.ttf: cannot read");
+    assert!(plot(&[d.as_os_str()]).status.success(), "a summary without tests is drawn");
     one_line(plot(&[d.as_os_str(), "--out".as_ref(), d.join("f.gif").as_os_str()]), "unknown picture format");
 }
