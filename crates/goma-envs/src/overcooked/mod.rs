@@ -125,6 +125,7 @@ pub mod object;
 pub mod observation;
 pub mod planner;
 pub mod recipe;
+pub mod render;
 pub mod rollout;
 pub mod rooms;
 pub mod runner;
@@ -141,7 +142,7 @@ pub use object::{Item, ItemState, Object, MAX_ITEMS};
 pub use observation::{object_code, RoomObservation, VIEW_CHANNELS, VIEW_CODE_LIMIT};
 pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
-pub use runner::{evaluate, run_episode, run_episode_timed, DecisionTimes, OvercookedMethod};
+pub use runner::{evaluate, run_episode, run_episode_timed, run_episode_watched, DecisionTimes, OvercookedMethod};
 
 pub use crate::error::{KitchenError, LevelError};
 

@@ -168,7 +168,37 @@ pub fn run_episode_timed(
     run: u32,
     seed: u64,
     config: &KitchenConfig,
+    times: Option<&mut DecisionTimes>,
+) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
+    play(level, method, run, seed, config, times, &mut |_, _| {})
+}
+
+/// What [`run_episode_watched`] calls: the world at the start (`None`), then after each step
+/// with that step's log.
+pub type StepWatcher<'a> = dyn FnMut(&KitchenWorld, Option<&KitchenStepLog>) + 'a;
+
+/// [`run_episode`], showing `watch` the world at the start and after every step (the same
+/// episode, step for step: for pictures of it).
+pub fn run_episode_watched(
+    level: &Level,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    config: &KitchenConfig,
+    watch: &mut StepWatcher<'_>,
+) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
+    play(level, method, run, seed, config, None, watch)
+}
+
+/// The episode loop behind [`run_episode_timed`] and [`run_episode_watched`].
+fn play(
+    level: &Level,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    config: &KitchenConfig,
     mut times: Option<&mut DecisionTimes>,
+    watch: &mut StepWatcher<'_>,
 ) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
     let ep_seed = episode_seed(level, run, seed);
     let team = method != OvercookedMethod::Single;
@@ -178,6 +208,7 @@ pub fn run_episode_timed(
     let (mut to_human, mut to_assistant) = (Vec::new(), Vec::new());
     let mut utterances = 0u32;
     let mut log = Vec::new();
+    watch(&world, None);
     while !world.is_done() {
         let t = world.t();
         let clock = std::time::Instant::now();
@@ -205,7 +236,9 @@ pub fn run_episode_timed(
         utterances += assistant_says.len() as u32;
         to_assistant = human_says;
         to_human = assistant_says;
-        log.push(KitchenStepLog::new(&world, t, &actions, messages, assistant.as_ref()));
+        let step = KitchenStepLog::new(&world, t, &actions, messages, assistant.as_ref());
+        watch(&world, Some(&step));
+        log.push(step);
     }
     Ok((record(&world, method, run, ep_seed, utterances), log))
 }
