@@ -16,6 +16,8 @@ use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
+mod render;
+
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
 struct Cli {
@@ -44,6 +46,8 @@ enum Command {
         #[command(subcommand)]
         command: OvercookedCommand,
     },
+    /// Draw one Overcooked episode: an animated GIF (one frame a step) or a PNG of its end.
+    Render(render::RenderArgs),
 }
 
 /// Which episode `run` plays, and with what.
@@ -292,6 +296,7 @@ fn main() -> ExitCode {
         Command::Overcooked { command } => overcooked(command),
         Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
+        Command::Render(args) => render::render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,116 @@
+//! `goma render` as a user runs it: a GIF of one frame a step (and the start), a PNG of the end.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn goma() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_goma"))
+}
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("goma-render-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The steps of the episode `goma overcooked run` plays with `args`.
+fn steps_of(args: &[&str]) -> u64 {
+    let out = goma().args(["overcooked", "run"]).args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let record: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    record["steps"].as_u64().unwrap()
+}
+
+/// Skip GIF sub-blocks from `i`; the index after the terminator.
+fn skip_blocks(b: &[u8], mut i: usize) -> usize {
+    while b[i] != 0 {
+        i += 1 + usize::from(b[i]);
+    }
+    i + 1
+}
+
+/// The image frames and comments of a GIF, read by walking its blocks.
+fn gif_frames(b: &[u8]) -> (u16, u16, usize, Vec<String>) {
+    assert_eq!(&b[..6], b"GIF89a");
+    let (w, h) = (u16::from_le_bytes([b[6], b[7]]), u16::from_le_bytes([b[8], b[9]]));
+    let mut i = 13;
+    if b[10] & 0x80 != 0 {
+        i += 3 << ((b[10] & 7) + 1);
+    }
+    let (mut frames, mut comments) = (0, Vec::new());
+    loop {
+        match b[i] {
+            0x3B => return (w, h, frames, comments),
+            0x21 if b[i + 1] == 0xFE => {
+                let end = skip_blocks(b, i + 2);
+                comments.push(String::from_utf8_lossy(&b[i + 3..end - 1]).into_owned());
+                i = end;
+            }
+            0x21 => i = skip_blocks(b, i + 2),
+            0x2C => {
+                assert_eq!(b[i + 9] & 0x80, 0, "no local colour table");
+                frames += 1;
+                i = skip_blocks(b, i + 11);
+            }
+            other => panic!("unexpected block {other:#x} at {i}"),
+        }
+    }
+}
+
+#[test]
+fn a_gif_has_a_frame_for_the_start_and_each_step_of_the_episode_overcooked_run_plays() {
+    let d = temp("gif");
+    let out = d.join("ramen.gif");
+    let args = ["--recipe", "ramen", "--method", "heur-comm", "--run", "1", "--seed", "3"];
+    let st = goma().arg("render").args(args).arg("--out").arg(&out).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let bytes = std::fs::read(&out).unwrap();
+    let (w, h, frames, comments) = gif_frames(&bytes);
+    let steps = steps_of(&args);
+    assert_eq!(frames as u64, steps + 1);
+    assert_eq!(comments.len(), frames);
+    assert_eq!(comments[0], "start");
+    assert!(comments.iter().any(|c| c.contains("assistant: share_info")), "heur-comm shares: {comments:?}");
+    assert_eq!((w % 32, u32::from(h) > u32::from(w) / 2), (0, true));
+}
+
+#[test]
+fn a_png_is_the_last_frame_at_the_levels_size() {
+    let d = temp("png");
+    let out = d.join("burger.png");
+    let st = goma().args(["render", "--recipe", "burger", "--out"]).arg(&out).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let b = std::fs::read(&out).unwrap();
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(&b[12..16], b"IHDR");
+    let (w, h) = (u32::from_be_bytes(b[16..20].try_into().unwrap()), u32::from_be_bytes(b[20..24].try_into().unwrap()));
+    // Burger is 7 × 7 cells of 32 px, and a 14 px strip for messages below.
+    assert_eq!((w, h), (7 * 32, 7 * 32 + 14));
+    assert_eq!(&b[b.len() - 8..b.len() - 4], b"IEND");
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_code_2() {
+    let d = temp("bad");
+    let level = d.join("bad.txt");
+    std::fs::write(&level, "-X-\n").unwrap();
+    let cases: [(Vec<String>, &str); 4] = [
+        (vec!["--out".into(), d.join("x.jpg").display().to_string()], "x.jpg"),
+        (vec!["--recipe".into(), "soup".into(), "--out".into(), d.join("x.gif").display().to_string()], "soup"),
+        (
+            vec!["--level".into(), level.display().to_string(), "--out".into(), d.join("x.png").display().to_string()],
+            "bad.txt",
+        ),
+        (vec!["--method".into(), "shout".into(), "--out".into(), d.join("x.png").display().to_string()], "shout"),
+    ];
+    for (args, named) in cases {
+        let st = goma().arg("render").args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert_eq!(st.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("error: ") && err.contains(named), "{err}");
+    }
+    assert!(!d.join("x.gif").exists() && !d.join("x.png").exists());
+}
