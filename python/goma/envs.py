@@ -77,7 +77,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
     """The Overcooked kitchen of a built-in recipe (``scenario``) or a level file (``path``)."""
 
-    metadata = {"name": "goma_overcooked_v0", "render_modes": ["ansi"], "is_parallelizable": True}
+    metadata = {"name": "goma_overcooked_v0", "render_modes": ["ansi", "rgb_array"], "is_parallelizable": True}
 
     def __init__(
         self,
@@ -85,8 +85,8 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         path: Optional[PathLike] = None,
         render_mode: Optional[str] = None,
     ) -> None:
-        if render_mode not in (None, "ansi"):
-            raise _goma.SettingsError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        if render_mode not in (None, "ansi", "rgb_array"):
+            raise _goma.SettingsError(f"render_mode must be None, 'ansi' or 'rgb_array', got {render_mode!r}")
         self.kitchen = _goma.OvercookedKitchen(scenario, None if path is None else os.fspath(path))
         self.render_mode = render_mode
         self.possible_agents: List[str] = list(AGENTS)
@@ -128,9 +128,14 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         reward = -1.0 - float(self.kitchen.coldness - before)
         return _result(self, reward, self.kitchen.all_delivered, done)
 
-    def render(self) -> Optional[str]:
+    def render(self) -> Union[str, np.ndarray, None]:
+        """``"ansi"``: the kitchen as text; ``"rgb_array"``: the whole kitchen drawn as a
+        ``(height * 32, width * 32, 3)`` ``uint8`` array (the same size every step)."""
         if self.render_mode == "ansi":
             return str(self.kitchen)
+        if self.render_mode == "rgb_array":
+            height, width, rgb = self.kitchen.frame()
+            return np.frombuffer(rgb, dtype=np.uint8).reshape(height, width, 3).copy()
         return None
 
     def close(self) -> None:

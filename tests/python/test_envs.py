@@ -18,6 +18,23 @@ def test_overcooked_passes_the_pettingzoo_api_test(scenario: str) -> None:
     parallel_api_test(OvercookedEnv(scenario), num_cycles=200)
 
 
+def test_rgb_array_frames_have_a_fixed_shape_and_pass_the_api_test() -> None:
+    parallel_api_test(OvercookedEnv("ramen", render_mode="rgb_array"), num_cycles=100)
+    env = OvercookedEnv("burger", render_mode="rgb_array")
+    assert env.metadata["render_modes"] == ["ansi", "rgb_array"]
+    env.reset()
+    human = OvercookedHumanPolicy(env, "human", seed=0)
+    helper = OvercookedHumanPolicy(env, "assistant", seed=0)
+    shape = (env.kitchen.height * 32, env.kitchen.width * 32, 3)
+    frames = [env.render()]
+    while env.agents:
+        env.step({"human": human(), "assistant": helper()})
+        frames.append(env.render())
+    assert all(isinstance(f, np.ndarray) and f.dtype == np.uint8 and f.shape == shape for f in frames)
+    assert any(not np.array_equal(a, b) for a, b in zip(frames, frames[1:])), "the agents move"
+    assert isinstance(OvercookedEnv(render_mode="ansi").render(), str)
+
+
 def test_overcooked_passes_the_pettingzoo_seed_test() -> None:
     parallel_seed_test(lambda: OvercookedEnv("pasta"))
 

@@ -10,7 +10,7 @@ use goma_envs::overcooked::env::{KitchenAssistantPolicy, KitchenHumanPolicy, Kit
 use goma_envs::overcooked::runner::episode_seed;
 use goma_envs::overcooked::{self, Level, OvercookedMethod};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use crate::convert::{from_json, settings};
 use crate::errors::{guarded, PyGomaError};
@@ -113,6 +113,12 @@ impl OvercookedKitchen {
     #[getter]
     fn is_done(&self) -> bool {
         self.world.is_done()
+    }
+    /// The whole kitchen drawn now: `(height, width, rgb)` with `height * width * 3` bytes,
+    /// row-major (the Rust `overcooked::render`, 32 pixels a cell).
+    fn frame<'py>(&self, py: Python<'py>) -> (usize, usize, Bound<'py, PyBytes>) {
+        let f = overcooked::render::render(self.world.kitchen());
+        (f.height, f.width, PyBytes::new(py, &f.rgb))
     }
     /// The kitchen drawn as text.
     fn __str__(&self) -> String {
