@@ -48,6 +48,7 @@ const HANDLE: Rgb = [240, 228, 66];
 const PLATE: Rgb = [252, 252, 252];
 const PLATE_RIM: Rgb = [170, 170, 170];
 const DARK: Rgb = [30, 30, 30];
+const HELD: Rgb = [215, 215, 215];
 const BAR_BACK: Rgb = [20, 20, 20];
 const BAR: Rgb = [230, 159, 0];
 const BAR_DONE: Rgb = [213, 94, 0];
@@ -166,9 +167,11 @@ pub fn render(kitchen: &Kitchen) -> Frame {
         frame.disc(cx, cy + 2.0, c * 0.36, 0.0, DARK);
         frame.disc(cx, cy + 2.0, c * 0.30, 0.0, SEAT_COLOURS[i % SEAT_COLOURS.len()]);
         if let Some(o) = &a.holding {
-            let half = c / 2.0;
-            frame.disc(ox as f64 + c - half / 2.0, oy as f64 + half / 2.0, half / 2.0 + 1.5, 0.0, DARK);
-            draw_object(&mut frame, o, ox as f64 + half, oy as f64, half, kitchen.step_count());
+            let half = c * 0.55;
+            let (hx, hy) = (ox as f64 + c - half, oy as f64);
+            frame.disc(hx + half / 2.0, hy + half / 2.0, half / 2.0 + 1.0, 0.0, DARK);
+            frame.disc(hx + half / 2.0, hy + half / 2.0, half / 2.0, 0.0, HELD);
+            draw_object(&mut frame, o, hx, hy, half, kitchen.step_count());
         }
     }
     frame
@@ -241,7 +244,7 @@ fn draw_object(frame: &mut Frame, object: &Object, x: f64, y: f64, size: f64, no
     }
     let items = object.items();
     if let [item] = items {
-        draw_item(frame, *item, x + m, y + m, size * 0.3, now);
+        draw_item(frame, *item, x + m, y + m, size * 0.32, now);
         return;
     }
     for (k, item) in items.iter().enumerate() {
