@@ -17,6 +17,7 @@ use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
 mod plot;
+mod render;
 
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
@@ -55,6 +56,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Draw one Overcooked episode: an animated GIF (one frame a step) or a PNG of its end.
+    Render(render::RenderArgs),
 }
 
 /// Which episode `run` plays, and with what.
@@ -304,6 +307,7 @@ fn main() -> ExitCode {
         Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
         Command::Plot { dir, out } => plot::plot(&dir, out.as_deref()).map(|p| println!("{}", p.display())),
+        Command::Render(args) => render::render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
