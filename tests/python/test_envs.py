@@ -26,11 +26,16 @@ def test_rgb_array_frames_have_a_fixed_shape_and_pass_the_api_test() -> None:
     human = OvercookedHumanPolicy(env, "human", seed=0)
     helper = OvercookedHumanPolicy(env, "assistant", seed=0)
     shape = (env.kitchen.height * 32, env.kitchen.width * 32, 3)
-    frames = [env.render()]
+
+    def frame() -> np.ndarray:
+        f = env.render()
+        assert isinstance(f, np.ndarray) and f.dtype == np.uint8 and f.shape == shape
+        return f
+
+    frames = [frame()]
     while env.agents:
         env.step({"human": human(), "assistant": helper()})
-        frames.append(env.render())
-    assert all(isinstance(f, np.ndarray) and f.dtype == np.uint8 and f.shape == shape for f in frames)
+        frames.append(frame())
     assert any(not np.array_equal(a, b) for a, b in zip(frames, frames[1:])), "the agents move"
     assert isinstance(OvercookedEnv(render_mode="ansi").render(), str)
 
