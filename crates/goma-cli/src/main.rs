@@ -90,19 +90,23 @@ fn print_episode(log: &[String], record: &EpisodeRecord) -> Result<()> {
 #[derive(Subcommand)]
 enum OvercookedCommand {
     /// Run one episode and print its step log (one JSON object a step) and its record.
-    Run {
-        /// A level file (default: the built-in recipe given by --recipe).
-        #[arg(long)]
-        level: Option<PathBuf>,
-        /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
-        #[arg(long, default_value = "burger")]
-        recipe: String,
-        /// Probability per step that the simulated human dawdles (0.1).
-        #[arg(long)]
-        dawdle: Option<f64>,
-        #[command(flatten)]
-        play: EpisodeArgs,
-    },
+    Run(KitchenEpisodeArgs),
+}
+
+/// Which Overcooked episode `goma overcooked run` and `goma render` play, and with what.
+#[derive(clap::Args)]
+struct KitchenEpisodeArgs {
+    /// A level file (default: the built-in recipe given by --recipe).
+    #[arg(long)]
+    level: Option<PathBuf>,
+    /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
+    #[arg(long, default_value = "burger")]
+    recipe: String,
+    /// Probability per step that the simulated human dawdles (0.1).
+    #[arg(long)]
+    dawdle: Option<f64>,
+    #[command(flatten)]
+    play: EpisodeArgs,
 }
 
 #[derive(clap::Args)]
@@ -355,7 +359,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 }
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
-    let OvercookedCommand::Run { level, recipe, dawdle, play } = cmd;
+    let OvercookedCommand::Run(KitchenEpisodeArgs { level, recipe, dawdle, play }) = cmd;
     let d = domain::find("overcooked")?;
     let scenarios = match &level {
         Some(p) => d.scenarios(Some(p), None)?,

@@ -20,7 +20,7 @@ use goma_envs::overcooked::render::{self, Frame, Rgb, SEAT_COLOURS};
 use goma_envs::overcooked::runner::KitchenStepLog;
 use goma_envs::overcooked::{self, Level, OvercookedMethod, MAX_STEPS};
 
-use super::EpisodeArgs;
+use super::KitchenEpisodeArgs;
 
 /// Height of the strip under the kitchen, in pixels.
 const STRIP_PX: usize = 14;
@@ -32,20 +32,11 @@ const STEPS_BAR: Rgb = [100, 100, 100];
 /// Arguments of `goma render`.
 #[derive(clap::Args)]
 pub struct RenderArgs {
-    /// A level file (default: the built-in recipe given by --recipe).
-    #[arg(long)]
-    level: Option<PathBuf>,
-    /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
-    #[arg(long, default_value = "burger")]
-    recipe: String,
-    /// Probability per step that the simulated human dawdles (0.1).
-    #[arg(long)]
-    dawdle: Option<f64>,
     /// Where to write: FILE.gif (every step) or FILE.png (the last frame).
     #[arg(long)]
     out: PathBuf,
     #[command(flatten)]
-    play: EpisodeArgs,
+    episode: KitchenEpisodeArgs,
 }
 
 /// What to write.
@@ -62,12 +53,12 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         Some("png") => Format::Png,
         _ => bail!("--out: {}: give a .gif or .png file", args.out.display()),
     };
-    let level = match &args.level {
+    let level = match &args.episode.level {
         Some(p) => goma_envs::domain::select_levels(Some(p), None)?.remove(0),
-        None => overcooked::builtin_level(&args.recipe).context("--recipe")?,
+        None => overcooked::builtin_level(&args.episode.recipe).context("--recipe")?,
     };
-    let method: OvercookedMethod = args.play.method.parse().context("--method")?;
-    let config = args.play.goma.settings(args.dawdle, None).overcooked()?;
+    let method: OvercookedMethod = args.episode.play.method.parse().context("--method")?;
+    let config = args.episode.play.goma.settings(args.episode.dawdle, None).overcooked()?;
     let (frames, notes) = play(&level, method, args, &config)?;
     let bytes = match format {
         Format::Gif => gif(&frames, &notes)?,
@@ -96,7 +87,7 @@ fn play(
             },
         ));
     };
-    overcooked::run_episode_watched(level, method, args.play.run, args.play.seed, config, &mut watch)?;
+    overcooked::run_episode_watched(level, method, args.episode.play.run, args.episode.play.seed, config, &mut watch)?;
     Ok((frames, notes))
 }
 
