@@ -29,6 +29,14 @@ pub enum HouseholdError {
         /// The folder.
         path: PathBuf,
     },
+    /// An episode whose graph has no geometry to draw (no room with a `bounding_box`).
+    #[error("{episode}: no geometry to draw a floor plan from: {what}")]
+    NoGeometry {
+        /// The episode's name.
+        episode: String,
+        /// What is missing.
+        what: String,
+    },
     /// A script line that cannot be parsed.
     #[error("{}: line {line}: {msg}", path.display())]
     Script {

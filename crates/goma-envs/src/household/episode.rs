@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::geometry::{Placement, SceneBox, Transform};
 use super::goal::{Goal, PlaceRelation, Predicate};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use crate::error::HouseholdError;
@@ -41,6 +42,8 @@ struct RawNode {
     #[serde(default)]
     bounding_box: Option<RawBox>,
     #[serde(default)]
+    obj_transform: Option<RawTransform>,
+    #[serde(default)]
     properties: Vec<String>,
     #[serde(default)]
     states: Vec<String>,
@@ -49,6 +52,13 @@ struct RawNode {
 #[derive(Debug, Deserialize)]
 struct RawBox {
     center: [f64; 3],
+    size: [f64; 3],
+}
+
+#[derive(Debug, Deserialize)]
+struct RawTransform {
+    position: [f64; 3],
+    rotation: [f64; 4],
 }
 
 #[derive(Debug, Deserialize)]
@@ -75,6 +85,13 @@ pub struct Episode {
     pub goal: Goal,
     /// The preprocessed initial graph, characters included.
     pub graph: SceneGraph,
+}
+
+/// A node's geometry: its box (when the file gives one) and its transform (when valid).
+fn placement(bounds: Option<RawBox>, transform: Option<RawTransform>) -> Option<Placement> {
+    let bounds = bounds.map(|b| SceneBox::new(b.center, b.size)).filter(SceneBox::is_valid)?;
+    let transform = transform.and_then(|t| Transform::new(t.position, t.rotation));
+    Some(Placement { bounds, transform })
 }
 
 const HOUSE_CLASSES: [&str; 3] = ["floor", "wall", "ceiling"];
@@ -248,7 +265,7 @@ fn preprocess(raw: RawGraph, path: &Path, init_rooms: &[String]) -> Result<Scene
             prefab_name: n.prefab_name.unwrap_or_default(),
             properties: n.properties.into_iter().map(|p| p.to_uppercase()).collect(),
             states: n.states.into_iter().map(|s| s.to_uppercase()).collect(),
-            center: n.bounding_box.map(|b| b.center),
+            placement: placement(n.bounding_box, n.obj_transform),
         });
     }
     let mut edges = Vec::new();
@@ -290,7 +307,7 @@ fn preprocess(raw: RawGraph, path: &Path, init_rooms: &[String]) -> Result<Scene
             prefab_name: String::new(),
             properties: BTreeSet::new(),
             states: BTreeSet::new(),
-            center: None,
+            placement: None,
         });
         graph.add_edge(id, Relation::Inside, room_id);
     }

@@ -85,8 +85,9 @@ pub struct Node {
     pub properties: BTreeSet<String>,
     /// States such as `CLOSED`, `OPEN`, `ON`, `OFF`.
     pub states: BTreeSet<String>,
-    /// Centre of the bounding box (x, y, z), when the file gives one.
-    pub center: Option<[f64; 3]>,
+    /// Where it is in the scene (its bounding box and transform), when the file says.
+    #[serde(skip)]
+    pub placement: Option<super::geometry::Placement>,
 }
 
 impl Node {

@@ -132,6 +132,35 @@ pub fn run_episode_with(
     config: &HouseholdConfig,
     hook: &mut AssistantHook<'_>,
 ) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
+    play(episode, method, run, seed, config, hook, &mut |_, _| {})
+}
+
+/// What a watcher is shown: the world at the start (`None`), then after each step with that
+/// step's log.
+pub type StepWatcher<'w> = dyn FnMut(&World, Option<&HouseholdStepLog>) + 'w;
+
+/// [`run_episode`] showing `watch` the world at the start and after every step (for pictures).
+pub fn run_episode_watched(
+    episode: &Episode,
+    method: HouseholdMethod,
+    run: u32,
+    seed: u64,
+    config: &HouseholdConfig,
+    watch: &mut StepWatcher<'_>,
+) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
+    play(episode, method, run, seed, config, &mut |_, _| {}, watch)
+}
+
+/// The episode loop of [`run_episode_with`] and [`run_episode_watched`].
+fn play(
+    episode: &Episode,
+    method: HouseholdMethod,
+    run: u32,
+    seed: u64,
+    config: &HouseholdConfig,
+    hook: &mut AssistantHook<'_>,
+    watch: &mut StepWatcher<'_>,
+) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
     let mut world = World::new(episode.clone());
     let ep_seed = episode_seed(episode, run, seed);
     let mut human = if method.is_team() {
@@ -143,6 +172,7 @@ pub fn run_episode_with(
     let (mut to_human, mut to_assistant) = (Vec::new(), Vec::new());
     let mut utterances = 0u32;
     let mut log = Vec::new();
+    watch(&world, None);
     while !world.is_done() {
         let (h, human_says) = human.step_line(&world, &to_human);
         let (a, assistant_says) = match assistant.as_mut() {
@@ -161,6 +191,7 @@ pub fn run_episode_with(
         }
         utterances += assistant_says.len() as u32;
         log.push(step_log(t, &world, errors, &human_says, &assistant_says, assistant.as_ref()));
+        watch(&world, log.last());
         to_assistant = human_says;
         to_human = assistant_says;
     }

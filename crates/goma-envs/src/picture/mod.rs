@@ -1,0 +1,2 @@
+//! Pictures (temporary module head, replaced at merge).
+pub mod floor_plan;
