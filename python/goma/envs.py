@@ -56,6 +56,16 @@ def _indices(env: Any, actions: Dict[str, int], idle: int) -> List[int]:
     return [int(actions.get(agent, idle)) for agent in AGENTS]
 
 
+def _check_render_mode(render_mode: Optional[str]) -> None:
+    if render_mode not in (None, "ansi", "rgb_array"):
+        raise _goma.SettingsError(f"render_mode must be None, 'ansi' or 'rgb_array', got {render_mode!r}")
+
+
+def _array(height: int, width: int, rgb: bytes) -> np.ndarray:
+    """A frame of the Rust renderer as a ``(height, width, 3)`` ``uint8`` array of its own."""
+    return np.frombuffer(rgb, dtype=np.uint8).reshape(height, width, 3).copy()
+
+
 def _result(env: Any, reward: float, terminated: bool, done: bool) -> StepResult:
     """The five dicts of a step for the agents in play; the agents leave when it is ``done``."""
     observations = env._observe()
@@ -85,8 +95,7 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         path: Optional[PathLike] = None,
         render_mode: Optional[str] = None,
     ) -> None:
-        if render_mode not in (None, "ansi", "rgb_array"):
-            raise _goma.SettingsError(f"render_mode must be None, 'ansi' or 'rgb_array', got {render_mode!r}")
+        _check_render_mode(render_mode)
         self.kitchen = _goma.OvercookedKitchen(scenario, None if path is None else os.fspath(path))
         self.render_mode = render_mode
         self.possible_agents: List[str] = list(AGENTS)
@@ -134,8 +143,7 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         if self.render_mode == "ansi":
             return str(self.kitchen)
         if self.render_mode == "rgb_array":
-            height, width, rgb = self.kitchen.frame()
-            return np.frombuffer(rgb, dtype=np.uint8).reshape(height, width, 3).copy()
+            return _array(*self.kitchen.frame())
         return None
 
     def close(self) -> None:
@@ -145,10 +153,17 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
 class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
     """A household episode: a built-in scenario (``scenario``) or an episode file (``path``)."""
 
-    metadata = {"name": "goma_household_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "goma_household_v0", "render_modes": ["ansi", "rgb_array"], "is_parallelizable": True}
 
-    def __init__(self, scenario: Optional[str] = None, path: Optional[PathLike] = None) -> None:
+    def __init__(
+        self,
+        scenario: Optional[str] = None,
+        path: Optional[PathLike] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        _check_render_mode(render_mode)
         self.world = _goma.HouseholdWorld(scenario, None if path is None else os.fspath(path))
+        self.render_mode = render_mode
         self.possible_agents: List[str] = list(AGENTS)
         self.agents: List[str] = []
         self._rows = len(self.world.node_ids)
@@ -188,6 +203,16 @@ class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
         """Both agents act, the human first; an agent missing from ``actions`` does nothing."""
         self._errors = self.world.step(_indices(self, actions, idle=0))
         return _result(self, -1.0, self.world.goal_satisfied, self.world.is_done)
+
+    def render(self) -> Union[str, np.ndarray, None]:
+        """``"ansi"``: the floor plan as text (rooms, ``H`` and ``A``, what each holds);
+        ``"rgb_array"``: the floor plan seen from above with both agents' paths so far, a
+        ``uint8`` array of shape ``(height, 480, 3)``, the height fixed by the apartment."""
+        if self.render_mode == "ansi":
+            return self.world.text_picture()
+        if self.render_mode == "rgb_array":
+            return _array(*self.world.frame())
+        return None
 
     def close(self) -> None:
         pass

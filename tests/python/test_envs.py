@@ -143,6 +143,32 @@ def test_household_passes_the_pettingzoo_api_and_seed_tests() -> None:
     parallel_seed_test(lambda: HouseholdEnv(goma.builtin_scenarios("household")[3]))
 
 
+def test_household_frames_have_a_fixed_shape_and_ansi_is_the_plan_as_text() -> None:
+    from goma.envs import HouseholdEnv, HouseholdHumanPolicy
+
+    parallel_api_test(HouseholdEnv(render_mode="rgb_array"), num_cycles=40)
+    env = HouseholdEnv(goma.builtin_scenarios("household")[2], render_mode="rgb_array")
+    assert env.metadata["render_modes"] == ["ansi", "rgb_array"]
+    env.reset()
+    human = HouseholdHumanPolicy(env)
+    first = env.render()
+    assert isinstance(first, np.ndarray) and first.dtype == np.uint8
+    assert first.ndim == 3 and first.shape[1] == 480 and first.shape[2] == 3
+    frames = [first]
+    while env.agents:
+        env.step({"human": human()})
+        f = env.render()
+        assert isinstance(f, np.ndarray) and f.shape == first.shape
+        frames.append(f)
+    assert not np.array_equal(frames[0], frames[-1]), "the human's path is drawn"
+    text_env = HouseholdEnv(render_mode="ansi")
+    text_env.reset()
+    text = text_env.render()
+    assert isinstance(text, str) and "kitchen" in text and "H" in text and "human: in " in text
+    with pytest.raises(goma.SettingsError, match="render_mode"):
+        HouseholdEnv(render_mode="human")
+
+
 def test_the_household_human_alone_replays_the_single_method(tmp_path: Path, goma_bin: Path) -> None:
     from goma.envs import HouseholdEnv, HouseholdHumanPolicy
 

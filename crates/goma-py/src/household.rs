@@ -9,7 +9,8 @@ use std::path::PathBuf;
 use goma_envs::household::env::LikelihoodError;
 use goma_envs::household::{self, Episode, HouseholdMethod};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use goma_envs::picture::floor_plan::Watcher;
+use pyo3::types::{PyBytes, PyDict};
 
 use crate::convert::{from_json, settings, type_name};
 use crate::errors::{guarded, PyGomaError};
@@ -32,6 +33,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[pyclass(module = "goma._goma")]
 struct HouseholdWorld {
     world: household::env::World,
+    /// The floor plan and the trace so far, for pictures (an error message when the episode
+    /// has no geometry).
+    watcher: Result<Watcher, String>,
 }
 
 #[pymethods]
@@ -41,19 +45,41 @@ impl HouseholdWorld {
     #[pyo3(signature = (scenario = None, path = None))]
     fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
         let ep = first_episode(scenario.as_deref(), path)?;
-        Ok(Self { world: household::env::World::new(ep) })
+        let world = household::env::World::new(ep);
+        let watcher = Watcher::new(&world).map_err(|e| e.to_string());
+        Ok(Self { world, watcher })
     }
 
     /// Back to the start of the episode.
     fn reset(&mut self) {
         self.world.reset();
+        if let Ok(w) = &mut self.watcher {
+            w.reset(&self.world);
+        }
     }
 
     /// Do `actions[i]` (an index into `action_names()`, 0 nothing) for the human (0) and the
     /// assistant (1); returns each seat's failure message (None: done). A failed action changes
     /// nothing; an index out of range is an `ActionError` and nothing is done.
     fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
-        Ok(self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?)
+        let errors = self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?;
+        if let Ok(w) = &mut self.watcher {
+            w.record(&self.world, &[]);
+        }
+        Ok(errors)
+    }
+
+    /// The floor plan drawn now, both agents' paths so far: `(height, width, rgb)` with
+    /// `height * width * 3` bytes, row-major, the same size every step (the Rust
+    /// `picture::floor_plan::Watcher::frame`). An `EpisodeError` when the episode has no geometry.
+    fn frame<'py>(&self, py: Python<'py>) -> PyResult<(usize, usize, Bound<'py, PyBytes>)> {
+        let f = self.watcher().map(Watcher::frame)?;
+        Ok((f.height, f.width, PyBytes::new(py, &f.rgb)))
+    }
+
+    /// The floor plan as text: rooms, `H` and `A` where the agents stand, what each holds.
+    fn text_picture(&self) -> PyResult<String> {
+        self.watcher().map(|w| w.text(&self.world))
     }
 
     /// Seat `seat`'s view: `len(node_ids) * 4` codes (seen, held by, openness, room).
@@ -105,6 +131,12 @@ impl HouseholdWorld {
     #[getter]
     fn is_done(&self) -> bool {
         self.world.is_done()
+    }
+}
+
+impl HouseholdWorld {
+    fn watcher(&self) -> PyResult<&Watcher> {
+        self.watcher.as_ref().map_err(|e| crate::errors::EpisodeError::new_err(e.clone()))
     }
 }
 

@@ -297,6 +297,66 @@ impl Trace {
     }
 }
 
+/// Metres a character of [`text_picture`] stands for, across and down (characters are about
+/// twice as tall as wide).
+const TEXT_CELL_M: (f64, f64) = (0.5, 1.0);
+/// The widest text picture, in characters.
+const TEXT_MAX_COLUMNS: usize = 100;
+
+/// The plan as text (PettingZoo's `ansi` mode): the rooms' outlines and names, the human `H`
+/// and the assistant `A` where they stand (`*` both), then a line per agent: its room, what it
+/// holds and its last action.
+pub fn text_picture(plan: &FloorPlan, trace: &Trace, world: &World) -> String {
+    let size = plan.extent.size();
+    let cell = TEXT_CELL_M.0.max(size.x / TEXT_MAX_COLUMNS as f64);
+    let (cols, rows) = ((size.x / cell).ceil() as usize + 1, (size.y / (cell * TEXT_CELL_M.1 / TEXT_CELL_M.0)).ceil() as usize + 1);
+    let at = |p: &Point2<f64>| {
+        let d = p - plan.extent.min;
+        let x = ((d.x / size.x.max(1e-9)) * (cols - 1) as f64).round() as usize;
+        let y = ((d.y / size.y.max(1e-9)) * (rows - 1) as f64).round() as usize;
+        (x.min(cols - 1), y.min(rows - 1))
+    };
+    let mut grid = vec![vec![' '; cols]; rows];
+    let corners = |room: &PlanItem| (at(&room.rect.min), at(&room.rect.max));
+    for ((x0, y0), (x1, y1)) in plan.rooms().map(corners) {
+        for x in x0..=x1 {
+            grid[y0][x] = '-';
+            grid[y1][x] = '-';
+        }
+        for row in &mut grid[y0..=y1] {
+            row[x0] = '|';
+            row[x1] = '|';
+        }
+        for (x, y) in [(x0, y0), (x1, y0), (x0, y1), (x1, y1)] {
+            grid[y][x] = '+';
+        }
+    }
+    for room in plan.rooms() {
+        let ((x0, y0), (x1, y1)) = corners(room);
+        for (k, c) in room.class.chars().take(x1.saturating_sub(x0 + 1)).enumerate() {
+            if y0 + 1 < y1 {
+                grid[y0 + 1][x0 + 1 + k] = c;
+            }
+        }
+    }
+    let now = trace.steps.last().map_or(trace.start, |s| s.at);
+    let (h, a) = (at(&now[0]), at(&now[1]));
+    grid[h.1][h.0] = 'H';
+    grid[a.1][a.0] = if a == h { '*' } else { 'A' };
+    let mut out: Vec<String> = grid.into_iter().map(|r| r.into_iter().collect::<String>().trim_end().to_string()).collect();
+    for (seat, (name, id)) in [("human", HUMAN_ID), ("assistant", ASSISTANT_ID)].into_iter().enumerate() {
+        let room = world.graph.room_of(id).and_then(|r| world.graph.node(r)).map_or("?", |n| n.class_name.as_str());
+        let held: Vec<String> = world.graph.held_by(id).iter().filter_map(|&o| world.graph.node(o)).map(ToString::to_string).collect();
+        let last = world.last[seat].0.as_ref().map_or_else(|| "-".to_string(), |l| {
+            format!("{l}{}", if world.last[seat].1 { "" } else { " (failed)" })
+        });
+        let held = if held.is_empty() { "nothing".to_string() } else { held.join(", ") };
+        out.push(format!("{name}: in {room}, holding {held}; last: {last}"));
+    }
+    out.push(format!("step {}/{}", world.t, super::runner::MAX_STEPS));
+    out.join("\n")
+}
+
 fn deed(line: &ScriptLine) -> Option<Deed> {
     let id = |k: usize| line.args.get(k).map(|a| a.id);
     match line.verb {

@@ -13,7 +13,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::household::geometry::{PlanProjection, Rect};
-use crate::household::plan::{Deed, FloorPlan, PlanItem, PlanKind, Trace};
+use crate::error::HouseholdError;
+use crate::household::env::World;
+use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
+use crate::overcooked::render::Frame;
 
 /// Each seat's colour: the human blue, the assistant vermillion.
 pub const SEAT_COLOURS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
@@ -309,5 +312,61 @@ fn room_tint(class: &str) -> RGBColor {
         "bedroom" => RGBColor(222, 233, 247),
         "bathroom" => RGBColor(240, 228, 242),
         _ => RGBColor(238, 238, 238),
+    }
+}
+
+/// Width in pixels of [`Watcher::frame`]'s frames; their height follows the apartment.
+pub const FRAME_WIDTH: u32 = 480;
+
+/// A household world's picture kept step by step — its plan and both agents' trace so far —
+/// for PettingZoo's `rgb_array` (shapes, no text: the same on every machine) and `ansi` modes.
+#[derive(Debug, Clone)]
+pub struct Watcher {
+    plan: FloorPlan,
+    trace: Trace,
+}
+
+impl Watcher {
+    /// Watch `world` from where it is now; an error when its episode has no geometry.
+    pub fn new(world: &World) -> Result<Watcher, HouseholdError> {
+        let plan = FloorPlan::of(&world.episode.graph, &world.episode.name)?;
+        let trace = Trace::start(&plan, world);
+        Ok(Watcher { plan, trace })
+    }
+
+    /// Start again from `world` (after a reset).
+    pub fn reset(&mut self, world: &World) {
+        self.trace = Trace::start(&self.plan, world);
+    }
+
+    /// The step just taken in `world`, with its messages as `(speaker, symbolic)`.
+    pub fn record(&mut self, world: &World, messages: &[(String, String)]) {
+        self.trace.record(&self.plan, world, messages);
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &FloorPlan {
+        &self.plan
+    }
+
+    /// The trace so far.
+    pub fn trace(&self) -> &Trace {
+        &self.trace
+    }
+
+    /// The picture now: [`FRAME_WIDTH`] pixels wide, the same height every step.
+    pub fn frame(&self) -> Frame {
+        let panel = [Panel { plan: &self.plan, trace: &self.trace, title: String::new() }];
+        let (w, h) = picture_size(&panel, FRAME_WIDTH, Text::Off);
+        let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+        // Drawing shapes into a buffer of the right size cannot fail.
+        let drawn = draw(&BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), &panel, Text::Off);
+        debug_assert!(drawn.is_ok(), "{drawn:?}");
+        Frame { width: w as usize, height: h as usize, rgb }
+    }
+
+    /// The picture now as text ([`text_picture`]).
+    pub fn text(&self, world: &World) -> String {
+        text_picture(&self.plan, &self.trace, world)
     }
 }
