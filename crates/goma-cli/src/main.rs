@@ -16,9 +16,6 @@ use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
-mod plot;
-mod render;
-
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
 struct Cli {
@@ -57,7 +54,17 @@ enum Command {
         out: Option<PathBuf>,
     },
     /// Draw one Overcooked episode: an animated GIF (one frame a step) or a PNG of its end.
-    Render(render::RenderArgs),
+    Render(RenderArgs),
+}
+
+/// Arguments of `goma render`.
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Where to write: FILE.gif (every step) or FILE.png (the last frame).
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    episode: KitchenEpisodeArgs,
 }
 
 /// Which episode `run` plays, and with what.
@@ -310,8 +317,10 @@ fn main() -> ExitCode {
         Command::Overcooked { command } => overcooked(command),
         Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
-        Command::Plot { dir, out } => plot::plot(&dir, out.as_deref()).map(|p| println!("{}", p.display())),
-        Command::Render(args) => render::render(&args),
+        Command::Plot { dir, out } => goma_envs::picture::fig3::plot_dir(&dir, out.as_deref())
+            .map(|p| println!("{}", p.display()))
+            .map_err(Into::into),
+        Command::Render(args) => render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -359,13 +368,29 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 }
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
-    let OvercookedCommand::Run(KitchenEpisodeArgs { level, recipe, dawdle, play }) = cmd;
-    let d = domain::find("overcooked")?;
-    let scenarios = match &level {
-        Some(p) => d.scenarios(Some(p), None)?,
-        None => d.scenarios(None, Some(&recipe)).context("--recipe")?,
-    };
-    play_episode(scenarios.as_ref(), 0, &play, dawdle)
+    let OvercookedCommand::Run(args) = cmd;
+    play_episode(args.scenarios()?.as_ref(), 0, &args.play, args.dawdle)
+}
+
+impl KitchenEpisodeArgs {
+    /// The level `--level` or `--recipe` names, as the one scenario of the Overcooked domain.
+    fn scenarios(&self) -> Result<Box<dyn Scenarios>> {
+        let d = domain::find("overcooked")?;
+        Ok(match &self.level {
+            Some(p) => d.scenarios(Some(p), None)?,
+            None => d.scenarios(None, Some(&self.recipe)).context("--recipe")?,
+        })
+    }
+}
+
+/// `goma render`: play the episode `goma overcooked run` plays and draw it into `--out`.
+fn render(args: &RenderArgs) -> Result<()> {
+    let play = &args.episode.play;
+    let settings = play.goma.settings(args.episode.dawdle, None);
+    let scenarios = args.episode.scenarios()?;
+    let drawn = scenarios.render_episode(0, &play.method, play.run, play.seed, &settings, &args.out)?;
+    eprintln!("{}: {} frame(s) of {} steps", drawn.path.display(), drawn.frames, drawn.record.steps);
+    Ok(())
 }
 
 /// Play episode `index` of `scenarios` as `play` says and print its step log and record.

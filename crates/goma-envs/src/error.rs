@@ -217,6 +217,105 @@ impl MessageError {
     }
 }
 
+/// A picture that cannot be drawn: a results folder or summary that is missing or malformed, an
+/// unknown picture format, no font, a file that cannot be written (see [`crate::picture`]).
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    /// A path that is not a folder.
+    #[error("{}: no such folder", dir.display())]
+    NoFolder {
+        /// The path given.
+        dir: PathBuf,
+    },
+    /// A folder with neither `summary.json` nor `grid.json`.
+    #[error("{}: no summary.json (from `goma eval --out`) or grid.json (from `goma grid --out`)", dir.display())]
+    NoResults {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A results file that cannot be read.
+    #[error("{}: cannot read: {error}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error (in the message, not a `source`: the message is the whole line).
+        error: std::io::Error,
+    },
+    /// A summary or grid document that is not one.
+    #[error("{origin}: malformed: {msg}")]
+    Malformed {
+        /// The file, or `summary` for a document given in memory.
+        origin: String,
+        /// What is wrong, with the field or line.
+        msg: String,
+    },
+    /// A summary with no method to draw.
+    #[error("{origin}: no methods to draw")]
+    NoMethods {
+        /// The folder, or `summary` for a document given in memory.
+        origin: String,
+    },
+    /// A picture file whose extension is not one of the formats this picture is made in.
+    #[error("{}: unknown picture format (give a {expected} file)", path.display())]
+    Format {
+        /// The file asked for.
+        path: PathBuf,
+        /// The formats it may have, e.g. `.svg or .png`.
+        expected: String,
+    },
+    /// No font for the picture's text.
+    #[error(transparent)]
+    Font(#[from] FontError),
+    /// Drawing or encoding failed.
+    #[error("{}: cannot draw: {msg}", path.display())]
+    Draw {
+        /// The picture file.
+        path: PathBuf,
+        /// What failed.
+        msg: String,
+    },
+    /// The picture file cannot be written.
+    #[error("{}: cannot write: {error}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error (in the message, not a `source`: the message is the whole line).
+        error: std::io::Error,
+    },
+    /// Pictures of something goma cannot draw yet.
+    #[error("{what}: not yet")]
+    NotYet {
+        /// What was asked for, e.g. `household rendering`.
+        what: String,
+    },
+}
+
+/// No usable font for a picture's text (see [`crate::picture::font`]); cloneable, as the font is
+/// looked up once a process.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FontError {
+    /// No font at any usual path and no `GOMA_FONT`.
+    #[error(
+        "no font for the figure's text: install DejaVu Sans (apt-get install fonts-dejavu-core) \
+         or set GOMA_FONT to a .ttf file"
+    )]
+    Missing,
+    /// The font file cannot be read.
+    #[error("GOMA_FONT {}: cannot read: {msg}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error, as text.
+        msg: String,
+    },
+    /// The file is not a TrueType font.
+    #[error("{}: not a TrueType font", path.display())]
+    NotTrueType {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
 /// Every error of goma-envs, for callers that handle them in one place (the Python module
 /// maps each variant to its exception class).
 #[derive(Debug, thiserror::Error)]
@@ -253,6 +352,9 @@ pub enum Error {
     /// A batch that could not run.
     #[error(transparent)]
     Batch(#[from] crate::eval::BatchError),
+    /// A picture that cannot be drawn.
+    #[error(transparent)]
+    Picture(#[from] PictureError),
 }
 
 impl From<std::convert::Infallible> for Error {

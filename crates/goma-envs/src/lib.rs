@@ -3,7 +3,8 @@
 //! The two domains of the GOMA paper on top of `goma-core`: a VirtualHome-style household that
 //! loads real Watch-And-Help episodes (and ships its own apartments), with simulated humans, the
 //! paper's baselines, the episode runner and the paper's metrics; and a two-room, partially
-//! observable Overcooked kitchen with cooking and cooling ([`overcooked`]).
+//! observable Overcooked kitchen with cooking and cooling ([`overcooked`]); and their pictures
+//! ([`picture`]: the paper's Fig. 3 from results, Overcooked episodes as GIF/PNG).
 
 pub mod domain;
 pub mod error;
@@ -11,10 +12,12 @@ pub mod eval;
 pub mod grid;
 pub mod household;
 pub mod overcooked;
+pub mod picture;
 pub mod settings;
 pub mod stats;
 
 pub use error::{
-    ActionError, Error, HouseholdError, KitchenError, LevelError, MessageError, SettingsError, UnknownName,
+    ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, SettingsError,
+    UnknownName,
 };
 pub use eval::{EpisodeRecord, MethodSummary};

@@ -6,7 +6,7 @@ use goma_envs::SettingsError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
-use crate::errors::PyGomaError;
+use crate::errors::{GomaError, PyGomaError};
 
 /// Settings from a Python dict of keyword values (`None`: the defaults).
 pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
@@ -42,4 +42,14 @@ pub fn type_name(v: &Bound<'_, PyAny>) -> String {
 /// exactly what `goma eval` writes).
 pub fn from_json(py: Python<'_>, doc: &serde_json::Value) -> PyResult<Py<PyAny>> {
     Ok(py.import("json")?.call_method1("loads", (doc.to_string(),))?.unbind())
+}
+
+/// A Python document (dicts, lists, strings, numbers, None) as JSON, through the standard
+/// library (`json.dumps`, which raises `TypeError` for what JSON cannot hold and `ValueError`
+/// for NaN).
+pub fn to_json(value: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
+    let kwargs = PyDict::new(value.py());
+    kwargs.set_item("allow_nan", false)?;
+    let text: String = value.py().import("json")?.call_method("dumps", (value,), Some(&kwargs))?.extract()?;
+    serde_json::from_str(&text).map_err(|e| GomaError::new_err(format!("cannot read the document as JSON: {e}")))
 }

@@ -16,6 +16,12 @@ pyo3::create_exception!(
 pyo3::create_exception!(goma, SettingsError, GomaError, "A bad argument: unknown method, domain, scenario or setting.");
 pyo3::create_exception!(goma, ActionError, GomaError, "An action that is not one of the environment's.");
 pyo3::create_exception!(goma, MessageError, GomaError, "A message that is not one of the domain's (symbolic form).");
+pyo3::create_exception!(
+    goma,
+    PictureError,
+    GomaError,
+    "A picture that cannot be drawn: no summary or a malformed one, an unknown picture format, no font, a file that cannot be written."
+);
 
 /// An error of goma-envs on its way to Python: `?` turns any of them into this, and this
 /// into the exception of its kind.
@@ -45,6 +51,7 @@ fn exception(e: &Error, message: String) -> PyErr {
         | Error::Batch(BatchError::UnknownMethod(_)) => SettingsError::new_err(message),
         Error::Action(_) => ActionError::new_err(message),
         Error::Message(_) => MessageError::new_err(message),
+        Error::Picture(_) => PictureError::new_err(message),
         Error::Batch(BatchError::Episode { source, .. }) => exception(source, message),
         Error::Batch(BatchError::NoMethods) => SettingsError::new_err("methods: give at least one method"),
     }
@@ -71,5 +78,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SettingsError", py.get_type::<SettingsError>())?;
     m.add("ActionError", py.get_type::<ActionError>())?;
     m.add("MessageError", py.get_type::<MessageError>())?;
+    m.add("PictureError", py.get_type::<PictureError>())?;
     Ok(())
 }

@@ -4,7 +4,7 @@
 //! (so the same seed gives the same records as the `goma` CLI), releasing the GIL while they
 //! run, and turns every error into an exception of one hierarchy rooted at `goma.GomaError`
 //! ([`errors`]). The step-by-step classes of each domain are in [`household`] and
-//! [`overcooked`].
+//! [`overcooked`], the pictures (`goma.plot`, `goma.render_episode`) in [`picture`].
 //!
 //! [`Domain`]: goma_envs::domain::Domain
 
@@ -15,6 +15,7 @@ mod convert;
 mod errors;
 mod household;
 mod overcooked;
+mod picture;
 
 use std::path::PathBuf;
 
@@ -71,7 +72,8 @@ fn run_episode(
     })
 }
 
-fn record_json(record: &EpisodeRecord) -> serde_json::Value {
+/// A record as the JSON of one line of `episodes.jsonl`.
+pub(crate) fn record_json(record: &EpisodeRecord) -> serde_json::Value {
     serde_json::to_value(record).unwrap_or_default()
 }
 
@@ -127,6 +129,7 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     household::register(m)?;
     overcooked::register(m)?;
+    picture::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

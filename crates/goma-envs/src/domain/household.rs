@@ -3,9 +3,10 @@
 use std::path::Path;
 
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
-use crate::error::{Error, UnknownName};
+use crate::error::{Error, PictureError, UnknownName};
 use crate::eval::Batch;
 use crate::household::{self, Episode, HouseholdMethod};
+use crate::picture::EpisodePictures;
 use crate::settings::Settings;
 
 pub(super) struct Household;
@@ -78,5 +79,17 @@ impl Scenarios for Episodes {
         let episode = &self.0[index];
         let (record, log) = household::run_episode(episode, index, method, run, seed, &config);
         Ok(EpisodeRun { record, log: log_json(&log) })
+    }
+
+    fn render_episode(
+        &self,
+        _index: usize,
+        _method: &str,
+        _run: u32,
+        _seed: u64,
+        _settings: &Settings,
+        _out: &Path,
+    ) -> Result<EpisodePictures, Error> {
+        Err(PictureError::NotYet { what: "household rendering".to_string() }.into())
     }
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use crate::error::{Error, UnknownName};
 use crate::eval::{Batch, EpisodeRecord};
+use crate::picture::EpisodePictures;
 use crate::settings::Settings;
 
 pub mod bench;
@@ -78,6 +79,17 @@ pub trait Scenarios: Send + Sync {
         seed: u64,
         settings: &Settings,
     ) -> Result<EpisodeRun, Error>;
+    /// The same episode drawn into the picture file `out` (its extension names the format);
+    /// what `goma render` and `goma.render_episode` write.
+    fn render_episode(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+        out: &Path,
+    ) -> Result<EpisodePictures, Error>;
 }
 
 /// One episode's record and its step log.

@@ -6,6 +6,7 @@ use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios}
 use crate::error::{Error, UnknownName};
 use crate::eval::Batch;
 use crate::overcooked::{self, Level, OvercookedMethod};
+use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
 
 pub(super) struct Overcooked;
@@ -80,5 +81,19 @@ impl Scenarios for Levels {
         let config = settings.overcooked()?;
         let (record, log) = overcooked::run_episode(&self.0[index], method, run, seed, &config)?;
         Ok(EpisodeRun { record, log: log_json(&log) })
+    }
+
+    fn render_episode(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+        out: &Path,
+    ) -> Result<EpisodePictures, Error> {
+        let method: OvercookedMethod = method.parse()?;
+        let config = settings.overcooked()?;
+        picture::kitchen::render_episode(&self.0[index], method, run, seed, &config, out)
     }
 }

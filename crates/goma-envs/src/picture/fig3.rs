@@ -1,16 +1,27 @@
-//! `goma plot`: the paper's Fig. 3 (speedup, total cost and, for Overcooked, coldness per method)
-//! from a folder written by `goma eval --out`, or one cost panel per condition from `goma grid --out`.
+//! The paper's Fig. 3 (speedup, total cost and, for Overcooked, coldness per method) from a
+//! `summary.json` document (`goma eval --out`), or one cost panel per condition from a `grid.json`
+//! one (`goma grid --out`): [`plot_dir`] for a results folder, [`plot_summary`] for a document
+//! already parsed (what `goma.evaluate` returns). `goma plot` and `goma.plot` call these.
+//!
+//! Per panel one horizontal bar per method, in the paper's order, references (free insight)
+//! grey below a line; speedup with its 95% interval as whiskers. The paired tests of
+//! `summary.json` are marked after each bar: `*` for goma's test against that method, `†` for
+//! goma-value's, one to three marks by p-value, as the figure's note says.
 
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
-use anyhow::{anyhow, bail, Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::Deserialize;
+
+use super::encode::{self, Format};
+use super::font::{load_font, FAMILY as FONT};
+use super::frame::Frame;
+use crate::error::PictureError;
+use crate::eval::TESTED;
 
 /// `summary.json` as `goma eval --out` writes it (only the fields the figure needs).
 #[derive(Deserialize)]
@@ -61,8 +72,8 @@ struct GridEntry {
 const ORDER: [&str; 7] = ["single", "no-comm", "goal-agnostic", "heur-comm", "coela", "goma", "goma-value"];
 /// Methods given free insight: drawn grey, below a separating line.
 const REFERENCES: [&str; 2] = ["oracle", "stage-oracle"];
-/// The method whose paired tests are marked.
-const TESTED: &str = "goma";
+/// The mark of each tested method's paired tests, in [`TESTED`]'s order: `*` goma, `†` goma-value.
+const MARKS: [(&str, char); 2] = [(TESTED[0], '*'), (TESTED[1], '\u{2020}')];
 
 /// Okabe-Ito colours, one per team method (colour-blind safe).
 fn colour(method: &str) -> RGBColor {
@@ -79,7 +90,6 @@ fn colour(method: &str) -> RGBColor {
 
 /// The fill of reference bars.
 const REFERENCE_GREY: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
-const FONT: &str = "sans-serif";
 const PANEL_WIDTH: u32 = 440;
 const SLOT_HEIGHT: u32 = 30;
 
@@ -133,7 +143,8 @@ struct Bar {
     value: f64,
     ci: Option<[f64; 2]>,
     reference: bool,
-    stars: &'static str,
+    /// The marks of the paired tests against this method, e.g. `** †`.
+    marks: String,
 }
 
 impl Bar {
@@ -151,14 +162,29 @@ struct Panel {
     slots: Vec<Option<Bar>>,
 }
 
-/// `*` p < 0.05, `**` p < 0.01, `***` p < 0.001.
-fn stars(p: Option<f64>) -> &'static str {
+/// How many marks a p-value earns: 1 for p < 0.05, 2 for p < 0.01, 3 for p < 0.001.
+fn marks(p: Option<f64>) -> usize {
     match p {
-        Some(p) if p < 0.001 => "***",
-        Some(p) if p < 0.01 => "**",
-        Some(p) if p < 0.05 => "*",
-        _ => "",
+        Some(p) if p < 0.001 => 3,
+        Some(p) if p < 0.01 => 2,
+        Some(p) if p < 0.05 => 1,
+        _ => 0,
     }
+}
+
+/// The marks of method `m`'s bar: each tested method's paired test against `m` on `metric`, when
+/// there is one (`goma-value_vs_goma` is not: `goma_vs_goma-value` marks the goma-value bar).
+fn bar_marks(summary: &DomainSummary, metric: Metric, m: &str) -> String {
+    let groups: Vec<String> = MARKS
+        .iter()
+        .filter(|(tested, _)| *tested != m)
+        .filter_map(|(tested, mark)| {
+            let test = summary.tests.get(&format!("{tested}_vs_{m}"))?;
+            let n = marks(metric.p(test));
+            (n > 0).then(|| mark.to_string().repeat(n))
+        })
+        .collect();
+    groups.join(" ")
 }
 
 /// The methods of a summary in drawing order: team methods, then references.
@@ -174,9 +200,7 @@ fn panel(title: String, summary: &DomainSummary, metric: Metric) -> Panel {
     let cold = summary.methods.values().any(|r| r.coldness_mean.is_some());
     let bar = |m: &str, reference: bool| {
         let (value, ci) = metric.value(&summary.methods[m])?;
-        let test = summary.tests.get(&format!("{TESTED}_vs_{m}"));
-        let stars = if m == TESTED { "" } else { stars(test.and_then(|t| metric.p(t))) };
-        Some(Bar { method: m.to_string(), value, ci, reference, stars })
+        Some(Bar { method: m.to_string(), value, ci, reference, marks: bar_marks(summary, metric, m) })
     };
     let (team, refs) = ordered(&summary.methods);
     // Speedup is over single: single's own bar says nothing.
@@ -197,7 +221,20 @@ struct Figure {
 }
 
 const STAR_NOTE: &str = "* p<0.05, ** p<0.01, *** p<0.001: paired Wilcoxon signed-rank test";
+const DAGGER_NOTE: &str = "\u{2020} p<0.05, \u{2020}\u{2020} p<0.01, \u{2020}\u{2020}\u{2020} p<0.001: the same test";
 const REFERENCE_NOTE: &str = "Grey, below the line: references with free insight (oracle, stage-oracle).";
+
+/// The note's lines on the marks: goma's (`*`), then goma-value's (`†`) when `summaries` hold any
+/// of its tests; `of` says which metric each test compares.
+fn mark_note<'a>(summaries: impl IntoIterator<Item = &'a DomainSummary>, of: &str) -> Vec<String> {
+    let value_tested =
+        summaries.into_iter().any(|s| s.tests.keys().any(|k| k.starts_with(&format!("{}_vs_", TESTED[1]))));
+    let mut note = vec![STAR_NOTE.to_string(), format!("of {} against that method{of}.", TESTED[0])];
+    if value_tested {
+        note.push(format!("{DAGGER_NOTE} of {} against that method.", TESTED[1]));
+    }
+    note
+}
 
 fn fig3(summary: &Summary) -> Figure {
     let rows = summary
@@ -213,12 +250,9 @@ fn fig3(summary: &Summary) -> Figure {
             metrics.iter().map(|&m| panel(format!("{d}: {}", m.name()), s, m)).collect()
         })
         .collect();
-    let note = vec![
-        STAR_NOTE.to_string(),
-        format!("of {TESTED} against that method (speedup: of steps; cost; coldness)."),
-        "Bars: means; whiskers: 95% confidence interval of speedup.".to_string(),
-        REFERENCE_NOTE.to_string(),
-    ];
+    let mut note = mark_note(summary.domains.values(), " (speedup: of steps; cost; coldness)");
+    note.push("Bars: means; whiskers: 95% confidence interval of speedup.".to_string());
+    note.push(REFERENCE_NOTE.to_string());
     Figure { rows, note }
 }
 
@@ -230,95 +264,92 @@ fn grid_figure(grid: &Grid) -> Figure {
     while it.peek().is_some() {
         rows.push(it.by_ref().take(3).collect());
     }
-    let note = vec![
-        "Bars: mean total cost per condition.".to_string(),
-        STAR_NOTE.to_string(),
-        format!("of {TESTED}'s cost against that method's."),
-        REFERENCE_NOTE.to_string(),
-    ];
+    let mut note = vec!["Bars: mean total cost per condition.".to_string()];
+    note.extend(mark_note(grid.conditions.iter().map(|c| &c.summary), " (cost)"));
+    note.push(REFERENCE_NOTE.to_string());
     Figure { rows, note }
 }
 
+/// A results document: `summary.json`'s or `grid.json`'s.
+enum Document {
+    Summary(Summary),
+    Grid(Grid),
+}
+
+impl Document {
+    /// The document `value` is (a grid when it has `conditions`); `origin` names it in errors.
+    fn from_value(value: &serde_json::Value, origin: &str) -> Result<Self, PictureError> {
+        let malformed =
+            |e: serde_json::Error| PictureError::Malformed { origin: origin.to_string(), msg: e.to_string() };
+        if value.get("conditions").is_some() {
+            Ok(Document::Grid(Grid::deserialize(value).map_err(malformed)?))
+        } else {
+            Ok(Document::Summary(Summary::deserialize(value).map_err(malformed)?))
+        }
+    }
+
+    fn figure(&self) -> Figure {
+        match self {
+            Document::Summary(s) => fig3(s),
+            Document::Grid(g) => grid_figure(g),
+        }
+    }
+}
+
 /// Read `path` as JSON of type `T`, naming the file in any error.
-fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("{}: malformed", path.display()))
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, PictureError> {
+    let text = fs::read_to_string(path).map_err(|error| PictureError::Read { path: path.to_path_buf(), error })?;
+    serde_json::from_str(&text)
+        .map_err(|e| PictureError::Malformed { origin: path.display().to_string(), msg: e.to_string() })
 }
 
-/// Register a system font as the figure's `sans-serif` (once a process): `GOMA_FONT` when set,
-/// else the first of a few usual paths of DejaVu Sans or Liberation Sans.
-fn load_font() -> Result<()> {
-    const PATHS: [&str; 5] = [
-        "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-        "/usr/share/fonts/TTF/DejaVuSans.ttf",
-        "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-        "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-        "/Library/Fonts/Arial.ttf",
-    ];
-    static LOADED: OnceLock<Result<(), String>> = OnceLock::new();
-    let loaded = LOADED.get_or_init(|| {
-        let path = match std::env::var_os("GOMA_FONT") {
-            Some(p) => PathBuf::from(p),
-            None => PATHS.iter().map(PathBuf::from).find(|p| p.is_file()).ok_or_else(|| {
-                "no font for the figure's text: install DejaVu Sans (apt-get install fonts-dejavu-core) \
-                 or set GOMA_FONT to a .ttf file"
-                    .to_string()
-            })?,
-        };
-        let bytes = fs::read(&path).map_err(|e| format!("GOMA_FONT {}: cannot read: {e}", path.display()))?;
-        plotters::style::register_font(FONT, FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
-            .map_err(|_| format!("{}: not a TrueType font", path.display()))
-    });
-    loaded.clone().map_err(|e| anyhow!(e))
-}
-
-/// `goma plot DIR [--out FILE]`: draw the figure of a results folder; returns the file written.
-pub fn plot(dir: &Path, out: Option<&Path>) -> Result<PathBuf> {
+/// The figure of a results folder — `grid.json` when there is one, else `summary.json` — at
+/// `out` (default: `DIR/fig3.svg`, `DIR/grid.svg` for a grid), a `.svg` or `.png` file; returns
+/// the file written.
+pub fn plot_dir(dir: &Path, out: Option<&Path>) -> Result<PathBuf, PictureError> {
     let grid_path = dir.join("grid.json");
     let summary_path = dir.join("summary.json");
-    let (figure, default) = if grid_path.is_file() {
-        (grid_figure(&read_json(&grid_path)?), "grid.svg")
+    let (document, default) = if grid_path.is_file() {
+        (Document::Grid(read_json(&grid_path)?), "grid.svg")
     } else if summary_path.is_file() {
-        (fig3(&read_json(&summary_path)?), "fig3.svg")
+        (Document::Summary(read_json(&summary_path)?), "fig3.svg")
     } else if dir.is_dir() {
-        bail!("{}: no summary.json (from `goma eval --out`) or grid.json (from `goma grid --out`)", dir.display());
+        return Err(PictureError::NoResults { dir: dir.to_path_buf() });
     } else {
-        bail!("{}: no such folder", dir.display());
+        return Err(PictureError::NoFolder { dir: dir.to_path_buf() });
     };
     let out = out.map_or_else(|| dir.join(default), Path::to_path_buf);
-    let ext = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    let svg = match ext.as_deref() {
-        Some("svg") => true,
-        Some("png") => false,
-        _ => bail!("--out {}: unknown picture format (give a .svg or .png file)", out.display()),
-    };
-    if figure.rows.iter().all(|r| r.iter().all(|p| p.slots.is_empty())) {
-        bail!("{}: no methods to draw", dir.display());
-    }
-    load_font()?;
-    let size = figure_size(&figure);
-    if svg {
-        draw(&SVGBackend::new(&out, size).into_drawing_area(), &figure)
-            .with_context(|| format!("{}: cannot draw", out.display()))?;
-    } else {
-        let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
-        draw(&BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(), &figure)
-            .with_context(|| format!("{}: cannot draw", out.display()))?;
-        write_png(&out, size, &rgb).with_context(|| format!("{}: cannot write", out.display()))?;
-    }
+    draw_file(&document.figure(), &dir.display().to_string(), &out)?;
     Ok(out)
 }
 
-/// An RGB buffer as a PNG file.
-fn write_png(path: &Path, (width, height): (u32, u32), rgb: &[u8]) -> Result<()> {
-    let file = std::io::BufWriter::new(fs::File::create(path)?);
-    let mut encoder = png::Encoder::new(file, width, height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header()?;
-    writer.write_image_data(rgb)?;
-    writer.finish()?;
-    Ok(())
+/// The figure of a `summary.json` or `grid.json` document already parsed (e.g. the `"summary"`
+/// of what `goma.evaluate` returns) at `out`, a `.svg` or `.png` file.
+pub fn plot_summary(document: &serde_json::Value, out: &Path) -> Result<(), PictureError> {
+    const ORIGIN: &str = "summary";
+    draw_file(&Document::from_value(document, ORIGIN)?.figure(), ORIGIN, out)
+}
+
+/// Draw `figure` (of the results `origin` names) into the file `out`, in the format its extension
+/// names.
+fn draw_file(figure: &Figure, origin: &str, out: &Path) -> Result<(), PictureError> {
+    let format = Format::of(out, &[Format::Svg, Format::Png])?;
+    if figure.rows.iter().all(|r| r.iter().all(|p| p.slots.is_empty())) {
+        return Err(PictureError::NoMethods { origin: origin.to_string() });
+    }
+    load_font()?;
+    let size = figure_size(figure);
+    let drawing = |e: DrawError| PictureError::Draw { path: out.to_path_buf(), msg: e.0 };
+    if format == Format::Svg {
+        let mut svg = String::new();
+        draw(&SVGBackend::with_string(&mut svg, size).into_drawing_area(), figure).map_err(drawing)?;
+        encode::write(out, svg.as_bytes())
+    } else {
+        let (width, height) = (size.0 as usize, size.1 as usize);
+        let mut rgb = vec![0u8; 3 * width * height];
+        draw(&BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(), figure).map_err(drawing)?;
+        encode::write_png(out, &Frame { width, height, rgb })
+    }
 }
 
 /// Pixels of one panel's height for `slots` bars.
@@ -340,12 +371,17 @@ fn figure_size(figure: &Figure) -> (u32, u32) {
     (cols * PANEL_WIDTH, rows * panel_height(slots) + NOTE_LINE * figure.note.len() as u32 + 12)
 }
 
-/// A drawing error as one line.
-fn drawing<E: std::fmt::Display>(e: E) -> anyhow::Error {
-    anyhow!("{e}")
+/// A drawing error of plotters, as one line.
+struct DrawError(String);
+
+/// Turn a drawing error of plotters into one line.
+fn drawing<E: std::fmt::Display>(e: E) -> DrawError {
+    DrawError(e.to_string())
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> Result<()> {
+type Drawn = Result<(), DrawError>;
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> Drawn {
     root.fill(&WHITE).map_err(drawing)?;
     let (_, height) = root.dim_in_pixel();
     let note_height = NOTE_LINE * figure.note.len() as u32 + 12;
@@ -367,7 +403,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> R
 }
 
 /// One panel: horizontal bars, first method on top, the interval as whiskers, the marker after.
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<()> {
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Drawn {
     let n = panel.slots.len() as i32;
     let top = panel.slots.iter().flatten().map(Bar::tip).fold(0.0, f64::max);
     let xmax = if top > 0.0 { top * 1.2 } else { 1.0 };
@@ -418,7 +454,7 @@ type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::Ra
 type SegmentedCoord = plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordi32>;
 
 /// A bar in segment `i`: its rectangle, whiskers and marker.
-fn draw_bar<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, b: &Bar, i: i32) -> Result<()> {
+fn draw_bar<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, b: &Bar, i: i32) -> Drawn {
     let fill = if b.reference { REFERENCE_GREY } else { colour(&b.method) };
     let mut rect =
         Rectangle::new([(0.0, SegmentValue::Exact(i)), (b.value, SegmentValue::Exact(i + 1))], fill.filled());
@@ -434,10 +470,84 @@ fn draw_bar<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, b: &Bar, i: i32) -> R
         let caps = [lo, hi].map(|x| EmptyElement::at((x, c.clone())) + PathElement::new(vec![(0, -6), (0, 6)], BLACK));
         chart.draw_series(caps).map_err(drawing)?;
     }
-    if !b.stars.is_empty() {
+    if !b.marks.is_empty() {
         let style = TextStyle::from((FONT, 20).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-        let mark = EmptyElement::at((b.tip(), SegmentValue::CenterOf(i))) + Text::new(b.stars, (5, 0), style);
+        let mark = EmptyElement::at((b.tip(), SegmentValue::CenterOf(i))) + Text::new(b.marks.clone(), (5, 0), style);
         chart.draw_series(std::iter::once(mark)).map_err(drawing)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// A summary of one domain: `methods` with made-up means, and `tests` as given.
+    fn summary(methods: &[&str], tests: &serde_json::Value) -> serde_json::Value {
+        let rows: serde_json::Map<String, serde_json::Value> = methods
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let v = 1.0 + k as f64 / 10.0;
+                (
+                    m.to_string(),
+                    json!({"speedup_mean": v, "speedup_ci95": [v - 0.1, v + 0.1], "cost_mean": 20.0 - k as f64}),
+                )
+            })
+            .collect();
+        json!({"domains": {"household": {"methods": rows, "tests": tests}}})
+    }
+
+    fn test(steps_p: f64, cost_p: f64) -> serde_json::Value {
+        json!({"steps_p": steps_p, "cost_p": cost_p, "coldness_p": null, "pairs": 10})
+    }
+
+    /// The SVG of `doc` as text.
+    fn svg_of(doc: &serde_json::Value, tag: &str) -> String {
+        let out = std::env::temp_dir().join(format!("goma-fig3-{}-{tag}.svg", std::process::id()));
+        plot_summary(doc, &out).unwrap();
+        let svg = fs::read_to_string(&out).unwrap();
+        let _ = fs::remove_file(&out);
+        svg
+    }
+
+    #[test]
+    fn goma_value_tests_are_marked_with_daggers_and_goma_tests_with_stars() {
+        let tests = json!({
+            "goma_vs_no-comm": test(0.003, 0.2),
+            "goma-value_vs_no-comm": test(0.0004, 0.04),
+            "goma_vs_goma-value": test(0.5, 0.5),
+        });
+        let doc = summary(&["single", "no-comm", "goma", "goma-value"], &tests);
+        let svg = svg_of(&doc, "marks");
+        // no-comm's speedup bar: goma's ** and goma-value's †††; its cost bar: goma-value's †.
+        assert!(svg.contains("\n** \u{2020}\u{2020}\u{2020}\n"), "no speedup marks");
+        assert!(svg.contains("\n\u{2020}\n"), "no cost mark");
+        assert!(svg.contains("the same test of goma-value against that method."), "no dagger note");
+        // One bar per method per panel (speedup leaves single out).
+        let bars = |fill: &str| {
+            svg.lines().filter(|l| l.starts_with("<rect") && l.contains(&format!("fill=\"{fill}\""))).count()
+        };
+        assert_eq!((bars("#D55E00"), bars("#0072B2"), bars("#56B4E9"), bars("#F0E442")), (2, 2, 2, 1));
+    }
+
+    #[test]
+    fn without_goma_value_tests_there_are_no_daggers() {
+        let doc = summary(&["no-comm", "goma"], &json!({"goma_vs_no-comm": test(0.02, 0.5)}));
+        let svg = svg_of(&doc, "stars");
+        assert!(svg.contains("\n*\n") && !svg.contains('\u{2020}'));
+    }
+
+    #[test]
+    fn a_document_that_is_not_a_summary_names_what_is_wrong() {
+        let out = Path::new("unused.svg");
+        let e = plot_summary(&json!({"records": []}), out).unwrap_err().to_string();
+        assert!(e.starts_with("summary: malformed: missing field `domains`"), "{e}");
+        let e = plot_summary(&json!({"domains": {}}), out).unwrap_err().to_string();
+        assert_eq!(e, "summary: no methods to draw");
+        let e = plot_summary(&summary(&["goma"], &json!({})), Path::new("f.pdf")).unwrap_err().to_string();
+        assert_eq!(e, "f.pdf: unknown picture format (give a .svg or .png file)");
+        assert!(!out.exists());
+    }
 }
