@@ -13,15 +13,18 @@ same seed gives the same records::
 GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
 (household: ``human_knows``, ``assistant_knows``, ``known_goal``, ``knowledge="random"`` or
 ``"complementary"``; Overcooked: ``planner="eager"`` or ``"prior"``, ``dawdle``, ``ask_every``) are
-keyword arguments. Every error is a :class:`GomaError`. PettingZoo
+keyword arguments. Pictures: :func:`plot` draws the paper's Fig. 3 from a results folder or
+what :func:`evaluate` returns, :func:`render_episode` an Overcooked episode as a GIF or PNG (the
+same code as ``goma plot`` and ``goma render``). Every error is a :class:`GomaError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
 natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Union
 import os
+import pathlib
 
 from . import _goma
 from ._goma import (
@@ -36,6 +39,7 @@ from ._goma import (
     OvercookedAssistant,
     OvercookedHuman,
     OvercookedKitchen,
+    PictureError,
     SettingsError,
     builtin_scenarios,
 )
@@ -57,9 +61,12 @@ __all__ = [
     "OvercookedAssistant",
     "OvercookedHuman",
     "OvercookedKitchen",
+    "PictureError",
     "SettingsError",
     "builtin_scenarios",
     "evaluate",
+    "plot",
+    "render_episode",
     "run_episode",
     "__version__",
 ]
@@ -127,3 +134,48 @@ def evaluate(
     )
 
 
+def plot(result_or_dir: Union[PathLike, Mapping[str, Any]], path: PathLike) -> pathlib.Path:
+    """Draw the paper's Fig. 3 into ``path`` (``.svg`` or ``.png``) and return that path.
+
+    ``result_or_dir`` is a results folder (``summary.json`` from ``goma eval --out``, or
+    ``grid.json`` from ``goma grid --out``: one cost panel per condition), what :func:`evaluate`
+    returns (its ``"summary"`` is drawn), or a summary or grid document itself. The same code as
+    ``goma plot``: per domain, speedup with its 95% interval, total cost and (Overcooked)
+    coldness per method; ``*`` marks goma's paired tests, ``†`` goma-value's. Raises
+    :class:`PictureError` for a folder without results, a malformed summary or an unknown format.
+    """
+    if isinstance(result_or_dir, Mapping):
+        document = result_or_dir.get("summary", result_or_dir)
+        _goma.plot_summary(document, os.fspath(path))
+        return pathlib.Path(path)
+    return _goma.plot_dir(os.fspath(result_or_dir), os.fspath(path))
+
+
+def render_episode(
+    domain: str,
+    method: str = "goma",
+    *,
+    out: PathLike,
+    scenario: Optional[str] = None,
+    path: Optional[PathLike] = None,
+    run: int = 0,
+    seed: int = 0,
+    **settings: Union[float, int, bool, str],
+) -> Dict[str, Any]:
+    """Play the episode :func:`run_episode` plays and draw it into ``out``, as ``goma render`` does.
+
+    Overcooked: ``out`` ending ``.gif`` is an animated GIF (the start, then one frame a step,
+    each with the step's messages in a comment block), ``.png`` the last frame. Returns
+    ``{"path": pathlib.Path, "frames": frames in the file, "record": the episode's record}``.
+    The household floor plan is not drawn yet (:class:`PictureError`).
+    """
+    return _goma.render_episode(
+        domain,
+        method,
+        out=os.fspath(out),
+        scenario=scenario,
+        path=None if path is None else os.fspath(path),
+        run=run,
+        seed=seed,
+        settings=settings,
+    )

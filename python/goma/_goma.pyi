@@ -1,6 +1,7 @@
 """The native module built from ``crates/goma-py`` (see :mod:`goma` for the documented API)."""
 
-from typing import Any, Callable, Dict, List, Optional, Tuple, Union, final
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union, final
 
 __all__ = [
     "EpisodeError",
@@ -9,6 +10,7 @@ __all__ = [
     "SettingsError",
     "ActionError",
     "MessageError",
+    "PictureError",
     "OvercookedAssistant",
     "OvercookedKitchen",
     "OvercookedHuman",
@@ -18,6 +20,9 @@ __all__ = [
     "__version__",
     "builtin_scenarios",
     "evaluate",
+    "plot_dir",
+    "plot_summary",
+    "render_episode",
     "run_episode",
     "version",
 ]
@@ -29,6 +34,7 @@ class EpisodeError(GomaError): ...
 class SettingsError(GomaError): ...
 class ActionError(GomaError): ...
 class MessageError(GomaError): ...
+class PictureError(GomaError): ...
 
 @final
 class OvercookedKitchen:
@@ -166,5 +172,18 @@ def evaluate(
     seed: int = 0,
     path: Optional[str] = None,
     jobs: Optional[int] = None,
+    settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
+) -> Dict[str, Any]: ...
+def plot_dir(dir: str, path: str) -> Path: ...
+def plot_summary(summary: Mapping[str, Any], path: str) -> None: ...
+def render_episode(
+    domain: str,
+    method: str = "goma",
+    *,
+    out: str,
+    scenario: Optional[str] = None,
+    path: Optional[str] = None,
+    run: int = 0,
+    seed: int = 0,
     settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
 ) -> Dict[str, Any]: ...
