@@ -16,9 +16,6 @@ use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
 use indicatif::{ProgressBar, ProgressStyle};
 
-mod plot;
-mod render;
-
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
 struct Cli {
@@ -56,8 +53,31 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Draw one Overcooked episode: an animated GIF (one frame a step) or a PNG of its end.
-    Render(render::RenderArgs),
+    /// Draw one episode, of one method or of several side by side: a household floor plan
+    /// (--episode or --scenario; SVG or PNG: rooms, both agents' paths, the messages) or an
+    /// Overcooked kitchen (--recipe or --level; an animated GIF of every step or a PNG of its end).
+    Render(RenderArgs),
+}
+
+/// Arguments of `goma render`.
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Where to write: household FILE.svg or FILE.png; Overcooked FILE.gif (every step) or
+    /// FILE.png (the last frame).
+    #[arg(long)]
+    out: PathBuf,
+    /// Household: a WAH episode file.
+    #[arg(long, conflicts_with_all = ["level", "recipe", "dawdle"])]
+    episode: Option<PathBuf>,
+    /// Household: index of the built-in scenario (0-24), when no --episode is given.
+    #[arg(long, conflicts_with_all = ["episode", "level", "recipe", "dawdle"])]
+    scenario: Option<usize>,
+    /// Comma-separated methods drawn side by side on the same scenario, run and seed (instead
+    /// of --method), e.g. no-comm,goma.
+    #[arg(long, value_delimiter = ',', conflicts_with = "method")]
+    methods: Option<Vec<String>>,
+    #[command(flatten)]
+    kitchen: KitchenEpisodeArgs,
 }
 
 /// Which episode `run` plays, and with what.
@@ -310,8 +330,10 @@ fn main() -> ExitCode {
         Command::Overcooked { command } => overcooked(command),
         Command::Grid(args) => grid(&args),
         Command::Bench(args) => bench(&args),
-        Command::Plot { dir, out } => plot::plot(&dir, out.as_deref()).map(|p| println!("{}", p.display())),
-        Command::Render(args) => render::render(&args),
+        Command::Plot { dir, out } => goma_envs::picture::fig3::plot_dir(&dir, out.as_deref())
+            .map(|p| println!("{}", p.display()))
+            .map_err(Into::into),
+        Command::Render(args) => render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -338,12 +360,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             Ok(())
         }
         HouseholdCommand::Run { episode, scenario, play } => {
-            let scenarios = domain::find("household")?.scenarios(episode.as_deref(), None)?;
-            let n = scenarios.names().len();
-            let index = if episode.is_some() { 0 } else { scenario };
-            if index >= n {
-                bail!("--scenario: {scenario} is out of range (0-{})", n - 1);
-            }
+            let (scenarios, index) = household_scenario(episode.as_deref(), scenario)?;
             play_episode(scenarios.as_ref(), index, &play, None)
         }
         HouseholdCommand::Export { out } => {
@@ -359,13 +376,48 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 }
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
-    let OvercookedCommand::Run(KitchenEpisodeArgs { level, recipe, dawdle, play }) = cmd;
-    let d = domain::find("overcooked")?;
-    let scenarios = match &level {
-        Some(p) => d.scenarios(Some(p), None)?,
-        None => d.scenarios(None, Some(&recipe)).context("--recipe")?,
+    let OvercookedCommand::Run(args) = cmd;
+    play_episode(args.scenarios()?.as_ref(), 0, &args.play, args.dawdle)
+}
+
+impl KitchenEpisodeArgs {
+    /// The level `--level` or `--recipe` names, as the one scenario of the Overcooked domain.
+    fn scenarios(&self) -> Result<Box<dyn Scenarios>> {
+        let d = domain::find("overcooked")?;
+        Ok(match &self.level {
+            Some(p) => d.scenarios(Some(p), None)?,
+            None => d.scenarios(None, Some(&self.recipe)).context("--recipe")?,
+        })
+    }
+}
+
+/// `goma render`: play the episode `goma household run` or `goma overcooked run` plays, with
+/// each method asked for, and draw it into `--out`.
+fn render(args: &RenderArgs) -> Result<()> {
+    let play = &args.kitchen.play;
+    let methods = args.methods.clone().unwrap_or_else(|| vec![play.method.clone()]);
+    let settings = play.goma.settings(args.kitchen.dawdle, None);
+    let (scenarios, index) = if args.episode.is_some() || args.scenario.is_some() {
+        household_scenario(args.episode.as_deref(), args.scenario.unwrap_or(0))?
+    } else {
+        (args.kitchen.scenarios()?, 0)
     };
-    play_episode(scenarios.as_ref(), 0, &play, dawdle)
+    let drawn = scenarios.render_episode(index, &methods, play.run, play.seed, &settings, &args.out)?;
+    let steps: Vec<String> =
+        drawn.records.iter().map(|r| format!("{} {} steps, {} utterances", r.method, r.steps, r.utterances)).collect();
+    eprintln!("{}: {} frame(s); {}", drawn.path.display(), drawn.frames, steps.join("; "));
+    Ok(())
+}
+
+/// The household scenarios of `--episode` (its first) or the built-in `--scenario`, and its index.
+fn household_scenario(episode: Option<&Path>, scenario: usize) -> Result<(Box<dyn Scenarios>, usize)> {
+    let scenarios = domain::find("household")?.scenarios(episode, None)?;
+    let n = scenarios.names().len();
+    let index = if episode.is_some() { 0 } else { scenario };
+    if index >= n {
+        bail!("--scenario: {scenario} is out of range (0-{})", n - 1);
+    }
+    Ok((scenarios, index))
 }
 
 /// Play episode `index` of `scenarios` as `play` says and print its step log and record.

@@ -6,6 +6,7 @@ use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios}
 use crate::error::{Error, UnknownName};
 use crate::eval::Batch;
 use crate::household::{self, Episode, HouseholdMethod};
+use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
 
 pub(super) struct Household;
@@ -78,5 +79,19 @@ impl Scenarios for Episodes {
         let episode = &self.0[index];
         let (record, log) = household::run_episode(episode, index, method, run, seed, &config);
         Ok(EpisodeRun { record, log: log_json(&log) })
+    }
+
+    fn render_episode(
+        &self,
+        index: usize,
+        methods: &[String],
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+        out: &Path,
+    ) -> Result<EpisodePictures, Error> {
+        let methods = methods.iter().map(|m| m.parse()).collect::<Result<Vec<HouseholdMethod>, _>>()?;
+        let config = settings.household()?;
+        picture::household::render_episodes(&self.0[index], &methods, run, seed, &config, out)
     }
 }

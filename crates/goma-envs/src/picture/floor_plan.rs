@@ -16,7 +16,7 @@ use crate::household::geometry::{PlanProjection, Rect};
 use crate::error::HouseholdError;
 use crate::household::env::World;
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
-use crate::overcooked::render::Frame;
+use super::frame::Frame;
 
 /// Each seat's colour: the human blue, the assistant vermillion.
 pub const SEAT_COLOURS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
@@ -298,8 +298,8 @@ fn write_captions<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, trace: &Tra
         let more = format!("… and {} more message(s)", said.len() - MAX_CAPTIONS);
         area.draw_text(&more, &font(13, INK), (8, line(MAX_CAPTIONS)))?;
     }
-    let legend = "ring: start, square: end, numbers: steps; ringed: grabbed; small squares: put there; \
-                  thick edge: opened";
+    let legend = "human blue, assistant vermillion · ring: start, square: end, numbers: steps · \
+                  ringed: grabbed, small squares: put there, thick edge: opened";
     let rows = said.len().min(MAX_CAPTIONS + 1);
     area.draw_text(legend, &font(11, WALL), (8, line(rows)))
 }
