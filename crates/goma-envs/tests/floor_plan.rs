@@ -16,30 +16,34 @@ fn the_trace_follows_every_walk_and_keeps_each_message_at_its_step() {
     let plan = FloorPlan::of(&ep.graph, &ep.name).unwrap();
     let mut trace: Option<Trace> = None;
     let mut checked_walks = 0;
-    let (record, log) = run_episode_watched(&ep, HouseholdMethod::Goma, 0, 0, &HouseholdConfig::default(), &mut |w, step| {
-        let Some(step) = step else {
-            trace = Some(Trace::start(&plan, w));
-            return;
-        };
-        let t = trace.as_mut().unwrap();
-        t.record(&plan, w, &step.messages);
-        let now = t.steps.last().unwrap();
-        for seat in 0..2 {
-            if let (Some(line), true) = &w.last[seat] {
-                if line.verb == Verb::Walk {
-                    assert_eq!(now.at[seat], plan.item(line.args[0].id).unwrap().rect.center());
-                    checked_walks += 1;
-                }
-                if line.verb == Verb::Grab {
-                    assert_eq!(now.deeds[seat], Some(Deed::Grabbed(line.args[0].id)));
+    let (record, log) =
+        run_episode_watched(&ep, HouseholdMethod::Goma, 0, 0, &HouseholdConfig::default(), &mut |w, step| {
+            let Some(step) = step else {
+                trace = Some(Trace::start(&plan, w));
+                return;
+            };
+            let t = trace.as_mut().unwrap();
+            t.record(&plan, w, &step.messages);
+            let now = t.steps.last().unwrap();
+            for seat in 0..2 {
+                if let (Some(line), true) = &w.last[seat] {
+                    if line.verb == Verb::Walk {
+                        assert_eq!(now.at[seat], plan.item(line.args[0].id).unwrap().rect.center());
+                        checked_walks += 1;
+                    }
+                    if line.verb == Verb::Grab {
+                        assert_eq!(now.deeds[seat], Some(Deed::Grabbed(line.args[0].id)));
+                    }
                 }
             }
-        }
-    });
+        });
     let trace = trace.unwrap();
     assert_eq!(trace.steps.len() as u32, record.steps);
     assert!(checked_walks > 5, "{checked_walks} walks");
-    let said: Vec<(u32, usize)> = log.iter().flat_map(|s| s.messages.iter().map(move |(who, _)| (s.t + 1, usize::from(who != "human")))).collect();
+    let said: Vec<(u32, usize)> = log
+        .iter()
+        .flat_map(|s| s.messages.iter().map(move |(who, _)| (s.t + 1, usize::from(who != "human"))))
+        .collect();
     let drawn: Vec<(u32, usize)> = trace.steps.iter().flat_map(|s| s.said.iter().map(move |m| (s.t, m.seat))).collect();
     assert_eq!(said, drawn);
     assert!(!drawn.is_empty(), "goma and the human said nothing");

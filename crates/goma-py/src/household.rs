@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use goma_envs::household::env::LikelihoodError;
 use goma_envs::household::{self, Episode, HouseholdMethod};
-use pyo3::prelude::*;
 use goma_envs::picture::floor_plan::Watcher;
+use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
 use crate::convert::{from_json, settings, type_name};

@@ -94,11 +94,6 @@ impl Rect {
         })
     }
 
-    /// The smallest rectangle holding both.
-    pub fn union(&self, other: &Rect) -> Rect {
-        Rect { min: self.min.inf(&other.min), max: self.max.sup(&other.max) }
-    }
-
     /// Width and height.
     pub fn size(&self) -> Vector2<f64> {
         self.max - self.min

@@ -11,8 +11,8 @@ use nalgebra::{Point2, Vector2};
 
 use super::env::World;
 use super::executor::{ScriptLine, Verb};
-use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::geometry::{PlanProjection, Rect};
+use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
 use crate::error::HouseholdError;
 
@@ -66,13 +66,12 @@ impl FloorPlan {
     pub fn of(graph: &SceneGraph, episode: &str) -> Result<FloorPlan, HouseholdError> {
         let mut items: Vec<PlanItem> = graph.nodes().iter().filter_map(item).collect();
         let rooms = graph.nodes().iter().filter(|n| n.is_room()).count();
-        let extent = Rect::around(
-            items.iter().filter(|i| i.kind == PlanKind::Room).flat_map(|i| [i.rect.min, i.rect.max]),
-        )
-        .ok_or_else(|| HouseholdError::NoGeometry {
-            episode: episode.to_string(),
-            what: format!("none of its {rooms} room(s) has a bounding_box"),
-        })?;
+        let extent =
+            Rect::around(items.iter().filter(|i| i.kind == PlanKind::Room).flat_map(|i| [i.rect.min, i.rect.max]))
+                .ok_or_else(|| HouseholdError::NoGeometry {
+                    episode: episode.to_string(),
+                    what: format!("none of its {rooms} room(s) has a bounding_box"),
+                })?;
         items.sort_by(|a, b| {
             rank(a.kind).cmp(&rank(b.kind)).then(b.rect.area().total_cmp(&a.rect.area())).then(a.id.cmp(&b.id))
         });
@@ -90,7 +89,13 @@ impl FloorPlan {
                 break;
             }
             for &(door, [a, b]) in &self.doors {
-                let next = if a == room { b } else if b == room { a } else { continue };
+                let next = if a == room {
+                    b
+                } else if b == room {
+                    a
+                } else {
+                    continue;
+                };
                 if next != from && !came.contains_key(&next) {
                     came.insert(next, (room, door));
                     frontier.push_back(next);
@@ -128,10 +133,8 @@ fn doors(graph: &SceneGraph, items: &[PlanItem]) -> Vec<(NodeId, [NodeId; 2])> {
     let mut out: Vec<(NodeId, [NodeId; 2])> = Vec::new();
     let rooms: Vec<&PlanItem> = items.iter().filter(|i| i.kind == PlanKind::Room).collect();
     for door in items.iter().filter(|i| i.kind == PlanKind::Door) {
-        let mut joined: Vec<NodeId> = graph
-            .targets(door.id, Relation::Between)
-            .filter(|r| graph.node(*r).is_some_and(Node::is_room))
-            .collect();
+        let mut joined: Vec<NodeId> =
+            graph.targets(door.id, Relation::Between).filter(|r| graph.node(*r).is_some_and(Node::is_room)).collect();
         if joined.len() != 2 {
             let c = door.rect.center();
             let grow = Vector2::new(DOOR_REACH_M, DOOR_REACH_M);
@@ -309,7 +312,8 @@ const TEXT_MAX_COLUMNS: usize = 100;
 pub fn text_picture(plan: &FloorPlan, trace: &Trace, world: &World) -> String {
     let size = plan.extent.size();
     let cell = TEXT_CELL_M.0.max(size.x / TEXT_MAX_COLUMNS as f64);
-    let (cols, rows) = ((size.x / cell).ceil() as usize + 1, (size.y / (cell * TEXT_CELL_M.1 / TEXT_CELL_M.0)).ceil() as usize + 1);
+    let (cols, rows) =
+        ((size.x / cell).ceil() as usize + 1, (size.y / (cell * TEXT_CELL_M.1 / TEXT_CELL_M.0)).ceil() as usize + 1);
     let at = |p: &Point2<f64>| {
         let d = p - plan.extent.min;
         let x = ((d.x / size.x.max(1e-9)) * (cols - 1) as f64).round() as usize;
@@ -343,13 +347,16 @@ pub fn text_picture(plan: &FloorPlan, trace: &Trace, world: &World) -> String {
     let (h, a) = (at(&now[0]), at(&now[1]));
     grid[h.1][h.0] = 'H';
     grid[a.1][a.0] = if a == h { '*' } else { 'A' };
-    let mut out: Vec<String> = grid.into_iter().map(|r| r.into_iter().collect::<String>().trim_end().to_string()).collect();
+    let mut out: Vec<String> =
+        grid.into_iter().map(|r| r.into_iter().collect::<String>().trim_end().to_string()).collect();
     for (seat, (name, id)) in [("human", HUMAN_ID), ("assistant", ASSISTANT_ID)].into_iter().enumerate() {
         let room = world.graph.room_of(id).and_then(|r| world.graph.node(r)).map_or("?", |n| n.class_name.as_str());
-        let held: Vec<String> = world.graph.held_by(id).iter().filter_map(|&o| world.graph.node(o)).map(ToString::to_string).collect();
-        let last = world.last[seat].0.as_ref().map_or_else(|| "-".to_string(), |l| {
-            format!("{l}{}", if world.last[seat].1 { "" } else { " (failed)" })
-        });
+        let held: Vec<String> =
+            world.graph.held_by(id).iter().filter_map(|&o| world.graph.node(o)).map(ToString::to_string).collect();
+        let last = world.last[seat]
+            .0
+            .as_ref()
+            .map_or_else(|| "-".to_string(), |l| format!("{l}{}", if world.last[seat].1 { "" } else { " (failed)" }));
         let held = if held.is_empty() { "nothing".to_string() } else { held.join(", ") };
         out.push(format!("{name}: in {room}, holding {held}; last: {last}"));
     }
@@ -372,7 +379,8 @@ fn deed(line: &ScriptLine) -> Option<Deed> {
 /// A message's template English; its symbolic form when it does not parse in this world.
 fn english(world: &World, symbolic: &str) -> String {
     let class_of = |id| world.graph.node(id).map(|n| n.class_name.clone());
-    Message::parse(symbolic, class_of).map_or_else(|_| symbolic.to_string(), |m| m.text(|id| class_of(id).unwrap_or_default()))
+    Message::parse(symbolic, class_of)
+        .map_or_else(|_| symbolic.to_string(), |m| m.text(|id| class_of(id).unwrap_or_default()))
 }
 
 #[cfg(test)]

@@ -12,11 +12,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::household::geometry::{PlanProjection, Rect};
+use super::frame::Frame;
 use crate::error::HouseholdError;
 use crate::household::env::World;
+use crate::household::geometry::{PlanProjection, Rect};
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
-use super::frame::Frame;
 
 /// Each seat's colour: the human blue, the assistant vermillion.
 pub const SEAT_COLOURS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
@@ -77,7 +77,18 @@ pub fn picture_size(panels: &[Panel<'_>], width: u32, text: Text) -> (u32, u32) 
 /// for the rest).
 fn captions(panels: &[Panel<'_>]) -> usize {
     let said = |p: &Panel<'_>| p.trace.steps.iter().map(|s| s.said.len()).sum::<usize>();
-    panels.iter().map(|p| { let n = said(p); if n > MAX_CAPTIONS { MAX_CAPTIONS + 1 } else { n } }).max().unwrap_or(0)
+    panels
+        .iter()
+        .map(|p| {
+            let n = said(p);
+            if n > MAX_CAPTIONS {
+                MAX_CAPTIONS + 1
+            } else {
+                n
+            }
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 /// Draw `panels` side by side on `root` (sized by [`picture_size`]).
@@ -96,8 +107,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel<'
     let (width, _) = area.dim_in_pixel();
     let top = if text == Text::On { TITLE_PX } else { 0 };
     let height = plan_height(panel.plan, width);
-    let projection =
-        PlanProjection::fit(&panel.plan.extent, f64::from(width), f64::from(height), MARGIN_PX);
+    let projection = PlanProjection::fit(&panel.plan.extent, f64::from(width), f64::from(height), MARGIN_PX);
     let (title, rest) = area.split_vertically(top);
     let (plan_area, caption_area) = rest.split_vertically(height);
     let on = PlanPen { area: &plan_area, projection: &projection, text };
@@ -214,7 +224,11 @@ impl<DB: DrawingBackend> PlanPen<'_, DB> {
                 match deed {
                     Some(Deed::Grabbed(object)) => {
                         if let Some(item) = plan.item(*object) {
-                            self.area.draw(&Circle::new(px(self.at(&item.rect.center())), 5, colour.stroke_width(2)))?;
+                            self.area.draw(&Circle::new(
+                                px(self.at(&item.rect.center())),
+                                5,
+                                colour.stroke_width(2),
+                            ))?;
                         }
                     }
                     Some(Deed::Put { place, .. }) => {

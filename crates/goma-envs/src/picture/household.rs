@@ -44,11 +44,12 @@ pub fn trace_episode(
     config: &HouseholdConfig,
 ) -> TracedEpisode {
     let mut trace: Option<Trace> = None;
-    let (record, _) = household::run_episode_watched(episode, method, run, seed, config, &mut |world, step| {
-        match (step, trace.as_mut()) {
-            (Some(s), Some(t)) => t.record(plan, world, &s.messages),
-            _ => trace = Some(Trace::start(plan, world)),
-        }
+    let (record, _) = household::run_episode_watched(episode, method, run, seed, config, &mut |world, step| match (
+        step,
+        trace.as_mut(),
+    ) {
+        (Some(s), Some(t)) => t.record(plan, world, &s.messages),
+        _ => trace = Some(Trace::start(plan, world)),
     });
     let trace = trace.expect("the watcher is shown the start");
     TracedEpisode { method, record, trace }
@@ -70,7 +71,8 @@ pub fn render_episodes(
     }
     let plan = FloorPlan::of(&episode.graph, &episode.name)?;
     super::font::load_font().map_err(PictureError::from)?;
-    let traced: Vec<TracedEpisode> = methods.iter().map(|&m| trace_episode(episode, &plan, m, run, seed, config)).collect();
+    let traced: Vec<TracedEpisode> =
+        methods.iter().map(|&m| trace_episode(episode, &plan, m, run, seed, config)).collect();
     let panels: Vec<Panel<'_>> =
         traced.iter().map(|t| Panel { plan: &plan, trace: &t.trace, title: title(t) }).collect();
     draw_file(&panels, format, out)?;

@@ -54,7 +54,8 @@ pub fn render_episodes(
         notes.push(match &played[..] {
             [one] => one.1[k].clone(),
             _ => {
-                let said = played.iter().zip(methods).filter_map(|(p, m)| p.1.get(k).map(|n| format!("{}: {n}", m.name())));
+                let said =
+                    played.iter().zip(methods).filter_map(|(p, m)| p.1.get(k).map(|n| format!("{}: {n}", m.name())));
                 said.collect::<Vec<_>>().join(" | ")
             }
         });
