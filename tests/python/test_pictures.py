@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 from pathlib import Path
 from typing import Any, Dict, List, Tuple
@@ -124,7 +125,8 @@ def test_household_render_draws_each_method_side_by_side(tmp_path: Path) -> None
     for r in records:
         assert f"{r['method']} — {r['steps']} steps" in svg
     for room in ("kitchen", "livingroom", "bedroom", "bathroom"):
-        assert svg.count(f">{room}<") >= 2 and svg.count(f">{room}<") % 2 == 0, room
+        labels = len(re.findall(rf">\s*{room}\s*</text>", svg))
+        assert labels >= 2 and labels % 2 == 0, room  # each room named on both plans
     png = goma.render_episode("household", "goma", scenario=scenario, out=tmp_path / "plan.png")
     assert png["path"].read_bytes().startswith(PNG_SIGNATURE)
 

@@ -114,3 +114,73 @@ fn bad_input_is_one_line_and_exit_code_2() {
     }
     assert!(!d.join("x.gif").exists() && !d.join("x.png").exists());
 }
+
+/// The width and height in a PNG's header.
+fn png_size(b: &[u8]) -> (u32, u32) {
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n");
+    (u32::from_be_bytes(b[16..20].try_into().unwrap()), u32::from_be_bytes(b[20..24].try_into().unwrap()))
+}
+
+/// The record `goma household run` prints for `args`.
+fn household_record(args: &[&str]) -> serde_json::Value {
+    let out = goma().args(["household", "run"]).args(args).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_str(String::from_utf8(out.stdout).unwrap().lines().last().unwrap()).unwrap()
+}
+
+#[test]
+fn a_household_plan_draws_each_method_side_by_side_with_its_messages() {
+    let d = temp("plan");
+    let svg = d.join("plan.svg");
+    let st = goma()
+        .args(["render", "--scenario", "6", "--methods", "no-comm,goma", "--run", "1", "--out"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for method in ["no-comm", "goma"] {
+        let r = household_record(&["--scenario", "6", "--method", method, "--run", "1"]);
+        assert!(text.contains(&format!("{method} — {} steps", r["steps"])), "{method}: {r}");
+    }
+    // goma's utterances are written out below its plan, numbered as on the plan.
+    let said = household_record(&["--scenario", "6", "--method", "goma", "--run", "1"]);
+    if said["utterances"].as_u64().unwrap() > 0 {
+        assert!(text.contains("assistant: "), "no caption of the assistant's messages");
+    }
+    let png = d.join("plan.png");
+    let st = goma().args(["render", "--scenario", "6", "--methods", "no-comm,goma", "--out"]).arg(&png).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let (w, h) = png_size(&std::fs::read(&png).unwrap());
+    assert_eq!(w, 2 * 720, "two plans of 720 px");
+    assert!(h > 150, "{h}");
+}
+
+#[test]
+fn household_bad_input_is_one_line_and_exit_code_2() {
+    let d = temp("household-bad");
+    let flat = d.join("flat.json");
+    let mut episode: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../goma-envs/tests/data/tiny_kitchen.json")).unwrap(),
+    )
+    .unwrap();
+    for node in episode["init_graph"]["nodes"].as_array_mut().unwrap() {
+        node.as_object_mut().unwrap().remove("bounding_box");
+    }
+    std::fs::write(&flat, episode.to_string()).unwrap();
+    let out = |name: &str| d.join(name).display().to_string();
+    let cases: [(Vec<String>, &str); 4] = [
+        (vec!["--episode".into(), flat.display().to_string(), "--out".into(), out("a.png")], "no geometry"),
+        (vec!["--scenario".into(), "0".into(), "--out".into(), out("a.gif")], "give a .svg or .png file"),
+        (vec!["--scenario".into(), "40".into(), "--out".into(), out("a.png")], "--scenario"),
+        (vec!["--scenario".into(), "0".into(), "--methods".into(), "no-comm,shout".into(), "--out".into(), out("a.png")], "shout"),
+    ];
+    for (args, named) in cases {
+        let st = goma().arg("render").args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert_eq!(st.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("error: ") && err.contains(named), "{err}");
+    }
+    assert!(std::fs::read_dir(&d).unwrap().all(|e| e.unwrap().path() == flat), "nothing else written");
+}

@@ -59,6 +59,10 @@ pub fn write_png(path: &Path, frame: &Frame) -> Result<(), PictureError> {
     let mut encoder = png::Encoder::new(&mut out, w, h);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
+    // Flat pictures: Paeth and the best deflate make a third of the default size (a floor plan
+    // 97 kB instead of 316 kB) for 0.2 s more; files for papers and READMEs, not a hot loop.
+    encoder.set_compression(png::Compression::Best);
+    encoder.set_filter(png::FilterType::Paeth);
     let mut writer = encoder.write_header().map_err(|e| fail(&e))?;
     writer.write_image_data(&frame.rgb).map_err(|e| fail(&e))?;
     writer.finish().map_err(|e| fail(&e))?;

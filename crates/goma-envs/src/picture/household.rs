@@ -86,8 +86,9 @@ fn title(t: &TracedEpisode) -> String {
     format!("{} — {} steps, {} assistant utterance(s){ok}", t.method.name(), t.record.steps, t.record.utterances)
 }
 
-/// Draw `panels` into the file `out`.
-fn draw_file(panels: &[Panel<'_>], format: Format, out: &Path) -> Result<(), PictureError> {
+/// Draw `panels` side by side, with text, into the file `out` as `format` (SVG, else PNG); the
+/// font must be loaded ([`super::font::load_font`]).
+pub fn draw_file(panels: &[Panel<'_>], format: Format, out: &Path) -> Result<(), PictureError> {
     let size = floor_plan::picture_size(panels, PANEL_WIDTH, Text::On);
     let failed = |msg: String| PictureError::Draw { path: out.to_path_buf(), msg };
     if format == Format::Svg {
