@@ -91,6 +91,15 @@ fn a_png_is_the_last_frame_at_the_levels_size() {
     assert_eq!(&b[b.len() - 8..b.len() - 4], b"IEND");
 }
 
+/// `goma render ARGS` fails with exit code 2 and one line naming `named`.
+fn refused(args: &[String], named: &str) {
+    let st = goma().arg("render").args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert_eq!(st.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("error: ") && err.contains(named), "{err}");
+}
+
 #[test]
 fn bad_input_is_one_line_and_exit_code_2() {
     let d = temp("bad");
@@ -106,11 +115,7 @@ fn bad_input_is_one_line_and_exit_code_2() {
         (vec!["--method".into(), "shout".into(), "--out".into(), d.join("x.png").display().to_string()], "shout"),
     ];
     for (args, named) in cases {
-        let st = goma().arg("render").args(&args).output().unwrap();
-        let err = String::from_utf8_lossy(&st.stderr);
-        assert_eq!(st.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.lines().count(), 1, "{err}");
-        assert!(err.starts_with("error: ") && err.contains(named), "{err}");
+        refused(&args, named);
     }
     assert!(!d.join("x.gif").exists() && !d.join("x.png").exists());
 }
@@ -149,7 +154,8 @@ fn a_household_plan_draws_each_method_side_by_side_with_its_messages() {
         assert!(text.contains("assistant: "), "no caption of the assistant's messages");
     }
     let png = d.join("plan.png");
-    let st = goma().args(["render", "--scenario", "6", "--methods", "no-comm,goma", "--out"]).arg(&png).output().unwrap();
+    let st =
+        goma().args(["render", "--scenario", "6", "--methods", "no-comm,goma", "--out"]).arg(&png).output().unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
     let (w, h) = png_size(&std::fs::read(&png).unwrap());
     assert_eq!(w, 2 * 720, "two plans of 720 px");
@@ -161,7 +167,8 @@ fn household_bad_input_is_one_line_and_exit_code_2() {
     let d = temp("household-bad");
     let flat = d.join("flat.json");
     let mut episode: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../goma-envs/tests/data/tiny_kitchen.json")).unwrap(),
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../goma-envs/tests/data/tiny_kitchen.json"))
+            .unwrap(),
     )
     .unwrap();
     for node in episode["init_graph"]["nodes"].as_array_mut().unwrap() {
@@ -173,14 +180,38 @@ fn household_bad_input_is_one_line_and_exit_code_2() {
         (vec!["--episode".into(), flat.display().to_string(), "--out".into(), out("a.png")], "no geometry"),
         (vec!["--scenario".into(), "0".into(), "--out".into(), out("a.gif")], "give a .svg or .png file"),
         (vec!["--scenario".into(), "40".into(), "--out".into(), out("a.png")], "--scenario"),
-        (vec!["--scenario".into(), "0".into(), "--methods".into(), "no-comm,shout".into(), "--out".into(), out("a.png")], "shout"),
+        (
+            vec![
+                "--scenario".into(),
+                "0".into(),
+                "--methods".into(),
+                "no-comm,shout".into(),
+                "--out".into(),
+                out("a.png"),
+            ],
+            "shout",
+        ),
     ];
     for (args, named) in cases {
-        let st = goma().arg("render").args(&args).output().unwrap();
-        let err = String::from_utf8_lossy(&st.stderr);
-        assert_eq!(st.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.lines().count(), 1, "{err}");
-        assert!(err.starts_with("error: ") && err.contains(named), "{err}");
+        refused(&args, named);
     }
     assert!(std::fs::read_dir(&d).unwrap().all(|e| e.unwrap().path() == flat), "nothing else written");
+}
+
+#[test]
+fn overcooked_methods_side_by_side_last_as_long_as_the_longest_episode() {
+    let d = temp("side");
+    let out = d.join("pair.gif");
+    let st =
+        goma().args(["render", "--recipe", "pasta", "--methods", "single,goma", "--out"]).arg(&out).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let (w, _, frames, comments) = gif_frames(&std::fs::read(&out).unwrap());
+    let steps = ["single", "goma"].map(|m| steps_of(&["--recipe", "pasta", "--method", m]));
+    assert_eq!(frames as u64, steps.iter().max().unwrap() + 1);
+    assert_eq!(comments[0], "single: start | goma: start");
+    // Two kitchens, 6 px apart.
+    let single = goma().args(["render", "--recipe", "pasta", "--out"]).arg(d.join("one.gif")).output().unwrap();
+    assert!(single.status.success());
+    let (one, _, _, _) = gif_frames(&std::fs::read(d.join("one.gif")).unwrap());
+    assert_eq!(w, 2 * one + 6);
 }

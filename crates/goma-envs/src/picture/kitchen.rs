@@ -46,23 +46,8 @@ pub fn render_episodes(
     for &method in methods {
         played.push(play(level, method, run, seed, config)?);
     }
-    let longest = played.iter().map(|p| p.0.len()).max().unwrap_or(0);
-    let (mut frames, mut notes, mut records) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..longest {
-        let at = |v: &[Frame]| v[k.min(v.len() - 1)].clone();
-        frames.push(Frame::side_by_side(&played.iter().map(|p| at(&p.0)).collect::<Vec<_>>(), SEPARATOR_PX, STRIP));
-        notes.push(match &played[..] {
-            [one] => one.1[k].clone(),
-            _ => {
-                let said =
-                    played.iter().zip(methods).filter_map(|(p, m)| p.1.get(k).map(|n| format!("{}: {n}", m.name())));
-                said.collect::<Vec<_>>().join(" | ")
-            }
-        });
-    }
-    for p in played {
-        records.push(p.2);
-    }
+    let (frames, notes) = side_by_side(&played);
+    let records = played.into_iter().map(|p| p.record).collect();
     let written = if format == Format::Gif {
         encode::write_gif(out, &frames, &notes, DELAY_CS)?;
         frames.len()
@@ -79,21 +64,44 @@ pub fn render_episodes(
 /// Pixels between two methods' kitchens.
 const SEPARATOR_PX: usize = 6;
 
-/// One method's frames (the start, then one a step), their notes and its record.
-fn play(
-    level: &Level,
+/// One method's episode as pictures.
+struct Played {
     method: OvercookedMethod,
-    run: u32,
-    seed: u64,
-    config: &KitchenConfig,
-) -> Result<(Vec<Frame>, Vec<String>, crate::eval::EpisodeRecord), Error> {
+    /// The start, then one frame a step.
+    frames: Vec<Frame>,
+    /// Each frame's messages.
+    notes: Vec<String>,
+    record: crate::eval::EpisodeRecord,
+}
+
+/// The frames of every method's episode put side by side, step by step (an episode that ended
+/// stays on its last frame), and their notes (each prefixed by its method when there are several).
+fn side_by_side(played: &[Played]) -> (Vec<Frame>, Vec<String>) {
+    let longest = played.iter().map(|p| p.frames.len()).max().unwrap_or(0);
+    let (mut frames, mut notes) = (Vec::new(), Vec::new());
+    for k in 0..longest {
+        let at = |p: &Played| p.frames[k.min(p.frames.len() - 1)].clone();
+        frames.push(Frame::side_by_side(&played.iter().map(at).collect::<Vec<_>>(), SEPARATOR_PX, STRIP));
+        notes.push(match played {
+            [one] => one.notes[k].clone(),
+            _ => {
+                let said = played.iter().filter_map(|p| p.notes.get(k).map(|n| format!("{}: {n}", p.method.name())));
+                said.collect::<Vec<_>>().join(" | ")
+            }
+        });
+    }
+    (frames, notes)
+}
+
+/// One method's frames (the start, then one a step), their notes and its record.
+fn play(level: &Level, method: OvercookedMethod, run: u32, seed: u64, config: &KitchenConfig) -> Result<Played, Error> {
     let (mut frames, mut notes) = (Vec::new(), Vec::new());
     let mut watch = |world: &KitchenWorld, step: Option<&KitchenStepLog>| {
         frames.push(with_strip(&render::render(world.kitchen()), world.t(), step));
         notes.push(note(step));
     };
     let (record, _) = overcooked::run_episode_watched(level, method, run, seed, config, &mut watch)?;
-    Ok((frames, notes, record))
+    Ok(Played { method, frames, notes, record })
 }
 
 /// A frame's messages as text: `start`, or `step N: who: message; ...` (`-` when nobody spoke).
