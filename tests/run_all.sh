@@ -16,6 +16,12 @@ cargo test --workspace --all-targets 2>&1 | tee -a "$log"
 cargo test --workspace --doc 2>&1 | tee -a "$log"
 # The embedding example asserts its own behaviour (GOMA shares the one location the human lacks).
 cargo run --quiet -p goma-core --example hidden_keys
+# The README's install line puts a working `goma` on PATH (into a scratch root; the shared target
+# folder keeps it incremental).
+install_root=$(mktemp -d)
+CARGO_TARGET_DIR="$PWD/target" cargo install --quiet --path crates/goma-cli --root "$install_root"
+(cd "$install_root" && PATH="$install_root/bin:$PATH" goma --version && PATH="$install_root/bin:$PATH" goma eval overcooked --runs 1 --methods no-comm >/dev/null)
+rm -rf "$install_root"
 
 if [ -f pyproject.toml ]; then
   python3 -m venv .venv

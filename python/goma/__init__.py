@@ -14,8 +14,9 @@ GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``)
 (household: ``human_knows``, ``assistant_knows``, ``known_goal``, ``knowledge="random"`` or
 ``"complementary"``; Overcooked: ``planner="eager"`` or ``"prior"``, ``dawdle``, ``ask_every``) are
 keyword arguments. Pictures: :func:`plot` draws the paper's Fig. 3 from a results folder or
-what :func:`evaluate` returns, :func:`render_episode` an Overcooked episode as a GIF or PNG (the
-same code as ``goma plot`` and ``goma render``). Every error is a :class:`GomaError`. PettingZoo
+what :func:`evaluate` returns, :func:`render_episode` a household floor plan (SVG/PNG) or an
+Overcooked episode (GIF/PNG), methods side by side (the same code as ``goma plot`` and ``goma
+render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
 natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """
@@ -48,9 +49,14 @@ from .llm import CallbackError
 
 __version__: str = _goma.__version__
 
+#: A tiny household episode in the WAH format (one kitchen, a table to set), shipped with the
+#: package: ``goma.run_episode("household", path=goma.EXAMPLE_EPISODE)``.
+EXAMPLE_EPISODE: pathlib.Path = pathlib.Path(__file__).parent / "data" / "tiny_kitchen.json"
+
 __all__ = [
     "ActionError",
     "CallbackError",
+    "EXAMPLE_EPISODE",
     "EpisodeError",
     "GomaError",
     "HouseholdAssistant",

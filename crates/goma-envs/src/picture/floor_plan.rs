@@ -15,6 +15,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::frame::Frame;
 use crate::error::HouseholdError;
 use crate::household::env::World;
+use crate::household::graph::NodeId;
 use crate::household::geometry::{PlanProjection, Rect};
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
 
@@ -295,7 +296,7 @@ impl<DB: DrawingBackend> PlanPen<'_, DB> {
 }
 
 /// Which seat first opened `container`, if anyone did.
-fn opened_by(trace: &Trace, container: u32) -> Option<usize> {
+fn opened_by(trace: &Trace, container: NodeId) -> Option<usize> {
     trace.steps.iter().find_map(|s| s.deeds.iter().position(|d| *d == Some(Deed::Opened(container))))
 }
 
