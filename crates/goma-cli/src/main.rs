@@ -7,13 +7,16 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
 use goma_envs::eval::{self, Batch, EpisodeRecord};
 use goma_envs::grid::{Condition, GridPlan};
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
 use goma_envs::settings::Settings;
+
+mod config;
+use config::default_help;
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -122,8 +125,7 @@ struct KitchenEpisodeArgs {
     /// Built-in recipe when no --level is given (burger, pasta, ramen, steak_fries).
     #[arg(long, default_value = "burger")]
     recipe: String,
-    /// Probability per step that the simulated human dawdles (0.1).
-    #[arg(long)]
+    #[arg(long, help = default_help("dawdle", "Probability per step that the simulated human dawdles"))]
     dawdle: Option<f64>,
     #[command(flatten)]
     play: EpisodeArgs,
@@ -140,54 +142,46 @@ struct EvalArgs {
     methods: Option<Vec<String>>,
     #[command(flatten)]
     batch: BatchArgs,
-    /// Overcooked: probability per step that the simulated human dawdles (0.1).
-    #[arg(long)]
+    #[arg(long, help = default_help("dawdle", "Overcooked: probability per step that the simulated human dawdles"))]
     dawdle: Option<f64>,
-    /// Overcooked: heur-comm asks the human's progress every this many steps (5).
-    #[arg(long)]
+    #[arg(long, help = default_help("ask_every", "Overcooked: heur-comm asks the human's progress every this many steps"))]
     ask_every: Option<u32>,
-    /// Write episodes.jsonl and summary.json here.
+    /// Write episodes.jsonl and summary.json here (a folder that is missing or empty, unless --force).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write into --out even when it holds files (those of the same names are overwritten).
+    #[arg(long)]
+    force: bool,
+    /// A TOML file of flags by name (`runs = 3`, `methods = ["no-comm", "goma"]`); flags given on
+    /// the command line override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
     #[command(flatten)]
     goma: GomaArgs,
 }
 
-/// GOMA's settings (defaults in parentheses are the library's).
+/// GOMA's settings (the defaults shown are the library's, read from it).
 #[derive(clap::Args, Clone)]
 struct GomaArgs {
-    /// Particles L of the human's belief (10).
-    #[arg(long)]
+    #[arg(long, help = default_help("particles", "Particles L of the human's belief"))]
     particles: Option<usize>,
-    /// Boltzmann rationality β of policies (per step of cost).
-    #[arg(long)]
+    #[arg(long, help = default_help("beta", "Boltzmann rationality β of policies (per step of cost)"))]
     beta: Option<f64>,
-    /// ε smoothing of policies before KL.
-    #[arg(long)]
+    #[arg(long, help = default_help("epsilon", "ε smoothing of policies before KL"))]
     epsilon: Option<f64>,
-    /// Entropy threshold H_max of knowledge (nats).
-    #[arg(long)]
+    #[arg(long, help = default_help("h_max", "Entropy threshold H_max of knowledge (nats)"))]
     h_max: Option<f64>,
-    /// Communication cost C subtracted from utterance rewards.
-    #[arg(long)]
+    #[arg(long, help = default_help("comm_cost", "Communication cost C subtracted from utterance rewards"))]
     comm_cost: Option<f64>,
-    /// Probability the human knows an object's location at the start (0.15).
-    #[arg(long)]
+    #[arg(long, help = default_help("human_knows", "Household: probability the human knows an object's location at the start"))]
     human_knows: Option<f64>,
-    /// Probability the assistant knows an object's location at the start (0.85).
-    #[arg(long)]
+    #[arg(long, help = default_help("assistant_knows", "Household: probability the assistant knows an object's location at the start"))]
     assistant_knows: Option<f64>,
-    /// Tell the assistant the human's whole goal (the paper's condition 1) instead of inferring it.
-    #[arg(long)]
+    #[arg(long, help = default_help("known_goal", "Household: tell the assistant the human's whole goal (the paper's condition 1) instead of inferring it"))]
     known_goal: bool,
-    /// Household: who knows which objects' locations at the start: random (each object
-    /// independently, the authors' code) or complementary (each agent knows the other's part of
-    /// the goal, the paper's Fig. 5).
-    #[arg(long)]
+    #[arg(long, help = default_help("knowledge", "Household: who knows which objects' locations at the start: random (each object independently, the authors' code) or complementary (each agent knows the other's part of the goal, the paper's Fig. 5)"))]
     knowledge: Option<goma_envs::household::agents::Knowledge>,
-    /// Overcooked: how agents time hot items: eager (against the other room's stages they know;
-    /// the paper's) or prior (against a prior model of the other room).
-    #[arg(long)]
+    #[arg(long, help = default_help("planner", "Overcooked: how agents time hot items: eager (against the other room's stages they know; the paper's) or prior (against a prior model of the other room)"))]
     planner: Option<goma_envs::overcooked::agents::Planner>,
 }
 
@@ -268,9 +262,17 @@ struct GridArgs {
     /// Print the table as Markdown.
     #[arg(long)]
     markdown: bool,
-    /// Write `grid.json` and each condition's `episodes.jsonl` and `summary.json` under this folder.
+    /// Write `grid.json` and each condition's `episodes.jsonl` and `summary.json` under this
+    /// folder (one that is missing or empty, unless --force).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write into --out even when it holds files (those of the same names are overwritten).
+    #[arg(long)]
+    force: bool,
+    /// A TOML file of flags by name (`runs = 3`, `condition = ["overcooked:planner=prior"]`);
+    /// flags given on the command line override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -323,12 +325,14 @@ enum HouseholdCommand {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    let sub = |name: &str| matches.subcommand_matches(name).cloned().unwrap_or_default();
     let result = match cli.command {
-        Command::Eval(args) => eval(&args),
+        Command::Eval(mut args) => config::apply_eval(&sub("eval"), &mut args).and_then(|()| eval(&args)),
         Command::Household { command } => household(command),
         Command::Overcooked { command } => overcooked(command),
-        Command::Grid(args) => grid(&args),
+        Command::Grid(mut args) => config::apply_grid(&sub("grid"), &mut args).and_then(|()| grid(&args)),
         Command::Bench(args) => bench(&args),
         Command::Plot { dir, out } => goma_envs::picture::fig3::plot_dir(&dir, out.as_deref())
             .map(|p| println!("{}", p.display()))
@@ -360,6 +364,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
             Ok(())
         }
         HouseholdCommand::Run { episode, scenario, play } => {
+            only_for("household", &play.goma.settings(None, None))?;
             let (scenarios, index) = household_scenario(episode.as_deref(), scenario)?;
             play_episode(scenarios.as_ref(), index, &play, None)
         }
@@ -377,6 +382,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
 
 fn overcooked(cmd: OvercookedCommand) -> Result<()> {
     let OvercookedCommand::Run(args) = cmd;
+    only_for("overcooked", &args.play.goma.settings(args.dawdle, None))?;
     play_episode(args.scenarios()?.as_ref(), 0, &args.play, args.dawdle)
 }
 
@@ -397,7 +403,9 @@ fn render(args: &RenderArgs) -> Result<()> {
     let play = &args.kitchen.play;
     let methods = args.methods.clone().unwrap_or_else(|| vec![play.method.clone()]);
     let settings = play.goma.settings(args.kitchen.dawdle, None);
-    let (scenarios, index) = if args.episode.is_some() || args.scenario.is_some() {
+    let household = args.episode.is_some() || args.scenario.is_some();
+    only_for(if household { "household" } else { "overcooked" }, &settings)?;
+    let (scenarios, index) = if household {
         household_scenario(args.episode.as_deref(), args.scenario.unwrap_or(0))?
     } else {
         (args.kitchen.scenarios()?, 0)
@@ -427,13 +435,53 @@ fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, daw
     print_episode(&out.log, &out.record)
 }
 
+/// Refuse settings that `domain` does not take (a household flag for Overcooked, say): run
+/// alone, it would ignore them silently.
+fn only_for(domain: &str, settings: &Settings) -> Result<()> {
+    if let Some(name) = settings.foreign(domain).first() {
+        let owner = goma_envs::settings::domain_of(name).unwrap_or("other domain");
+        bail!("--{} applies to the {owner} domain only, not to {domain}", name.replace('_', "-"));
+    }
+    Ok(())
+}
+
+/// Refuse to write into `dir` when it holds anything, unless `force`: results are never
+/// overwritten silently.
+fn check_out(dir: Option<&Path>, force: bool) -> Result<()> {
+    let Some(dir) = dir else { return Ok(()) };
+    let full = match fs::read_dir(dir) {
+        Ok(mut entries) => entries.next().is_some(),
+        Err(_) => dir.exists(),
+    };
+    if full && !force {
+        bail!("--out {}: exists and is not empty; give --force to write into it anyway", dir.display());
+    }
+    Ok(())
+}
+
+/// A warning on stderr when `single` failed every run of some scenarios: their speedups mean
+/// nothing and are left out (`null`, `-` when none is left).
+fn warn_single_failed(batch: &Batch) {
+    if !batch.single_failed.is_empty() {
+        eprintln!(
+            "warning: {}: single failed every run of {}; their speedups are left out (null when none is left)",
+            batch.domain,
+            batch.single_failed.join(", ")
+        );
+    }
+}
+
 fn eval(args: &EvalArgs) -> Result<()> {
     let domains: Vec<&dyn Domain> = match &args.domain {
         Some(name) => vec![domain::find(name)?],
         None => domain::registry().to_vec(),
     };
-    let pool = args.batch.pool()?;
     let settings = args.goma.settings(args.dawdle, args.ask_every);
+    if let Some(name) = &args.domain {
+        only_for(name, &settings)?;
+    }
+    check_out(args.out.as_deref(), args.force)?;
+    let pool = args.batch.pool()?;
     let mut batches = Vec::new();
     for d in domains {
         let methods = args.methods.clone().unwrap_or_else(|| d.default_methods());
@@ -443,6 +491,7 @@ fn eval(args: &EvalArgs) -> Result<()> {
         let batch = with_progress(d.name(), total, |progress| {
             pool.install(|| scenarios.evaluate(&methods, runs, args.batch.seed, &settings, progress))
         })?;
+        warn_single_failed(&batch);
         print_table(&batch, &eval::with_silent(&methods));
         print_bounds(&batch.bounds);
         print_tests(&batch.tests);
@@ -516,15 +565,16 @@ fn print_table(batch: &Batch, order: &[String]) {
                 .map(|r| format!(" {:>14}", if *r == m { "bound".to_string() } else { captured(&batch.bounds[*r], m) }))
                 .collect::<Vec<_>>()
                 .concat();
+            let speedup = match (s.speedup_mean, s.speedup_ci95) {
+                (Some(v), Some([lo, hi])) => format!("{v:>7.3} [{lo:>6.3}, {hi:>6.3}]"),
+                _ => format!("{:>22}", "-"),
+            };
             println!(
-                "{:<14} {:>8} {:>7.1}% {:>7.2} {:>7.3} [{:>6.3}, {:>6.3}] {:>7.2} {:>7.2} {:>8}{captured}",
+                "{:<14} {:>8} {:>7.1}% {:>7.2} {speedup} {:>7.2} {:>7.2} {:>8}{captured}",
                 m,
                 s.episodes,
                 100.0 * s.success_rate,
                 s.steps_mean,
-                s.speedup_mean,
-                s.speedup_ci95[0],
-                s.speedup_ci95[1],
                 s.cost_mean,
                 s.utterances_mean,
                 s.coldness_mean.map_or_else(|| "-".to_string(), |c| format!("{c:.2}"))
@@ -592,6 +642,7 @@ fn grid(args: &GridArgs) -> Result<()> {
     };
     let sources =
         domain::registry().iter().filter_map(|d| args.batch.source(d.name()).map(|p| (d.name(), p))).collect();
+    check_out(args.out.as_deref(), args.force)?;
     let b = &args.batch;
     let plan = GridPlan { methods: args.methods.clone(), runs: b.runs, seed: b.seed, sources };
     let pool = b.pool()?;
@@ -606,6 +657,7 @@ fn grid(args: &GridArgs) -> Result<()> {
         goma_envs::grid::run_grid(&conditions, &plan, &mut |c, b| {
             bar.inc(1);
             bar.set_message(c.to_string());
+            bar.suspend(|| warn_single_failed(b));
             done.push((c.clone(), b.clone()));
         })
     });
@@ -682,11 +734,21 @@ fn write_grid(dir: &Path, done: &[(Condition, Batch)]) -> Result<()> {
     let mut entries = Vec::new();
     for (c, b) in done {
         write_outputs(&dir.join(c.slug()), std::slice::from_ref(b))?;
-        entries
-            .push(serde_json::json!({ "condition": c.to_string(), "domain": b.domain, "summary": b.summary_json() }));
+        entries.push(serde_json::json!({
+            "condition": c.to_string(),
+            "domain": b.domain,
+            "settings": b.provenance.settings,
+            "summary": b.summary_json()
+        }));
     }
+    let batches: Vec<Batch> = done.iter().map(|(_, b)| b.clone()).collect();
+    let mut doc = goma_envs::eval::provenance_json(&batches);
+    if let Some(top) = doc.as_object_mut() {
+        top.remove("settings");
+    }
+    doc["conditions"] = serde_json::Value::Array(entries);
     let p = dir.join("grid.json");
-    fs::write(&p, serde_json::to_string_pretty(&serde_json::json!({ "conditions": entries }))? + "\n")
+    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
         .with_context(|| format!("{}: cannot write", p.display()))?;
     Ok(())
 }

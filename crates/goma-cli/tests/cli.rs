@@ -1,22 +1,8 @@
 //! The `goma` binary as a user runs it.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn goma() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_goma"))
-}
-
-fn tiny() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../goma-envs/tests/data/tiny_kitchen.json")
-}
-
-fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("goma-cli-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{goma, temp, tiny};
 
 #[test]
 fn eval_writes_records_and_summary_identically_for_any_jobs() {

@@ -13,7 +13,61 @@ pub const UTTERANCE_COST: f64 = 1.0;
 
 /// FNV-1a of a scenario or level name: episode seeds follow the name, not its position in a list.
 pub fn stable_hash(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+    fnv1a(FNV_OFFSET, name.as_bytes())
+}
+
+/// The 64-bit FNV-1a offset basis: the hash of no bytes.
+pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// 64-bit FNV-1a of `bytes`, continuing from `hash` (start from [`FNV_OFFSET`]; feeding several
+/// pieces in turn hashes their concatenation).
+pub fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Where a batch's scenarios came from: `summary.json`'s `sources` entry of its domain.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Source {
+    /// The file or folder given, or `None` for the built-in scenarios.
+    pub path: Option<std::path::PathBuf>,
+    /// 64-bit FNV-1a over the bytes read (each file in sorted path order; the built-in data as
+    /// shipped).
+    pub hash: u64,
+}
+
+impl Source {
+    /// The source of `files` (sorted by path), read from `path` as given.
+    pub fn of_files(path: &std::path::Path, files: &[std::path::PathBuf]) -> std::io::Result<Source> {
+        let mut hash = FNV_OFFSET;
+        for f in files {
+            hash = fnv1a(hash, &std::fs::read(f)?);
+        }
+        Ok(Source { path: Some(path.to_path_buf()), hash })
+    }
+
+    /// The built-in scenarios, whose data is `texts` as shipped.
+    pub fn builtin<'a>(texts: impl IntoIterator<Item = &'a str>) -> Source {
+        Source { path: None, hash: texts.into_iter().fold(FNV_OFFSET, |h, t| fnv1a(h, t.as_bytes())) }
+    }
+
+    /// `{"source": "builtin" | PATH, "hash": "fnv1a64:<16 hex digits>"}`.
+    pub fn json(&self) -> serde_json::Value {
+        let source = self.path.as_ref().map_or_else(|| "builtin".to_string(), |p| p.display().to_string());
+        serde_json::json!({ "source": source, "hash": format!("fnv1a64:{:016x}", self.hash) })
+    }
+}
+
+/// What a batch ran with, beside its records: the effective settings of its domain (defaults
+/// included), the base seed and the scenario source.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Provenance {
+    /// Every setting of the domain and GOMA by name ([`crate::settings::SETTING_NAMES`]) with
+    /// its effective value.
+    pub settings: serde_json::Map<String, serde_json::Value>,
+    /// The base seed.
+    pub seed: u64,
+    /// Where the scenarios came from.
+    pub source: Source,
 }
 
 /// `Display` (the method's name) and `FromStr` (by name, an [`UnknownName`] listing every
@@ -79,10 +133,12 @@ pub struct MethodSummary {
     pub success_rate: f64,
     /// Mean steps.
     pub steps_mean: f64,
-    /// Mean speedup over `single`, per matched scenario and run: `L_single / L_team − 1`.
-    pub speedup_mean: f64,
-    /// 95% CI of the mean speedup (Student t).
-    pub speedup_ci95: [f64; 2],
+    /// Mean speedup over `single`, per matched scenario and run: `L_single / L_team − 1`;
+    /// scenarios where `single` failed every run are left out, and it is `None` (`null`) when
+    /// that leaves none.
+    pub speedup_mean: Option<f64>,
+    /// 95% CI of the mean speedup (Student t); `None` with the mean.
+    pub speedup_ci95: Option<[f64; 2]>,
     /// Mean total cost.
     pub cost_mean: f64,
     /// Mean utterances.
@@ -92,13 +148,29 @@ pub struct MethodSummary {
     pub coldness_mean: Option<f64>,
 }
 
-/// Speedups of `method` over `single`, matched by (scenario, run).
+/// The scenarios where `single` ran and failed every episode, in order of first appearance:
+/// a speedup against them means nothing.
+pub fn single_failed(records: &[EpisodeRecord]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for r in records.iter().filter(|r| r.method == "single") {
+        if !out.contains(&r.scenario)
+            && records.iter().filter(|o| o.method == "single" && o.scenario == r.scenario).all(|o| !o.success)
+        {
+            out.push(r.scenario.clone());
+        }
+    }
+    out
+}
+
+/// Speedups of `method` over `single`, matched by (scenario, run), leaving out the scenarios
+/// of [`single_failed`].
 pub fn speedups(records: &[EpisodeRecord], method: &str) -> Vec<f64> {
+    let failed = single_failed(records);
     let single: BTreeMap<(&str, u32), u32> =
         records.iter().filter(|r| r.method == "single").map(|r| ((r.scenario.as_str(), r.run), r.steps)).collect();
     records
         .iter()
-        .filter(|r| r.method == method)
+        .filter(|r| r.method == method && !failed.contains(&r.scenario))
         .filter_map(|r| {
             single.get(&(r.scenario.as_str(), r.run)).map(|&s| f64::from(s) / f64::from(r.steps.max(1)) - 1.0)
         })
@@ -119,8 +191,8 @@ pub fn summarize(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<Stri
                 episodes: rs.len(),
                 success_rate: mean(&col(&|r| if r.success { 1.0 } else { 0.0 })),
                 steps_mean: mean(&col(&|r| f64::from(r.steps))),
-                speedup_mean: mean(&sp),
-                speedup_ci95: [lo, hi],
+                speedup_mean: (!sp.is_empty()).then(|| mean(&sp)),
+                speedup_ci95: (!sp.is_empty()).then_some([lo, hi]),
                 cost_mean: mean(&col(&|r| r.cost)),
                 utterances_mean: mean(&col(&|r| f64::from(r.utterances))),
                 coldness_mean: rs
@@ -256,6 +328,11 @@ pub struct Batch {
     /// Per reference method requested ([`REFERENCES`]): its gain over no-comm and what each
     /// method captures of it.
     pub bounds: BTreeMap<String, Bound>,
+    /// The scenarios where `single` failed every run ([`single_failed`]): left out of the
+    /// speedups.
+    pub single_failed: Vec<String>,
+    /// The settings, seed and scenario source it ran with (set by the domain's `evaluate`).
+    pub provenance: Provenance,
 }
 
 impl Batch {
@@ -270,11 +347,32 @@ impl Batch {
     }
 }
 
-/// `summary.json` of some domains' batches: `{"domains": {<domain>: {methods, tests[, bounds]}}}`.
+/// `summary.json` of some domains' batches: `{"domains": {<domain>: {methods, tests[, bounds]}},
+/// "settings", "seed", "version", "sources"}` — [`provenance_json`] beside the domains.
 pub fn summary_json(batches: &[Batch]) -> serde_json::Value {
     let domains: serde_json::Map<String, serde_json::Value> =
         batches.iter().map(|b| (b.domain.clone(), b.summary_json())).collect();
-    serde_json::json!({ "domains": domains })
+    let mut doc = provenance_json(batches);
+    doc["domains"] = serde_json::Value::Object(domains);
+    doc
+}
+
+/// What some batches ran with: `settings` (every setting of their domains with its effective
+/// value; GOMA's are shared), `seed` (the first batch's), `version` (goma's) and `sources`
+/// (per domain, `{"source": "builtin" | PATH, "hash": "fnv1a64:…"}`).
+pub fn provenance_json(batches: &[Batch]) -> serde_json::Value {
+    let mut settings = serde_json::Map::new();
+    let mut sources = serde_json::Map::new();
+    for b in batches {
+        settings.extend(b.provenance.settings.clone());
+        sources.insert(b.domain.clone(), b.provenance.source.json());
+    }
+    serde_json::json!({
+        "settings": settings,
+        "seed": batches.first().map_or(0, |b| b.provenance.seed),
+        "version": env!("CARGO_PKG_VERSION"),
+        "sources": sources,
+    })
 }
 
 /// `episodes.jsonl`: one record a line.
@@ -359,9 +457,11 @@ where
         .collect::<Result<_, _>>()?;
     let table = summarize(&records, names);
     let bounds = bounds(&records, names);
+    let single_failed = single_failed(&records);
     records.retain(|r| names.contains(&r.method));
     let tests = paired_tests(&records, names);
-    Ok(Batch { domain: domain.to_string(), records, table, tests, bounds })
+    let provenance = Provenance::default();
+    Ok(Batch { domain: domain.to_string(), records, table, tests, bounds, single_failed, provenance })
 }
 
 #[cfg(test)]

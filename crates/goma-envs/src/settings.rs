@@ -50,6 +50,16 @@ pub const SETTING_NAMES: [&str; 12] = [
     "ask_every",
 ];
 
+/// The domain a setting belongs to (`household`, `overcooked`), or `None` for GOMA's own,
+/// which every domain takes.
+pub fn domain_of(name: &str) -> Option<&'static str> {
+    match name {
+        "human_knows" | "assistant_knows" | "known_goal" | "knowledge" => Some("household"),
+        "planner" | "dawdle" | "ask_every" => Some("overcooked"),
+        _ => None,
+    }
+}
+
 /// A value given for a setting.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SettingValue {
@@ -111,6 +121,79 @@ impl Settings {
             other => return Err(UnknownName::new("setting", other, SETTING_NAMES).into()),
         }
         Ok(())
+    }
+
+    /// The names of the settings given (not left at their defaults), in [`SETTING_NAMES`] order.
+    pub fn given(&self) -> Vec<&'static str> {
+        let given = [
+            self.particles.is_some(),
+            self.beta.is_some(),
+            self.epsilon.is_some(),
+            self.h_max.is_some(),
+            self.comm_cost.is_some(),
+            self.human_knows.is_some(),
+            self.assistant_knows.is_some(),
+            self.known_goal,
+            self.knowledge.is_some(),
+            self.planner.is_some(),
+            self.dawdle.is_some(),
+            self.ask_every.is_some(),
+        ];
+        SETTING_NAMES.iter().zip(given).filter(|(_, g)| *g).map(|(n, _)| *n).collect()
+    }
+
+    /// The settings given that belong to a domain other than `domain` ([`domain_of`]): what a
+    /// run of `domain` alone would silently ignore.
+    pub fn foreign(&self, domain: &str) -> Vec<&'static str> {
+        self.given().into_iter().filter(|n| domain_of(n).is_some_and(|d| d != domain)).collect()
+    }
+
+    /// Every setting `domain` takes (GOMA's and its own) with its effective value, defaults
+    /// included, by name ([`SETTING_NAMES`]); what `summary.json` records.
+    pub fn effective(&self, domain: &str) -> Result<serde_json::Map<String, serde_json::Value>, SettingsError> {
+        use serde_json::json;
+        let g = self.goma()?;
+        let mut out = serde_json::Map::new();
+        for (name, value) in [
+            ("particles", json!(g.particles)),
+            ("beta", json!(g.beta)),
+            ("epsilon", json!(g.epsilon)),
+            ("h_max", json!(g.h_max)),
+            ("comm_cost", json!(g.comm_cost)),
+        ] {
+            out.insert(name.to_string(), value);
+        }
+        let own: Vec<(&str, serde_json::Value)> = match domain {
+            "household" => {
+                let c = self.household()?;
+                vec![
+                    ("human_knows", json!(c.human_p_known)),
+                    ("assistant_knows", json!(c.assistant_p_known)),
+                    ("known_goal", json!(c.known_goal)),
+                    ("knowledge", json!(c.knowledge.name())),
+                ]
+            }
+            "overcooked" => {
+                let c = self.overcooked()?;
+                vec![("planner", json!(c.planner.name())), ("dawdle", json!(c.dawdle)), ("ask_every", json!(c.ask_every))]
+            }
+            _ => Vec::new(),
+        };
+        out.extend(own.into_iter().map(|(n, v)| (n.to_string(), v)));
+        Ok(out)
+    }
+
+    /// The default of every setting, by name ([`SETTING_NAMES`]), as text (`0.15`, `random`);
+    /// what `--help` shows.
+    pub fn defaults() -> Vec<(&'static str, String)> {
+        let mut all = Settings::default().effective("household").unwrap_or_default();
+        all.extend(Settings::default().effective("overcooked").unwrap_or_default());
+        SETTING_NAMES
+            .iter()
+            .filter_map(|n| {
+                all.get(*n).map(|v| (*n, v.as_str().map_or_else(|| v.as_f64().map_or(v.to_string(), |f| f.to_string()), str::to_string)))
+            })
+            .collect()
     }
 
     /// GOMA's settings: the defaults with these overrides, checked.
@@ -193,5 +276,23 @@ mod tests {
         let mut t = Settings::default();
         t.set("human_knows", &SettingValue::Number(1.5)).unwrap();
         assert!(t.household().unwrap_err().to_string().contains("human_knows"));
+    }
+
+    #[test]
+    fn effective_settings_name_every_default_and_foreign_ones_are_found() {
+        let mut s = Settings { dawdle: Some(0.3), known_goal: true, ..Settings::default() };
+        let h = Settings::default().effective("household").unwrap();
+        let keys: Vec<&str> = h.keys().map(String::as_str).collect();
+        assert!(keys.contains(&"particles") && keys.contains(&"knowledge") && !keys.contains(&"dawdle"), "{keys:?}");
+        assert_eq!(h["knowledge"], "random");
+        assert_eq!(s.effective("overcooked").unwrap()["dawdle"], 0.3);
+        assert_eq!(s.foreign("overcooked"), ["known_goal"]);
+        assert_eq!(s.foreign("household"), ["dawdle"]);
+        s.particles = Some(3);
+        assert_eq!(s.given(), ["particles", "known_goal", "dawdle"]);
+        let d = Settings::defaults();
+        assert_eq!(d.len(), SETTING_NAMES.len());
+        assert!(d.contains(&("dawdle", "0.1".to_string())) && d.contains(&("known_goal", "false".to_string())), "{d:?}");
+        assert!(SETTING_NAMES.iter().all(|n| domain_of(n).is_none() || Settings::default().effective(domain_of(n).unwrap()).unwrap().contains_key(*n)));
     }
 }

@@ -4,7 +4,8 @@ use std::path::Path;
 
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, UnknownName};
-use crate::eval::Batch;
+use crate::error::HouseholdError;
+use crate::eval::{Batch, Provenance, Source};
 use crate::household::{self, Episode, HouseholdMethod};
 use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
@@ -27,7 +28,13 @@ impl Domain for Household {
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
-        Ok(Box::new(Episodes(select_episodes(path, name)?)))
+        let episodes = select_episodes(path, name)?;
+        let source = match path {
+            Some(p) => Source::of_files(p, &household::episode::episode_files(p)?)
+                .map_err(|source| HouseholdError::Io { path: p.to_path_buf(), source })?,
+            None => Source::builtin(household::builtin::builtin_texts()),
+        };
+        Ok(Box::new(Episodes(episodes, source)))
     }
 }
 
@@ -47,7 +54,7 @@ pub fn select_episodes(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Ep
     Ok(found)
 }
 
-struct Episodes(Vec<Episode>);
+struct Episodes(Vec<Episode>, Source);
 
 impl Scenarios for Episodes {
     fn names(&self) -> Vec<String> {
@@ -63,7 +70,9 @@ impl Scenarios for Episodes {
         progress: &(dyn Fn() + Sync),
     ) -> Result<Batch, Error> {
         let config = settings.household()?;
-        Ok(household::evaluate(&self.0, methods, runs, seed, &config, progress)?)
+        let mut batch = household::evaluate(&self.0, methods, runs, seed, &config, progress)?;
+        batch.provenance = Provenance { settings: settings.effective("household")?, seed, source: self.1.clone() };
+        Ok(batch)
     }
 
     fn run_episode(

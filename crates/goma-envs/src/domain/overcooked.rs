@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
-use crate::error::{Error, UnknownName};
-use crate::eval::Batch;
+use crate::error::{Error, LevelError, UnknownName};
+use crate::eval::{Batch, Provenance, Source};
 use crate::overcooked::{self, Level, OvercookedMethod};
 use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
@@ -27,7 +27,13 @@ impl Domain for Overcooked {
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {
-        Ok(Box::new(Levels(select_levels(path, name)?)))
+        let levels = select_levels(path, name)?;
+        let source = match path {
+            Some(p) => Source::of_files(p, &Level::files(p)?)
+                .map_err(|source| LevelError::Io { path: p.to_path_buf(), source })?,
+            None => Source::builtin(overcooked::builtin::builtin_texts()),
+        };
+        Ok(Box::new(Levels(levels, source)))
     }
 }
 
@@ -50,7 +56,7 @@ pub fn select_levels(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Leve
     Ok(found)
 }
 
-struct Levels(Vec<Level>);
+struct Levels(Vec<Level>, Source);
 
 impl Scenarios for Levels {
     fn names(&self) -> Vec<String> {
@@ -66,7 +72,9 @@ impl Scenarios for Levels {
         progress: &(dyn Fn() + Sync),
     ) -> Result<Batch, Error> {
         let config = settings.overcooked()?;
-        Ok(overcooked::evaluate(&self.0, methods, runs, seed, &config, progress)?)
+        let mut batch = overcooked::evaluate(&self.0, methods, runs, seed, &config, progress)?;
+        batch.provenance = Provenance { settings: settings.effective("overcooked")?, seed, source: self.1.clone() };
+        Ok(batch)
     }
 
     fn run_episode(

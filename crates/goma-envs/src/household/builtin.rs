@@ -19,6 +19,11 @@ const APARTMENTS: [(&str, &str); 5] = [
 ];
 const SCENARIOS: &str = include_str!("../../data/household/scenarios.json");
 
+/// The built-in data as shipped, apartments then scenarios (what their source hash covers).
+pub fn builtin_texts() -> Vec<&'static str> {
+    APARTMENTS.iter().map(|(_, text)| *text).chain([SCENARIOS]).collect()
+}
+
 #[derive(Deserialize)]
 struct Apartment {
     env_id: i64,

@@ -20,6 +20,11 @@ const TEXTS: [&str; 4] = [
     include_str!("../../data/overcooked/steak_fries.txt"),
 ];
 
+/// The text of every built-in level, as shipped (what their source hash covers).
+pub fn builtin_texts() -> [&'static str; 4] {
+    TEXTS
+}
+
 /// The level text of built-in level `name`, as shipped.
 pub fn builtin_level_text(name: &str) -> Option<&'static str> {
     BUILTIN_LEVELS.iter().position(|&n| n == name).map(|i| TEXTS[i])

@@ -159,9 +159,14 @@ impl Level {
 
     /// Every level of `path`: the file itself, or each file of the folder in name order.
     pub fn load_all(path: impl AsRef<Path>) -> Result<Vec<Level>, LevelError> {
-        let path = path.as_ref();
+        Level::files(path.as_ref())?.iter().map(Level::load).collect()
+    }
+
+    /// The level files [`Level::load_all`] reads: `path` itself, or a folder's files sorted by
+    /// name.
+    pub fn files(path: &Path) -> Result<Vec<std::path::PathBuf>, LevelError> {
         if !path.is_dir() {
-            return Ok(vec![Level::load(path)?]);
+            return Ok(vec![path.to_path_buf()]);
         }
         let io = |source| LevelError::Io { path: path.to_path_buf(), source };
         let mut files: Vec<std::path::PathBuf> =
@@ -170,7 +175,7 @@ impl Level {
         if files.is_empty() {
             return Err(LevelError::Empty { path: path.to_path_buf() });
         }
-        files.iter().map(Level::load).collect()
+        Ok(files)
     }
 
     /// Parse level text with an explicit name and origin (what errors cite, e.g. a path).

@@ -39,8 +39,9 @@ struct DomainSummary {
 
 #[derive(Deserialize)]
 struct MethodRow {
-    speedup_mean: f64,
-    speedup_ci95: [f64; 2],
+    /// `null` when `single` failed every episode of every scenario.
+    speedup_mean: Option<f64>,
+    speedup_ci95: Option<[f64; 2]>,
     cost_mean: f64,
     coldness_mean: Option<f64>,
 }
@@ -121,7 +122,7 @@ impl Metric {
     /// The method's mean and, for speedup, its 95% interval.
     fn value(self, row: &MethodRow) -> Option<(f64, Option<[f64; 2]>)> {
         match self {
-            Metric::Speedup => Some((row.speedup_mean, Some(row.speedup_ci95))),
+            Metric::Speedup => row.speedup_mean.map(|m| (m, row.speedup_ci95)),
             Metric::Cost => Some((row.cost_mean, None)),
             Metric::Coldness => row.coldness_mean.map(|c| (c, None)),
         }
@@ -391,7 +392,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> D
     for (r, row) in figure.rows.iter().enumerate() {
         for (c, p) in row.iter().enumerate() {
             // Every bar as high as in the tallest panel.
-            let (area, _) = areas[r * cols + c].split_vertically(panel_height(p.slots.len()));
+            let (area, _) = areas[r * cols + c].split_vertically(panel_height(p.slots.len().max(1)));
             draw_panel(&area, p)?;
         }
     }
@@ -404,7 +405,8 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, figure: &Figure) -> D
 
 /// One panel: horizontal bars, first method on top, the interval as whiskers, the marker after.
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Drawn {
-    let n = panel.slots.len() as i32;
+    // An empty panel (every speedup `null`: single failed everywhere) keeps one empty slot.
+    let n = (panel.slots.len() as i32).max(1);
     let top = panel.slots.iter().flatten().map(Bar::tip).fold(0.0, f64::max);
     let xmax = if top > 0.0 { top * 1.2 } else { 1.0 };
     // Slot k (from the top) is segment n - 1 - k.
