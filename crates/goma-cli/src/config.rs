@@ -23,7 +23,8 @@ pub fn default_help(name: &str, text: &str) -> String {
 
 /// The keys of a config file besides the settings ([`SETTING_NAMES`]), as their flags spell
 /// them (`_` may stand for `-`).
-const EVAL_KEYS: [&str; 10] = ["domain", "methods", "runs", "seeds", "seed", "episodes", "levels", "jobs", "out", "force"];
+const EVAL_KEYS: [&str; 10] =
+    ["domain", "methods", "runs", "seeds", "seed", "episodes", "levels", "jobs", "out", "force"];
 const GRID_KEYS: [&str; 11] =
     ["condition", "conditions", "methods", "runs", "seeds", "seed", "episodes", "levels", "jobs", "out", "markdown"];
 
@@ -55,7 +56,9 @@ impl ConfigFile {
                     toml::Value::Float(f) => SettingValue::Number(*f),
                     toml::Value::Boolean(b) => SettingValue::Bool(*b),
                     toml::Value::String(t) => SettingValue::Text(t.clone()),
-                    other => return Err(here(&format!("takes a number, a truth value or a name, not {}", other.type_str()))),
+                    other => {
+                        return Err(here(&format!("takes a number, a truth value or a name, not {}", other.type_str())))
+                    }
                 };
                 s.set(&name, &v).map_err(|e| here(&e))?;
                 s.household().and_then(|_| s.overcooked()).map_err(|e| here(&e))?;

@@ -15,7 +15,8 @@ use common::{goma, temp, tiny};
 const LEVEL: &str = "-----t-\n/  -  l\n/  -  -\n*     -\n-  -  -\n-  -  p\n-----p-\n\nSimpleTomato\n\n2 1\n4 1\n";
 
 /// gym-cooking's full-divider_tomato: two rooms and no door, so `single` can never finish.
-const DOORLESS: &str = "-----t-\n/  -  l\n/  -  -\n*  -  -\n-  -  -\n-  -  p\n-----p-\n\nSimpleTomato\n\n2 1\n4 1\n4 4\n2 4\n";
+const DOORLESS: &str =
+    "-----t-\n/  -  l\n/  -  -\n*  -  -\n-  -  -\n-  -  p\n-----p-\n\nSimpleTomato\n\n2 1\n4 1\n4 4\n2 4\n";
 
 fn summary(dir: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
@@ -68,7 +69,17 @@ fn summary_records_settings_seed_version_and_a_hash_of_the_scenarios() {
     assert_ne!(run("three")["sources"]["overcooked"]["hash"], hash.as_str(), "the hash follows the bytes");
 
     let st = goma()
-        .args(["eval", "household", "--methods", "no-comm", "--runs", "1", "--knowledge", "complementary", "--episodes"])
+        .args([
+            "eval",
+            "household",
+            "--methods",
+            "no-comm",
+            "--runs",
+            "1",
+            "--knowledge",
+            "complementary",
+            "--episodes",
+        ])
         .arg(tiny())
         .arg("--out")
         .arg(d.join("household"))
@@ -137,7 +148,8 @@ fn a_config_file_gives_flags_and_the_command_line_overrides_it() {
         ),
     )
     .unwrap();
-    let st = goma().args(["eval", "overcooked", "--config"]).arg(&config).arg("--out").arg(d.join("a")).output().unwrap();
+    let st =
+        goma().args(["eval", "overcooked", "--config"]).arg(&config).arg("--out").arg(d.join("a")).output().unwrap();
     ok(&st);
     let s = summary(&d.join("a"));
     assert_eq!((s["seed"].as_u64(), s["settings"]["particles"].as_u64()), (Some(3), Some(5)));

@@ -175,7 +175,11 @@ impl Settings {
             }
             "overcooked" => {
                 let c = self.overcooked()?;
-                vec![("planner", json!(c.planner.name())), ("dawdle", json!(c.dawdle)), ("ask_every", json!(c.ask_every))]
+                vec![
+                    ("planner", json!(c.planner.name())),
+                    ("dawdle", json!(c.dawdle)),
+                    ("ask_every", json!(c.ask_every)),
+                ]
             }
             _ => Vec::new(),
         };
@@ -191,7 +195,9 @@ impl Settings {
         SETTING_NAMES
             .iter()
             .filter_map(|n| {
-                all.get(*n).map(|v| (*n, v.as_str().map_or_else(|| v.as_f64().map_or(v.to_string(), |f| f.to_string()), str::to_string)))
+                all.get(*n).map(|v| {
+                    (*n, v.as_str().map_or_else(|| v.as_f64().map_or(v.to_string(), |f| f.to_string()), str::to_string))
+                })
             })
             .collect()
     }
@@ -292,7 +298,11 @@ mod tests {
         assert_eq!(s.given(), ["particles", "known_goal", "dawdle"]);
         let d = Settings::defaults();
         assert_eq!(d.len(), SETTING_NAMES.len());
-        assert!(d.contains(&("dawdle", "0.1".to_string())) && d.contains(&("known_goal", "false".to_string())), "{d:?}");
-        assert!(SETTING_NAMES.iter().all(|n| domain_of(n).is_none() || Settings::default().effective(domain_of(n).unwrap()).unwrap().contains_key(*n)));
+        assert!(
+            d.contains(&("dawdle", "0.1".to_string())) && d.contains(&("known_goal", "false".to_string())),
+            "{d:?}"
+        );
+        assert!(SETTING_NAMES.iter().all(|n| domain_of(n).is_none()
+            || Settings::default().effective(domain_of(n).unwrap()).unwrap().contains_key(*n)));
     }
 }

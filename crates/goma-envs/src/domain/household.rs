@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
-use crate::error::{Error, UnknownName};
 use crate::error::HouseholdError;
+use crate::error::{Error, UnknownName};
 use crate::eval::{Batch, Provenance, Source};
 use crate::household::{self, Episode, HouseholdMethod};
 use crate::picture::{self, EpisodePictures};
