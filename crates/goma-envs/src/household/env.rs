@@ -20,7 +20,7 @@ use serde::Serialize;
 use super::agents::{HouseholdConfig, SimHuman};
 use super::assistant::{DecisionSnapshot, Helper};
 use super::episode::Episode;
-use super::executor::{execute, ScriptLine, ScriptObject, Verb};
+use super::executor::{can_execute, execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
 use super::goal::Predicate;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
@@ -259,6 +259,15 @@ impl World {
             }
         }
         out
+    }
+
+    /// Which of the numbered actions seat `seat` could do now: `actions().len() + 1` flags,
+    /// index 0 (nothing) always set, index `i + 1` set when [`World::step`] would do
+    /// `actions()[i]` rather than fail ([`executor::can_execute`](super::executor::can_execute):
+    /// the executor's own preconditions, nothing changed).
+    pub fn action_mask(&self, seat: usize) -> Vec<bool> {
+        let me = SEATS[seat.min(1)];
+        std::iter::once(true).chain(self.actions().iter().map(|l| can_execute(&self.graph, me, l))).collect()
     }
 
     /// The index of `line` in the action list (0 for none, or one the list lacks).
@@ -785,6 +794,29 @@ mod tests {
             .map(|ep| run_episode(ep, 0, HouseholdMethod::Oracle, 0, 0, &config).0.utterances)
             .sum();
         assert!(said > 0, "the oracle told the human something");
+    }
+
+    #[test]
+    fn the_action_mask_marks_exactly_the_actions_the_executor_does() {
+        for ep in builtin_episodes().unwrap().into_iter().take(2) {
+            let mut world = World::new(ep);
+            let config = HouseholdConfig::default();
+            let mut human = HumanPolicy::new(&world, &config, 1);
+            for _ in 0..6 {
+                for seat in 0..2 {
+                    let mask = world.action_mask(seat);
+                    assert_eq!(mask.len(), world.actions().len() + 1);
+                    // Every action the mask allows, and a sample of the others (a clone each).
+                        for (i, line) in world.actions().iter().enumerate().filter(|(i, _)| mask[i + 1] || i % 17 == 0) {
+                        let mut g = world.graph.clone();
+                        let done = execute(&mut g, SEATS[seat], line).is_ok();
+                        assert_eq!(mask[i + 1], done, "{line}");
+                    }
+                }
+                let a = human.act(&world);
+                world.step([a, 0]).unwrap();
+            }
+        }
     }
 
     #[test]

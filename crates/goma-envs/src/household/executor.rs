@@ -191,17 +191,146 @@ pub fn execute(graph: &mut SceneGraph, character: NodeId, line: &ScriptLine) -> 
     }
     let ch =
         graph.node(character).cloned().ok_or_else(|| fail(format!("<character> ({character}) cannot be found")))?;
-    let result = match line.verb {
-        Verb::Walk => walk(graph, &ch, &nodes[0]),
-        Verb::Grab => grab(graph, &ch, &nodes[0]),
-        Verb::Open => open_close(graph, &ch, &nodes[0], false),
-        Verb::Close => open_close(graph, &ch, &nodes[0], true),
-        Verb::PutBack => put(graph, &ch, &nodes[0], &nodes[1], Relation::On),
-        Verb::PutIn => put(graph, &ch, &nodes[0], &nodes[1], Relation::Inside),
-        Verb::SwitchOn => switch(graph, &ch, &nodes[0], true),
-        Verb::SwitchOff => switch(graph, &ch, &nodes[0], false),
-    };
-    result.map_err(fail)
+    let refs: Vec<&Node> = nodes.iter().collect();
+    check(graph, &ch, line.verb, &refs).map_err(|f| fail(f.to_string()))?;
+    apply(graph, &ch, line.verb, &refs);
+    Ok(())
+}
+
+/// Whether `character` could execute `line` now ([`execute`] would succeed), without changing
+/// anything or writing a message: the action mask's test, run on thousands of lines a step.
+pub fn can_execute(graph: &SceneGraph, character: NodeId, line: &ScriptLine) -> bool {
+    let mut nodes: [Option<&Node>; 2] = [None, None];
+    for (slot, a) in nodes.iter_mut().zip(&line.args) {
+        match graph.node(a.id) {
+            Some(n) if n.class_name == a.class => *slot = Some(n),
+            _ => return false,
+        }
+    }
+    let Some(ch) = graph.node(character) else { return false };
+    let refs: Vec<&Node> = nodes.iter().take(line.args.len()).flatten().copied().collect();
+    refs.len() == line.verb.arity() && check(graph, ch, line.verb, &refs).is_ok()
+}
+
+/// Why a line cannot be executed now; the message is written only when asked for.
+#[derive(Debug, Clone, Copy)]
+enum Failure<'a> {
+    NoRoom(&'a Node),
+    NotGrabbable(&'a Node),
+    AlreadyGrabbed(&'a Node),
+    NotClose(&'a Node, &'a Node),
+    InsideClosed(&'a Node),
+    NoFreeHand(&'a Node),
+    CannotOpen(&'a Node),
+    NotInState(&'a Node, &'static str),
+    StillOn(&'a Node),
+    NotHolding(&'a Node, &'a Node),
+    NotOpen(&'a Node),
+    NoSwitch(&'a Node),
+    Unplugged(&'a Node),
+}
+
+impl fmt::Display for Failure<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NoRoom(n) => write!(f, "{n} is not in any room"),
+            Self::NotGrabbable(n) => write!(f, "{n} is not grabbable"),
+            Self::AlreadyGrabbed(n) => write!(f, "{n} already grabbed"),
+            Self::NotClose(ch, n) => write!(f, "{ch} is not close to {n}"),
+            Self::InsideClosed(n) => write!(f, "{n} is inside other closed thing"),
+            Self::NoFreeHand(ch) => write!(f, "{ch} does not have a free hand"),
+            Self::CannotOpen(n) => write!(f, "{n} can not be opened"),
+            Self::NotInState(n, state) => write!(f, "{n} is not {}", state.to_lowercase()),
+            Self::StillOn(n) => write!(f, "{n} is still on"),
+            Self::NotHolding(ch, n) => write!(f, "{ch} is not holding {n}"),
+            Self::NotOpen(n) => write!(f, "{n} is not open or is not openable"),
+            Self::NoSwitch(n) => write!(f, "{n} does not have a switch"),
+            Self::Unplugged(n) => write!(f, "{n} is unplugged"),
+        }
+    }
+}
+
+/// The preconditions of `verb` on `nodes` (its arguments) for `ch`, in the reference's order.
+fn check<'a>(graph: &SceneGraph, ch: &'a Node, verb: Verb, nodes: &[&'a Node]) -> Result<(), Failure<'a>> {
+    let node = nodes[0];
+    let close = |n: &'a Node| if is_close(graph, ch.id, n.id) { Ok(()) } else { Err(Failure::NotClose(ch, n)) };
+    match verb {
+        Verb::Walk => graph.room_of(node.id).map(|_| ()).ok_or(Failure::NoRoom(node)),
+        Verb::Grab => {
+            if !node.is_grabbable() && node.class_name != "water" && node.class_name != "child" {
+                return Err(Failure::NotGrabbable(node));
+            }
+            if graph.holder_of(node.id).is_some() {
+                return Err(Failure::AlreadyGrabbed(node));
+            }
+            close(node)?;
+            if is_inside_closed(graph, node.id) {
+                return Err(Failure::InsideClosed(node));
+            }
+            free_hand(graph, ch.id).ok_or(Failure::NoFreeHand(ch))?;
+            graph.room_of(ch.id).map(|_| ()).ok_or(Failure::NoRoom(ch))
+        }
+        Verb::Open | Verb::Close => {
+            let closing = verb == Verb::Close;
+            if !node.can_open() && node.class_name != "desk" && node.class_name != "window" {
+                return Err(Failure::CannotOpen(node));
+            }
+            close(node)?;
+            if !closing && free_hand(graph, ch.id).is_none() {
+                return Err(Failure::NoFreeHand(ch));
+            }
+            let from = if closing { "OPEN" } else { "CLOSED" };
+            if !node.is(from) {
+                return Err(Failure::NotInState(node, from));
+            }
+            if !closing && node.is("ON") {
+                return Err(Failure::StillOn(node));
+            }
+            Ok(())
+        }
+        Verb::PutBack | Verb::PutIn => {
+            let dest = nodes[1];
+            let held =
+                graph.has_edge(ch.id, Relation::HoldsRh, node.id) || graph.has_edge(ch.id, Relation::HoldsLh, node.id);
+            if !held {
+                return Err(Failure::NotHolding(ch, node));
+            }
+            close(dest)?;
+            if verb == Verb::PutIn && dest.can_open() && !dest.is("OPEN") {
+                return Err(Failure::NotOpen(dest));
+            }
+            Ok(())
+        }
+        Verb::SwitchOn | Verb::SwitchOff => {
+            let on = verb == Verb::SwitchOn;
+            if !node.has("HAS_SWITCH") {
+                return Err(Failure::NoSwitch(node));
+            }
+            close(node)?;
+            let from = if on { "OFF" } else { "ON" };
+            if !node.is(from) {
+                return Err(Failure::NotInState(node, from));
+            }
+            if on && node.is("PLUGGED_OUT") {
+                return Err(Failure::Unplugged(node));
+            }
+            Ok(())
+        }
+    }
+}
+
+/// The effects of `verb`, once [`check`] passed.
+fn apply(graph: &mut SceneGraph, ch: &Node, verb: Verb, nodes: &[&Node]) {
+    match verb {
+        Verb::Walk => walk(graph, ch, nodes[0]),
+        Verb::Grab => grab(graph, ch, nodes[0]),
+        Verb::Open => set_state(graph, nodes[0], "CLOSED", "OPEN"),
+        Verb::Close => set_state(graph, nodes[0], "OPEN", "CLOSED"),
+        Verb::PutBack => put(graph, ch, nodes[0], nodes[1], Relation::On),
+        Verb::PutIn => put(graph, ch, nodes[0], nodes[1], Relation::Inside),
+        Verb::SwitchOn => set_state(graph, nodes[0], "OFF", "ON"),
+        Verb::SwitchOff => set_state(graph, nodes[0], "ON", "OFF"),
+    }
 }
 
 /// The reference executor's closeness test: a CLOSE edge, or (loose rule) a CLOSE node that is
@@ -230,9 +359,9 @@ fn free_hand(graph: &SceneGraph, character: NodeId) -> Option<Relation> {
     }
 }
 
-fn walk(graph: &mut SceneGraph, ch: &Node, node: &Node) -> Result<(), String> {
+fn walk(graph: &mut SceneGraph, ch: &Node, node: &Node) {
     let c = ch.id;
-    let room = graph.room_of(node.id).ok_or_else(|| format!("{node} is not in any room"))?;
+    let room = graph.room_of(node.id).expect("checked");
     let containers: Vec<NodeId> =
         graph.targets(node.id, Relation::Inside).filter(|&p| !graph.node(p).is_some_and(Node::is_room)).collect();
     let body_parts: Vec<NodeId> = graph.nodes().iter().filter(|n| n.has("BODY_PART")).map(|n| n.id).collect();
@@ -258,25 +387,12 @@ fn walk(graph: &mut SceneGraph, ch: &Node, node: &Node) -> Result<(), String> {
     for x in inside.iter().chain(&supports) {
         graph.add_edge_both(c, Relation::Close, *x);
     }
-    Ok(())
 }
 
-fn grab(graph: &mut SceneGraph, ch: &Node, node: &Node) -> Result<(), String> {
+fn grab(graph: &mut SceneGraph, ch: &Node, node: &Node) {
     let c = ch.id;
-    if !node.is_grabbable() && node.class_name != "water" && node.class_name != "child" {
-        return Err(format!("{node} is not grabbable"));
-    }
-    if graph.holder_of(node.id).is_some() {
-        return Err(format!("{node} already grabbed"));
-    }
-    if !is_close(graph, c, node.id) {
-        return Err(format!("{ch} is not close to {node}"));
-    }
-    if is_inside_closed(graph, node.id) {
-        return Err(format!("{node} is inside other closed thing"));
-    }
-    let hand = free_hand(graph, c).ok_or_else(|| format!("{ch} does not have a free hand"))?;
-    let room = graph.room_of(c).ok_or_else(|| format!("{ch} is not in any room"))?;
+    let hand = free_hand(graph, c).expect("checked");
+    let room = graph.room_of(c).expect("checked");
     let new_close = [Relation::On, Relation::Inside, Relation::Close]
         .iter()
         .find_map(|&r| graph.targets(node.id, r).find(|&t| !graph.node(t).is_some_and(Node::is_room)));
@@ -287,70 +403,21 @@ fn grab(graph: &mut SceneGraph, ch: &Node, node: &Node) -> Result<(), String> {
     if let Some(x) = new_close {
         graph.add_edge_both(c, Relation::Close, x);
     }
-    Ok(())
 }
 
-fn open_close(graph: &mut SceneGraph, ch: &Node, node: &Node, close: bool) -> Result<(), String> {
-    if !node.can_open() && node.class_name != "desk" && node.class_name != "window" {
-        return Err(format!("{node} can not be opened"));
-    }
-    if !is_close(graph, ch.id, node.id) {
-        return Err(format!("{ch} is not close to {node}"));
-    }
-    if !close && free_hand(graph, ch.id).is_none() {
-        return Err(format!("{ch} does not have a free hand"));
-    }
-    let (from, to) = if close { ("OPEN", "CLOSED") } else { ("CLOSED", "OPEN") };
-    if !node.is(from) {
-        return Err(format!("{node} is not {}", from.to_lowercase()));
-    }
-    if !close && node.is("ON") {
-        return Err(format!("{node} is still on"));
-    }
-    let n = graph.node_mut(node.id).expect("checked above");
+fn set_state(graph: &mut SceneGraph, node: &Node, from: &str, to: &str) {
+    let n = graph.node_mut(node.id).expect("checked");
     n.states.remove(from);
     n.states.insert(to.to_string());
-    Ok(())
 }
 
-fn put(graph: &mut SceneGraph, ch: &Node, obj: &Node, dest: &Node, rel: Relation) -> Result<(), String> {
+fn put(graph: &mut SceneGraph, ch: &Node, obj: &Node, dest: &Node, rel: Relation) {
     let c = ch.id;
-    let held = graph.has_edge(c, Relation::HoldsRh, obj.id) || graph.has_edge(c, Relation::HoldsLh, obj.id);
-    if !held {
-        return Err(format!("{ch} is not holding {obj}"));
-    }
-    if !is_close(graph, c, dest.id) {
-        return Err(format!("{ch} is not close to {dest}"));
-    }
-    if rel == Relation::Inside && dest.can_open() && !dest.is("OPEN") {
-        return Err(format!("{dest} is not open or is not openable"));
-    }
     graph.remove_edge(c, Relation::HoldsLh, obj.id);
     graph.remove_edge(c, Relation::HoldsRh, obj.id);
     graph.add_edge_both(c, Relation::Close, dest.id);
     graph.add_edge_both(obj.id, Relation::Close, dest.id);
     graph.add_edge(obj.id, rel, dest.id);
-    Ok(())
-}
-
-fn switch(graph: &mut SceneGraph, ch: &Node, node: &Node, on: bool) -> Result<(), String> {
-    if !node.has("HAS_SWITCH") {
-        return Err(format!("{node} does not have a switch"));
-    }
-    if !is_close(graph, ch.id, node.id) {
-        return Err(format!("{ch} is not close to {node}"));
-    }
-    let (from, to) = if on { ("OFF", "ON") } else { ("ON", "OFF") };
-    if !node.is(from) {
-        return Err(format!("{node} is not {}", from.to_lowercase()));
-    }
-    if on && node.is("PLUGGED_OUT") {
-        return Err(format!("{node} is unplugged"));
-    }
-    let n = graph.node_mut(node.id).expect("checked above");
-    n.states.remove(from);
-    n.states.insert(to.to_string());
-    Ok(())
 }
 
 #[cfg(test)]

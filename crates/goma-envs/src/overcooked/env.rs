@@ -139,6 +139,17 @@ impl KitchenWorld {
         texts.iter().map(|m| KitchenMessage::parse(m.as_ref(), &self.plan)).collect()
     }
 
+    /// Every message of this level, the vocabulary of an environment's message channel: for
+    /// each item of the work split, `share_info` of each stage, then `ask_info`.
+    pub fn vocabulary(&self) -> Vec<KitchenMessage> {
+        let stages = super::work::Stage::ALL;
+        (0..self.plan.items.len())
+            .flat_map(|item| {
+                stages.iter().map(move |&stage| KitchenMessage::Share { item, stage }).chain([KitchenMessage::Ask { item }])
+            })
+            .collect()
+    }
+
     /// The symbolic form of `messages`.
     pub fn symbolic(&self, messages: &[KitchenMessage]) -> Vec<String> {
         messages.iter().map(|m| m.symbolic(&self.plan)).collect()

@@ -121,6 +121,67 @@ impl Kitchen {
     }
 }
 
+/// Bits of an [`object_code`]: a plate, then four stages of every ingredient.
+const OBJECT_BITS: usize = 1 + 4 * Ingredient::ALL.len();
+
+/// Channels of [`Kitchen::view_one_hot`] ([`one_hot_channels`] names them).
+pub const ONE_HOT_CHANNELS: usize = 1 + CellKind::ALL.len() + 2 + 2 * OBJECT_BITS;
+
+/// The names of [`Kitchen::view_one_hot`]'s channels, in order: `visible`; `cell:<kind>` for
+/// floor, door, counter, cutting_board, delivery, stove; `agent:self`, `agent:other` (who
+/// stands there); `object:plate` and `object:<ingredient>_<stage>` (what lies on the cell, a
+/// channel per ingredient of [`Ingredient::ALL`] and stage fresh, chopped, cooking, cooked); the
+/// same with `held:` for what the agent standing there holds.
+pub fn one_hot_channels() -> Vec<String> {
+    let cells = ["floor", "door", "counter", "cutting_board", "delivery", "stove"];
+    let objects = |prefix: &str| {
+        let mut v = vec![format!("{prefix}:plate")];
+        for g in Ingredient::ALL {
+            for stage in ["fresh", "chopped", "cooking", "cooked"] {
+                v.push(format!("{prefix}:{}_{stage}", g.name()));
+            }
+        }
+        v
+    };
+    let mut out = vec!["visible".to_string()];
+    out.extend(cells.iter().map(|c| format!("cell:{c}")));
+    out.extend(["agent:self".to_string(), "agent:other".to_string()]);
+    out.extend(objects("object"));
+    out.extend(objects("held"));
+    out
+}
+
+impl Kitchen {
+    /// Agent `agent`'s view as a `height × width ×` [`ONE_HOT_CHANNELS`] array of 0/1,
+    /// row-major: the information of [`Kitchen::view_grid`] with one channel per cell kind,
+    /// agent and ingredient stage ([`one_hot_channels`]). Only the own room is visible.
+    ///
+    /// # Panics
+    /// If there is no such agent.
+    pub fn view_one_hot(&self, agent: usize) -> Vec<u8> {
+        const CELLS: usize = 1;
+        const AGENTS: usize = CELLS + CellKind::ALL.len();
+        const OBJECTS: usize = AGENTS + 2;
+        const HELD: usize = OBJECTS + OBJECT_BITS;
+        let codes = self.view_grid(agent);
+        let mut out = vec![0u8; codes.len() / VIEW_CHANNELS * ONE_HOT_CHANNELS];
+        for (c, o) in codes.chunks(VIEW_CHANNELS).zip(out.chunks_mut(ONE_HOT_CHANNELS)) {
+            if let Some(kind) = usize::try_from(c[0]).ok().and_then(|k| k.checked_sub(1)) {
+                o[0] = 1;
+                o[CELLS + kind] = 1;
+            }
+            if let Some(who) = usize::try_from(c[1]).ok().and_then(|k| k.checked_sub(1)) {
+                o[AGENTS + who] = 1;
+            }
+            for bit in 0..OBJECT_BITS {
+                o[OBJECTS + bit] = u8::from(c[2] >> bit & 1 == 1);
+                o[HELD + bit] = u8::from(c[3] >> bit & 1 == 1);
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,5 +215,14 @@ mod tests {
             obs.objects.iter().find(|(_, o)| o.items().iter().any(|i| i.ingredient == Ingredient::Patty)).unwrap();
         let i = Ingredient::ALL.iter().position(|&g| g == Ingredient::Patty).unwrap();
         assert_eq!(g[at(patty.0) + 2], 1 << (1 + 4 * i));
+        // The same in one-hot channels.
+        let names = one_hot_channels();
+        assert_eq!(names.len(), ONE_HOT_CHANNELS);
+        let one = k.view_one_hot(0);
+        let cell = |p: Pos| &one[(usize::from(p.y) * w + usize::from(p.x)) * ONE_HOT_CHANNELS..][..ONE_HOT_CHANNELS];
+        let on = |p: Pos| names.iter().zip(cell(p)).filter(|(_, &v)| v == 1).map(|(n, _)| n.as_str()).collect::<Vec<_>>();
+        assert_eq!(on(patty.0), ["visible", "cell:counter", "object:patty_fresh"]);
+        assert_eq!(on(me)[..3], ["visible", "cell:floor", "agent:self"]);
+        assert!(one.iter().filter(|&&v| v == 1).count() >= obs.cells.len() * 2);
     }
 }
