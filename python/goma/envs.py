@@ -2,32 +2,59 @@
 
 :class:`OvercookedEnv` is the two-room Overcooked kitchen with cooling dishes as a PettingZoo
 ``ParallelEnv``: agents ``"human"`` (seat 0) and ``"assistant"`` (seat 1), one per room. Each
-observes only its own room (pass-through counters included) as a ``height × width × 4`` array of
-codes — cell kind, who stands there, the object on the cell, what that agent holds (objects as bit
-sets; see ``Kitchen::view_grid`` in the Rust docs) — and acts with ``Discrete(5)``: up, down,
-left, right, stay (moving into a counter, board, stove or the delivery window interacts with it).
-Both agents get the team's reward: ``-1`` a step, and at the end minus the dishes' coldness, so an
-episode's return is ``-(steps + coldness)``, the paper's cost without utterances. The episode
-terminates when every recipe is delivered and is truncated at the step limit (100).
+observes only its own room (pass-through counters included) as a ``height × width × C`` ``uint8``
+array of one-hot channels named by ``env.channels`` (``visible``; ``cell:<kind>``; ``agent:self``,
+``agent:other``; ``object:plate`` and ``object:<ingredient>_<stage>`` for what lies on the cell;
+``held:...`` the same for what the agent standing there holds) — the integer codes of
+``Kitchen::view_grid`` stay available as ``env.kitchen.view(seat)`` — and acts with
+``Discrete(5)``: up, down, left, right, stay (moving into a counter, board, stove or the delivery
+window interacts with it). Both agents get the team's reward: ``-1`` a step, and at the end minus
+the dishes' coldness, so an episode's return is ``-(steps + coldness)``, the paper's cost without
+utterances. The episode terminates when every recipe is delivered and is truncated at the step
+limit (100).
 
-:class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat.
+With ``messages=True`` each agent's action is ``(move, utterance)``
+(``Tuple(Discrete(5), Discrete(len(env.vocabulary) + 1))``, 0 says nothing, ``i`` says
+``env.vocabulary[i - 1]``), its observation a dict of ``"observation"`` (the grid) and
+``"heard"`` (``MultiBinary(len(env.vocabulary))``: what the other agent said last step), and a
+speaker pays :data:`UTTERANCE_COST` per utterance in its own reward.
+
+:class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat,
+:class:`OvercookedAssistantPolicy` goma's assistant (or a baseline) for seat ``"assistant"``.
 
 :class:`HouseholdEnv` is a VirtualHome-style household episode (built-in scenario or a
 Watch-And-Help episode file) as a ``ParallelEnv`` with the same two agents. Actions are a fixed
 numbered list of script lines per episode (``env.world.action_names()``; 0 does nothing): walk to
 any node, open/close, grab, put on a surface or in a container, switch on/off; one that cannot be
 done now fails (the executor's message is in ``infos[agent]["error"]``) and changes nothing.
-Each agent observes one row of 4 codes per node (``env.world.node_ids``): seen, held by (1 the
-agent, 2 the other), openness (1 closed, 2 open) and the room it is in. Reward ``-1`` a step;
-the episode terminates when the goal holds and is truncated at 100 steps.
-:class:`HouseholdHumanPolicy` is the simulated human (seat ``"human"``), pursuing its goal.
+Each agent observes a dict: ``"observation"``, one row of 4 codes per node
+(``env.world.node_ids``): seen, held by (1 the agent, 2 the other), openness (1 closed, 2 open)
+and the room it is in; and ``"action_mask"``, an ``int8`` array of ``action_space(agent).n`` with
+1 for each action the executor would do now (also in ``infos[agent]["action_mask"]``). The human
+acts first within a step, so an assistant's masked action can still fail when the human's action
+of the same step takes it away. Reward ``-1`` a step; the episode terminates when the goal holds
+and is truncated at 100 steps. :class:`HouseholdHumanPolicy` is the simulated human (seat
+``"human"``), pursuing its goal.
+
+**Seeds.** ``env.reset(seed=s)`` sets the episode's seed ``env.seed`` (``reset()`` keeps the last
+one; 0 at first). The policies made from an env (``HouseholdHumanPolicy(env)``,
+``OvercookedHumanPolicy(env, agent)``, ``OvercookedAssistantPolicy(env)``) register with it and
+start afresh at every ``env.reset``, seeded with ``env.seed`` unless given ``seed=`` themselves;
+with ``run=r`` they are seeded as episode ``r`` of the batch runner with base seed ``env.seed``.
+
+**Copies.** Envs and their policies pickle and ``copy.deepcopy`` mid-episode: a native world is
+re-created from its scenario or path and its steps are replayed (the dynamics are deterministic);
+a policy replays its own calls on that history (so a copy of a policy is slower the later in the
+episode). Copy an env and its policies together (``copy.deepcopy((env, human))``) to keep them
+linked. ``env.state()`` is both agents' observations stacked (``state_space``).
 """
 
 from __future__ import annotations
 
 import functools
 import os
-from typing import Any, Dict, List, Optional, Tuple, Union
+import weakref
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from gymnasium import spaces
@@ -36,9 +63,11 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 from . import _goma
 
 AGENTS = ["human", "assistant"]
+UTTERANCE_COST: float = _goma.UTTERANCE_COST
+"""What a speaker pays for one utterance (the batch runner's cost per message)."""
 
 StepResult = Tuple[
-    Dict[str, np.ndarray],
+    Dict[str, Any],
     Dict[str, float],
     Dict[str, bool],
     Dict[str, bool],
@@ -84,8 +113,102 @@ def _result(env: Any, reward: float, terminated: bool, done: bool) -> StepResult
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
-    """The Overcooked kitchen of a built-in recipe (``scenario``) or a level file (``path``)."""
+class _Seeded:
+    """What both envs share: the episode's seed, the policies that follow it, pickling."""
+
+    seed: int
+    _policies: "weakref.WeakSet[_Policy]"
+
+    def _init_seeds(self) -> None:
+        self.seed = 0
+        self._policies = weakref.WeakSet()
+
+    def _new_episode(self, seed: Optional[int]) -> None:
+        if seed is not None:
+            self.seed = int(seed)
+        for policy in list(self._policies):
+            policy.reset()
+
+    def __getstate__(self) -> Dict[str, Any]:
+        # The policies are not part of the env: they register again when they are restored.
+        state = dict(self.__dict__)
+        del state["_policies"], state["state_space"]
+        return state
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._policies = weakref.WeakSet()
+        self.state_space = self._state_space()
+
+    def _state_space(self) -> spaces.Box:
+        raise NotImplementedError
+
+
+def _world_of(env: Any) -> Any:
+    return env.kitchen if isinstance(env, OvercookedEnv) else env.world
+
+
+class _Policy:
+    """A native policy made from an env: seeded from ``env.seed`` at each ``env.reset`` (unless
+    ``seed`` is given), its calls recorded so that a copy can replay them."""
+
+    def __init__(self, env: Any, seed: Optional[int], run: int) -> None:
+        self.env, self.seed, self.run = env, seed, run
+        self._calls: List[Tuple[int, List[str], int]] = []
+        self._pending = False
+        env._policies.add(self)
+        self.reset()
+
+    def reset(self) -> None:
+        """Start afresh at the start of ``env``'s episode (``env.reset`` calls it)."""
+        self._seed_used = self.env.seed if self.seed is None else self.seed
+        self._native = self._make(_world_of(self.env), self._seed_used)
+        self._calls = []
+        self._pending = False
+
+    def _make(self, world: Any, seed: int) -> Any:
+        raise NotImplementedError
+
+    def _invoke(self, native: Any, world: Any, heard: List[str], extra: int) -> Tuple[int, List[str]]:
+        action, says = native.step(world, heard)
+        return int(action), list(says)
+
+    def _step(self, heard: Sequence[str] = (), extra: int = 0) -> Tuple[int, List[str]]:
+        self._restore()
+        world = _world_of(self.env)
+        self._calls.append((int(world.step_count), list(heard), extra))
+        return self._invoke(self._native, world, list(heard), extra)
+
+    def _restore(self) -> None:
+        """After unpickling: the native policy again, by replaying its calls on the env's steps."""
+        if not self._pending:
+            return
+        world = _world_of(self.env)
+        cls, args, history = world.__reduce__()
+        scratch = cls(*args)
+        self._native = self._make(scratch, self._seed_used)
+        for t, heard, extra in self._calls:
+            while scratch.step_count < t:
+                scratch.step(history[scratch.step_count])
+            self._invoke(self._native, scratch, heard, extra)
+        self._pending = False
+
+    def __getstate__(self) -> Dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_native"] = None
+        state["_pending"] = True
+        return state
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        policies = getattr(self.env, "_policies", None)
+        if policies is not None:
+            policies.add(self)
+
+
+class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
+    """The Overcooked kitchen of a built-in recipe (``scenario``) or a level file (``path``);
+    ``messages=True`` adds the message channel (see the module docs)."""
 
     metadata = {"name": "goma_overcooked_v0", "render_modes": ["ansi", "rgb_array"], "is_parallelizable": True}
 
@@ -94,27 +217,60 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         scenario: Optional[str] = None,
         path: Optional[PathLike] = None,
         render_mode: Optional[str] = None,
+        messages: bool = False,
     ) -> None:
         _check_render_mode(render_mode)
         self.kitchen = _goma.OvercookedKitchen(scenario, None if path is None else os.fspath(path))
         self.render_mode = render_mode
+        self.messages = messages
         self.possible_agents: List[str] = list(AGENTS)
         self.agents: List[str] = []
-        self._shape = (self.kitchen.height, self.kitchen.width, self.kitchen.channels)
+        self.channels: List[str] = self.kitchen.channel_names
+        self.vocabulary: List[str] = self.kitchen.vocabulary()
+        self._shape = (self.kitchen.height, self.kitchen.width, len(self.channels))
+        self._said: List[List[str]] = [[], []]
+        self._init_seeds()
+        self.state_space = self._state_space()
+
+    def _state_space(self) -> spaces.Box:
+        return spaces.Box(low=0, high=1, shape=(len(AGENTS), *self._shape), dtype=np.uint8)
 
     @functools.lru_cache(maxsize=None)
-    def observation_space(self, agent: str) -> spaces.Box:
-        return spaces.Box(low=0, high=self.kitchen.code_limit - 1, shape=self._shape, dtype=np.int64)
+    def observation_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        grid = spaces.Box(low=0, high=1, shape=self._shape, dtype=np.uint8)
+        if not self.messages:
+            return grid
+        return spaces.Dict({"observation": grid, "heard": spaces.MultiBinary(len(self.vocabulary))})
 
     @functools.lru_cache(maxsize=None)
-    def action_space(self, agent: str) -> spaces.Discrete:
-        return spaces.Discrete(5)
+    def action_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        if not self.messages:
+            return spaces.Discrete(5)
+        return spaces.Tuple((spaces.Discrete(5), spaces.Discrete(len(self.vocabulary) + 1)))
 
-    def _observe(self) -> Dict[str, np.ndarray]:
-        return {
-            agent: np.asarray(self.kitchen.view(AGENTS.index(agent)), dtype=np.int64).reshape(self._shape)
-            for agent in self.agents
-        }
+    def _grid(self, seat: int) -> np.ndarray:
+        return np.frombuffer(self.kitchen.view_one_hot(seat), dtype=np.uint8).reshape(self._shape).copy()
+
+    def heard(self, agent: str) -> List[str]:
+        """What the other agent said last step (symbolic messages), what ``agent`` hears now."""
+        return list(self._said[1 - AGENTS.index(agent)])
+
+    def _observe(self) -> Dict[str, Any]:
+        out: Dict[str, Any] = {}
+        for agent in self.agents:
+            grid = self._grid(AGENTS.index(agent))
+            if self.messages:
+                heard = np.zeros(len(self.vocabulary), dtype=np.int8)
+                for m in self.heard(agent):
+                    heard[self.vocabulary.index(m)] = 1
+                out[agent] = {"observation": grid, "heard": heard}
+            else:
+                out[agent] = grid
+        return out
+
+    def state(self) -> np.ndarray:
+        """Both agents' one-hot views stacked: ``(2, height, width, C)`` (``state_space``)."""
+        return np.stack([self._grid(seat) for seat in range(len(AGENTS))])
 
     def _infos(self) -> Dict[str, Dict[str, Any]]:
         info = {"step": self.kitchen.step_count, "coldness": self.kitchen.coldness}
@@ -122,20 +278,49 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
 
     def reset(
         self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
-    ) -> Tuple[Dict[str, np.ndarray], Dict[str, Dict[str, Any]]]:
-        """Back to the level's start (the kitchen has no randomness of its own; ``seed`` is accepted
-        for the API and seeds nothing)."""
+    ) -> Tuple[Dict[str, Any], Dict[str, Dict[str, Any]]]:
+        """Back to the level's start; ``seed`` becomes ``env.seed``, the seed of the policies
+        made from this env (the kitchen itself has no randomness)."""
         self.kitchen.reset()
         self.agents = list(AGENTS)
+        self._said = [[], []]
+        self._new_episode(seed)
         return self._observe(), self._infos()
 
-    def step(self, actions: Dict[str, int]) -> StepResult:
-        """Both agents act at once; an agent missing from ``actions`` stays."""
-        indices = _indices(self, actions, idle=4)
+    def _split(self, actions: Dict[str, Any]) -> Tuple[Dict[str, int], List[List[str]]]:
+        """Moves and what each seat says, from ``(move, utterance)`` actions."""
+        if not self.messages:
+            return actions, [[], []]
+        moves: Dict[str, int] = {}
+        said: List[List[str]] = [[], []]
+        for agent, action in actions.items():
+            try:
+                move, utterance = (int(x) for x in action)
+            except (TypeError, ValueError):
+                raise _goma.ActionError(
+                    f"{agent}: with messages=True an action is (move, utterance), got {action!r}"
+                ) from None
+            if not 0 <= utterance <= len(self.vocabulary):
+                raise _goma.ActionError(
+                    f"{agent}: utterance {utterance} is not one of 0..{len(self.vocabulary) + 1}"
+                )
+            moves[agent] = move
+            if utterance and agent in AGENTS:
+                said[AGENTS.index(agent)] = [self.vocabulary[utterance - 1]]
+        return moves, said
+
+    def step(self, actions: Dict[str, Any]) -> StepResult:
+        """Both agents act at once; an agent missing from ``actions`` stays (and says nothing)."""
+        moves, said = self._split(actions)
+        indices = _indices(self, moves, idle=4)
         before = self.kitchen.coldness
         done = self.kitchen.step(indices)
+        self._said = said
         reward = -1.0 - float(self.kitchen.coldness - before)
-        return _result(self, reward, self.kitchen.all_delivered, done)
+        result = _result(self, reward, self.kitchen.all_delivered, done)
+        for agent in result[1]:
+            result[1][agent] -= UTTERANCE_COST * len(said[AGENTS.index(agent)])
+        return result
 
     def render(self) -> Union[str, np.ndarray, None]:
         """``"ansi"``: the kitchen as text; ``"rgb_array"``: the whole kitchen drawn as a
@@ -150,7 +335,7 @@ class OvercookedEnv(ParallelEnv):  # type: ignore[misc]
         pass
 
 
-class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
+class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
     """A household episode: a built-in scenario (``scenario``) or an episode file (``path``)."""
 
     metadata = {"name": "goma_household_v0", "render_modes": ["ansi", "rgb_array"], "is_parallelizable": True}
@@ -169,34 +354,61 @@ class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
         self._rows = len(self.world.node_ids)
         self._actions = len(self.world.action_names()) + 1
         self._errors: List[Optional[str]] = [None, None]
+        self._init_seeds()
+        self.state_space = self._state_space()
+
+    def _state_space(self) -> spaces.Box:
+        return spaces.Box(low=0, high=max(self._rows, 2), shape=(len(AGENTS), self._rows, 4), dtype=np.int64)
 
     @functools.lru_cache(maxsize=None)
-    def observation_space(self, agent: str) -> spaces.Box:
-        return spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64)
+    def observation_space(self, agent: str) -> spaces.Dict:
+        return spaces.Dict(
+            {
+                "observation": spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64),
+                "action_mask": spaces.Box(low=0, high=1, shape=(self._actions,), dtype=np.int8),
+            }
+        )
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Discrete:
         return spaces.Discrete(self._actions)
 
-    def _observe(self) -> Dict[str, np.ndarray]:
+    def _view(self, seat: int) -> np.ndarray:
+        return np.asarray(self.world.view(seat), dtype=np.int64).reshape(self._rows, 4)
+
+    def action_mask(self, agent: str) -> np.ndarray:
+        """``agent``'s action mask now: ``int8``, 1 for each action the executor would do."""
+        return np.frombuffer(self.world.action_mask(AGENTS.index(agent)), dtype=np.int8).copy()
+
+    def _observe(self) -> Dict[str, Dict[str, np.ndarray]]:
         return {
-            agent: np.asarray(self.world.view(AGENTS.index(agent)), dtype=np.int64).reshape(self._rows, 4)
+            agent: {"observation": self._view(AGENTS.index(agent)), "action_mask": self.action_mask(agent)}
             for agent in self.agents
         }
 
+    def state(self) -> np.ndarray:
+        """Both agents' views stacked: ``(2, len(node_ids), 4)`` (``state_space``)."""
+        return np.stack([self._view(seat) for seat in range(len(AGENTS))])
+
     def _infos(self) -> Dict[str, Dict[str, Any]]:
         return {
-            agent: {"step": self.world.step_count, "error": self._errors[AGENTS.index(agent)]}
+            agent: {
+                "step": self.world.step_count,
+                "error": self._errors[AGENTS.index(agent)],
+                "action_mask": self.action_mask(agent),
+            }
             for agent in self.agents
         }
 
     def reset(
         self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
-    ) -> Tuple[Dict[str, np.ndarray], Dict[str, Dict[str, Any]]]:
-        """Back to the episode's start (deterministic; ``seed`` seeds nothing)."""
+    ) -> Tuple[Dict[str, Dict[str, np.ndarray]], Dict[str, Dict[str, Any]]]:
+        """Back to the episode's start; ``seed`` becomes ``env.seed``, the seed of the policies
+        made from this env (the world itself is deterministic)."""
         self.world.reset()
         self.agents = list(AGENTS)
         self._errors = [None, None]
+        self._new_episode(seed)
         return self._observe(), self._infos()
 
     def step(self, actions: Dict[str, int]) -> StepResult:
@@ -218,39 +430,82 @@ class HouseholdEnv(ParallelEnv):  # type: ignore[misc]
         pass
 
 
-class HouseholdHumanPolicy:
-    """goma's simulated household human (seat ``"human"``) of ``env``; call :meth:`reset` after
-    each ``env.reset()``, then ``policy()`` for its action index."""
+class HouseholdHumanPolicy(_Policy):
+    """goma's simulated household human (seat ``"human"``) of ``env``: ``policy()`` is its action
+    index. It starts afresh at each ``env.reset``, seeded with ``env.seed`` unless ``seed`` is
+    given, as episode ``run`` of the batch runner."""
 
-    def __init__(self, env: HouseholdEnv, seed: int = 0, run: int = 0) -> None:
-        self.env, self.seed, self.run = env, seed, run
-        self.reset()
+    def __init__(self, env: HouseholdEnv, seed: Optional[int] = None, run: int = 0) -> None:
+        super().__init__(env, seed, run)
 
-    def reset(self) -> None:
-        self._human = _goma.HouseholdHuman(self.env.world, run=self.run, seed=self.seed)
+    def _make(self, world: Any, seed: int) -> Any:
+        return _goma.HouseholdHuman(world, run=self.run, seed=seed)
 
     def __call__(self, env: Optional[HouseholdEnv] = None) -> int:
-        return int(self._human.act((env or self.env).world))
+        return int(self._step()[0])
 
 
-class OvercookedHumanPolicy:
-    """goma's simulated human playing ``agent`` (``"human"`` or ``"assistant"``) of ``env``.
-
-    Call :meth:`reset` after each ``env.reset()``, then ``policy(env)`` for the agent's action.
+class OvercookedHumanPolicy(_Policy):
+    """goma's simulated human playing ``agent`` (``"human"`` or ``"assistant"``) of ``env``:
+    ``policy()`` is its action (``(move, utterance)`` with ``messages=True``: it hears what the
+    other agent said and answers its questions). It starts afresh at each ``env.reset``, seeded
+    with ``env.seed`` unless ``seed`` is given, as episode ``run`` of the batch runner.
     """
 
     def __init__(
-        self, env: OvercookedEnv, agent: str = "human", seed: int = 0, run: int = 0, dawdle: float = 0.1
+        self,
+        env: OvercookedEnv,
+        agent: str = "human",
+        seed: Optional[int] = None,
+        run: int = 0,
+        dawdle: float = 0.1,
     ) -> None:
         if agent not in AGENTS:
             raise _goma.SettingsError(f"agent must be one of {AGENTS}, got {agent!r}")
-        self.env, self.agent, self.seed, self.run, self.dawdle = env, agent, seed, run, dawdle
-        self.reset()
+        self.agent, self.dawdle = agent, dawdle
+        super().__init__(env, seed, run)
 
-    def reset(self) -> None:
-        self._human = _goma.OvercookedHuman(
-            self.env.kitchen, AGENTS.index(self.agent), run=self.run, seed=self.seed, settings={"dawdle": self.dawdle}
+    def _make(self, world: Any, seed: int) -> Any:
+        return _goma.OvercookedHuman(
+            world, AGENTS.index(self.agent), run=self.run, seed=seed, settings={"dawdle": self.dawdle}
         )
 
-    def __call__(self, env: Optional[OvercookedEnv] = None) -> int:
-        return int(self._human.act((env or self.env).kitchen))
+    def __call__(self, env: Optional[OvercookedEnv] = None) -> Union[int, Tuple[int, int]]:
+        return _kitchen_action(self.env, self.agent, self._step(self.env.heard(self.agent)))
+
+
+def _kitchen_action(env: OvercookedEnv, agent: str, chosen: Tuple[int, List[str]]) -> Union[int, Tuple[int, int]]:
+    """A native policy's ``(action, messages)`` as an action of ``env`` (its first message)."""
+    move, says = chosen
+    if not env.messages:
+        return int(move)
+    return int(move), (env.vocabulary.index(says[0]) + 1 if says else 0)
+
+
+class OvercookedAssistantPolicy(_Policy):
+    """goma's assistant (``method`` ``"goma"``, ``"goma-value"``, or the ``"no-comm"`` /
+    ``"heur-comm"`` baselines) for seat ``"assistant"`` of ``env``: ``policy()`` is its action
+    (``(move, utterance)`` with ``messages=True``, hearing the human). Seeded as
+    :class:`OvercookedHumanPolicy`; ``mind()`` is ``OvercookedAssistant.mind()``.
+    """
+
+    def __init__(
+        self,
+        env: OvercookedEnv,
+        method: str = "goma",
+        seed: Optional[int] = None,
+        run: int = 0,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
+    ) -> None:
+        self.method, self.settings = method, settings
+        super().__init__(env, seed, run)
+
+    def _make(self, world: Any, seed: int) -> Any:
+        return _goma.OvercookedAssistant(world, self.method, run=self.run, seed=seed, settings=self.settings)
+
+    def __call__(self, env: Optional[OvercookedEnv] = None) -> Union[int, Tuple[int, int]]:
+        return _kitchen_action(self.env, "assistant", self._step(self.env.heard("assistant")))
+
+    def mind(self) -> Dict[str, Any]:
+        self._restore()
+        return dict(self._native.mind())

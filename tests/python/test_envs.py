@@ -49,11 +49,16 @@ def test_the_default_env_is_built_in_and_views_show_only_the_own_room() -> None:
     obs, infos = env.reset(seed=1)
     assert env.kitchen.name == "burger"
     human, assistant = obs["human"], obs["assistant"]
-    assert human.shape == (env.kitchen.height, env.kitchen.width, 4)
-    seen_h, seen_a = human[:, :, 0] > 0, assistant[:, :, 0] > 0
+    assert human.shape == (env.kitchen.height, env.kitchen.width, len(env.channels))
+    ch = {name: i for i, name in enumerate(env.channels)}
+    seen_h, seen_a = human[:, :, ch["visible"]] == 1, assistant[:, :, ch["visible"]] == 1
     assert seen_h.any() and seen_a.any()
-    assert not (seen_h & seen_a & (human[:, :, 0] == 1)).any(), "no floor cell is seen from both rooms"
-    assert (human[:, :, 1] == 1).sum() == 1 and (human[:, :, 1] == 2).sum() == 0
+    floor = ch["cell:floor"]
+    assert not (seen_h & seen_a & (human[:, :, floor] == 1)).any(), "no floor cell is seen from both rooms"
+    assert human[:, :, ch["agent:self"]].sum() == 1 and human[:, :, ch["agent:other"]].sum() == 0
+    # The integer codes of the Rust view stay available.
+    codes = np.asarray(env.kitchen.view(0)).reshape(env.kitchen.height, env.kitchen.width, 4)
+    assert ((codes[:, :, 0] > 0) == seen_h).all()
     assert infos["human"] == {"step": 0, "coldness": 0}
 
 
@@ -83,7 +88,7 @@ def test_bad_actions_and_agents_are_goma_errors_and_the_env_goes_on() -> None:
     assert env.kitchen.step_count == 1 and set(obs) == {"human", "assistant"}
     with pytest.raises(goma.LevelError, match="no built-in level `soup`"):
         OvercookedEnv("soup")
-    assert np.asarray(obs["human"]).dtype == np.int64
+    assert np.asarray(obs["human"]).dtype == np.uint8
 
 
 def drive(scenario: str, method: str, run: int) -> dict[str, object]:
@@ -189,7 +194,7 @@ def test_the_household_human_alone_replays_the_single_method(tmp_path: Path, gom
     from_file = HouseholdEnv(path=tmp_path)
     built_in = HouseholdEnv(from_file.world.name)
     assert from_file.world.action_names() == built_in.world.action_names()
-    assert (from_file.reset()[0]["human"] == built_in.reset()[0]["human"]).all()
+    assert (from_file.reset()[0]["human"]["observation"] == built_in.reset()[0]["human"]["observation"]).all()
 
 
 def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> None:
@@ -202,7 +207,8 @@ def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> No
         env.step({"human": n})
     grab = next(i for i, a in enumerate(env.world.action_names(), 1) if a.startswith("[grab]"))
     obs2, _, _, _, infos = env.step({"human": grab, "assistant": 0})
-    assert infos["human"]["error"] and (obs2["human"][:, 1] == obs["human"][:, 1]).all()
+    assert infos["human"]["error"]
+    assert (obs2["human"]["observation"][:, 1] == obs["human"]["observation"][:, 1]).all()
 
 
 @pytest.mark.parametrize("method", ["goma", "coela", "goal-agnostic", "no-comm"])

@@ -33,6 +33,12 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[pyclass(module = "goma._goma")]
 struct HouseholdWorld {
     world: household::env::World,
+    /// Where the episode came from (`__reduce__` re-creates the world from it).
+    source: (Option<String>, Option<PathBuf>),
+    /// The actions of every step since the start, as given (a pickle replays them).
+    history: Vec<Vec<i64>>,
+    /// Each seat's action mask of the step it was computed at.
+    masks: [Option<(u32, Vec<u8>)>; 2],
     /// The floor plan and the trace so far, for pictures (an error message when the episode
     /// has no geometry).
     watcher: Result<Watcher, String>,
@@ -44,14 +50,55 @@ impl HouseholdWorld {
     #[new]
     #[pyo3(signature = (scenario = None, path = None))]
     fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
-        let ep = first_episode(scenario.as_deref(), path)?;
+        let ep = first_episode(scenario.as_deref(), path.clone())?;
         let world = household::env::World::new(ep);
         let watcher = Watcher::new(&world).map_err(|e| e.to_string());
-        Ok(Self { world, watcher })
+        Ok(Self { world, watcher, source: (scenario, path), history: Vec::new(), masks: [None, None] })
+    }
+
+    /// Pickling: the world is re-created from its scenario or path and the actions of its
+    /// steps are replayed (the executor is deterministic), so a copy is the same world.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, (Option<String>, Option<PathBuf>), Vec<Vec<i64>>)> {
+        let me = slf.borrow();
+        Ok((slf.get_type(), me.source.clone(), me.history.clone()))
+    }
+
+    /// Back to the start, then the steps of `history` (what `__reduce__` gives).
+    fn __setstate__(&mut self, history: Vec<Vec<i64>>) -> PyResult<()> {
+        self.reset();
+        for actions in history {
+            self.step(actions)?;
+        }
+        Ok(())
+    }
+
+    /// The actions of every step since the start (`[human, assistant]` each).
+    #[getter]
+    fn history(&self) -> Vec<Vec<i64>> {
+        self.history.clone()
+    }
+
+    /// Seat `seat`'s action mask: `len(action_names()) + 1` bytes, 1 for each action it could do
+    /// now (0, nothing, always), from the executor's preconditions; computed once a step.
+    fn action_mask<'py>(&mut self, py: Python<'py>, seat: usize) -> PyResult<Bound<'py, PyBytes>> {
+        self.world.view_checked(seat).map_err(PyGomaError::from)?;
+        let t = self.world.t;
+        let cached = self.masks[seat].as_ref().filter(|(at, _)| *at == t).map(|(_, m)| m.clone());
+        let mask = cached.unwrap_or_else(|| {
+            let world = &self.world;
+            let m: Vec<u8> = py.detach(|| world.action_mask(seat).into_iter().map(u8::from).collect());
+            self.masks[seat] = Some((t, m.clone()));
+            m
+        });
+        Ok(PyBytes::new(py, &mask))
     }
 
     /// Back to the start of the episode.
     fn reset(&mut self) {
+        self.history.clear();
+        self.masks = [None, None];
         self.world.reset();
         if let Ok(w) = &mut self.watcher {
             w.reset(&self.world);
@@ -63,6 +110,7 @@ impl HouseholdWorld {
     /// nothing; an index out of range is an `ActionError` and nothing is done.
     fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
         let errors = self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?;
+        self.history.push(actions);
         if let Ok(w) = &mut self.watcher {
             w.record(&self.world, &[]);
         }

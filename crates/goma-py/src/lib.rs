@@ -131,5 +131,6 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     overcooked::register(m)?;
     picture::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("UTTERANCE_COST", goma_envs::eval::UTTERANCE_COST)?;
     Ok(())
 }

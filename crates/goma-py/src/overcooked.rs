@@ -35,6 +35,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[pyclass(module = "goma._goma")]
 struct OvercookedKitchen {
     world: KitchenWorld,
+    /// Where the level came from (`__reduce__` re-creates the kitchen from it).
+    source: (Option<String>, Option<PathBuf>),
+    /// The actions of every step since the start, as given (a pickle replays them).
+    history: Vec<Vec<i64>>,
 }
 
 #[pymethods]
@@ -43,19 +47,67 @@ impl OvercookedKitchen {
     #[new]
     #[pyo3(signature = (scenario = None, path = None))]
     fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
-        let level = first_level(scenario.as_deref(), path)?;
-        Ok(Self { world: KitchenWorld::new(&level, 2).map_err(PyGomaError::from)? })
+        let level = first_level(scenario.as_deref(), path.clone())?;
+        let world = KitchenWorld::new(&level, 2).map_err(PyGomaError::from)?;
+        Ok(Self { world, source: (scenario, path), history: Vec::new() })
+    }
+
+    /// Pickling: the kitchen is re-created from its scenario or path and the actions of its
+    /// steps are replayed (the kitchen has no randomness), so a copy is the same kitchen.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, (Option<String>, Option<PathBuf>), Vec<Vec<i64>>)> {
+        let me = slf.borrow();
+        Ok((slf.get_type(), me.source.clone(), me.history.clone()))
+    }
+
+    /// Back to the start, then the steps of `history` (what `__reduce__` gives).
+    fn __setstate__(&mut self, history: Vec<Vec<i64>>) -> PyResult<()> {
+        self.reset();
+        for actions in history {
+            self.step(actions)?;
+        }
+        Ok(())
+    }
+
+    /// The actions of every step since the start (`[human, assistant]` each).
+    #[getter]
+    fn history(&self) -> Vec<Vec<i64>> {
+        self.history.clone()
     }
 
     /// Back to the start of the level.
     fn reset(&mut self) {
+        self.history.clear();
         self.world.reset();
     }
 
     /// Step both seats (`actions[i]` an index into up, down, left, right, stay); returns
     /// whether the episode is over. A bad action changes nothing.
     fn step(&mut self, actions: Vec<i64>) -> PyResult<bool> {
-        Ok(self.world.step_indices(&actions).map_err(PyGomaError::from)?)
+        let done = self.world.step_indices(&actions).map_err(PyGomaError::from)?;
+        self.history.push(actions);
+        Ok(done)
+    }
+
+    /// Seat `seat`'s view as one-hot channels: `height * width * len(channel_names)` bytes of
+    /// 0/1, row-major (the Rust `Kitchen::view_one_hot`).
+    fn view_one_hot<'py>(&self, py: Python<'py>, seat: usize) -> PyResult<Bound<'py, PyBytes>> {
+        self.world.view(seat).map_err(PyGomaError::from)?;
+        Ok(PyBytes::new(py, &self.world.kitchen().view_one_hot(seat)))
+    }
+
+    /// The names of the one-hot channels, in order (`visible`, `cell:<kind>`, `agent:self`,
+    /// `agent:other`, `object:plate`, `object:<ingredient>_<stage>`, `held:...`).
+    #[getter]
+    fn channel_names(&self) -> Vec<String> {
+        overcooked::one_hot_channels()
+    }
+
+    /// Every message of the level, symbolic: per item `share_info <item>_<stage>` of each stage,
+    /// then `ask_info <item>`.
+    fn vocabulary(&self) -> Vec<String> {
+        self.world.symbolic(&self.world.vocabulary())
     }
 
     /// Seat `seat`'s view: `height * width * channels` codes, row-major (see the Rust docs of
