@@ -17,7 +17,8 @@ With ``messages=True`` each agent's action is ``(move, utterance)``
 (``Tuple(Discrete(5), Discrete(len(env.vocabulary) + 1))``, 0 says nothing, ``i`` says
 ``env.vocabulary[i - 1]``), its observation a dict of ``"observation"`` (the grid) and
 ``"heard"`` (``MultiBinary(len(env.vocabulary))``: what the other agent said last step), and a
-speaker pays :data:`UTTERANCE_COST` per utterance in its own reward.
+speaker pays :data:`UTTERANCE_COST` per utterance in its own reward. One utterance a step: a
+native policy that says more in one step (``heur-comm`` can) is cut to its first message.
 
 :class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat,
 :class:`OvercookedAssistantPolicy` goma's assistant (or a baseline) for seat ``"assistant"``.

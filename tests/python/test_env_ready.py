@@ -222,3 +222,16 @@ def test_heard_messages_reach_the_other_agent() -> None:
     assert rewards["assistant"] == rewards["human"] - UTTERANCE_COST
     with pytest.raises(goma.ActionError, match=r"is \(move, utterance\)"):
         env.step({"human": 4})
+
+
+@pytest.mark.parametrize("make", [lambda: OvercookedEnv("burger"), lambda: HouseholdEnv()])
+def test_supersuit_runs_two_copies_in_two_processes(make: Any) -> None:
+    ss = pytest.importorskip("supersuit")
+    vec = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(make()), 2, num_cpus=2, base_class="gymnasium")
+    try:
+        vec.reset(seed=0)
+        for _ in range(3):
+            _, rewards, *_ = vec.step(np.array([vec.action_space.sample() for _ in range(4)]))
+        assert list(rewards) == [-1.0] * 4
+    finally:
+        vec.close()

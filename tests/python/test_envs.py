@@ -124,7 +124,8 @@ def test_the_assistants_mind_is_plain_data() -> None:
     mind = assistant.mind()
     assert mind["particles"] == 5
     assert set(mind["belief"]) == {"tomato", "lettuce", "patty", "potato"}
-    assert all(abs(sum(p) - 1.0) < 1e-9 for p in mind["belief"].values())
+    assert all(abs(sum(p.values()) - 1.0) < 1e-9 for p in mind["belief"].values())
+    assert set(mind["belief"]["patty"]) == {"fresh", "held", "cooking", "ready", "assembled"}
     assert "lettuce" in mind["knowledge"] and mind["scores"][0][0] == "none"
 
 
@@ -240,6 +241,8 @@ def test_the_household_assistants_mind_and_bad_messages() -> None:
     assistant.step(world, request, 0)
     mind = assistant.mind()
     assert mind["request"] and mind["goal_posterior"]
+    assert mind["belief"] and all(abs(sum(p.values()) - 1.0) < 1e-6 for p in mind["belief"].values())
+    assert all("(" in o and all(v.startswith("held_by_") or "(" in v for v in p) for o, p in mind["belief"].items())
     assert mind["knowledge"] and all(k.endswith(")") and "(" in k for k in mind["knowledge"])
     assert abs(sum(g["p"] for g in mind["goal_posterior"])) <= 1.0 + 1e-9
     with pytest.raises(goma.MessageError, match="message `share_info nothing`"):

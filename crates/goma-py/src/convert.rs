@@ -8,6 +8,10 @@ use pyo3::types::{PyBool, PyDict};
 
 use crate::errors::{GomaError, PyGomaError};
 
+/// What a world's `__reduce__` returns: its class, the constructor's `(scenario, path)`, and
+/// the actions of its steps (the state `__setstate__` replays).
+pub type Reduced<'py> = (Bound<'py, pyo3::types::PyType>, (Option<String>, Option<std::path::PathBuf>), Vec<Vec<i64>>);
+
 /// Settings from a Python dict of keyword values (`None`: the defaults).
 pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
     let mut s = Settings::default();

@@ -58,9 +58,7 @@ impl HouseholdWorld {
 
     /// Pickling: the world is re-created from its scenario or path and the actions of its
     /// steps are replayed (the executor is deterministic), so a copy is the same world.
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, (Option<String>, Option<PathBuf>), Vec<Vec<i64>>)> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<crate::convert::Reduced<'py>> {
         let me = slf.borrow();
         Ok((slf.get_type(), me.source.clone(), me.history.clone()))
     }
@@ -319,7 +317,9 @@ impl HouseholdAssistant {
         self.method.clone()
     }
 
-    /// The assistant's mind as plain data: `knowledge` (the objects whose location it knows, as
+    /// The assistant's mind as plain data: `belief` (per tracked object `class(id)`, the
+    /// probability of each location it may be at: `class(id)` of a place, `held_by_human`,
+    /// `held_by_assistant`), `knowledge` (the objects whose location it knows, as
     /// `class(id)`), `request` (the predicates asked for), `inferred`
     /// (what it believes the goal holds beyond them), `goal_posterior` (the ten likeliest goals
     /// with their probabilities), `scores` (its last decision's best candidate utterances with

@@ -54,9 +54,7 @@ impl OvercookedKitchen {
 
     /// Pickling: the kitchen is re-created from its scenario or path and the actions of its
     /// steps are replayed (the kitchen has no randomness), so a copy is the same kitchen.
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, (Option<String>, Option<PathBuf>), Vec<Vec<i64>>)> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<crate::convert::Reduced<'py>> {
         let me = slf.borrow();
         Ok((slf.get_type(), me.source.clone(), me.history.clone()))
     }
@@ -277,7 +275,7 @@ impl OvercookedAssistant {
     }
 
     /// The assistant's mind as plain data: `belief` (per item, the probability of each stage
-    /// fresh, held, cooking, ready, assembled), `knowledge` (items it is certain of) and, for
+    /// by name: `{"patty": {"fresh": p, "held": p, "cooking": p, "ready": p, "assembled": p}}`), `knowledge` (items it is certain of) and, for
     /// GOMA, `scores` (its last decision's best candidate utterances with `KL − C`) and
     /// `particles`.
     fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {

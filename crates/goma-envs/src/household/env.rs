@@ -13,7 +13,7 @@
 //! it holds), who holds it (0 nobody, 1 the agent, 2 the other), its openness (0 cannot open, 1
 //! closed, 2 open) and the 1-based index (in id order) of the room it is in (0 when unseen).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 use serde::Serialize;
 
@@ -574,7 +574,22 @@ impl AssistantPolicy {
     pub fn report(&self) -> MindReport {
         let a = &self.assistant;
         let preds = |v: &[Predicate]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
+        let layout = &self.layout;
+        let value_name = |v: usize| match layout.holder_seat(v) {
+            Some(0) => "held_by_human".to_string(),
+            Some(_) => "held_by_assistant".to_string(),
+            None => format!("{}({})", layout.places[v].class, layout.places[v].id),
+        };
+        let belief = (0..layout.objects.len())
+            .map(|i| {
+                let probs = a.body.belief.belief.factor(i).probs();
+                let where_: BTreeMap<String, f64> =
+                    probs.iter().enumerate().filter(|(_, &p)| p > 0.0).map(|(v, &p)| (value_name(v), p)).collect();
+                (format!("{}({})", layout.object_class[i], layout.objects[i]), where_)
+            })
+            .collect();
         MindReport {
+            belief,
             knowledge: self.knowledge().into_iter().map(|(class, id)| format!("{class}({id})")).collect(),
             request: preds(&a.request),
             inferred: preds(&a.inferred_extra()),
@@ -598,6 +613,9 @@ fn scene<'a>(layout: &'a Layout, world: &'a World, human_at: Option<NodeId>) -> 
 /// in Python).
 #[derive(Debug, Clone, Serialize)]
 pub struct MindReport {
+    /// Its belief of where each tracked object is: per object `class(id)`, each location of
+    /// positive probability (`class(id)` of a place, `held_by_human`, `held_by_assistant`).
+    pub belief: BTreeMap<String, BTreeMap<String, f64>>,
     /// The objects whose location it knows, as `class(id)`.
     pub knowledge: Vec<String>,
     /// The predicates asked for.
@@ -807,7 +825,7 @@ mod tests {
                     let mask = world.action_mask(seat);
                     assert_eq!(mask.len(), world.actions().len() + 1);
                     // Every action the mask allows, and a sample of the others (a clone each).
-                        for (i, line) in world.actions().iter().enumerate().filter(|(i, _)| mask[i + 1] || i % 17 == 0) {
+                    for (i, line) in world.actions().iter().enumerate().filter(|(i, _)| mask[i + 1] || i % 17 == 0) {
                         let mut g = world.graph.clone();
                         let done = execute(&mut g, SEATS[seat], line).is_ok();
                         assert_eq!(mask[i + 1], done, "{line}");

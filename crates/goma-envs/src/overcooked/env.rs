@@ -145,7 +145,10 @@ impl KitchenWorld {
         let stages = super::work::Stage::ALL;
         (0..self.plan.items.len())
             .flat_map(|item| {
-                stages.iter().map(move |&stage| KitchenMessage::Share { item, stage }).chain([KitchenMessage::Ask { item }])
+                stages
+                    .iter()
+                    .map(move |&stage| KitchenMessage::Share { item, stage })
+                    .chain([KitchenMessage::Ask { item }])
             })
             .collect()
     }
@@ -343,7 +346,14 @@ impl KitchenAssistantPolicy {
         let (b, names) = (&self.belief.belief, &self.item_names);
         let particles = self.speaker.particles();
         AssistantMind {
-            belief: names.iter().enumerate().map(|(j, name)| (name.clone(), b.factor(j).probs().to_vec())).collect(),
+            belief: names
+                .iter()
+                .enumerate()
+                .map(|(j, name)| {
+                    let stages = super::work::Stage::ALL.iter().map(|s| s.name().to_string());
+                    (name.clone(), stages.zip(b.factor(j).probs().iter().copied()).collect())
+                })
+                .collect(),
             knowledge: b.knowledge(self.h_max).into_iter().filter_map(|j| names.get(j).cloned()).collect(),
             scores: particles.map(|_| self.speaker.last_scores().to_vec()),
             particles,
@@ -354,8 +364,9 @@ impl KitchenAssistantPolicy {
 /// The assistant's mind as plain data ([`KitchenAssistantPolicy::mind`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AssistantMind {
-    /// Per item, the probability of each stage (fresh, held, cooking, ready, assembled).
-    pub belief: BTreeMap<String, Vec<f64>>,
+    /// Per item, the probability of each stage by name (`fresh`, `held`, `cooking`, `ready`,
+    /// `assembled`).
+    pub belief: BTreeMap<String, BTreeMap<String, f64>>,
     /// The items it is certain of (entropy below `h_max`).
     pub knowledge: Vec<String>,
     /// For GOMA: its last decision's best candidate utterances with `KL − C`.

@@ -139,7 +139,9 @@ pub use kitchen::{
 };
 pub use level::{CellKind, Level, Pos, DEFAULT_COOK_TIME};
 pub use object::{Item, ItemState, Object, MAX_ITEMS};
-pub use observation::{object_code, one_hot_channels, RoomObservation, ONE_HOT_CHANNELS, VIEW_CHANNELS, VIEW_CODE_LIMIT};
+pub use observation::{
+    object_code, one_hot_channels, RoomObservation, ONE_HOT_CHANNELS, VIEW_CHANNELS, VIEW_CODE_LIMIT,
+};
 pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
 pub use runner::{evaluate, run_episode, run_episode_timed, run_episode_watched, DecisionTimes, OvercookedMethod};

@@ -174,8 +174,8 @@ impl Kitchen {
                 o[AGENTS + who] = 1;
             }
             for bit in 0..OBJECT_BITS {
-                o[OBJECTS + bit] = u8::from(c[2] >> bit & 1 == 1);
-                o[HELD + bit] = u8::from(c[3] >> bit & 1 == 1);
+                o[OBJECTS + bit] = u8::from((c[2] >> bit) & 1 == 1);
+                o[HELD + bit] = u8::from((c[3] >> bit) & 1 == 1);
             }
         }
         out
@@ -220,7 +220,8 @@ mod tests {
         assert_eq!(names.len(), ONE_HOT_CHANNELS);
         let one = k.view_one_hot(0);
         let cell = |p: Pos| &one[(usize::from(p.y) * w + usize::from(p.x)) * ONE_HOT_CHANNELS..][..ONE_HOT_CHANNELS];
-        let on = |p: Pos| names.iter().zip(cell(p)).filter(|(_, &v)| v == 1).map(|(n, _)| n.as_str()).collect::<Vec<_>>();
+        let on =
+            |p: Pos| names.iter().zip(cell(p)).filter(|(_, &v)| v == 1).map(|(n, _)| n.as_str()).collect::<Vec<_>>();
         assert_eq!(on(patty.0), ["visible", "cell:counter", "object:patty_fresh"]);
         assert_eq!(on(me)[..3], ["visible", "cell:floor", "agent:self"]);
         assert!(one.iter().filter(|&&v| v == 1).count() >= obs.cells.len() * 2);
