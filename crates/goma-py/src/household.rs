@@ -58,9 +58,9 @@ impl HouseholdWorld {
 
     /// Pickling: the world is re-created from its scenario or path and the actions of its
     /// steps are replayed (the executor is deterministic), so a copy is the same world.
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<crate::convert::Reduced<'py>> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> crate::convert::Reduced<'py> {
         let me = slf.borrow();
-        Ok((slf.get_type(), me.source.clone(), me.history.clone()))
+        (slf.get_type(), me.source.clone(), me.history.clone())
     }
 
     /// Back to the start, then the steps of `history` (what `__reduce__` gives).

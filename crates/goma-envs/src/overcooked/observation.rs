@@ -224,6 +224,6 @@ mod tests {
             |p: Pos| names.iter().zip(cell(p)).filter(|(_, &v)| v == 1).map(|(n, _)| n.as_str()).collect::<Vec<_>>();
         assert_eq!(on(patty.0), ["visible", "cell:counter", "object:patty_fresh"]);
         assert_eq!(on(me)[..3], ["visible", "cell:floor", "agent:self"]);
-        assert!(one.iter().filter(|&&v| v == 1).count() >= obs.cells.len() * 2);
+        assert!(one.iter().map(|&v| usize::from(v)).sum::<usize>() >= obs.cells.len() * 2);
     }
 }
