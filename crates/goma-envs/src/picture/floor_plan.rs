@@ -15,8 +15,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::frame::Frame;
 use crate::error::HouseholdError;
 use crate::household::env::World;
-use crate::household::graph::NodeId;
 use crate::household::geometry::{PlanProjection, Rect};
+use crate::household::graph::NodeId;
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
 
 /// Each seat's colour: the human blue, the assistant vermillion.
