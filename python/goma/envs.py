@@ -13,12 +13,18 @@ the dishes' coldness, so an episode's return is ``-(steps + coldness)``, the pap
 utterances. The episode terminates when every recipe is delivered and is truncated at the step
 limit (100).
 
-With ``messages=True`` each agent's action is ``(move, utterance)``
-(``Tuple(Discrete(5), Discrete(len(env.vocabulary) + 1))``, 0 says nothing, ``i`` says
-``env.vocabulary[i - 1]``), its observation a dict of ``"observation"`` (the grid) and
-``"heard"`` (``MultiBinary(len(env.vocabulary))``: what the other agent said last step), and a
-speaker pays :data:`UTTERANCE_COST` per utterance in its own reward. One utterance a step: a
-native policy that says more in one step (``heur-comm`` can) is cut to its first message.
+**Messages.** With ``messages=True`` (either env) each agent's action is ``(move, utterances)``
+(``Tuple(<the move space>, MultiBinary(len(env.vocabulary)))``: bit ``i`` says
+``env.vocabulary[i]``, all zeros says nothing), its observation gains ``"heard"``
+(``MultiBinary(len(env.vocabulary))``: what the other agent said last step, also
+``env.heard(agent)`` as symbolic messages), and a speaker pays :data:`UTTERANCE_COST` per
+message in its own reward. The Overcooked vocabulary is, per item, ``share_info <item>_<stage>``
+of each stage, then ``ask_info <item>``. The household's (a few thousand entries) is
+``request_help <predicate>:<count>`` of each single predicate a goal of the apartment may hold,
+then, per object that can be carried, ``ask_info``, ``dont_know`` and ``share_info`` at every
+place; the ``request_help`` bits said in one step make one request (one message).
+``env.action_of(agent, move, says)`` turns symbolic messages into an action. goma's policies
+say what they would say in the batch runner, so a loop of them reproduces its records.
 
 :class:`OvercookedHumanPolicy` is goma's simulated human as a policy for either seat,
 :class:`OvercookedAssistantPolicy` goma's assistant (or a baseline) for seat ``"assistant"``.
@@ -35,11 +41,13 @@ and the room it is in; and ``"action_mask"``, an ``int8`` array of ``action_spac
 acts first within a step, so an assistant's masked action can still fail when the human's action
 of the same step takes it away. Reward ``-1`` a step; the episode terminates when the goal holds
 and is truncated at 100 steps. :class:`HouseholdHumanPolicy` is the simulated human (seat
-``"human"``), pursuing its goal.
+``"human"``), pursuing its goal; :class:`HouseholdAssistantPolicy` goma's assistant (or a
+baseline) for seat ``"assistant"``, given the human's action of the step.
 
 **Seeds.** ``env.reset(seed=s)`` sets the episode's seed ``env.seed`` (``reset()`` keeps the last
 one; 0 at first). The policies made from an env (``HouseholdHumanPolicy(env)``,
-``OvercookedHumanPolicy(env, agent)``, ``OvercookedAssistantPolicy(env)``) register with it and
+``HouseholdAssistantPolicy(env)``, ``OvercookedHumanPolicy(env, agent)``,
+``OvercookedAssistantPolicy(env)``) register with it and
 start afresh at every ``env.reset``, seeded with ``env.seed`` unless given ``seed=`` themselves;
 with ``run=r`` they are seeded as episode ``r`` of the batch runner with base seed ``env.seed``.
 
@@ -55,7 +63,7 @@ from __future__ import annotations
 import functools
 import os
 import weakref
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -112,37 +120,124 @@ def _result(env: Any, reward: float, terminated: bool, done: bool) -> StepResult
     )
 
 PathLike = Union[str, "os.PathLike[str]"]
+EnvAction = Union[int, Tuple[int, np.ndarray]]
+"""An env action: the move, or ``(move, utterances)`` with the message channel."""
 
 
 class _Seeded:
-    """What both envs share: the episode's seed, the policies that follow it, pickling."""
+    """What both envs share: the episode's seed, the policies that follow it, pickling, and the
+    message channel (``messages=True``)."""
 
     seed: int
+    messages: bool
+    vocabulary: List[str]
+    agents: List[str]
     _policies: "weakref.WeakSet[_Policy]"
+    _said: List[List[str]]
 
-    def _init_seeds(self) -> None:
+    def _init_env(self, render_mode: Optional[str], messages: bool) -> None:
+        """What both envs set up once their native world exists."""
+        self.render_mode = render_mode
+        self.possible_agents: List[str] = list(AGENTS)
+        self.agents = []
         self.seed = 0
         self._policies = weakref.WeakSet()
+        self.messages = messages
+        self._said = [[], []]
+        self._init_vocabulary()
+
+    def _init_vocabulary(self) -> None:
+        """``vocabulary`` from the native world (what the message channel numbers)."""
+        self.vocabulary = self._native_vocabulary()
+        self._index = {m: i for i, m in enumerate(self.vocabulary)}
+
+    def _native_vocabulary(self) -> List[str]:
+        raise NotImplementedError
 
     def _new_episode(self, seed: Optional[int]) -> None:
         if seed is not None:
             self.seed = int(seed)
+        self._said = [[], []]
         for policy in list(self._policies):
             policy.reset()
 
     def __getstate__(self) -> Dict[str, Any]:
         # The policies are not part of the env: they register again when they are restored.
+        # The vocabulary is the native world's, made again.
         state = dict(self.__dict__)
-        del state["_policies"], state["state_space"]
+        del state["_policies"], state["state_space"], state["vocabulary"], state["_index"]
         return state
 
     def __setstate__(self, state: Dict[str, Any]) -> None:
         self.__dict__.update(state)
         self._policies = weakref.WeakSet()
+        self._init_vocabulary()
         self.state_space = self._state_space()
 
     def _state_space(self) -> spaces.Box:
         raise NotImplementedError
+
+    # The message channel.
+
+    def _messages_of(self, said: List[int]) -> List[str]:
+        """The messages said by naming vocabulary entries ``said``."""
+        raise NotImplementedError
+
+    def _indices_of(self, messages: List[str]) -> List[int]:
+        """The vocabulary entries that say ``messages``."""
+        raise NotImplementedError
+
+    def _utterance_space(self) -> spaces.MultiBinary:
+        return spaces.MultiBinary(len(self.vocabulary))
+
+    def heard(self, agent: str) -> List[str]:
+        """What the other agent said last step (symbolic messages), what ``agent`` hears now."""
+        return list(self._said[1 - AGENTS.index(agent)])
+
+    def _heard_bits(self, agent: str) -> np.ndarray:
+        bits = np.zeros(len(self.vocabulary), dtype=np.int8)
+        bits[self._indices_of(self.heard(agent))] = 1
+        return bits
+
+    def _split(self, actions: Dict[str, Any]) -> Tuple[Dict[str, Any], List[List[str]]]:
+        """Moves and what each seat says, from ``(move, utterances)`` actions."""
+        if not self.messages:
+            return actions, [[], []]
+        moves: Dict[str, Any] = {}
+        said: List[List[str]] = [[], []]
+        for agent, action in actions.items():
+            try:
+                move, bits = action
+                bits = np.asarray(bits)
+            except (TypeError, ValueError):
+                raise _goma.ActionError(
+                    f"{agent}: with messages=True an action is (move, utterances), got {action!r}"
+                ) from None
+            n = len(self.vocabulary)
+            if bits.shape != (n,) or not np.isin(bits, (0, 1)).all():
+                raise _goma.ActionError(
+                    f"{agent}: utterances are {n} bits of 0/1 (one per env.vocabulary entry), "
+                    f"got an array of shape {bits.shape}"
+                )
+            moves[agent] = move
+            if agent in AGENTS:
+                said[AGENTS.index(agent)] = self._messages_of([int(i) for i in np.flatnonzero(bits)])
+        return moves, said
+
+    def _pay(self, said: List[List[str]], result: StepResult) -> StepResult:
+        """Each speaker pays for what it said this step (``said``, already in ``_said``)."""
+        for agent in result[1]:
+            result[1][agent] -= UTTERANCE_COST * len(said[AGENTS.index(agent)])
+        return result
+
+    def action_of(self, agent: str, move: int, says: Sequence[str] = ()) -> EnvAction:
+        """The env action of ``agent`` doing ``move`` and saying ``says`` (symbolic messages of
+        ``env.vocabulary``): ``move`` itself without messages, else ``(move, utterances)``."""
+        if not self.messages:
+            return int(move)
+        bits = np.zeros(len(self.vocabulary), dtype=np.int8)
+        bits[self._indices_of(list(says))] = 1
+        return int(move), bits
 
 
 def _world_of(env: Any) -> Any:
@@ -207,6 +302,15 @@ class _Policy:
             policies.add(self)
 
 
+class _AssistantPolicy(_Policy):
+    """A native assistant made from an env: a policy with a mind."""
+
+    def mind(self) -> Dict[str, Any]:
+        """Its mind now (the native ``mind()``: belief, knowledge, scores, ...)."""
+        self._restore()
+        return dict(self._native.mind())
+
+
 class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
     """The Overcooked kitchen of a built-in recipe (``scenario``) or a level file (``path``);
     ``messages=True`` adds the message channel (see the module docs)."""
@@ -222,15 +326,9 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
     ) -> None:
         _check_render_mode(render_mode)
         self.kitchen = _goma.OvercookedKitchen(scenario, None if path is None else os.fspath(path))
-        self.render_mode = render_mode
-        self.messages = messages
-        self.possible_agents: List[str] = list(AGENTS)
-        self.agents: List[str] = []
         self.channels: List[str] = self.kitchen.channel_names
-        self.vocabulary: List[str] = self.kitchen.vocabulary()
         self._shape = (self.kitchen.height, self.kitchen.width, len(self.channels))
-        self._said: List[List[str]] = [[], []]
-        self._init_seeds()
+        self._init_env(render_mode, messages)
         self.state_space = self._state_space()
 
     def _state_space(self) -> spaces.Box:
@@ -241,32 +339,34 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         grid = spaces.Box(low=0, high=1, shape=self._shape, dtype=np.uint8)
         if not self.messages:
             return grid
-        return spaces.Dict({"observation": grid, "heard": spaces.MultiBinary(len(self.vocabulary))})
+        return spaces.Dict({"observation": grid, "heard": self._utterance_space()})
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
         if not self.messages:
             return spaces.Discrete(5)
-        return spaces.Tuple((spaces.Discrete(5), spaces.Discrete(len(self.vocabulary) + 1)))
+        return spaces.Tuple((spaces.Discrete(5), self._utterance_space()))
+
+    def _native_vocabulary(self) -> List[str]:
+        return self.kitchen.vocabulary()
+
+    def _messages_of(self, said: List[int]) -> List[str]:
+        return [self.vocabulary[i] for i in sorted(set(said))]
+
+    def _indices_of(self, messages: List[str]) -> List[int]:
+        try:
+            return [self._index[m] for m in messages]
+        except KeyError as e:
+            raise _goma.MessageError(f"{e.args[0]!r} is not a message of this kitchen") from None
 
     def _grid(self, seat: int) -> np.ndarray:
         return np.frombuffer(self.kitchen.view_one_hot(seat), dtype=np.uint8).reshape(self._shape).copy()
-
-    def heard(self, agent: str) -> List[str]:
-        """What the other agent said last step (symbolic messages), what ``agent`` hears now."""
-        return list(self._said[1 - AGENTS.index(agent)])
 
     def _observe(self) -> Dict[str, Any]:
         out: Dict[str, Any] = {}
         for agent in self.agents:
             grid = self._grid(AGENTS.index(agent))
-            if self.messages:
-                heard = np.zeros(len(self.vocabulary), dtype=np.int8)
-                for m in self.heard(agent):
-                    heard[self.vocabulary.index(m)] = 1
-                out[agent] = {"observation": grid, "heard": heard}
-            else:
-                out[agent] = grid
+            out[agent] = {"observation": grid, "heard": self._heard_bits(agent)} if self.messages else grid
         return out
 
     def state(self) -> np.ndarray:
@@ -284,31 +384,8 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         made from this env (the kitchen itself has no randomness)."""
         self.kitchen.reset()
         self.agents = list(AGENTS)
-        self._said = [[], []]
         self._new_episode(seed)
         return self._observe(), self._infos()
-
-    def _split(self, actions: Dict[str, Any]) -> Tuple[Dict[str, int], List[List[str]]]:
-        """Moves and what each seat says, from ``(move, utterance)`` actions."""
-        if not self.messages:
-            return actions, [[], []]
-        moves: Dict[str, int] = {}
-        said: List[List[str]] = [[], []]
-        for agent, action in actions.items():
-            try:
-                move, utterance = (int(x) for x in action)
-            except (TypeError, ValueError):
-                raise _goma.ActionError(
-                    f"{agent}: with messages=True an action is (move, utterance), got {action!r}"
-                ) from None
-            if not 0 <= utterance <= len(self.vocabulary):
-                raise _goma.ActionError(
-                    f"{agent}: utterance {utterance} is not one of 0..{len(self.vocabulary) + 1}"
-                )
-            moves[agent] = move
-            if utterance and agent in AGENTS:
-                said[AGENTS.index(agent)] = [self.vocabulary[utterance - 1]]
-        return moves, said
 
     def step(self, actions: Dict[str, Any]) -> StepResult:
         """Both agents act at once; an agent missing from ``actions`` stays (and says nothing)."""
@@ -318,10 +395,7 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         done = self.kitchen.step(indices)
         self._said = said
         reward = -1.0 - float(self.kitchen.coldness - before)
-        result = _result(self, reward, self.kitchen.all_delivered, done)
-        for agent in result[1]:
-            result[1][agent] -= UTTERANCE_COST * len(said[AGENTS.index(agent)])
-        return result
+        return self._pay(said, _result(self, reward, self.kitchen.all_delivered, done))
 
     def render(self) -> Union[str, np.ndarray, None]:
         """``"ansi"``: the kitchen as text; ``"rgb_array"``: the whole kitchen drawn as a
@@ -337,7 +411,8 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
 
 class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
-    """A household episode: a built-in scenario (``scenario``) or an episode file (``path``)."""
+    """A household episode: a built-in scenario (``scenario``) or an episode file (``path``);
+    ``messages=True`` adds the message channel (see the module docs)."""
 
     metadata = {"name": "goma_household_v0", "render_modes": ["ansi", "rgb_array"], "is_parallelizable": True}
 
@@ -346,16 +421,14 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         scenario: Optional[str] = None,
         path: Optional[PathLike] = None,
         render_mode: Optional[str] = None,
+        messages: bool = False,
     ) -> None:
         _check_render_mode(render_mode)
         self.world = _goma.HouseholdWorld(scenario, None if path is None else os.fspath(path))
-        self.render_mode = render_mode
-        self.possible_agents: List[str] = list(AGENTS)
-        self.agents: List[str] = []
         self._rows = len(self.world.node_ids)
         self._actions = len(self.world.action_names()) + 1
         self._errors: List[Optional[str]] = [None, None]
-        self._init_seeds()
+        self._init_env(render_mode, messages)
         self.state_space = self._state_space()
 
     def _state_space(self) -> spaces.Box:
@@ -363,16 +436,31 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Dict:
-        return spaces.Dict(
-            {
-                "observation": spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64),
-                "action_mask": spaces.Box(low=0, high=1, shape=(self._actions,), dtype=np.int8),
-            }
-        )
+        moves = spaces.Box(low=0, high=1, shape=(self._actions,), dtype=np.int8)
+        parts: Dict[str, spaces.Space] = {  # type: ignore[type-arg]
+            "observation": spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64),
+            "action_mask": moves,
+        }
+        if self.messages:
+            free = spaces.Box(low=0, high=2, shape=(len(self.vocabulary),), dtype=np.int8)
+            parts["action_mask"] = spaces.Tuple((moves, free))
+            parts["heard"] = self._utterance_space()
+        return spaces.Dict(parts)
 
     @functools.lru_cache(maxsize=None)
-    def action_space(self, agent: str) -> spaces.Discrete:
-        return spaces.Discrete(self._actions)
+    def action_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        if not self.messages:
+            return spaces.Discrete(self._actions)
+        return spaces.Tuple((spaces.Discrete(self._actions), self._utterance_space()))
+
+    def _native_vocabulary(self) -> List[str]:
+        return self.world.vocabulary()
+
+    def _messages_of(self, said: List[int]) -> List[str]:
+        return self.world.messages_of(said)
+
+    def _indices_of(self, messages: List[str]) -> List[int]:
+        return self.world.indices_of(messages)
 
     def _view(self, seat: int) -> np.ndarray:
         return np.asarray(self.world.view(seat), dtype=np.int64).reshape(self._rows, 4)
@@ -381,11 +469,23 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         """``agent``'s action mask now: ``int8``, 1 for each action the executor would do."""
         return np.frombuffer(self.world.action_mask(AGENTS.index(agent)), dtype=np.int8).copy()
 
-    def _observe(self) -> Dict[str, Dict[str, np.ndarray]]:
-        return {
-            agent: {"observation": self._view(AGENTS.index(agent)), "action_mask": self.action_mask(agent)}
-            for agent in self.agents
-        }
+    def _mask(self, agent: str) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]:
+        """The mask of ``agent``'s action space: the move mask, paired with gymnasium's
+        MultiBinary mask of the utterances (2 everywhere: any message may be said) when the
+        env has the message channel."""
+        if not self.messages:
+            return self.action_mask(agent)
+        free = np.full(len(self.vocabulary), 2, dtype=np.int8)
+        return self.action_mask(agent), free
+
+    def _observe(self) -> Dict[str, Dict[str, Any]]:
+        out: Dict[str, Dict[str, Any]] = {}
+        for agent in self.agents:
+            seen: Dict[str, Any] = {"observation": self._view(AGENTS.index(agent)), "action_mask": self._mask(agent)}
+            if self.messages:
+                seen["heard"] = self._heard_bits(agent)
+            out[agent] = seen
+        return out
 
     def state(self) -> np.ndarray:
         """Both agents' views stacked: ``(2, len(node_ids), 4)`` (``state_space``)."""
@@ -396,14 +496,14 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
             agent: {
                 "step": self.world.step_count,
                 "error": self._errors[AGENTS.index(agent)],
-                "action_mask": self.action_mask(agent),
+                "action_mask": self._mask(agent),
             }
             for agent in self.agents
         }
 
     def reset(
         self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
-    ) -> Tuple[Dict[str, Dict[str, np.ndarray]], Dict[str, Dict[str, Any]]]:
+    ) -> Tuple[Dict[str, Dict[str, Any]], Dict[str, Dict[str, Any]]]:
         """Back to the episode's start; ``seed`` becomes ``env.seed``, the seed of the policies
         made from this env (the world itself is deterministic)."""
         self.world.reset()
@@ -412,10 +512,13 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         self._new_episode(seed)
         return self._observe(), self._infos()
 
-    def step(self, actions: Dict[str, int]) -> StepResult:
-        """Both agents act, the human first; an agent missing from ``actions`` does nothing."""
-        self._errors = self.world.step(_indices(self, actions, idle=0))
-        return _result(self, -1.0, self.world.goal_satisfied, self.world.is_done)
+    def step(self, actions: Dict[str, Any]) -> StepResult:
+        """Both agents act, the human first; an agent missing from ``actions`` does nothing
+        (and says nothing)."""
+        moves, said = self._split(actions)
+        self._errors = self.world.step(_indices(self, moves, idle=0))
+        self._said = said
+        return self._pay(said, _result(self, -1.0, self.world.goal_satisfied, self.world.is_done))
 
     def render(self) -> Union[str, np.ndarray, None]:
         """``"ansi"``: the floor plan as text (rooms, ``H`` and ``A``, what each holds);
@@ -433,22 +536,69 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
 class HouseholdHumanPolicy(_Policy):
     """goma's simulated household human (seat ``"human"``) of ``env``: ``policy()`` is its action
-    index. It starts afresh at each ``env.reset``, seeded with ``env.seed`` unless ``seed`` is
-    given, as episode ``run`` of the batch runner."""
+    (``(move, utterances)`` with ``messages=True``: it hears the assistant, asks it for help at
+    the first step and answers its questions). It starts afresh at each ``env.reset``, seeded
+    with ``env.seed`` unless ``seed`` is given, as episode ``run`` of the batch runner. It asks
+    for help (and leaves the requested part to the assistant) when ``asks_for_help``, by default
+    when the env has the message channel."""
 
-    def __init__(self, env: HouseholdEnv, seed: Optional[int] = None, run: int = 0) -> None:
+    def __init__(
+        self, env: HouseholdEnv, seed: Optional[int] = None, run: int = 0, asks_for_help: Optional[bool] = None
+    ) -> None:
+        self.asks_for_help = env.messages if asks_for_help is None else asks_for_help
         super().__init__(env, seed, run)
 
     def _make(self, world: Any, seed: int) -> Any:
-        return _goma.HouseholdHuman(world, run=self.run, seed=seed)
+        return _goma.HouseholdHuman(world, run=self.run, seed=seed, asks_for_help=self.asks_for_help)
 
-    def __call__(self, env: Optional[HouseholdEnv] = None) -> int:
-        return int(self._step()[0])
+    def __call__(self, env: Optional[HouseholdEnv] = None) -> EnvAction:
+        return cast(EnvAction, self.env.action_of("human", *self._step(self.env.heard("human"))))
+
+
+class HouseholdAssistantPolicy(_AssistantPolicy):
+    """goma's household assistant (``method`` ``"goma"``, ``"goma-value"``, or the
+    ``"no-comm"``, ``"goal-agnostic"``, ``"coela"`` baselines) for seat ``"assistant"`` of
+    ``env``: ``policy(human_action)`` is its action (``(move, utterances)`` with
+    ``messages=True``, hearing the human), where ``human_action`` is the human's action of this
+    step — the human acts first within a step and the assistant infers its goal from what it
+    sees of it, as in the batch runner. Seeded as :class:`HouseholdHumanPolicy`; ``mind()`` is
+    ``HouseholdAssistant.mind()``; ``message_likelihood`` as for ``goma.HouseholdAssistant``.
+    """
+
+    def __init__(
+        self,
+        env: HouseholdEnv,
+        method: str = "goma",
+        seed: Optional[int] = None,
+        run: int = 0,
+        settings: Optional[Dict[str, Union[float, int, bool, str]]] = None,
+        message_likelihood: Optional[Any] = None,
+    ) -> None:
+        self.method, self.settings, self.message_likelihood = method, settings, message_likelihood
+        super().__init__(env, seed, run)
+
+    def _make(self, world: Any, seed: int) -> Any:
+        return _goma.HouseholdAssistant(
+            world,
+            self.method,
+            run=self.run,
+            seed=seed,
+            settings=self.settings,
+            message_likelihood=self.message_likelihood,
+        )
+
+    def _invoke(self, native: Any, world: Any, heard: List[str], extra: int) -> Tuple[int, List[str]]:
+        action, says = native.step(world, heard, human_action=extra)
+        return int(action), list(says)
+
+    def __call__(self, human_action: Any = 0) -> EnvAction:
+        move = human_action[0] if isinstance(human_action, tuple) else human_action
+        return cast(EnvAction, self.env.action_of("assistant", *self._step(self.env.heard("assistant"), int(move))))
 
 
 class OvercookedHumanPolicy(_Policy):
     """goma's simulated human playing ``agent`` (``"human"`` or ``"assistant"``) of ``env``:
-    ``policy()`` is its action (``(move, utterance)`` with ``messages=True``: it hears what the
+    ``policy()`` is its action (``(move, utterances)`` with ``messages=True``: it hears what the
     other agent said and answers its questions). It starts afresh at each ``env.reset``, seeded
     with ``env.seed`` unless ``seed`` is given, as episode ``run`` of the batch runner.
     """
@@ -471,22 +621,14 @@ class OvercookedHumanPolicy(_Policy):
             world, AGENTS.index(self.agent), run=self.run, seed=seed, settings={"dawdle": self.dawdle}
         )
 
-    def __call__(self, env: Optional[OvercookedEnv] = None) -> Union[int, Tuple[int, int]]:
-        return _kitchen_action(self.env, self.agent, self._step(self.env.heard(self.agent)))
+    def __call__(self, env: Optional[OvercookedEnv] = None) -> EnvAction:
+        return cast(EnvAction, self.env.action_of(self.agent, *self._step(self.env.heard(self.agent))))
 
 
-def _kitchen_action(env: OvercookedEnv, agent: str, chosen: Tuple[int, List[str]]) -> Union[int, Tuple[int, int]]:
-    """A native policy's ``(action, messages)`` as an action of ``env`` (its first message)."""
-    move, says = chosen
-    if not env.messages:
-        return int(move)
-    return int(move), (env.vocabulary.index(says[0]) + 1 if says else 0)
-
-
-class OvercookedAssistantPolicy(_Policy):
+class OvercookedAssistantPolicy(_AssistantPolicy):
     """goma's assistant (``method`` ``"goma"``, ``"goma-value"``, or the ``"no-comm"`` /
     ``"heur-comm"`` baselines) for seat ``"assistant"`` of ``env``: ``policy()`` is its action
-    (``(move, utterance)`` with ``messages=True``, hearing the human). Seeded as
+    (``(move, utterances)`` with ``messages=True``, hearing the human). Seeded as
     :class:`OvercookedHumanPolicy`; ``mind()`` is ``OvercookedAssistant.mind()``.
     """
 
@@ -504,9 +646,5 @@ class OvercookedAssistantPolicy(_Policy):
     def _make(self, world: Any, seed: int) -> Any:
         return _goma.OvercookedAssistant(world, self.method, run=self.run, seed=seed, settings=self.settings)
 
-    def __call__(self, env: Optional[OvercookedEnv] = None) -> Union[int, Tuple[int, int]]:
-        return _kitchen_action(self.env, "assistant", self._step(self.env.heard("assistant")))
-
-    def mind(self) -> Dict[str, Any]:
-        self._restore()
-        return dict(self._native.mind())
+    def __call__(self, env: Optional[OvercookedEnv] = None) -> EnvAction:
+        return cast(EnvAction, self.env.action_of("assistant", *self._step(self.env.heard("assistant"))))

@@ -13,6 +13,7 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test  # type: ignor
 import goma
 from goma.envs import (
     UTTERANCE_COST,
+    HouseholdAssistantPolicy,
     HouseholdEnv,
     HouseholdHumanPolicy,
     OvercookedAssistantPolicy,
@@ -23,7 +24,7 @@ from goma.envs import (
 HOUSEHOLD = goma.builtin_scenarios("household")
 
 
-def household_episode(env: HouseholdEnv, human: HouseholdHumanPolicy, seed: int) -> Tuple[List[int], List[Any]]:
+def household_episode(env: HouseholdEnv, human: HouseholdHumanPolicy, seed: int) -> Tuple[List[Any], List[Any]]:
     """The human's choices and the human's observations of one episode with ``reset(seed=seed)``."""
     obs, _ = env.reset(seed=seed)
     views = [obs["human"]["observation"]]
@@ -112,15 +113,28 @@ def test_copies_mid_episode_continue_identically(how: str) -> None:
     b = play(env2, {"human": human2, "assistant": helper2}, 200)
     assert a and same(a, b)
 
-    home = HouseholdEnv(HOUSEHOLD[1])
+    home = HouseholdEnv(HOUSEHOLD[1], messages=True)
     home.reset(seed=7)
     person = HouseholdHumanPolicy(home)
-    play(home, {"human": person}, 5)
-    home2, person2 = clone((home, person))
-    a = play(home, {"human": person}, 200)
-    b = play(home2, {"human": person2}, 200)
+    aide = HouseholdAssistantPolicy(home, "goma", settings={"particles": 5})
+    play_household(home, person, aide, 5)
+    home2, person2, aide2 = clone((home, person, aide))
+    assert home2.heard("human") == home.heard("human") and aide2.mind() == aide.mind()
+    a = play_household(home, person, aide, 200)
+    b = play_household(home2, person2, aide2, 200)
     assert a and same(a, b)
     assert len(pickle.dumps(home)) < 20_000, "an env pickles as its source and its steps"
+
+
+def play_household(env: HouseholdEnv, human: Any, helper: Any, steps: int) -> List[Any]:
+    """Up to ``steps`` steps of the human and an assistant given the human's action."""
+    out = []
+    for _ in range(steps):
+        if not env.agents:
+            break
+        a = human()
+        out.append(env.step({"human": a, "assistant": helper(a)})[:4])
+    return out
 
 
 def test_state_is_both_views_in_the_state_space() -> None:
@@ -136,7 +150,7 @@ def test_household_observations_carry_the_action_mask() -> None:
     space = env.observation_space("human")
     assert space.contains(obs["human"])
     mask = obs["human"]["action_mask"]
-    assert mask.dtype == np.int8 and mask.shape == (env.action_space("human").n,)
+    assert mask.dtype == np.int8 and mask.shape == (len(env.world.action_names()) + 1,)
     assert mask[0] == 1 and 0 < mask.sum() < len(mask) and (infos["human"]["action_mask"] == mask).all()
 
 
@@ -186,25 +200,32 @@ def test_overcooked_observations_are_one_hot_channels_with_names() -> None:
 
 
 @pytest.mark.parametrize("messages", [False, True])
-def test_the_message_env_passes_the_pettingzoo_tests(messages: bool) -> None:
+def test_the_message_envs_pass_the_pettingzoo_tests(messages: bool) -> None:
     parallel_api_test(OvercookedEnv("burger", messages=messages), num_cycles=100)
     parallel_seed_test(lambda: OvercookedEnv("pasta", messages=messages))
+    parallel_api_test(HouseholdEnv(HOUSEHOLD[3], messages=messages), num_cycles=30)
+    parallel_seed_test(lambda: HouseholdEnv(HOUSEHOLD[4], messages=messages))
 
 
-@pytest.mark.parametrize("method", ["goma", "no-comm"])
-def test_a_message_loop_with_goma_reproduces_the_batch_runner(method: str) -> None:
+def kitchen_loop(env: OvercookedEnv, human: Any, helper: Any, seed: int) -> Tuple[int, float]:
+    """Play an episode with ``reset(seed=seed)``: the assistant's messages and its cost (minus
+    its return)."""
+    env.reset(seed=seed)
+    said, cost = 0, 0.0
+    while env.agents:
+        _, rewards, *_ = env.step({"human": human(), "assistant": helper()})
+        said += len(env.heard("human"))
+        cost -= rewards["assistant"]
+    return said, cost
+
+
+@pytest.mark.parametrize("method", ["goma", "no-comm", "heur-comm"])
+def test_a_kitchen_message_loop_reproduces_the_batch_runner(method: str) -> None:
     for scenario, run, seed in (("burger", 0, 0), ("steak_fries", 2, 5)):
         env = OvercookedEnv(scenario, messages=True)
         human = OvercookedHumanPolicy(env, "human", run=run)
         helper = OvercookedAssistantPolicy(env, method, run=run)
-        obs, _ = env.reset(seed=seed)
-        said, cost = 0, 0.0
-        while env.agents:
-            move = helper()
-            assert isinstance(move, tuple)
-            said += move[1] != 0
-            obs, rewards, *_ = env.step({"human": human(), "assistant": move})
-            cost -= rewards["assistant"]
+        said, cost = kitchen_loop(env, human, helper, seed)
         record = goma.run_episode("overcooked", method, scenario=scenario, run=run, seed=seed)
         assert (env.kitchen.step_count if env.kitchen.all_delivered else env.kitchen.max_steps) == record["steps"]
         assert said == record["utterances"], (scenario, method)
@@ -212,16 +233,68 @@ def test_a_message_loop_with_goma_reproduces_the_batch_runner(method: str) -> No
         assert UTTERANCE_COST == 1.0
 
 
+def household_loop(env: HouseholdEnv, human: Any, helper: Any, seed: int) -> Tuple[int, int, float]:
+    """Play an episode with ``reset(seed=seed)``, the assistant in seat 1 given the human's
+    action: steps, the assistant's messages and its cost (minus its return)."""
+    env.reset(seed=seed)
+    said, cost = 0, 0.0
+    while env.agents:
+        a = human()
+        _, rewards, *_ = env.step({"human": a, "assistant": helper(a)})
+        said += len(env.heard("human"))
+        cost -= rewards["assistant"]
+    return env.world.step_count, said, cost
+
+
+@pytest.mark.parametrize("method", ["goma", "no-comm", "goal-agnostic", "coela"])
+def test_a_household_message_loop_reproduces_the_batch_runner(method: str) -> None:
+    for scenario, run, seed in ((HOUSEHOLD[0], 0, 0), (HOUSEHOLD[6], 1, 3), (HOUSEHOLD[13], 2, 5)):
+        env = HouseholdEnv(scenario, messages=True)
+        human = HouseholdHumanPolicy(env, run=run)
+        helper = HouseholdAssistantPolicy(env, method, run=run)
+        steps, said, cost = household_loop(env, human, helper, seed)
+        record = goma.run_episode("household", method, scenario=scenario, run=run, seed=seed)
+        assert (steps, said) == (record["steps"], record["utterances"]), (scenario, method)
+        assert cost == pytest.approx(record["cost"]), (scenario, method)
+
+
 def test_heard_messages_reach_the_other_agent() -> None:
     env = OvercookedEnv("burger", messages=True)
     env.reset()
-    ask = env.vocabulary.index("ask_info patty") + 1
-    obs, rewards, *_ = env.step({"human": (4, 0), "assistant": (4, ask)})
-    assert obs["human"]["heard"][ask - 1] == 1 and obs["human"]["heard"].sum() == 1
+    ask = env.vocabulary.index("ask_info patty")
+    obs, rewards, *_ = env.step(
+        {"human": env.action_of("human", 4), "assistant": env.action_of("assistant", 4, ["ask_info patty"])}
+    )
+    assert obs["human"]["heard"][ask] == 1 and obs["human"]["heard"].sum() == 1
     assert obs["assistant"]["heard"].sum() == 0
     assert rewards["assistant"] == rewards["human"] - UTTERANCE_COST
-    with pytest.raises(goma.ActionError, match=r"is \(move, utterance\)"):
+    with pytest.raises(goma.ActionError, match=r"is \(move, utterances\)"):
         env.step({"human": 4})
+    with pytest.raises(goma.ActionError, match=r"24 bits of 0/1"):
+        env.step({"human": (4, [0, 1])})
+
+
+def test_a_household_request_is_one_message_of_its_predicates() -> None:
+    env = HouseholdEnv(HOUSEHOLD[0], messages=True)
+    env.reset()
+    goal = env.world.goal
+    request = "request_help " + " ".join(goal)
+    ask = next(m for m in env.vocabulary if m.startswith("ask_info "))
+    action = env.action_of("human", 0, [request, ask])
+    assert isinstance(action, tuple)
+    move, bits = action
+    assert bits.sum() == len(goal) + 1
+    obs, rewards, *_ = env.step({"human": (move, bits)})
+    heard = env.heard("assistant")
+    assert len(heard) == 2 and heard[0].startswith("request_help ") and heard[1].startswith("ask_info ")
+    assert sorted(heard[0].split()[1:]) == sorted(goal)
+    assert rewards["human"] == -1.0 - 2 * UTTERANCE_COST and rewards["assistant"] == -1.0
+    assert (obs["assistant"]["heard"] == bits).all()
+    with pytest.raises(goma.MessageError, match="no node 999999"):
+        env.action_of("human", 0, ["ask_info plate_999999"])
+    room = next(i for i, c in env.world.node_classes.items() if c == "kitchen")
+    with pytest.raises(goma.MessageError, match="not in this episode's vocabulary"):
+        env.action_of("human", 0, [f"ask_info kitchen_{room}"])
 
 
 @pytest.mark.parametrize("make", [lambda: OvercookedEnv("burger"), lambda: HouseholdEnv()])

@@ -203,7 +203,7 @@ def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> No
 
     env = HouseholdEnv()
     obs, _ = env.reset()
-    n = int(env.action_space("human").n)
+    n = len(env.world.action_names()) + 1
     with pytest.raises(goma.ActionError, match=f"action {n} is not one of 0..{n}"):
         env.step({"human": n})
     grab = next(i for i, a in enumerate(env.world.action_names(), 1) if a.startswith("[grab]"))

@@ -133,6 +133,27 @@ impl HouseholdWorld {
         Ok(self.world.view_checked(seat).map_err(PyGomaError::from)?)
     }
 
+    /// Every message either agent may say, symbolic, numbered (the Rust
+    /// `household::message::MessageVocabulary`): `request_help` of single predicates, then per
+    /// object that can be carried `ask_info`, `dont_know` and `share_info` at every place.
+    fn vocabulary(&self) -> Vec<String> {
+        self.world.vocabulary().entries().iter().map(household::Message::symbolic).collect()
+    }
+
+    /// The messages said by naming vocabulary entries `said` (symbolic; the `request_help`
+    /// entries named join one request). An index out of range is a `MessageError`.
+    fn messages_of(&self, said: Vec<usize>) -> PyResult<Vec<String>> {
+        let messages = self.world.vocabulary().messages(&said).map_err(PyGomaError::from)?;
+        Ok(messages.iter().map(household::Message::symbolic).collect())
+    }
+
+    /// The vocabulary entries that say `messages` (symbolic; a request is one entry per
+    /// predicate). A message that is malformed or outside the vocabulary is a `MessageError`.
+    fn indices_of(&self, messages: Vec<String>) -> PyResult<Vec<usize>> {
+        let parsed = self.world.parse_messages(&messages).map_err(PyGomaError::from)?;
+        Ok(self.world.vocabulary().indices(&parsed).map_err(PyGomaError::from)?)
+    }
+
     /// The actions, as VirtualHome script lines (index i + 1 of a step; 0 does nothing).
     fn action_names(&self) -> Vec<String> {
         self.world.actions().iter().map(ToString::to_string).collect()

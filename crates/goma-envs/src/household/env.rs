@@ -23,9 +23,9 @@ use super::episode::Episode;
 use super::executor::{can_execute, execute, ScriptLine, ScriptObject, Verb};
 use super::goal::goal_satisfied;
 use super::goal::Predicate;
-use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
+use super::graph::{NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::layout::{hidden, Layout};
-use super::message::Message;
+use super::message::{Message, MessageVocabulary};
 use super::runner::HouseholdMethod;
 use super::speaker::{Scene, Speaker, Speech, UtteranceScore};
 use goma_core::goal::GoalPosterior;
@@ -77,6 +77,7 @@ pub fn action_list(graph: &SceneGraph) -> Vec<ScriptLine> {
 #[derive(Debug)]
 struct Fixed {
     table: std::sync::OnceLock<ActionTable>,
+    vocabulary: std::sync::OnceLock<MessageVocabulary>,
     nodes: Vec<NodeId>,
     /// The room nodes, in id order (a view's room code is 1 + an index here).
     rooms: Vec<NodeId>,
@@ -121,7 +122,12 @@ impl World {
         let rooms =
             nodes.iter().copied().filter(|&id| graph.node(id).is_some_and(super::graph::Node::is_room)).collect();
         let episode = std::sync::Arc::new(episode);
-        let fixed = std::sync::Arc::new(Fixed { table: std::sync::OnceLock::new(), nodes, rooms });
+        let fixed = std::sync::Arc::new(Fixed {
+            table: std::sync::OnceLock::new(),
+            vocabulary: std::sync::OnceLock::new(),
+            nodes,
+            rooms,
+        });
         World { fixed, episode, graph, t: 0, last: [(None, false), (None, false)] }
     }
 
@@ -132,6 +138,14 @@ impl World {
 
     fn table(&self) -> &ActionTable {
         self.fixed.table.get_or_init(|| ActionTable::of(&self.episode.graph))
+    }
+
+    /// The messages either agent may say, numbered ([`MessageVocabulary`]; built once per
+    /// episode, from its start graph).
+    pub fn vocabulary(&self) -> &MessageVocabulary {
+        self.fixed
+            .vocabulary
+            .get_or_init(|| MessageVocabulary::new(&self.layout(), &self.episode.graph, &self.episode.goal))
     }
 
     /// The node ids, in the order of view rows.
@@ -265,9 +279,22 @@ impl World {
     /// index 0 (nothing) always set, index `i + 1` set when [`World::step`] would do
     /// `actions()[i]` rather than fail ([`executor::can_execute`](super::executor::can_execute):
     /// the executor's own preconditions, nothing changed).
+    ///
+    /// Most lines are puts of an object the agent does not hold, which the executor refuses
+    /// first thing: they are ruled out by the holding alone (the mask is ~10× faster).
     pub fn action_mask(&self, seat: usize) -> Vec<bool> {
         let me = SEATS[seat.min(1)];
-        std::iter::once(true).chain(self.actions().iter().map(|l| can_execute(&self.graph, me, l))).collect()
+        let held: Vec<NodeId> = self
+            .graph
+            .out_edges(me)
+            .filter(|(r, _)| matches!(r, Relation::HoldsRh | Relation::HoldsLh))
+            .map(|(_, id)| id)
+            .collect();
+        let possible = |l: &ScriptLine| match l.verb {
+            Verb::PutBack | Verb::PutIn if !l.args.first().is_some_and(|a| held.contains(&a.id)) => false,
+            _ => can_execute(&self.graph, me, l),
+        };
+        std::iter::once(true).chain(self.actions().iter().map(possible)).collect()
     }
 
     /// The index of `line` in the action list (0 for none, or one the list lacks).
@@ -705,17 +732,59 @@ mod tests {
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();
                 let (mut to_h, mut to_a, mut said) = (Vec::new(), Vec::new(), 0u32);
+                // Every message goes through the numbered vocabulary, as in a message env.
+                let vocabulary = world.vocabulary().clone();
+                let channel = |says: &[Message]| vocabulary.messages(&vocabulary.indices(says).unwrap()).unwrap();
                 while !world.is_done() {
                     let (h, h_says) = human.step(&world, &to_h);
                     let (a, a_says) = assistant.step(&world, &to_a, h);
                     world.step([h, a]).unwrap();
                     said += a_says.len() as u32;
-                    to_h = a_says;
-                    to_a = h_says;
+                    to_h = channel(&a_says);
+                    to_a = channel(&h_says);
                 }
                 assert_eq!((world.t, said), (record.steps, record.utterances), "{method} {}", ep.name);
             }
         }
+    }
+
+    #[test]
+    fn the_action_mask_is_the_executors_test_of_every_line() {
+        let config = HouseholdConfig::default();
+        for ep in builtin_episodes().unwrap().into_iter().take(3) {
+            let mut world = World::new(ep.clone());
+            let mut human = HumanPolicy::new(&world, &config, 1);
+            while !world.is_done() && world.t < 40 {
+                for seat in 0..2 {
+                    let slow: Vec<bool> = std::iter::once(true)
+                        .chain(world.actions().iter().map(|l| can_execute(&world.graph, SEATS[seat], l)))
+                        .collect();
+                    assert_eq!(world.action_mask(seat), slow, "{} t={} seat {seat}", ep.name, world.t);
+                }
+                let a = human.act(&world);
+                world.step([a, 0]).unwrap();
+            }
+        }
+    }
+
+    #[test]
+    fn the_vocabulary_numbers_every_message_and_joins_requests() {
+        let ep = builtin_episodes().unwrap().swap_remove(0);
+        let world = World::new(ep.clone());
+        let vocabulary = world.vocabulary();
+        let request = Message::RequestHelp(ep.goal.clone());
+        let parts = vocabulary.indices(std::slice::from_ref(&request)).unwrap();
+        assert_eq!(parts.len(), ep.goal.len());
+        let mut sorted = ep.goal.clone();
+        sorted.sort();
+        assert_eq!(vocabulary.messages(&parts).unwrap(), vec![Message::RequestHelp(sorted)]);
+        let ask = vocabulary.entries().iter().position(|m| matches!(m, Message::AskInfo { .. })).unwrap();
+        let both = vocabulary.messages(&[ask, parts[0]]).unwrap();
+        assert!(matches!(both[..], [Message::RequestHelp(_), Message::AskInfo { .. }]), "{both:?}");
+        let e = vocabulary.messages(&[vocabulary.entries().len()]).unwrap_err().to_string();
+        assert!(e.contains("no entry"), "{e}");
+        let stranger = Message::AskInfo { class: "plate".into(), object: 999_999 };
+        assert!(vocabulary.indices(&[stranger]).unwrap_err().to_string().contains("not in this episode's vocabulary"));
     }
 
     /// The tiny kitchen, with the human walked to the kitchen fridge (beside the assistant) and

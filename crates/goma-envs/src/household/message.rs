@@ -1,12 +1,16 @@
 //! Symbolic messages of the household (`request_help`, `ask_info`, `share_info`) with their
 //! template natural-language rendering. Natural language proper is a translation layer on top.
 
+use std::collections::HashMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::agents::share_message;
+use super::goal::space::predicate_alphabet;
 use super::goal::{PlaceRelation, Predicate};
-use super::graph::NodeId;
+use super::graph::{NodeId, SceneGraph};
+use super::layout::Layout;
 use crate::error::MessageError;
 
 /// A message between the two agents.
@@ -136,6 +140,95 @@ impl Message {
             }
             other => Err(format!("`{other}` is not a message kind (request_help, ask_info, share_info, dont_know)")),
         }
+    }
+}
+
+/// Every message an agent of one episode may say, numbered: the message channel of the step
+/// API (`messages=True` in Python). First `request_help` of each single predicate a help request
+/// can name ([`predicate_alphabet`], and the episode's own goal predicates should one lie
+/// outside it); then, per object that can be carried (in id order: the goal's classes or not),
+/// `ask_info`, `dont_know` and `share_info` at every place. Requesting several predicates is saying several `request_help` entries at once: they
+/// make one message, in the vocabulary's order.
+#[derive(Debug, Clone)]
+pub struct MessageVocabulary {
+    entries: Vec<Message>,
+    index: HashMap<String, usize>,
+}
+
+impl MessageVocabulary {
+    /// The vocabulary of an episode with `layout` on `graph` whose goal is `goal`.
+    pub fn new(layout: &Layout, graph: &SceneGraph, goal: &[Predicate]) -> Self {
+        let mut requests = predicate_alphabet(graph);
+        requests.extend(goal.iter().cloned());
+        requests.sort();
+        requests.dedup();
+        let mut entries: Vec<Message> = requests.into_iter().map(|p| Message::RequestHelp(vec![p])).collect();
+        let mut objects: Vec<(NodeId, &str)> =
+            graph.nodes().iter().filter(|n| n.is_grabbable()).map(|n| (n.id, n.class_name.as_str())).collect();
+        objects.sort_unstable();
+        for (object, class) in objects {
+            let class = class.to_string();
+            entries.push(Message::AskInfo { class: class.clone(), object });
+            entries.push(Message::DontKnow { class, object });
+            entries.extend((0..layout.places.len()).filter_map(|v| share_message(layout, graph, object, v)));
+        }
+        let index = entries.iter().enumerate().map(|(i, m)| (m.symbolic(), i)).collect();
+        Self { entries, index }
+    }
+
+    /// The entries, in order.
+    pub fn entries(&self) -> &[Message] {
+        &self.entries
+    }
+
+    /// The number of entries.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether there are none (never, for an episode with a goal).
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The messages said by naming entries `said` (in the vocabulary's order; every
+    /// `request_help` entry named joins one request, where the first of them stands). An index
+    /// out of range is an error naming it.
+    pub fn messages(&self, said: &[usize]) -> Result<Vec<Message>, MessageError> {
+        let mut said = said.to_vec();
+        said.sort_unstable();
+        said.dedup();
+        let mut out: Vec<Message> = Vec::new();
+        for i in said {
+            let entry = self.entries.get(i).ok_or_else(|| {
+                MessageError::new(&i.to_string(), format!("no entry {i} in a vocabulary of {}", self.entries.len()))
+            })?;
+            match (entry, out.iter_mut().find(|m| matches!(m, Message::RequestHelp(_)))) {
+                (Message::RequestHelp(p), Some(Message::RequestHelp(request))) => request.extend(p.iter().cloned()),
+                _ => out.push(entry.clone()),
+            }
+        }
+        Ok(out)
+    }
+
+    /// The entries that say `messages` (a request is one entry per predicate); a message
+    /// outside the vocabulary is an error naming it.
+    pub fn indices(&self, messages: &[Message]) -> Result<Vec<usize>, MessageError> {
+        let mut out = Vec::new();
+        for m in messages {
+            let parts = match m {
+                Message::RequestHelp(preds) => preds.iter().map(|p| Message::RequestHelp(vec![p.clone()])).collect(),
+                other => vec![other.clone()],
+            };
+            for part in parts {
+                let i = self
+                    .index
+                    .get(&part.symbolic())
+                    .ok_or_else(|| MessageError::new(&m.symbolic(), "not in this episode's vocabulary of messages"))?;
+                out.push(*i);
+            }
+        }
+        Ok(out)
     }
 }
 

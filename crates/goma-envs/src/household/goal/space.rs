@@ -70,6 +70,27 @@ pub fn count_weight(count: u32) -> f64 {
     }
 }
 
+/// Every predicate a goal hypothesis of `graph`'s apartment may hold: per goal type, each
+/// target node of its classes, each object class it asks for and each count from 1 to what the
+/// apartment supplies (at most [`MAX_COUNT`]), sorted. What a help request can name.
+pub fn predicate_alphabet(graph: &SceneGraph) -> Vec<Predicate> {
+    let available =
+        |class: &str| graph.nodes().iter().filter(|n| n.is_grabbable() && n.class_name == class).count() as u32;
+    let mut out = Vec::new();
+    for tpl in &TEMPLATES {
+        for target in graph.nodes().iter().filter(|n| tpl.targets.contains(&n.class_name.as_str())) {
+            for &(class, _) in tpl.slots {
+                for count in 1..=available(class).min(MAX_COUNT) {
+                    out.push(Predicate { relation: tpl.relation, class: class.to_string(), target: target.id, count });
+                }
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
 /// A finite goal space: the hypotheses the assistant weighs.
 #[derive(Debug, Clone, Serialize)]
 pub struct GoalSpace {
