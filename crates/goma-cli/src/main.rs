@@ -72,9 +72,10 @@ struct RenderArgs {
     /// Household: a WAH episode file.
     #[arg(long, conflicts_with_all = ["level", "recipe", "dawdle"])]
     episode: Option<PathBuf>,
-    /// Household: index of the built-in scenario (0-24), when no --episode is given.
+    /// Household: the built-in scenario, by index (0-24) or name (as `goma.builtin_scenarios`
+    /// lists them), when no --episode is given.
     #[arg(long, conflicts_with_all = ["episode", "level", "recipe", "dawdle"])]
-    scenario: Option<usize>,
+    scenario: Option<String>,
     /// Comma-separated methods drawn side by side on the same scenario, run and seed (instead
     /// of --method), e.g. no-comm,goma.
     #[arg(long, value_delimiter = ',', conflicts_with = "method")]
@@ -310,9 +311,10 @@ enum HouseholdCommand {
         /// A WAH episode file (default: the built-in scenario given by --scenario).
         #[arg(long)]
         episode: Option<PathBuf>,
-        /// Index of the built-in scenario (0-24) when no --episode is given.
-        #[arg(long, default_value_t = 0)]
-        scenario: usize,
+        /// The built-in scenario, by index (0-24) or name (as `goma.builtin_scenarios` lists
+        /// them), when no --episode is given.
+        #[arg(long, default_value = "0")]
+        scenario: String,
         #[command(flatten)]
         play: EpisodeArgs,
     },
@@ -365,7 +367,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
         }
         HouseholdCommand::Run { episode, scenario, play } => {
             only_for("household", &play.goma.settings(None, None))?;
-            let (scenarios, index) = household_scenario(episode.as_deref(), scenario)?;
+            let (scenarios, index) = household_scenario(episode.as_deref(), &scenario)?;
             play_episode(scenarios.as_ref(), index, &play, None)
         }
         HouseholdCommand::Export { out } => {
@@ -406,7 +408,7 @@ fn render(args: &RenderArgs) -> Result<()> {
     let household = args.episode.is_some() || args.scenario.is_some();
     only_for(if household { "household" } else { "overcooked" }, &settings)?;
     let (scenarios, index) = if household {
-        household_scenario(args.episode.as_deref(), args.scenario.unwrap_or(0))?
+        household_scenario(args.episode.as_deref(), args.scenario.as_deref().unwrap_or("0"))?
     } else {
         (args.kitchen.scenarios()?, 0)
     };
@@ -417,14 +419,25 @@ fn render(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// The household scenarios of `--episode` (its first) or the built-in `--scenario`, and its index.
-fn household_scenario(episode: Option<&Path>, scenario: usize) -> Result<(Box<dyn Scenarios>, usize)> {
+/// The household scenarios of `--episode` (its first) or the built-in `--scenario` (an index or
+/// a name), and its index.
+fn household_scenario(episode: Option<&Path>, scenario: &str) -> Result<(Box<dyn Scenarios>, usize)> {
     let scenarios = domain::find("household")?.scenarios(episode, None)?;
-    let n = scenarios.names().len();
-    let index = if episode.is_some() { 0 } else { scenario };
-    if index >= n {
-        bail!("--scenario: {scenario} is out of range (0-{})", n - 1);
+    if episode.is_some() {
+        return Ok((scenarios, 0));
     }
+    let names = scenarios.names();
+    let index = match scenario.parse::<usize>() {
+        Ok(i) if i < names.len() => i,
+        Ok(i) => bail!("--scenario: {i} is out of range (0-{})", names.len() - 1),
+        Err(_) => names.iter().position(|n| n == scenario).with_context(|| {
+            format!(
+                "--scenario: no built-in scenario `{scenario}` (give 0-{} or a name, e.g. {})",
+                names.len() - 1,
+                names[0]
+            )
+        })?,
+    };
     Ok((scenarios, index))
 }
 

@@ -276,3 +276,18 @@ fn a_single_that_failed_every_run_gives_a_warning_and_no_speedup() {
     ok(&st);
     assert!(!String::from_utf8_lossy(&st.stderr).contains("warning"));
 }
+
+#[test]
+fn a_built_in_household_scenario_is_named_by_index_or_by_the_name_python_uses() {
+    let record = |scenario: &str| {
+        let out = goma().args(["household", "run", "--method", "no-comm", "--scenario", scenario]).output().unwrap();
+        ok(&out);
+        String::from_utf8(out.stdout).unwrap().lines().last().unwrap().to_string()
+    };
+    assert_eq!(record("6"), record("builtin06_put_fridge_apt1"));
+    let bad = refused(&goma().args(["household", "run", "--scenario", "builtin99_nothing"]).output().unwrap());
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert!(bad[0].contains("no built-in scenario `builtin99_nothing`") && bad[0].contains("0-24"), "{bad:?}");
+    let far = refused(&goma().args(["render", "--scenario", "25", "--out", "x.png"]).output().unwrap());
+    assert!(far[0].contains("25 is out of range (0-24)"), "{far:?}");
+}
