@@ -124,7 +124,8 @@ def evaluate(
 
     ``records`` are the lines of ``episodes.jsonl`` and ``summary`` the document of
     ``summary.json`` (per-method table, the paired tests of ``goma`` and ``goma-value``, and the
-``bounds`` of the reference methods that ran). Both domains when ``domain`` is
+``bounds`` of the reference methods that ran; without the results folder's ``complete`` and
+``plan``). Ctrl-C stops it after the episodes in flight and raises ``KeyboardInterrupt``. Both domains when ``domain`` is
     None; ``methods`` default to the domain's methods, ``runs`` to 3 (household) or 10
     (Overcooked); ``path`` is a level or episode file or folder; ``jobs`` threads (all cores
     when None — the records do not depend on it).

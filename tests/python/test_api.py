@@ -30,6 +30,7 @@ def test_evaluate_gives_the_records_and_summary_of_goma_eval(goma_bin: Path, tmp
     summary = json.loads((tmp_path / "summary.json").read_text())
     got = goma.evaluate("overcooked", ["no-comm", "heur-comm", "goma"], runs=2, jobs=1)
     assert got["records"] == expected
+    assert summary.pop("complete") is True and set(summary.pop("plan")) == {"overcooked"}
     assert got["summary"] == summary
     table = got["summary"]["domains"]["overcooked"]["methods"]
     assert set(table) == {"no-comm", "heur-comm", "goma"}
@@ -131,7 +132,9 @@ def test_named_settings_and_bounds_reach_python(goma_bin: Path, tmp_path: Path) 
     out = cli(goma_bin, "eval", "overcooked", *args)
     assert out.returncode == 0, out.stderr
     got = goma.evaluate("overcooked", ["goma", "oracle"], runs=2, planner="prior")
-    assert got["summary"] == json.loads((tmp_path / "summary.json").read_text())
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    del summary["complete"], summary["plan"]
+    assert got["summary"] == summary
     bound = got["summary"]["domains"]["overcooked"]["bounds"]["oracle"]
     assert set(bound) == {"gain", "gain_p", "captured"} and "goma" in bound["captured"]
     with pytest.raises(goma.GomaError, match="unknown planner `lazy`"):

@@ -9,15 +9,27 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
-use goma_envs::eval::{self, Batch, EpisodeRecord};
+use goma_envs::eval::{self, Batch, BatchError, Control, EpisodeRecord};
 use goma_envs::grid::{Condition, GridPlan};
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
+use goma_envs::results::{self, Mode, ResultsDir};
 use goma_envs::settings::Settings;
 
+/// Print a line on stdout. A reader that closed it (`goma eval | head`) is no error: the run
+/// goes on (its files are still written) and only the printing stops.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::print_line(format_args!($($arg)*))
+    };
+}
+
 mod config;
+mod stop;
+
 use config::default_help;
 use indicatif::{ProgressBar, ProgressStyle};
+use stop::{Interrupted, Signals};
 
 #[derive(Parser)]
 #[command(name = "goma", version, about = "Goal-Oriented Mental Alignment: experiments, benchmarks and tools")]
@@ -147,12 +159,17 @@ struct EvalArgs {
     dawdle: Option<f64>,
     #[arg(long, help = default_help("ask_every", "Overcooked: heur-comm asks the human's progress every this many steps"))]
     ask_every: Option<u32>,
-    /// Write episodes.jsonl and summary.json here (a folder that is missing or empty, unless --force).
+    /// Write episodes.jsonl (each episode as it finishes) and summary.json here (a folder that
+    /// is missing or empty, unless --force or --resume).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Write into --out even when it holds files (those of the same names are overwritten).
-    #[arg(long)]
+    /// Write into --out even when it holds files (its run is started afresh).
+    #[arg(long, conflicts_with = "resume")]
     force: bool,
+    /// Continue the stopped or killed run in --out: its finished episodes are kept, the rest
+    /// run (the same flags as the run it holds).
+    #[arg(long, requires = "out")]
+    resume: bool,
     /// A TOML file of flags by name (`runs = 3`, `methods = ["no-comm", "goma"]`); flags given on
     /// the command line override it.
     #[arg(long)]
@@ -337,17 +354,38 @@ fn main() -> ExitCode {
         Command::Grid(mut args) => config::apply_grid(&sub("grid"), &mut args).and_then(|()| grid(&args)),
         Command::Bench(args) => bench(&args),
         Command::Plot { dir, out } => goma_envs::picture::fig3::plot_dir(&dir, out.as_deref())
-            .map(|p| println!("{}", p.display()))
+            .map(|p| out!("{}", p.display()))
             .map_err(Into::into),
         Command::Render(args) => render(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
+        Err(e) if closed_stdout(&e) => ExitCode::SUCCESS,
+        Err(e) => match e.downcast_ref::<Interrupted>() {
+            Some(stopped) => {
+                eprintln!("{stopped}");
+                ExitCode::from(stopped.code)
+            }
+            None => {
+                eprintln!("error: {e:#}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+/// The body of `out!`.
+fn print_line(line: std::fmt::Arguments<'_>) {
+    if let Err(e) = writeln!(std::io::stdout(), "{line}") {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("warning: cannot print: {e}");
         }
     }
+}
+
+/// Whether `e` is stdout closed by its reader (`goma ... | head`): not an error of ours.
+fn closed_stdout(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
 }
 
 #[allow(clippy::single_match_else)]
@@ -458,20 +496,6 @@ fn only_for(domain: &str, settings: &Settings) -> Result<()> {
     Ok(())
 }
 
-/// Refuse to write into `dir` when it holds anything, unless `force`: results are never
-/// overwritten silently.
-fn check_out(dir: Option<&Path>, force: bool) -> Result<()> {
-    let Some(dir) = dir else { return Ok(()) };
-    let full = match fs::read_dir(dir) {
-        Ok(mut entries) => entries.next().is_some(),
-        Err(_) => dir.exists(),
-    };
-    if full && !force {
-        bail!("--out {}: exists and is not empty; give --force to write into it anyway", dir.display());
-    }
-    Ok(())
-}
-
 /// A warning on stderr when `single` failed every run of some scenarios: their speedups mean
 /// nothing and are left out (`null`, `-` when none is left).
 fn warn_single_failed(batch: &Batch) {
@@ -493,27 +517,101 @@ fn eval(args: &EvalArgs) -> Result<()> {
     if let Some(name) = &args.domain {
         only_for(name, &settings)?;
     }
-    check_out(args.out.as_deref(), args.force)?;
+    let mode = match (args.force, args.resume) {
+        (_, true) => Mode::Resume,
+        (true, _) => Mode::Force,
+        _ => Mode::New,
+    };
+    let results = args.out.as_deref().map(|d| ResultsDir::open(d, mode).context("--out")).transpose()?;
     let pool = args.batch.pool()?;
+    let plans = domains.iter().map(|&d| Planned::of(d, args)).collect::<Result<Vec<_>>>()?;
+    if let Some(r) = &results {
+        r.begin(&manifest(&plans, args.batch.seed, &settings)?)?;
+        if r.resumed() > 0 {
+            eprintln!("{}: resuming, {} episode(s) already done", r.dir().display(), r.resumed());
+        }
+    }
+    let signals = Signals::install()?;
     let mut batches = Vec::new();
-    for d in domains {
-        let methods = args.methods.clone().unwrap_or_else(|| d.default_methods());
-        let scenarios = d.scenarios(args.batch.source(d.name()), None)?;
-        let runs = args.batch.runs.unwrap_or_else(|| d.default_runs());
-        let total = batch_size(scenarios.names().len(), &methods, runs);
-        let batch = with_progress(d.name(), total, |progress| {
-            pool.install(|| scenarios.evaluate(&methods, runs, args.batch.seed, &settings, progress))
-        })?;
+    for p in &plans {
+        let batch = run_planned(p, args.batch.seed, &settings, &pool, results.as_ref(), &signals)?;
         warn_single_failed(&batch);
-        print_table(&batch, &eval::with_silent(&methods));
+        print_table(&batch, &eval::with_silent(&p.methods));
         print_bounds(&batch.bounds);
         print_tests(&batch.tests);
         batches.push(batch);
     }
-    if let Some(dir) = &args.out {
-        write_outputs(dir, &batches)?;
+    if let Some(r) = &results {
+        let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
+        r.finish(&records, &eval::summary_json(&batches))?;
     }
     Ok(())
+}
+
+/// One domain of `goma eval`, loaded before any episode runs.
+struct Planned {
+    domain: &'static dyn Domain,
+    methods: Vec<String>,
+    scenarios: Box<dyn Scenarios>,
+    runs: u32,
+}
+
+impl Planned {
+    fn of(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
+        let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
+        let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
+        let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
+        Ok(Planned { domain, methods, scenarios, runs })
+    }
+}
+
+/// What a results folder's run is started with (and resumed only with): per domain its methods,
+/// runs and scenarios, and the provenance.
+fn manifest(plans: &[Planned], seed: u64, settings: &Settings) -> Result<serde_json::Value> {
+    let mut provenance = Vec::new();
+    let mut plan = serde_json::Map::new();
+    for p in plans {
+        provenance.push((p.domain.name(), p.scenarios.provenance(seed, settings)?));
+        let entry = serde_json::json!({ "methods": p.methods, "runs": p.runs, "scenarios": p.scenarios.names() });
+        plan.insert(p.domain.name().to_string(), entry);
+    }
+    let mut doc = eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
+    doc["plan"] = serde_json::Value::Object(plan);
+    Ok(doc)
+}
+
+/// Run one planned domain with a progress bar: each finished episode goes to the results
+/// folder's journal, its finished episodes are taken from it, and a signal stops the batch.
+fn run_planned(
+    p: &Planned,
+    seed: u64,
+    settings: &Settings,
+    pool: &rayon::ThreadPool,
+    results: Option<&ResultsDir>,
+    signals: &Signals,
+) -> Result<Batch> {
+    let name = p.domain.name();
+    let total = batch_size(p.scenarios.names().len(), &p.methods, p.runs);
+    let done = results.and_then(|r| r.done(name));
+    let outcome = with_progress(name, total, done.map_or(0, std::collections::HashMap::len), |tick| {
+        let finished = |r: &EpisodeRecord| {
+            if results.is_some_and(|res| !res.append(r)) {
+                signals.raise();
+            }
+            tick();
+        };
+        let control = Control { finished: &finished, done, stop: Some(signals.flag()) };
+        pool.install(|| p.scenarios.evaluate(&p.methods, p.runs, seed, settings, &control))
+    });
+    match outcome {
+        Err(e) if e.downcast_ref::<Interrupted>().is_some() => {
+            if let Some(r) = results {
+                r.check()?;
+            }
+            Err(Interrupted { code: signals.exit_code(), kept: results.map(|r| r.dir().display().to_string()) }.into())
+        }
+        other => other,
+    }
 }
 
 /// A progress bar on stderr for `total` episodes of `domain` (silent without a terminal).
@@ -526,23 +624,31 @@ fn episode_bar(domain: &str, total: usize) -> ProgressBar {
     bar
 }
 
-/// Run one domain's batch with a progress bar and a closing timing line on stderr.
+/// Run one domain's batch with a progress bar (starting at the `done` episodes a resumed run
+/// takes over) and a closing timing line on stderr. A stopped batch is an [`Interrupted`].
 fn with_progress(
     domain: &str,
     total: usize,
+    done: usize,
     run: impl FnOnce(&(dyn Fn() + Sync)) -> Result<Batch, goma_envs::Error>,
 ) -> Result<Batch> {
     let bar = episode_bar(domain, total);
+    bar.set_position(done as u64);
     let start = Instant::now();
     let batch = run(&|| bar.inc(1)).map_err(|e| match e {
-        goma_envs::Error::Batch(goma_envs::eval::BatchError::NoMethods) => {
-            anyhow::anyhow!("--methods: give at least one method")
-        }
+        goma_envs::Error::Batch(BatchError::NoMethods) => anyhow::anyhow!("--methods: give at least one method"),
+        goma_envs::Error::Batch(BatchError::Interrupted) => Interrupted { code: 130, kept: None }.into(),
         other => anyhow::anyhow!("{other}"),
-    })?;
+    });
+    let finished = bar.position();
     bar.finish_and_clear();
-    eprintln!("{domain}: {} episodes in {:.2} s", bar.position(), start.elapsed().as_secs_f64());
-    Ok(batch)
+    let resumed = if done > 0 { format!(" ({done} resumed)") } else { String::new() };
+    let secs = start.elapsed().as_secs_f64();
+    match &batch {
+        Ok(_) => eprintln!("{domain}: {finished} episodes{resumed} in {secs:.2} s"),
+        Err(_) => eprintln!("{domain}: stopped after {finished} of {total} episodes{resumed}, {secs:.2} s"),
+    }
+    batch
 }
 
 /// Episodes one batch runs: `single` is added when missing, and `no-comm` when a reference
@@ -564,12 +670,19 @@ fn captured(bound: &goma_envs::eval::Bound, method: &str) -> String {
 
 /// The per-method table, with one "captured" column per reference that ran.
 fn print_table(batch: &Batch, order: &[String]) {
-    println!("{}", batch.domain);
+    out!("{}", batch.domain);
     let refs: Vec<&String> = batch.bounds.keys().collect();
     let head = refs.iter().map(|r| format!(" {:>14}", format!("of {r}"))).collect::<Vec<_>>().concat();
-    println!(
+    out!(
         "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7} {:>8}{head}",
-        "method", "episodes", "success", "steps", "speedup [95% CI]", "cost", "utter.", "cold"
+        "method",
+        "episodes",
+        "success",
+        "steps",
+        "speedup [95% CI]",
+        "cost",
+        "utter.",
+        "cold"
     );
     for m in order {
         if let Some(s) = batch.table.get(m) {
@@ -582,7 +695,7 @@ fn print_table(batch: &Batch, order: &[String]) {
                 (Some(v), Some([lo, hi])) => format!("{v:>7.3} [{lo:>6.3}, {hi:>6.3}]"),
                 _ => format!("{:>22}", "-"),
             };
-            println!(
+            out!(
                 "{:<14} {:>8} {:>7.1}% {:>7.2} {speedup} {:>7.2} {:>7.2} {:>8}{captured}",
                 m,
                 s.episodes,
@@ -599,7 +712,7 @@ fn print_table(batch: &Batch, order: &[String]) {
 /// One line per reference: its gain over no-comm (the bound) and that gain's p-value.
 fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bound>) {
     for (reference, b) in bounds {
-        println!(
+        out!(
             "bound: {reference} gains {:.2} cost over {} (p = {}); \"of {reference}\" is the share of it each method gets",
             b.gain,
             eval::SILENT,
@@ -621,29 +734,22 @@ fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::Paire
     if tests.is_empty() {
         return;
     }
-    println!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
+    out!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
     for (name, t) in tests {
         let fmt = p_value;
         let cold = t.coldness_p.map(|p| format!(" coldness p = {:<10}", fmt(p))).unwrap_or_default();
-        println!(
-            "  {name:<24} steps p = {:<10} cost p = {:<10}{cold} ({} pairs)",
-            fmt(t.steps_p),
-            fmt(t.cost_p),
-            t.pairs
-        );
+        out!("  {name:<24} steps p = {:<10} cost p = {:<10}{cold} ({} pairs)", fmt(t.steps_p), fmt(t.cost_p), t.pairs);
     }
 }
 
+/// One condition's folder of a grid: `episodes.jsonl` and `summary.json`, each written whole.
 fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
     fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();
-    let p = dir.join("episodes.jsonl");
-    fs::write(&p, goma_envs::eval::episodes_jsonl(&records))
-        .with_context(|| format!("{}: cannot write", p.display()))?;
-    let p = dir.join("summary.json");
-    let doc = goma_envs::eval::summary_json(batches);
-    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
-        .with_context(|| format!("{}: cannot write", p.display()))?;
+    results::write_atomic(&dir.join(results::EPISODES), eval::episodes_jsonl(&records).as_bytes())?;
+    let mut doc = eval::summary_json(batches);
+    doc["complete"] = serde_json::Value::Bool(true);
+    results::write_json(&dir.join(results::SUMMARY), &doc)?;
     Ok(())
 }
 
@@ -655,7 +761,8 @@ fn grid(args: &GridArgs) -> Result<()> {
     };
     let sources =
         domain::registry().iter().filter_map(|d| args.batch.source(d.name()).map(|p| (d.name(), p))).collect();
-    check_out(args.out.as_deref(), args.force)?;
+    let mode = if args.force { Mode::Force } else { Mode::New };
+    let _claimed = args.out.as_deref().map(|d| results::claim(d, mode).context("--out")).transpose()?;
     let b = &args.batch;
     let plan = GridPlan { methods: args.methods.clone(), runs: b.runs, seed: b.seed, sources };
     let pool = b.pool()?;
@@ -732,13 +839,13 @@ fn print_rows(rows: &[Vec<String>], markdown: bool) {
         (0..rows[0].len()).map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0)).collect();
     for (k, r) in rows.iter().enumerate() {
         if markdown {
-            println!("| {} |", r.join(" | "));
+            out!("| {} |", r.join(" | "));
             if k == 0 {
-                println!("|{}|", vec!["---"; r.len()].join("|"));
+                out!("|{}|", vec!["---"; r.len()].join("|"));
             }
         } else {
             let cells: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
-            println!("{}", cells.join("  ").trim_end());
+            out!("{}", cells.join("  ").trim_end());
         }
     }
 }
@@ -760,9 +867,7 @@ fn write_grid(dir: &Path, done: &[(Condition, Batch)]) -> Result<()> {
         top.remove("settings");
     }
     doc["conditions"] = serde_json::Value::Array(entries);
-    let p = dir.join("grid.json");
-    fs::write(&p, serde_json::to_string_pretty(&doc)? + "\n")
-        .with_context(|| format!("{}: cannot write", p.display()))?;
+    results::write_json(&dir.join("grid.json"), &doc)?;
     Ok(())
 }
 
@@ -771,10 +876,10 @@ fn bench(args: &BenchArgs) -> Result<()> {
     let rows = domain::find(&args.domain)?.bench(&plan, &|line| eprintln!("{line}"))?;
     if args.json {
         let records: Vec<&serde_json::Value> = rows.iter().map(|r| &r.record).collect();
-        println!("{}", serde_json::to_string_pretty(&records)?);
+        out!("{}", serde_json::to_string_pretty(&records)?);
     } else {
         for row in &rows {
-            println!("{}", row.line);
+            out!("{}", row.line);
         }
     }
     Ok(())

@@ -361,15 +361,22 @@ pub fn summary_json(batches: &[Batch]) -> serde_json::Value {
 /// value; GOMA's are shared), `seed` (the first batch's), `version` (goma's) and `sources`
 /// (per domain, `{"source": "builtin" | PATH, "hash": "fnv1a64:…"}`).
 pub fn provenance_json(batches: &[Batch]) -> serde_json::Value {
+    provenance_of(batches.iter().map(|b| (b.domain.as_str(), &b.provenance)))
+}
+
+/// [`provenance_json`] of each domain's provenance, known before its batch runs.
+pub fn provenance_of<'a>(domains: impl IntoIterator<Item = (&'a str, &'a Provenance)>) -> serde_json::Value {
     let mut settings = serde_json::Map::new();
     let mut sources = serde_json::Map::new();
-    for b in batches {
-        settings.extend(b.provenance.settings.clone());
-        sources.insert(b.domain.clone(), b.provenance.source.json());
+    let mut seed = None;
+    for (domain, p) in domains {
+        settings.extend(p.settings.clone());
+        sources.insert(domain.to_string(), p.source.json());
+        seed.get_or_insert(p.seed);
     }
     serde_json::json!({
         "settings": settings,
-        "seed": batches.first().map_or(0, |b| b.provenance.seed),
+        "seed": seed.unwrap_or(0),
         "version": env!("CARGO_PKG_VERSION"),
         "sources": sources,
     })
@@ -394,6 +401,10 @@ pub enum BatchError {
     /// No method was given.
     #[error("give at least one method")]
     NoMethods,
+    /// The batch was stopped ([`Control::stop`]) before every episode ran; the episodes that
+    /// finished were passed to [`Control::finished`].
+    #[error("stopped before every episode ran")]
+    Interrupted,
     /// An episode failed (a malformed scenario).
     #[error("{scenario}: {source}")]
     Episode {
@@ -414,22 +425,59 @@ pub fn with_silent(names: &[String]) -> Vec<String> {
     out
 }
 
+/// An episode of a batch by what names it: scenario, method and run (within one domain, seed
+/// and settings).
+pub type EpisodeKey = (String, String, u32);
+
+/// The key of `record`.
+pub fn key_of(record: &EpisodeRecord) -> EpisodeKey {
+    (record.scenario.clone(), record.method.clone(), record.run)
+}
+
+/// What the caller of a batch controls while it runs.
+#[derive(Clone, Copy)]
+pub struct Control<'a> {
+    /// Called once per episode run (not for those taken from `done`), from worker threads, with
+    /// its record: progress bars, and the results folder's journal.
+    pub finished: &'a (dyn Fn(&EpisodeRecord) + Sync),
+    /// Episodes already run (a resumed batch): taken as they are instead of run again.
+    pub done: Option<&'a std::collections::HashMap<EpisodeKey, EpisodeRecord>>,
+    /// When raised, episodes not started yet are not started and the batch ends
+    /// [`BatchError::Interrupted`] once those in flight are done.
+    pub stop: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+impl Control<'_> {
+    /// Nothing to call, nothing done, never stopped.
+    pub const NONE: Control<'static> = Control { finished: &|_| {}, done: None, stop: None };
+
+    /// Only `finished`.
+    pub fn notify(finished: &(dyn Fn(&EpisodeRecord) + Sync)) -> Control<'_> {
+        Control { finished, done: None, stop: None }
+    }
+
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+    }
+}
+
 /// Every (scenario, method, run) episode of one domain, in parallel on the current rayon pool.
 /// `single` is run too when missing (speedup needs it) and left out of the records again;
 /// `no-comm` joins the methods when a reference runs ([`with_silent`]).
-/// `progress` is called once per finished episode (from worker threads). Records come out in
-/// (scenario, method, run) order whatever the number of threads.
+/// `control.finished` is called once per episode run (from worker threads), episodes in
+/// `control.done` are taken as they are, and `control.stop` ends the batch early. Records come
+/// out in (scenario, method, run) order whatever the number of threads.
 pub fn run_batch<M, E>(
     domain: &str,
     scenarios: &[String],
     names: &[String],
     single: M,
     runs: u32,
-    progress: &(dyn Fn() + Sync),
+    control: &Control<'_>,
     episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, E> + Sync,
 ) -> Result<Batch, BatchError>
 where
-    M: Copy + PartialEq + Send + Sync + std::str::FromStr<Err = crate::error::UnknownName>,
+    M: Copy + PartialEq + Send + Sync + std::fmt::Display + std::str::FromStr<Err = crate::error::UnknownName>,
     E: Into<crate::error::Error>,
 {
     use rayon::prelude::*;
@@ -446,15 +494,23 @@ where
     let jobs: Vec<(usize, M, u32)> = (0..scenarios.len())
         .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
         .collect();
-    let mut records: Vec<EpisodeRecord> = jobs
+    let key = |s: usize, m: M, r: u32| (scenarios[s].clone(), m.to_string(), r);
+    let ran: Vec<Option<EpisodeRecord>> = jobs
         .par_iter()
         .map(|&(s, m, r)| {
+            if let Some(done) = control.done.and_then(|d| d.get(&key(s, m, r))) {
+                return Ok(Some(done.clone()));
+            }
+            if control.stopped() {
+                return Ok(None);
+            }
             let out = episode(s, m, r)
-                .map_err(|e| BatchError::Episode { scenario: scenarios[s].clone(), source: Box::new(e.into()) });
-            progress();
-            out
+                .map_err(|e| BatchError::Episode { scenario: scenarios[s].clone(), source: Box::new(e.into()) })?;
+            (control.finished)(&out);
+            Ok(Some(out))
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, BatchError>>()?;
+    let mut records: Vec<EpisodeRecord> = ran.into_iter().collect::<Option<_>>().ok_or(BatchError::Interrupted)?;
     let table = summarize(&records, names);
     let bounds = bounds(&records, names);
     let single_failed = single_failed(&records);

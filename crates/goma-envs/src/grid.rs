@@ -137,7 +137,7 @@ pub fn run_grid(
         let scenarios = d.scenarios(source, None)?;
         let methods = plan.methods.clone().unwrap_or_else(|| grid_methods(d));
         let runs = plan.runs.unwrap_or_else(|| d.default_runs());
-        let batch = scenarios.evaluate(&methods, runs, plan.seed, &c.settings()?, &|| {})?;
+        let batch = scenarios.evaluate(&methods, runs, plan.seed, &c.settings()?, &crate::eval::Control::NONE)?;
         progress(c, &batch);
         out.push(batch);
     }

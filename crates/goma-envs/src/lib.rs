@@ -13,6 +13,7 @@ pub mod grid;
 pub mod household;
 pub mod overcooked;
 pub mod picture;
+pub mod results;
 pub mod settings;
 pub mod stats;
 

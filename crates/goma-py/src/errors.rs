@@ -54,6 +54,7 @@ fn exception(e: &Error, message: String) -> PyErr {
         Error::Picture(_) => PictureError::new_err(message),
         Error::Batch(BatchError::Episode { source, .. }) => exception(source, message),
         Error::Batch(BatchError::NoMethods) => SettingsError::new_err("methods: give at least one method"),
+        Error::Batch(BatchError::Interrupted) => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
     }
 }
 

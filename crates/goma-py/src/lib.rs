@@ -14,6 +14,7 @@
 mod convert;
 mod errors;
 mod household;
+mod interrupt;
 mod overcooked;
 mod picture;
 
@@ -79,7 +80,8 @@ pub(crate) fn record_json(record: &EpisodeRecord) -> serde_json::Value {
 
 /// Evaluate methods on a domain's scenarios (every domain when `domain` is None), as `goma
 /// eval` does: returns `{"records": [...], "summary": {...}}`, the records of `episodes.jsonl`
-/// and the document of `summary.json`.
+/// and the document of `summary.json`. Ctrl-C stops it after the episodes in flight and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (domain = None, methods = None, *, runs = None, seed = 0, path = None, jobs = None, settings = None))]
 #[allow(clippy::too_many_arguments)]
@@ -111,7 +113,11 @@ fn evaluate(
             let names = methods.clone().unwrap_or_else(|| d.default_methods());
             let scenarios = d.scenarios(path.as_deref(), None).map_err(PyGomaError::from)?;
             let runs = runs.unwrap_or_else(|| d.default_runs());
-            let batch = py.detach(|| pool.install(|| scenarios.evaluate(&names, runs, seed, &s, &|| {})));
+            let stop = std::sync::atomic::AtomicBool::new(false);
+            let control = goma_envs::eval::Control { stop: Some(&stop), ..goma_envs::eval::Control::NONE };
+            let batch = interrupt::interruptible(py, &stop, || {
+                pool.install(|| scenarios.evaluate(&names, runs, seed, &s, &control))
+            })?;
             batches.push(batch.map_err(PyGomaError::from)?);
         }
         let records: Vec<EpisodeRecord> = batches.iter().flat_map(|b| b.records.iter().cloned()).collect();

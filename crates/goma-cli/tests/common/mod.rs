@@ -9,6 +9,7 @@ pub fn goma() -> Command {
 }
 
 /// A tiny household episode file.
+#[allow(dead_code)] // not every test file uses it
 pub fn tiny() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../goma-envs/tests/data/tiny_kitchen.json")
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::HouseholdError;
 use crate::error::{Error, UnknownName};
-use crate::eval::{Batch, Provenance, Source};
+use crate::eval::{Batch, Control, Provenance, Source};
 use crate::household::{self, Episode, HouseholdMethod};
 use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
@@ -67,12 +67,16 @@ impl Scenarios for Episodes {
         runs: u32,
         seed: u64,
         settings: &Settings,
-        progress: &(dyn Fn() + Sync),
+        control: &Control<'_>,
     ) -> Result<Batch, Error> {
         let config = settings.household()?;
-        let mut batch = household::evaluate(&self.0, methods, runs, seed, &config, progress)?;
-        batch.provenance = Provenance { settings: settings.effective("household")?, seed, source: self.1.clone() };
+        let mut batch = household::evaluate(&self.0, methods, runs, seed, &config, control)?;
+        batch.provenance = self.provenance(seed, settings)?;
         Ok(batch)
+    }
+
+    fn provenance(&self, seed: u64, settings: &Settings) -> Result<Provenance, Error> {
+        Ok(Provenance { settings: settings.effective("household")?, seed, source: self.1.clone() })
     }
 
     fn run_episode(

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::error::{Error, UnknownName};
-use crate::eval::{Batch, EpisodeRecord};
+use crate::eval::{Batch, Control, EpisodeRecord, Provenance};
 use crate::picture::EpisodePictures;
 use crate::settings::Settings;
 
@@ -61,15 +61,18 @@ pub trait Scenarios: Send + Sync {
     /// Their names, in order.
     fn names(&self) -> Vec<String>;
     /// Every (scenario, method, run) episode on the current rayon pool (what `goma eval`
-    /// runs); `progress` is called after each episode.
+    /// runs), under `control` (progress, resumed episodes, stopping: [`Control`]).
     fn evaluate(
         &self,
         methods: &[String],
         runs: u32,
         seed: u64,
         settings: &Settings,
-        progress: &(dyn Fn() + Sync),
+        control: &Control<'_>,
     ) -> Result<Batch, Error>;
+    /// What a batch of these scenarios with `seed` and `settings` runs with (its
+    /// [`Batch::provenance`]), known before it runs.
+    fn provenance(&self, seed: u64, settings: &Settings) -> Result<Provenance, Error>;
     /// One episode of scenario `index` with its step log (one JSON object a step).
     fn run_episode(
         &self,
@@ -144,7 +147,7 @@ mod tests {
             let s = Settings::default();
             let run = one.run_episode(0, "no-comm", 1, 0, &s).unwrap();
             assert_eq!(run.log.len() as u32, run.record.steps.min(100), "{}", d.name());
-            let batch = one.evaluate(&["no-comm".to_string()], 2, 0, &s, &|| {}).unwrap();
+            let batch = one.evaluate(&["no-comm".to_string()], 2, 0, &s, &Control::NONE).unwrap();
             assert_eq!(batch.records[1], run.record, "{}", d.name());
             assert!(one.run_episode(0, "chatty", 0, 0, &s).unwrap_err().to_string().contains("unknown"));
         }

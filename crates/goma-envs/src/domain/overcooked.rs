@@ -4,7 +4,7 @@ use std::path::Path;
 
 use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, LevelError, UnknownName};
-use crate::eval::{Batch, Provenance, Source};
+use crate::eval::{Batch, Control, Provenance, Source};
 use crate::overcooked::{self, Level, OvercookedMethod};
 use crate::picture::{self, EpisodePictures};
 use crate::settings::Settings;
@@ -69,12 +69,16 @@ impl Scenarios for Levels {
         runs: u32,
         seed: u64,
         settings: &Settings,
-        progress: &(dyn Fn() + Sync),
+        control: &Control<'_>,
     ) -> Result<Batch, Error> {
         let config = settings.overcooked()?;
-        let mut batch = overcooked::evaluate(&self.0, methods, runs, seed, &config, progress)?;
-        batch.provenance = Provenance { settings: settings.effective("overcooked")?, seed, source: self.1.clone() };
+        let mut batch = overcooked::evaluate(&self.0, methods, runs, seed, &config, control)?;
+        batch.provenance = self.provenance(seed, settings)?;
         Ok(batch)
+    }
+
+    fn provenance(&self, seed: u64, settings: &Settings) -> Result<Provenance, Error> {
+        Ok(Provenance { settings: settings.effective("overcooked")?, seed, source: self.1.clone() })
     }
 
     fn run_episode(

@@ -274,17 +274,17 @@ pub fn episode_layout(episode: &Episode) -> Layout {
 pub const DEFAULT_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
 
 /// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
-/// pool — what `goma eval household` runs. `progress` is called after every episode.
+/// pool — what `goma eval household` runs, under `control` ([`crate::eval::Control`]).
 pub fn evaluate(
     episodes: &[Episode],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &HouseholdConfig,
-    progress: &(dyn Fn() + Sync),
+    control: &crate::eval::Control<'_>,
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
-    crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, progress, |s, m, r| {
+    crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, control, |s, m, r| {
         Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }

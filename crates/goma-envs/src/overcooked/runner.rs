@@ -294,17 +294,17 @@ fn record(world: &KitchenWorld, method: OvercookedMethod, run: u32, seed: u64, u
 pub const DEFAULT_METHODS: &str = "single,no-comm,heur-comm,goma";
 
 /// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
-/// pool — what `goma eval overcooked` runs. `progress` is called after every episode.
+/// pool — what `goma eval overcooked` runs, under `control` ([`crate::eval::Control`]).
 pub fn evaluate(
     levels: &[Level],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &KitchenConfig,
-    progress: &(dyn Fn() + Sync),
+    control: &crate::eval::Control<'_>,
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
-    crate::eval::run_batch("overcooked", &names, methods, OvercookedMethod::Single, runs, progress, |s, m, r| {
+    crate::eval::run_batch("overcooked", &names, methods, OvercookedMethod::Single, runs, control, |s, m, r| {
         run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec)
     })
 }
