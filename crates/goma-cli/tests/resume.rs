@@ -43,9 +43,10 @@ fn wait_at_most(child: &mut Child, limit: Duration) -> (std::process::ExitStatus
     }
 }
 
+/// Send SIG`name` to `child` (through the shell's own `kill`, there on every machine).
 fn signal(child: &Child, name: &str) {
-    let pid = child.id().to_string();
-    assert!(Command::new("kill").args([&format!("-{name}"), pid.as_str()]).status().unwrap().success());
+    let line = format!("kill -{name} {}", child.id());
+    assert!(Command::new("sh").args(["-c", &line]).status().unwrap().success());
 }
 
 fn summary(dir: &Path) -> Value {
