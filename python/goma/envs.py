@@ -91,7 +91,14 @@ def _indices(env: Any, actions: Dict[str, int], idle: int) -> List[int]:
     unknown = set(actions) - set(env.agents)
     if unknown:
         raise _goma.ActionError(f"no such agent(s) in play: {sorted(unknown)}")
-    return [int(actions.get(agent, idle)) for agent in AGENTS]
+    return [_index(agent, actions.get(agent, idle)) for agent in AGENTS]
+
+
+def _index(agent: str, action: Any) -> int:
+    """``action`` as an index: an ``int`` or numpy integer, never a ``bool`` or a float."""
+    if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)):
+        raise _goma.ActionError(f"{agent}: an action is an int (numpy integers too), got {action!r}")
+    return int(action)
 
 
 def _check_render_mode(render_mode: Optional[str]) -> None:

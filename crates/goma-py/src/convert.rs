@@ -33,6 +33,62 @@ pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
     Ok(s)
 }
 
+/// The world a policy was made for: it refuses to play another one (its plans, beliefs and
+/// seeds are of that world).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MadeFor {
+    name: String,
+    fingerprint: u64,
+}
+
+impl MadeFor {
+    /// A world called `name` with these identifying `parts` (sizes, goal, ...).
+    pub fn new(name: &str, parts: &[String]) -> MadeFor {
+        let fingerprint =
+            parts.iter().fold(goma_envs::eval::stable_hash(name), |h, p| goma_envs::eval::fnv1a(h, p.as_bytes()));
+        MadeFor { name: name.to_string(), fingerprint }
+    }
+
+    /// An `ActionError` unless `world` is the world this `policy` was made for.
+    pub fn check(&self, world: &MadeFor, policy: &str) -> PyResult<()> {
+        if self == world {
+            return Ok(());
+        }
+        Err(crate::errors::ActionError::new_err(format!(
+            "this {policy} was made for `{}`; it cannot play `{}` (make one for that world)",
+            self.name, world.name
+        )))
+    }
+}
+
+/// Action indices from Python: each an `int` (numpy integers too), never a `bool` or a float
+/// (`True` or `1.7` are refused, not read as 1), else an `ActionError` naming the seat.
+pub fn action_indices(actions: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+    let items: Vec<Bound<'_, PyAny>> = actions.try_iter().and_then(|it| it.collect()).map_err(|_| {
+        crate::errors::ActionError::new_err(format!("actions: expected a list, got {}", type_name(actions)))
+    })?;
+    items
+        .iter()
+        .enumerate()
+        .map(|(seat, a)| {
+            let refused = || {
+                crate::errors::ActionError::new_err(format!(
+                    "seat {seat}: an action is an int (numpy integers too), got {} {}",
+                    type_name(a),
+                    a.repr().map_or_else(|_| "?".to_string(), |r| r.to_string())
+                ))
+            };
+            if a.is_instance_of::<PyBool>() || a.is_instance_of::<pyo3::types::PyFloat>() {
+                return Err(refused());
+            }
+            let index = a.call_method0("__index__").map_err(|_| refused())?;
+            index.extract::<i64>().map_err(|_| {
+                crate::errors::ActionError::new_err(format!("seat {seat}: action {index} is out of range"))
+            })
+        })
+        .collect()
+}
+
 fn bad_setting(name: &str, message: impl Into<String>) -> PyErr {
     PyGomaError::from(SettingsError::value(name, message)).into()
 }

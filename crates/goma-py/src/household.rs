@@ -12,7 +12,7 @@ use goma_envs::picture::floor_plan::Watcher;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-use crate::convert::{from_json, settings, type_name};
+use crate::convert::{from_json, settings, type_name, MadeFor};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first episode of `path`, else the built-in `scenario`, else the first built-in.
@@ -67,7 +67,7 @@ impl HouseholdWorld {
     fn __setstate__(&mut self, history: Vec<Vec<i64>>) -> PyResult<()> {
         self.reset();
         for actions in history {
-            self.step(actions)?;
+            self.apply(actions)?;
         }
         Ok(())
     }
@@ -106,13 +106,8 @@ impl HouseholdWorld {
     /// Do `actions[i]` (an index into `action_names()`, 0 nothing) for the human (0) and the
     /// assistant (1); returns each seat's failure message (None: done). A failed action changes
     /// nothing; an index out of range is an `ActionError` and nothing is done.
-    fn step(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
-        let errors = self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?;
-        self.history.push(actions);
-        if let Ok(w) = &mut self.watcher {
-            w.record(&self.world, &[]);
-        }
-        Ok(errors)
+    fn step(&mut self, actions: &Bound<'_, PyAny>) -> PyResult<Vec<Option<String>>> {
+        self.apply(crate::convert::action_indices(actions)?)
     }
 
     /// The floor plan drawn now, both agents' paths so far: `(height, width, rgb)` with
@@ -202,6 +197,23 @@ impl HouseholdWorld {
 }
 
 impl HouseholdWorld {
+    /// Which world this is, for the policies made for it.
+    fn made_for(&self) -> MadeFor {
+        let goal = self.world.episode.goal.iter().map(ToString::to_string).collect::<Vec<_>>().join(" ");
+        let sizes = format!("{} {}", self.world.nodes().len(), self.world.actions().len());
+        MadeFor::new(&self.world.episode.name, &[goal, sizes])
+    }
+
+    /// [`HouseholdWorld::step`] with the indices read, and kept in the history.
+    fn apply(&mut self, actions: Vec<i64>) -> PyResult<Vec<Option<String>>> {
+        let errors = self.world.step_indices(&actions).map(Vec::from).map_err(PyGomaError::from)?;
+        self.history.push(actions);
+        if let Ok(w) = &mut self.watcher {
+            w.record(&self.world, &[]);
+        }
+        Ok(errors)
+    }
+
     fn watcher(&self) -> PyResult<&Watcher> {
         self.watcher.as_ref().map_err(|e| crate::errors::EpisodeError::new_err(e.clone()))
     }
@@ -213,6 +225,7 @@ impl HouseholdWorld {
 #[pyclass(module = "goma._goma")]
 struct HouseholdHuman {
     policy: household::env::HumanPolicy,
+    made_for: MadeFor,
 }
 
 #[pymethods]
@@ -233,18 +246,20 @@ impl HouseholdHuman {
         } else {
             household::env::HumanPolicy::new(&world.world, &config, ep_seed)
         };
-        Ok(Self { policy })
+        Ok(Self { policy, made_for: world.made_for() })
     }
 
     /// Its next action index in `world` (no messages).
-    fn act(&mut self, world: &HouseholdWorld) -> usize {
-        self.policy.act(&world.world)
+    fn act(&mut self, world: &HouseholdWorld) -> PyResult<usize> {
+        self.made_for.check(&world.made_for(), "human")?;
+        Ok(self.policy.act(&world.world))
     }
 
     /// Take in `heard` (the assistant's messages of the last step, symbolic), and return its
     /// action index and what it says (the request at the first step, answers).
     #[pyo3(signature = (world, heard = Vec::new()))]
     fn step(&mut self, world: &HouseholdWorld, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
+        self.made_for.check(&world.made_for(), "human")?;
         let heard = world.world.parse_messages(&heard).map_err(PyGomaError::from)?;
         guarded(|| {
             let (a, says) = self.policy.step(&world.world, &heard);
@@ -258,6 +273,7 @@ impl HouseholdHuman {
 #[pyclass(module = "goma._goma")]
 struct HouseholdAssistant {
     policy: household::env::AssistantPolicy,
+    made_for: MadeFor,
     method: String,
     message_likelihood: Option<Py<PyAny>>,
 }
@@ -282,7 +298,7 @@ impl HouseholdAssistant {
         let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
         let policy =
             household::env::AssistantPolicy::new(&world.world, m, &config, ep_seed).map_err(PyGomaError::from)?;
-        Ok(Self { policy, method: m.name().to_string(), message_likelihood })
+        Ok(Self { policy, made_for: world.made_for(), method: m.name().to_string(), message_likelihood })
     }
 
     /// Take in the human's messages `heard` (symbolic), perceive, speak and act; `human_action`
@@ -296,15 +312,25 @@ impl HouseholdAssistant {
         heard: Vec<String>,
         human_action: usize,
     ) -> PyResult<(usize, Vec<String>)> {
+        self.made_for.check(&world.made_for(), "assistant")?;
         let heard = world.world.parse_messages(&heard).map_err(PyGomaError::from)?;
         let cb = self.message_likelihood.as_ref().map(|c| c.clone_ref(py));
+        // A BaseException that is no Exception (KeyboardInterrupt, SystemExit) is not the
+        // callback's failure but the user's wish: it propagates unchanged.
+        let mut stopped: Option<PyErr> = None;
         let mut hook = |m: &household::Message,
                         goals: &[Vec<household::Predicate>]|
          -> Result<Option<Vec<f64>>, LikelihoodError> {
             let Some(cb) = &cb else { return Ok(None) };
             let hook_error = |reason: String| LikelihoodError::Hook { reason };
             let goals: Vec<Vec<String>> = goals.iter().map(|g| g.iter().map(ToString::to_string).collect()).collect();
-            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| hook_error(format!("raised {e}")))?;
+            let r = cb.bind(py).call1((m.symbolic(), goals)).map_err(|e| {
+                let reason = format!("raised {e}");
+                if !e.is_instance_of::<pyo3::exceptions::PyException>(py) {
+                    stopped = Some(e);
+                }
+                hook_error(reason)
+            })?;
             if r.is_none() {
                 return Ok(None);
             }
@@ -318,6 +344,9 @@ impl HouseholdAssistant {
             let heard_ok = policy.hear(w, &heard, &mut hook);
             Ok((heard_ok, py.detach(|| policy.decide(w, human_action))))
         })?;
+        if let Some(e) = stopped {
+            return Err(e);
+        }
         let says: Vec<String> = says.iter().map(household::Message::symbolic).collect();
         if let Err(e) = heard_ok {
             let kwargs = PyDict::new(py);

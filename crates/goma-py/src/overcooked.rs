@@ -12,7 +12,7 @@ use goma_envs::overcooked::{self, Level, OvercookedMethod};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-use crate::convert::{from_json, settings};
+use crate::convert::{from_json, settings, MadeFor};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first level of `path`, else the built-in `scenario`, else Burger.
@@ -39,6 +39,8 @@ struct OvercookedKitchen {
     source: (Option<String>, Option<PathBuf>),
     /// The actions of every step since the start, as given (a pickle replays them).
     history: Vec<Vec<i64>>,
+    /// The level's name and its kitchen at the start.
+    made_for: MadeFor,
 }
 
 #[pymethods]
@@ -49,7 +51,8 @@ impl OvercookedKitchen {
     fn new(scenario: Option<String>, path: Option<PathBuf>) -> PyResult<Self> {
         let level = first_level(scenario.as_deref(), path.clone())?;
         let world = KitchenWorld::new(&level, 2).map_err(PyGomaError::from)?;
-        Ok(Self { world, source: (scenario, path), history: Vec::new() })
+        let made_for = MadeFor::new(level.name(), &[world.kitchen().to_string()]);
+        Ok(Self { world, source: (scenario, path), history: Vec::new(), made_for })
     }
 
     /// Pickling: the kitchen is re-created from its scenario or path and the actions of its
@@ -63,7 +66,7 @@ impl OvercookedKitchen {
     fn __setstate__(&mut self, history: Vec<Vec<i64>>) -> PyResult<()> {
         self.reset();
         for actions in history {
-            self.step(actions)?;
+            self.apply(actions)?;
         }
         Ok(())
     }
@@ -82,10 +85,8 @@ impl OvercookedKitchen {
 
     /// Step both seats (`actions[i]` an index into up, down, left, right, stay); returns
     /// whether the episode is over. A bad action changes nothing.
-    fn step(&mut self, actions: Vec<i64>) -> PyResult<bool> {
-        let done = self.world.step_indices(&actions).map_err(PyGomaError::from)?;
-        self.history.push(actions);
-        Ok(done)
+    fn step(&mut self, actions: &Bound<'_, PyAny>) -> PyResult<bool> {
+        self.apply(crate::convert::action_indices(actions)?)
     }
 
     /// Seat `seat`'s view as one-hot channels: `height * width * len(channel_names)` bytes of
@@ -176,11 +177,26 @@ impl OvercookedKitchen {
     }
 }
 
+impl OvercookedKitchen {
+    /// Which kitchen this is, for the policies made for it.
+    fn made_for(&self) -> MadeFor {
+        self.made_for.clone()
+    }
+
+    /// [`OvercookedKitchen::step`] with the indices read, and kept in the history.
+    fn apply(&mut self, actions: Vec<i64>) -> PyResult<bool> {
+        let done = self.world.step_indices(&actions).map_err(PyGomaError::from)?;
+        self.history.push(actions);
+        Ok(done)
+    }
+}
+
 /// The simulated human (the shared planner on its belief of the other room) as a policy for
 /// either seat of an [`OvercookedKitchen`].
 #[pyclass(module = "goma._goma")]
 struct OvercookedHuman {
     policy: KitchenHumanPolicy,
+    made_for: MadeFor,
 }
 
 #[pymethods]
@@ -200,7 +216,8 @@ impl OvercookedHuman {
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = &kitchen.world;
         let episode = episode_seed(world.level(), run, seed);
-        Ok(Self { policy: KitchenHumanPolicy::new(world, seat, &config, episode).map_err(PyGomaError::from)? })
+        let policy = KitchenHumanPolicy::new(world, seat, &config, episode).map_err(PyGomaError::from)?;
+        Ok(Self { policy, made_for: kitchen.made_for() })
     }
 
     /// Observe `kitchen` (its own room), take in `heard` (the other seat's messages of the last
@@ -208,6 +225,7 @@ impl OvercookedHuman {
     /// step's questions).
     #[pyo3(signature = (kitchen, heard = Vec::new()))]
     fn step(&mut self, kitchen: &OvercookedKitchen, heard: Vec<String>) -> PyResult<(usize, Vec<String>)> {
+        self.made_for.check(&kitchen.made_for(), "human")?;
         let world = &kitchen.world;
         let heard = world.parse_messages(&heard).map_err(PyGomaError::from)?;
         let (a, says) = self.policy.step(world, &heard);
@@ -225,6 +243,7 @@ impl OvercookedHuman {
 #[pyclass(module = "goma._goma")]
 struct OvercookedAssistant {
     policy: KitchenAssistantPolicy,
+    made_for: MadeFor,
     method: OvercookedMethod,
 }
 
@@ -246,7 +265,7 @@ impl OvercookedAssistant {
         let world = &kitchen.world;
         let episode = episode_seed(world.level(), run, seed);
         let policy = KitchenAssistantPolicy::new(world, method, &config, episode).map_err(PyGomaError::from)?;
-        Ok(Self { policy, method })
+        Ok(Self { policy, made_for: kitchen.made_for(), method })
     }
 
     /// Observe `kitchen` (its own room), take in the human's messages `heard` (symbolic),
@@ -259,6 +278,7 @@ impl OvercookedAssistant {
         kitchen: &OvercookedKitchen,
         heard: Vec<String>,
     ) -> PyResult<(usize, Vec<String>)> {
+        self.made_for.check(&kitchen.made_for(), "assistant")?;
         guarded(|| {
             let world = &kitchen.world;
             let heard = world.parse_messages(&heard).map_err(PyGomaError::from)?;
