@@ -15,6 +15,7 @@ pub mod overcooked;
 pub mod picture;
 pub mod settings;
 pub mod stats;
+pub mod step_log;
 
 pub use error::{
     ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, SettingsError,

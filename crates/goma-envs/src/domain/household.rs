@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
+use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::HouseholdError;
 use crate::error::{Error, UnknownName};
 use crate::eval::{Batch, Provenance, Source};
@@ -87,7 +87,7 @@ impl Scenarios for Episodes {
         let config = settings.household()?;
         let episode = &self.0[index];
         let (record, log) = household::run_episode(episode, index, method, run, seed, &config);
-        Ok(EpisodeRun { record, log: log_json(&log) })
+        Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
     }
 
     fn render_episode(

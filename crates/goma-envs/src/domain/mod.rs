@@ -116,12 +116,6 @@ pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
         .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
 }
 
-/// Each step of a log as one line of JSON (serialized directly, so the fields keep the order
-/// of the step type: a `serde_json::Value` would sort them).
-fn log_json<S: serde::Serialize>(steps: &[S]) -> Vec<String> {
-    steps.iter().map(|s| serde_json::to_string(s).unwrap_or_default()).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

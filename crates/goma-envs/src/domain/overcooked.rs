@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{log_json, About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
+use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, LevelError, UnknownName};
 use crate::eval::{Batch, Provenance, Source};
 use crate::overcooked::{self, Level, OvercookedMethod};
@@ -88,7 +88,7 @@ impl Scenarios for Levels {
         let method: OvercookedMethod = method.parse()?;
         let config = settings.overcooked()?;
         let (record, log) = overcooked::run_episode(&self.0[index], method, run, seed, &config)?;
-        Ok(EpisodeRun { record, log: log_json(&log) })
+        Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
     }
 
     fn render_episode(

@@ -560,7 +560,7 @@ impl AssistantPolicy {
     /// the first `most`).
     pub fn top_scores(&self, most: usize) -> Vec<UtteranceScore> {
         let mut v = self.speaker.scores().to_vec();
-        v.sort_by(|x, y| y.reward.total_cmp(&x.reward));
+        v.sort_by(|x, y| y.score.total_cmp(&x.score));
         v.truncate(most);
         v
     }

@@ -242,7 +242,8 @@ pub struct Trace {
     pub steps: Vec<TracedStep>,
 }
 
-const SEAT_IDS: [NodeId; 2] = [HUMAN_ID, ASSISTANT_ID];
+/// The character node of each seat (0 the human, 1 the assistant).
+pub(crate) const SEAT_IDS: [NodeId; 2] = [HUMAN_ID, ASSISTANT_ID];
 
 /// How far apart the two agents start when they share a room (metres).
 const START_APART_M: f64 = 0.6;
@@ -259,7 +260,7 @@ impl Trace {
     }
 
     /// Add the step just taken in `world`, with the messages said in it (`(speaker, symbolic)`
-    /// as in [`HouseholdStepLog::messages`](super::runner::HouseholdStepLog)).
+    /// pairs of a [`HouseholdStepLog`](super::runner::HouseholdStepLog)'s `messages`).
     pub fn record(&mut self, plan: &FloorPlan, world: &World, messages: &[(String, String)]) {
         let before = self.steps.last().map_or(self.start, |s| s.at);
         let mut at = before;

@@ -3,19 +3,23 @@
 //! steps. The loop is the step API's ([`super::env`]), with the simulated human shown to a
 //! speaker that reads it.
 
+use std::collections::BTreeMap;
+
 use goma_core::derive_seed;
 use serde::Serialize;
 
 use super::agents::HouseholdConfig;
 use super::assistant::{DecisionSnapshot, Helper};
-use super::env::{AssistantPolicy, HumanPolicy, World};
+use super::env::{AssistantPolicy, GoalProbability, HumanPolicy, MindReport, World};
 use super::episode::Episode;
 use super::goal::goal_classes;
-use super::graph::SceneGraph;
+use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::layout::Layout;
 use super::message::Message;
-use super::speaker::{self, Speaker, UtteranceScore};
+use super::plan::SEAT_IDS;
+use super::speaker::{self, Speaker};
 use crate::eval::EpisodeRecord;
+use crate::step_log::{sent, AgentStep, StepLog};
 
 /// Step limit of a household episode.
 pub const MAX_STEPS: u32 = 100;
@@ -85,22 +89,31 @@ impl HouseholdMethod {
 
 crate::eval::method_names!(HouseholdMethod, "household method");
 
-/// One step of an episode, for inspection.
+/// One step of a household episode (see [`crate::step_log`] for the shape both domains share).
+pub type HouseholdStepLog = StepLog<GoalBelief, HouseholdState>;
+
+/// The household `belief` of a step: the assistant's belief about the human's goal.
 #[derive(Debug, Clone, Serialize)]
-pub struct HouseholdStepLog {
-    /// Step index.
-    pub t: u32,
-    /// The human's action and its error, if any.
-    pub human: Option<(String, Option<String>)>,
-    /// The assistant's action and its error, if any.
-    pub assistant: Option<(String, Option<String>)>,
-    /// Messages sent this step as `(speaker, symbolic)`.
-    pub messages: Vec<(String, String)>,
-    /// GOMA's best-scored candidate utterances this step (empty for other methods).
-    pub scores: Vec<UtteranceScore>,
-    /// The predicates the assistant believes the human's goal has beyond the request, after this
-    /// step (empty without an assistant).
+pub struct GoalBelief {
+    /// The predicates the human asked for (empty until it has asked).
+    pub request: Vec<String>,
+    /// The predicates it believes the goal holds beyond them.
     pub inferred: Vec<String>,
+    /// The [`LIKELIEST_GOALS`] likeliest goal hypotheses, most probable first (none before the
+    /// request).
+    pub goals: Vec<GoalProbability>,
+}
+
+/// How many goal hypotheses a step's [`GoalBelief`] lists.
+pub const LIKELIEST_GOALS: usize = 3;
+
+/// The household `state` of a step: facts of the world after it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct HouseholdState {
+    /// The room each agent is in, `class(id)`: `human`, and `assistant` when there is one.
+    pub rooms: BTreeMap<&'static str, String>,
+    /// Per predicate of the true goal, how many objects satisfy it now.
+    pub progress: BTreeMap<String, u32>,
 }
 
 /// Run one household episode. The episode's seed is derived from `seed`, the episode's name and
@@ -220,21 +233,41 @@ fn step_log(
     assistant_says: &[Message],
     assistant: Option<&AssistantPolicy>,
 ) -> HouseholdStepLog {
+    let graph = &world.graph;
+    let name = |id: NodeId| graph.node(id).map_or_else(|| id.to_string(), |n| format!("{}({id})", n.class_name));
     let [human_error, assistant_error] = errors;
-    let done = |seat: usize, error| world.last[seat].0.as_ref().map(|l| (l.to_string(), error));
-    let said = |who: &str, says: &[Message]| says.iter().map(|m| (who.to_string(), m.symbolic())).collect::<Vec<_>>();
-    let mut messages = said("human", human_says);
-    messages.extend(said("assistant", assistant_says));
-    HouseholdStepLog {
+    let agent = |seat: usize, error| AgentStep {
+        action: world.last[seat].0.as_ref().map(ToString::to_string),
+        error,
+        holding: graph.held_by(SEAT_IDS[seat]).into_iter().map(name).collect(),
+    };
+    let symbolic = |says: &[Message]| says.iter().map(Message::symbolic).collect();
+    let seats = if assistant.is_some() { 2 } else { 1 };
+    let goal = &world.episode.goal;
+    let state = HouseholdState {
+        rooms: [("human", HUMAN_ID), ("assistant", ASSISTANT_ID)]
+            .into_iter()
+            .take(seats)
+            .filter_map(|(who, id)| graph.room_of(id).map(|r| (who, name(r))))
+            .collect(),
+        progress: goal.iter().map(|p| (p.to_string(), p.satisfied_count(graph))).collect(),
+    };
+    StepLog {
         t,
-        human: done(0, human_error),
-        assistant: done(1, assistant_error),
-        messages,
+        human: agent(0, human_error),
+        assistant: assistant.map(|_| agent(1, assistant_error)),
+        messages: sent(symbolic(human_says), symbolic(assistant_says)),
+        goal: goal.iter().map(ToString::to_string).collect(),
+        belief: assistant.map(goal_belief),
         scores: assistant.map(|a| a.top_scores(4)).unwrap_or_default(),
-        inferred: assistant
-            .map(|a| a.assistant.inferred_extra().iter().map(ToString::to_string).collect())
-            .unwrap_or_default(),
+        state,
     }
+}
+
+/// What `assistant` believes of the human's goal now.
+fn goal_belief(assistant: &AssistantPolicy) -> GoalBelief {
+    let MindReport { request, inferred, goal_posterior, .. } = assistant.report();
+    GoalBelief { request, inferred, goals: goal_posterior.into_iter().take(LIKELIEST_GOALS).collect() }
 }
 
 /// Fixed mid-episode GOMA states for benchmarks: steps 2, 5 and 8 of the first eight built-in

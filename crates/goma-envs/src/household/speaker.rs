@@ -9,7 +9,6 @@ use std::fmt;
 
 use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
 use rand::RngExt;
-use serde::Serialize;
 
 use super::agents::{share_message, SimHuman};
 use super::assistant::Helper;
@@ -24,15 +23,7 @@ pub const COELA_GAP: u32 = 4;
 /// Most CoELA messages in an episode.
 pub const COELA_MAX: u32 = 4;
 
-/// The score of a candidate utterance, for inspection.
-#[derive(Debug, Clone, Serialize)]
-pub struct UtteranceScore {
-    /// Symbolic form (`none`, `share_info …`, `ask_info …`).
-    pub utterance: String,
-    /// `KL − C` (0 for none); for `goma-value`, the team cost it is expected to save less its
-    /// cost.
-    pub reward: f64,
-}
+pub use crate::step_log::UtteranceScore;
 
 /// Where the assistant stands when it speaks: the layout, the graph now, where it believes the
 /// human is, and the step.
@@ -270,8 +261,7 @@ impl Speaker for Goma {
 
 /// Scored utterances in their symbolic form.
 fn symbolic_scores(layout: &Layout, scores: &[goma_core::Scored]) -> Vec<UtteranceScore> {
-    let vocab = super::goma::HouseholdVocabulary { layout };
-    scores.iter().map(|s| UtteranceScore { utterance: s.utterance.symbolic(&vocab), reward: s.reward }).collect()
+    crate::step_log::symbolic_scores(scores, &super::goma::HouseholdVocabulary { layout })
 }
 
 /// GOMA's chosen utterance as the assistant's speech: the message, and the object talked about.

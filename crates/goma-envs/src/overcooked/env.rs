@@ -24,6 +24,7 @@ use super::runner::{seat_seed, OvercookedMethod};
 use super::speaker::{Now, Speaker};
 use super::work::{WorkSplit, ASSISTANT};
 use crate::error::{ActionError, Error, KitchenError, MessageError};
+use crate::step_log::UtteranceScore;
 
 /// The actions' names, as error messages list them.
 const ACTION_NAMES: &str = " (up, down, left, right, stay)";
@@ -336,9 +337,19 @@ impl KitchenAssistantPolicy {
         &self.belief
     }
 
-    /// The speaker's last best-scored utterances (GOMA's; empty for the others).
-    pub fn last_scores(&self) -> &[(String, f64)] {
+    /// The speaker's last best-scored utterances, best first (GOMA's; empty for the others).
+    pub fn last_scores(&self) -> &[UtteranceScore] {
         self.speaker.last_scores()
+    }
+
+    /// Its belief of how far the human's items are: per item of the human's room, each stage
+    /// of non-zero probability, with it.
+    pub fn stage_belief(&self, plan: &WorkSplit) -> BTreeMap<String, BTreeMap<&'static str, f64>> {
+        let stages = |j: usize| {
+            let probs = self.belief.belief.factor(j).probs();
+            super::work::Stage::ALL.iter().zip(probs).filter(|(_, &p)| p > 0.0).map(|(s, &p)| (s.name(), p)).collect()
+        };
+        plan.items_of(super::work::HUMAN).map(|j| (plan.items[j].name.clone(), stages(j))).collect()
     }
 
     /// Its mind as plain data.
@@ -369,9 +380,9 @@ pub struct AssistantMind {
     pub belief: BTreeMap<String, BTreeMap<String, f64>>,
     /// The items it is certain of (entropy below `h_max`).
     pub knowledge: Vec<String>,
-    /// For GOMA: its last decision's best candidate utterances with `KL − C`.
+    /// For GOMA: its last decision's best candidate utterances with `KL − C`, best first.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub scores: Option<Vec<(String, f64)>>,
+    pub scores: Option<Vec<UtteranceScore>>,
     /// For GOMA: how many particles of the human's belief it keeps.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub particles: Option<usize>,

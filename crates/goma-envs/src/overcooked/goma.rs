@@ -32,6 +32,7 @@ use super::planner::{self, Ctx};
 use super::rollout::{fill_plate, imagine_room, picture_after, play_out};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
 use crate::eval::UTTERANCE_COST;
+use crate::step_log::{symbolic_scores, UtteranceScore};
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;
@@ -197,8 +198,8 @@ pub struct GomaAssistant {
     scoring: Scoring,
     /// The configured planner (both agents time hot items with it).
     planner: Planner,
-    /// The last decision's scores as `(symbolic, reward)`, best first (top 4).
-    pub last_scores: Vec<(String, f64)>,
+    /// The last decision's scores, best first (top 4).
+    pub last_scores: Vec<UtteranceScore>,
 }
 
 /// How a [`GomaAssistant`] scores candidate utterances.
@@ -262,8 +263,8 @@ impl GomaAssistant {
                 (d.utterance, d.scores)
             }
         };
-        let mut scores: Vec<(String, f64)> = scored.iter().map(|s| (s.utterance.symbolic(plan), s.reward)).collect();
-        scores.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let mut scores = symbolic_scores(&scored, plan);
+        scores.sort_by(|a, b| b.score.total_cmp(&a.score));
         scores.truncate(4);
         self.last_scores = scores;
         let message = KitchenMessage::from_utterance(&utterance);

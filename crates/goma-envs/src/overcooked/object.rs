@@ -56,6 +56,18 @@ impl Item {
         )
     }
 
+    /// Its name in the Overcooked vocabulary, `<ingredient>_<state>` with the state `fresh`,
+    /// `chopped`, `cooking` or `cooked` (as in the one-hot views): `tomato_chopped`.
+    pub fn name(&self) -> String {
+        let state = match self.state {
+            ItemState::Fresh => "fresh",
+            ItemState::Chopped => "chopped",
+            ItemState::Cooking { .. } => "cooking",
+            ItemState::Cooked { .. } => "cooked",
+        };
+        format!("{}_{state}", self.ingredient.name())
+    }
+
     /// The step it finished cooking at, if it is cooked.
     pub fn hot_since(&self) -> Option<u16> {
         match self.state {
@@ -131,6 +143,13 @@ impl Object {
     /// The single item, if it is one item without a plate.
     pub fn as_single(&self) -> Option<Item> {
         (!self.plate && self.len == 1).then_some(self.items[0])
+    }
+
+    /// Its parts by name, the plate first: `["plate", "tomato_chopped", "patty_cooked"]`,
+    /// `["lettuce_fresh"]` (see [`Item::name`]).
+    pub fn names(&self) -> Vec<String> {
+        let plate = self.plate.then(|| "plate".to_string());
+        plate.into_iter().chain(self.items().iter().map(Item::name)).collect()
     }
 
     /// Whether it is an empty plate.

@@ -29,6 +29,8 @@
 //! list. Records carry `coldness` ([`EpisodeRecord::coldness`]); failed episodes count the
 //! step limit as their length.
 
+use std::collections::BTreeMap;
+
 use goma_core::derive_seed;
 use serde::Serialize;
 
@@ -38,11 +40,12 @@ use super::goma::{GomaAssistant, Scoring};
 use super::kitchen::Action;
 use super::level::Level;
 use super::speaker::{HeuristicSpeaker, Silent, Speaker};
-use super::work::HUMAN;
+use super::work::{ASSISTANT, HUMAN};
 use super::MAX_STEPS;
 use crate::error::KitchenError;
 pub use crate::eval::stable_hash;
 use crate::eval::{EpisodeRecord, UTTERANCE_COST};
+use crate::step_log::{sent, AgentStep, SentMessage, StepLog};
 
 /// The methods of the Overcooked experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -111,21 +114,24 @@ impl OvercookedMethod {
 
 crate::eval::method_names!(OvercookedMethod, "overcooked method");
 
-/// One step of an episode, for inspection.
-#[derive(Debug, Clone, Serialize)]
-pub struct KitchenStepLog {
-    /// Step index.
-    pub t: u16,
-    /// Actions, by seat.
-    pub actions: Vec<String>,
-    /// Messages sent this step as `(speaker, symbolic)`.
-    pub messages: Vec<(String, String)>,
-    /// The true stage of every item after the step, as `<item>_<stage>`.
-    pub stages: Vec<String>,
-    /// What each seat holds after the step (`-` for nothing).
-    pub holding: Vec<String>,
-    /// GOMA's best-scored utterances this step as `(symbolic, KL − C)` (empty for other methods).
-    pub scores: Vec<(String, f64)>,
+/// One step of an Overcooked episode (see [`crate::step_log`] for the shape both domains share).
+pub type KitchenStepLog = StepLog<StageBelief, KitchenState>;
+
+/// The Overcooked `belief` of a step: the recipe is known, so what the assistant believes is
+/// how far the human's items are.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageBelief {
+    /// Per item of the human's room, each stage of non-zero probability, with it.
+    pub stages: BTreeMap<String, BTreeMap<&'static str, f64>>,
+}
+
+/// The Overcooked `state` of a step: facts of the kitchen after it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct KitchenState {
+    /// The true stage of every item (`fresh`, `held`, `cooking`, `ready`, `assembled`).
+    pub stages: BTreeMap<String, &'static str>,
+    /// The coldness of the dishes delivered so far.
+    pub coldness: u32,
 }
 
 /// The seed of episode `run` of `level` from base seed `seed` (it follows the level's name, not
@@ -228,45 +234,44 @@ fn play(
             }
         }
         world.step(&actions)?;
-        let speakers = [("human", &human_says), ("assistant", &assistant_says)];
-        let messages = speakers
-            .iter()
-            .flat_map(|(who, says)| world.symbolic(says).into_iter().map(|m| ((*who).to_string(), m)))
-            .collect();
+        let messages = sent(world.symbolic(&human_says), world.symbolic(&assistant_says));
         utterances += assistant_says.len() as u32;
         to_assistant = human_says;
         to_human = assistant_says;
-        let step = KitchenStepLog::new(&world, t, &actions, messages, assistant.as_ref());
+        let step = step_log(&world, t, &actions, messages, assistant.as_ref());
         watch(&world, Some(&step));
         log.push(step);
     }
     Ok((record(&world, method, run, ep_seed, utterances), log))
 }
 
-impl KitchenStepLog {
-    /// The log of step `t` of `world` (just stepped with `actions`).
-    fn new(
-        world: &KitchenWorld,
-        t: u16,
-        actions: &[Action],
-        messages: Vec<(String, String)>,
-        assistant: Option<&KitchenAssistantPolicy>,
-    ) -> Self {
-        let plan = world.plan();
-        let stages = plan.stages(world.kitchen());
-        KitchenStepLog {
-            t,
-            actions: actions.iter().map(ToString::to_string).collect(),
-            messages,
-            stages: stages.iter().enumerate().map(|(j, s)| format!("{}_{}", plan.items[j].name, s.name())).collect(),
-            holding: world
-                .kitchen()
-                .agents()
-                .iter()
-                .map(|a| a.holding.map_or_else(|| "-".to_string(), |o| o.to_string()))
-                .collect(),
-            scores: assistant.map(|a| a.last_scores().to_vec()).unwrap_or_default(),
-        }
+/// The log of step `t` of `world` (just stepped with `actions`).
+fn step_log(
+    world: &KitchenWorld,
+    t: u16,
+    actions: &[Action],
+    messages: Vec<SentMessage>,
+    assistant: Option<&KitchenAssistantPolicy>,
+) -> KitchenStepLog {
+    let (plan, kitchen) = (world.plan(), world.kitchen());
+    let agent = |seat: usize, action: &Action| AgentStep {
+        action: Some(action.to_string()),
+        error: None,
+        holding: kitchen.agents()[seat].holding.map(|o| o.names()).unwrap_or_default(),
+    };
+    let stages = plan.stages(kitchen);
+    StepLog {
+        t: u32::from(t),
+        human: agent(HUMAN, &actions[HUMAN]),
+        assistant: actions.get(ASSISTANT).map(|a| agent(ASSISTANT, a)),
+        messages,
+        goal: world.level().recipes().iter().map(|r| r.name().to_string()).collect(),
+        belief: assistant.map(|a| StageBelief { stages: a.stage_belief(plan) }),
+        scores: assistant.map(|a| a.last_scores().to_vec()).unwrap_or_default(),
+        state: KitchenState {
+            stages: stages.iter().enumerate().map(|(j, s)| (plan.items[j].name.clone(), s.name())).collect(),
+            coldness: kitchen.coldness(),
+        },
     }
 }
 

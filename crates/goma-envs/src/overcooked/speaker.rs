@@ -17,6 +17,7 @@ use super::goma::GomaAssistant;
 use super::kitchen::Kitchen;
 use super::planner::Ctx;
 use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
+use crate::step_log::UtteranceScore;
 
 /// What a speaker may look at when the assistant speaks: the step, after the assistant took
 /// in its room and the human's messages.
@@ -41,9 +42,9 @@ pub trait Speaker: Send + Sync {
     /// The messages to send this step.
     fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage>;
 
-    /// The last decision's best-scored utterances as `(symbolic, KL − C)`, for speakers that
-    /// score candidates (empty otherwise).
-    fn last_scores(&self) -> &[(String, f64)] {
+    /// The last decision's best-scored utterances, best first, for speakers that score
+    /// candidates (empty otherwise).
+    fn last_scores(&self) -> &[UtteranceScore] {
         &[]
     }
 
@@ -112,7 +113,7 @@ impl Speaker for GomaAssistant {
         self.step(now.plan, now.kitchen, now.belief, &ctx, now.t).into_iter().collect()
     }
 
-    fn last_scores(&self) -> &[(String, f64)] {
+    fn last_scores(&self) -> &[UtteranceScore] {
         &self.last_scores
     }
 

@@ -48,7 +48,11 @@ pub fn trace_episode(
         step,
         trace.as_mut(),
     ) {
-        (Some(s), Some(t)) => t.record(plan, world, &s.messages),
+        (Some(s), Some(t)) => {
+            let said: Vec<(String, String)> =
+                s.messages.iter().map(|m| (m.from.to_string(), m.message.clone())).collect();
+            t.record(plan, world, &said);
+        }
         _ => trace = Some(Trace::start(plan, world)),
     });
     let trace = trace.expect("the watcher is shown the start");

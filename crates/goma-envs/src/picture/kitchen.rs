@@ -109,7 +109,7 @@ fn note(step: Option<&KitchenStepLog>) -> String {
     step.map_or_else(
         || "start".to_string(),
         |s| {
-            let said: Vec<String> = s.messages.iter().map(|(who, m)| format!("{who}: {m}")).collect();
+            let said: Vec<String> = s.messages.iter().map(|m| format!("{}: {}", m.from, m.message)).collect();
             format!("step {}: {}", s.t + 1, if said.is_empty() { "-".to_string() } else { said.join("; ") })
         },
     )
@@ -121,11 +121,11 @@ fn with_strip(kitchen: &Frame, t: u16, step: Option<&KitchenStepLog>) -> Frame {
     f.rgb[..kitchen.rgb.len()].copy_from_slice(&kitchen.rgb);
     let top = kitchen.height;
     let side = STRIP_PX - 6;
-    for (k, (who, text)) in step.map(|s| s.messages.as_slice()).unwrap_or_default().iter().enumerate() {
-        let colour = SEAT_COLOURS[usize::from(who != "human")];
+    for (k, m) in step.map(|s| s.messages.as_slice()).unwrap_or_default().iter().enumerate() {
+        let colour = SEAT_COLOURS[usize::from(m.from != "human")];
         let x = 2 + k * (side + 3);
         f.fill(x, top + 2, side, side, colour);
-        if !text.starts_with("share") {
+        if !m.message.starts_with("share") {
             f.fill(x + 2, top + 4, side - 4, side - 4, STRIP);
         }
     }
