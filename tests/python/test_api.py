@@ -56,12 +56,33 @@ def test_run_episode_is_the_record_of_the_cli_run_and_settings_change_it(goma_bi
     assert goma.run_episode("overcooked", "heur-comm", scenario="ramen", run=3, dawdle=0.0) != record
 
 
+STEP_KEYS = ["t", "human", "assistant", "messages", "goal", "belief", "scores", "state"]
+
+
 def test_run_episode_can_return_the_step_log() -> None:
     record = goma.run_episode("overcooked", "goma", scenario="burger", log=True)
     steps = record.pop("log")
     assert len(steps) == record["steps"]
-    assert steps[0]["t"] == 0 and len(steps[0]["actions"]) == 2
+    assert steps[0]["t"] == 0 and steps[0]["human"]["action"] and steps[0]["assistant"]["action"]
+    assert steps[0]["goal"] == ["Burger"]
     assert record == goma.run_episode("overcooked", "goma", scenario="burger")
+
+
+def test_both_domains_log_steps_of_the_same_shape() -> None:
+    logs = {d: goma.run_episode(d, "goma", log=True)["log"] for d in ("household", "overcooked")}
+    for domain, steps in logs.items():
+        for step in steps:
+            assert list(step) == STEP_KEYS, (domain, step)
+            for agent in (step["human"], step["assistant"]):
+                assert list(agent) == ["action", "error", "holding"], (domain, step)
+            assert all(list(m) == ["from", "message"] for m in step["messages"]), (domain, step)
+            assert all(list(s) == ["utterance", "score"] for s in step["scores"]), (domain, step)
+    household, overcooked = logs["household"][1], logs["overcooked"][1]
+    assert list(household) == list(overcooked)
+    assert list(household["belief"]) == ["request", "inferred", "goals"]
+    assert list(overcooked["belief"]) == ["stages"] and list(overcooked["state"]) == ["stages", "coldness"]
+    single = goma.run_episode("household", "single", log=True)["log"]
+    assert all(s["assistant"] is None and s["belief"] is None for s in single)
 
 
 def test_household_episode_from_a_file_equals_the_built_in(goma_bin: Path, tmp_path: Path) -> None:

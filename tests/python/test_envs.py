@@ -126,7 +126,7 @@ def test_the_assistants_mind_is_plain_data() -> None:
     assert set(mind["belief"]) == {"tomato", "lettuce", "patty", "potato"}
     assert all(abs(sum(p.values()) - 1.0) < 1e-9 for p in mind["belief"].values())
     assert set(mind["belief"]["patty"]) == {"fresh", "held", "cooking", "ready", "assembled"}
-    assert "lettuce" in mind["knowledge"] and mind["scores"][0][0] == "none"
+    assert "lettuce" in mind["knowledge"] and mind["scores"][0] == {"utterance": "none", "score": 0.0}
 
 
 def test_bad_messages_name_themselves_and_the_assistant_goes_on() -> None:

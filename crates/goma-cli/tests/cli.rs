@@ -90,22 +90,99 @@ fn script_prints_one_record_per_line() {
     assert!(err.contains("line 2") && err.contains("teleport"), "{err}");
 }
 
-#[test]
-fn household_run_logs_each_step_with_what_the_assistant_infers() {
-    let out = goma().args(["household", "run", "--scenario", "11", "--method", "goma"]).output().unwrap();
+/// The step lines and the record `goma ARGS` prints.
+fn run_log(args: &[&str]) -> (Vec<serde_json::Value>, serde_json::Value) {
+    let out = goma().args(args).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let lines: Vec<serde_json::Value> =
+    let mut lines: Vec<serde_json::Value> =
         String::from_utf8(out.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    let (record, steps) = lines.split_last().unwrap();
+    let record = lines.pop().unwrap();
+    assert_eq!(record["steps"].as_u64().unwrap() as usize, lines.len());
+    (lines, record)
+}
+
+/// The keys of a JSON object, sorted.
+fn keys(v: &serde_json::Value) -> Vec<&str> {
+    let mut k: Vec<&str> =
+        v.as_object().unwrap_or_else(|| panic!("not an object: {v}")).keys().map(String::as_str).collect();
+    k.sort_unstable();
+    k
+}
+
+/// Every string in `v`, object keys included, at any depth.
+fn strings(v: &serde_json::Value) -> Vec<String> {
+    match v {
+        serde_json::Value::String(s) => vec![s.clone()],
+        serde_json::Value::Array(a) => a.iter().flat_map(strings).collect(),
+        serde_json::Value::Object(o) => {
+            o.iter().flat_map(|(k, v)| std::iter::once(k.clone()).chain(strings(v))).collect()
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// What every step log of either domain must be: the documented keys, named fields everywhere
+/// (objects, not pairs), no Rust `Debug` text (`Fresh(Tomato)`), the true `goal`, and
+/// `assistant`/`belief` present exactly when there is an assistant.
+fn check_step_shape(steps: &[serde_json::Value], goal: &[String], team: bool) {
+    for s in steps {
+        assert_eq!(keys(s), ["assistant", "belief", "goal", "human", "messages", "scores", "state", "t"], "{s}");
+        assert_eq!(keys(&s["human"]), ["action", "error", "holding"], "{s}");
+        assert_eq!(s["assistant"].is_null(), !team, "{s}");
+        assert_eq!(s["belief"].is_null(), !team, "{s}");
+        if team {
+            assert_eq!(keys(&s["assistant"]), ["action", "error", "holding"], "{s}");
+        }
+        assert!(s["messages"].as_array().unwrap().iter().all(|m| keys(m) == ["from", "message"]), "{s}");
+        assert!(s["scores"].as_array().unwrap().iter().all(|m| keys(m) == ["score", "utterance"]), "{s}");
+        let true_goal: Vec<&str> = s["goal"].as_array().unwrap().iter().map(|g| g.as_str().unwrap()).collect();
+        assert_eq!(true_goal, goal, "{s}");
+        for text in strings(s) {
+            let debug = text.as_bytes().windows(2).any(|w| w[0] == b'(' && w[1].is_ascii_uppercase());
+            assert!(!debug, "Debug-style text `{text}` in {s}");
+        }
+    }
+}
+
+/// The true goal of built-in household scenario `index`, as the library loads it.
+fn household_goal(index: usize) -> Vec<String> {
+    goma_envs::household::builtin_episodes().unwrap()[index].goal.iter().map(ToString::to_string).collect()
+}
+
+#[test]
+fn household_run_logs_each_step_with_the_true_goal_and_what_the_assistant_infers() {
+    let (steps, record) = run_log(&["household", "run", "--scenario", "11", "--method", "goma"]);
     assert_eq!(record["method"], "goma");
-    assert_eq!(record["steps"].as_u64().unwrap() as usize, steps.len());
-    assert!(steps.iter().all(|s| s["inferred"].is_array() && s["scores"].is_array()));
+    let goal = household_goal(11);
+    check_step_shape(&steps, &goal, true);
+    assert!(steps[0]["messages"][0]["message"].as_str().unwrap().starts_with("request_help "), "{}", steps[0]);
+    for s in steps.iter().skip(1) {
+        let belief = &s["belief"];
+        assert!(!belief["request"].as_array().unwrap().is_empty(), "{s}");
+        let p: f64 = belief["goals"].as_array().unwrap().iter().map(|g| g["p"].as_f64().unwrap()).sum();
+        assert!(p > 0.0 && p <= 1.0 + 1e-9, "goal probabilities sum to {p}: {s}");
+        let progress = s["state"]["progress"].as_object().unwrap();
+        assert_eq!(progress.keys().cloned().collect::<std::collections::BTreeSet<_>>(), goal.iter().cloned().collect());
+    }
     // The human asks for the puddings only; watching it put apples in the fridge, the assistant
     // infers apples are part of the goal.
     assert!(
-        steps.iter().any(|s| s["inferred"].as_array().unwrap().iter().any(|p| p.as_str().unwrap().contains("apple"))),
+        steps.iter().any(|s| s["belief"]["inferred"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p.as_str().unwrap().contains("apple"))),
         "no step infers the apples"
     );
+    // What the human carries is named `class(id)`, as elsewhere in the household vocabulary.
+    assert!(steps.iter().any(|s| s["human"]["holding"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|h| h.as_str().unwrap().ends_with(')'))));
+    let (single, _) = run_log(&["household", "run", "--scenario", "11", "--method", "single"]);
+    check_step_shape(&single, &goal, false);
+    assert_eq!(keys(&single[0]), keys(&steps[0]));
 }
 
 #[test]
@@ -192,14 +269,33 @@ fn overcooked_run_prints_the_step_log_and_the_same_record_as_eval() {
     let text = String::from_utf8(out.stdout).unwrap();
     // A step's fields come in the order of the step log's type, `t` first (a JSON value would
     // sort them): the lines are what the runner logged, not a re-encoding.
-    assert!(text.starts_with("{\"t\":0,\"actions\":"), "{}", &text[..40.min(text.len())]);
+    assert!(text.starts_with("{\"t\":0,\"human\":{\"action\":"), "{}", &text[..40.min(text.len())]);
     let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     let (record, steps) = lines.split_last().unwrap();
     assert_eq!(record, &expected);
     assert_eq!(steps.len() as u64, record["steps"].as_u64().unwrap());
-    for key in ["t", "actions", "messages", "stages", "holding", "scores"] {
-        assert!(steps[0].get(key).is_some(), "step lacks {key}");
+    check_step_shape(steps, &["Ramen".to_string()], true);
+    // Holdings are named as the vocabulary names things (`tomato_fresh`, `plate`), and the
+    // belief is about the human's items' stages, non-zero probabilities only.
+    let held: Vec<String> = steps
+        .iter()
+        .flat_map(|s| strings(&s["human"]["holding"]).into_iter().chain(strings(&s["assistant"]["holding"])))
+        .collect();
+    assert!(held.iter().any(|h| h == "plate") && held.iter().any(|h| h.ends_with("_cooked")), "{held:?}");
+    assert!(held.iter().all(|h| h == "plate" || h.contains('_')), "{held:?}");
+    for s in steps {
+        for (item, stages) in s["belief"]["stages"].as_object().unwrap() {
+            assert!(s["state"]["stages"].get(item).is_some(), "{item} is not an item: {s}");
+            let p: Vec<f64> = stages.as_object().unwrap().values().map(|p| p.as_f64().unwrap()).collect();
+            assert!(p.iter().all(|&p| p > 0.0) && (p.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{s}");
+        }
     }
+    assert!(steps.iter().any(|s| !s["scores"].as_array().unwrap().is_empty()));
+    let (single, _) = run_log(&["overcooked", "run", "--recipe", "ramen", "--method", "single"]);
+    check_step_shape(&single, &["Ramen".to_string()], false);
+    // The same keys in both domains.
+    let (household, _) = run_log(&["household", "run", "--scenario", "0", "--method", "goma"]);
+    assert_eq!(keys(&household[1]), keys(&steps[1]));
     let bad = goma().args(["overcooked", "run", "--recipe", "soup"]).output().unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("soup"));
