@@ -96,7 +96,9 @@ def run_episode(
     ``domain`` is ``"household"`` or ``"overcooked"``. The scenario is a built-in one by name
     (``scenario``; see :func:`builtin_scenarios`), or the first of a level / episode file or
     folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
-    ``goma overcooked run`` / ``goma household run`` print.
+    ``goma overcooked run`` / ``goma household run`` print, one dict a step with the same keys in
+    both domains (``t``, ``human``, ``assistant``, ``messages``, ``goal``, ``belief``, ``scores``,
+    ``state``; the README's "Step logs" says what each holds).
     """
     return _goma.run_episode(
         domain,

@@ -40,10 +40,8 @@ fn the_trace_follows_every_walk_and_keeps_each_message_at_its_step() {
     let trace = trace.unwrap();
     assert_eq!(trace.steps.len() as u32, record.steps);
     assert!(checked_walks > 5, "{checked_walks} walks");
-    let said: Vec<(u32, usize)> = log
-        .iter()
-        .flat_map(|s| s.messages.iter().map(move |(who, _)| (s.t + 1, usize::from(who != "human"))))
-        .collect();
+    let said: Vec<(u32, usize)> =
+        log.iter().flat_map(|s| s.messages.iter().map(move |m| (s.t + 1, usize::from(m.from != "human")))).collect();
     let drawn: Vec<(u32, usize)> = trace.steps.iter().flat_map(|s| s.said.iter().map(move |m| (s.t, m.seat))).collect();
     assert_eq!(said, drawn);
     assert!(!drawn.is_empty(), "goma and the human said nothing");

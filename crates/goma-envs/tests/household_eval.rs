@@ -71,8 +71,8 @@ fn oracle_tells_only_hidden_objects_and_beats_silence() {
         let (rec, log) = run_episode(ep, 0, HouseholdMethod::Oracle, 0, 5, &cfg);
         assert!(rec.success, "{}", ep.name);
         oracle += rec.steps;
-        for (who, m) in log.iter().flat_map(|s| &s.messages).filter(|(who, _)| who == "assistant") {
-            assert!(m.starts_with("share_info inside_"), "{who}: {m} is not a hidden location");
+        for m in log.iter().flat_map(|s| &s.messages).filter(|m| m.from == "assistant") {
+            assert!(m.message.starts_with("share_info inside_"), "{m:?} is not a hidden location");
             told += 1;
         }
     }
@@ -92,8 +92,10 @@ fn an_openable_that_is_neither_open_nor_closed_is_searched_without_opening() {
     for m in [HouseholdMethod::Single, HouseholdMethod::NoComm] {
         let (rec, log) = run_episode(&ep, 0, m, 0, 3, &HouseholdConfig::default());
         assert!(rec.success, "{m}: not done after {} steps", rec.steps);
-        let failed_opens =
-            log.iter().filter_map(|s| s.human.as_ref()).filter(|(a, e)| a.starts_with("[open]") && e.is_some());
+        let failed_opens = log
+            .iter()
+            .map(|s| &s.human)
+            .filter(|h| h.action.as_ref().is_some_and(|a| a.starts_with("[open]")) && h.error.is_some());
         assert_eq!(failed_opens.count(), 0, "{m}: the human tried to open what cannot be opened");
     }
 }

@@ -67,7 +67,7 @@ fn debug_log() {
     let level = builtin_levels().unwrap().into_iter().chain(gym_levels()).find(|l| l.name() == name).unwrap();
     let (r, log) = run_episode(&level, m, run, 0, &KitchenConfig::default()).unwrap();
     for s in &log {
-        println!("{:>3} {:?} {:?} {:?} {:?} {:?}", s.t, s.actions, s.holding, s.stages, s.messages, s.scores);
+        println!("{}", serde_json::to_string(s).unwrap());
     }
     println!("{r:?}");
 }

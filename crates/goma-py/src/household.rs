@@ -322,8 +322,8 @@ impl HouseholdAssistant {
     /// `held_by_assistant`), `knowledge` (the objects whose location it knows, as
     /// `class(id)`), `request` (the predicates asked for), `inferred`
     /// (what it believes the goal holds beyond them), `goal_posterior` (the ten likeliest goals
-    /// with their probabilities), `scores` (its last decision's best candidate utterances with
-    /// `KL − C`).
+    /// with their probabilities), `scores` (its last decision's best candidate utterances, best
+    /// first, as `{"utterance", "score"}` with the score `KL − C`).
     fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let doc = serde_json::to_value(self.policy.report()).expect("a mind report is plain data");
         from_json(py, &doc)

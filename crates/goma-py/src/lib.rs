@@ -41,7 +41,8 @@ fn builtin_scenarios(domain: &str) -> PyResult<Vec<String>> {
 }
 
 /// Run one episode and return its record (a dict, as one line of `episodes.jsonl`); with
-/// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints.
+/// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints (one dict a
+/// step, the same keys in both domains: see `goma_envs::step_log`).
 #[pyfunction]
 #[pyo3(signature = (domain, method = "goma", *, scenario = None, path = None, run = 0, seed = 0, settings = None, log = false))]
 #[allow(clippy::too_many_arguments)]

@@ -276,7 +276,8 @@ impl OvercookedAssistant {
 
     /// The assistant's mind as plain data: `belief` (per item, the probability of each stage
     /// by name: `{"patty": {"fresh": p, "held": p, "cooking": p, "ready": p, "assembled": p}}`), `knowledge` (items it is certain of) and, for
-    /// GOMA, `scores` (its last decision's best candidate utterances with `KL − C`) and
+    /// GOMA, `scores` (its last decision's best candidate utterances, best first, as
+    /// `{"utterance", "score"}` with the score `KL − C`) and
     /// `particles`.
     fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let doc = serde_json::to_value(self.policy.mind())

@@ -15,6 +15,7 @@ use super::geometry::{PlanProjection, Rect};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
 use crate::error::HouseholdError;
+use crate::step_log::SentMessage;
 
 /// What a drawn thing is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -259,9 +260,9 @@ impl Trace {
         Trace { start, start_rooms: rooms, steps: Vec::new() }
     }
 
-    /// Add the step just taken in `world`, with the messages said in it (`(speaker, symbolic)`
-    /// pairs of a [`HouseholdStepLog`](super::runner::HouseholdStepLog)'s `messages`).
-    pub fn record(&mut self, plan: &FloorPlan, world: &World, messages: &[(String, String)]) {
+    /// Add the step just taken in `world`, with the messages said in it (a
+    /// [`HouseholdStepLog`](super::runner::HouseholdStepLog)'s `messages`).
+    pub fn record(&mut self, plan: &FloorPlan, world: &World, messages: &[SentMessage]) {
         let before = self.steps.last().map_or(self.start, |s| s.at);
         let mut at = before;
         let mut deeds = [None, None];
@@ -277,7 +278,7 @@ impl Trace {
         }
         let said = messages
             .iter()
-            .map(|(who, symbolic)| Said { seat: usize::from(who != "human"), text: english(world, symbolic) })
+            .map(|m| Said { seat: usize::from(m.from != "human"), text: english(world, &m.message) })
             .collect();
         let rooms = SEAT_IDS.map(|c| world.graph.room_of(c));
         self.steps.push(TracedStep { t: world.t, at, rooms, deeds, said });

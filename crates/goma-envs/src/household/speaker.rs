@@ -450,7 +450,7 @@ mod tests {
         let glass_name =
             goma_core::Vocabulary::factor_name(&super::super::goma::HouseholdVocabulary { layout: &layout }, glass);
         let glass_share = g.scores().iter().find(|s| s.utterance.contains(&glass_name)).expect("scored");
-        assert!((glass_share.reward + crate::eval::UTTERANCE_COST).abs() < 1e-9, "{glass_share:?}");
+        assert!((glass_share.score + crate::eval::UTTERANCE_COST).abs() < 1e-9, "{glass_share:?}");
         // Once it does not know where the plate in the living-room cabinet is either, telling it
         // shortens the human's plan, the team's longer one, by more than the message costs.
         let plate = forget(&mut helper, 31);

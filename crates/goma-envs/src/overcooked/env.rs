@@ -436,7 +436,10 @@ mod tests {
                 let what = format!("{method} {}", level.name());
                 assert_eq!((u32::from(t), said), (record.steps, record.utterances), "{what}");
                 assert!((f64::from(coldness) - record.coldness.unwrap()).abs() < 1e-9, "{what}");
-                let logged: Vec<Vec<String>> = log.iter().map(|s| s.actions.clone()).collect();
+                let logged: Vec<Vec<String>> = log
+                    .iter()
+                    .map(|s| std::iter::once(&s.human).chain(&s.assistant).filter_map(|a| a.action.clone()).collect())
+                    .collect();
                 assert_eq!(actions, logged, "{what}");
             }
         }

@@ -18,6 +18,7 @@ use crate::household::env::World;
 use crate::household::geometry::{PlanProjection, Rect};
 use crate::household::graph::NodeId;
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
+use crate::step_log::SentMessage;
 
 /// Each seat's colour: the human blue, the assistant vermillion.
 pub const SEAT_COLOURS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];
@@ -354,8 +355,8 @@ impl Watcher {
         self.trace = Trace::start(&self.plan, world);
     }
 
-    /// The step just taken in `world`, with its messages as `(speaker, symbolic)`.
-    pub fn record(&mut self, world: &World, messages: &[(String, String)]) {
+    /// The step just taken in `world`, with its messages (as in a step log).
+    pub fn record(&mut self, world: &World, messages: &[SentMessage]) {
         self.trace.record(&self.plan, world, messages);
     }
 

@@ -48,11 +48,7 @@ pub fn trace_episode(
         step,
         trace.as_mut(),
     ) {
-        (Some(s), Some(t)) => {
-            let said: Vec<(String, String)> =
-                s.messages.iter().map(|m| (m.from.to_string(), m.message.clone())).collect();
-            t.record(plan, world, &said);
-        }
+        (Some(s), Some(t)) => t.record(plan, world, &s.messages),
         _ => trace = Some(Trace::start(plan, world)),
     });
     let trace = trace.expect("the watcher is shown the start");
