@@ -7,7 +7,7 @@
 //! | field | meaning |
 //! |---|---|
 //! | `t` | the step, from 0 |
-//! | `human`, `assistant` | each agent's step, [`AgentStep`]: `action` (its text, `null` if it did nothing), `error` (why the action failed, else `null`), `holding` (what it holds after the step); `assistant` is `null` without one (`single`) |
+//! | `human`, `assistant` | each agent's step, [`AgentStep`]: `action` (its text, `null` if it did nothing), `error` (why the action failed, else `null`; Overcooked actions never fail), `holding` (what it holds after the step); `assistant` is `null` without one (`single`) |
 //! | `messages` | the messages sent this step, the human's first, each [`SentMessage`]: `from` (`human` or `assistant`) and `message` (symbolic, e.g. `share_info inside_plate_459_306`); they arrive at the next step |
 //! | `goal` | the true goal: household, its predicates (`on_plate_231:2`); Overcooked, the recipes to deliver (`Burger`) |
 //! | `belief` | the assistant's belief about the goal after the step (`null` without an assistant): household [`GoalBelief`] (`request`, `inferred`, the likeliest `goals` with `p`); Overcooked, where the recipe is known, [`StageBelief`] (`stages`: per item of the human's room, each stage of non-zero probability) |

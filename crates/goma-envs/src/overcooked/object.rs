@@ -285,6 +285,16 @@ mod tests {
     }
 
     #[test]
+    fn objects_are_named_part_by_part_in_the_vocabulary_never_as_debug_text() {
+        let dish = Object::plate().merged(&cooked(Ingredient::Patty, 4)).unwrap().merged(&chopped(Ingredient::Tomato));
+        assert_eq!(dish.unwrap().names(), ["plate", "tomato_chopped", "patty_cooked"]);
+        assert_eq!(Object::fresh(Ingredient::Lettuce).names(), ["lettuce_fresh"]);
+        assert_eq!(Object::plate().names(), ["plate"]);
+        let cooking = Item { ingredient: Ingredient::Potato, state: ItemState::Cooking { left: 2 } };
+        assert_eq!(cooking.name(), "potato_cooking");
+    }
+
+    #[test]
     fn merging_is_order_independent_and_needs_prepared_items() {
         let t = chopped(Ingredient::Tomato);
         let l = chopped(Ingredient::Lettuce);
