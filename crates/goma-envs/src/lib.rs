@@ -16,6 +16,7 @@ pub mod picture;
 pub mod results;
 pub mod settings;
 pub mod stats;
+pub mod step_log;
 
 pub use error::{
     ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, SettingsError,
