@@ -64,7 +64,7 @@ impl MadeFor {
 /// Action indices from Python: each an `int` (numpy integers too), never a `bool` or a float
 /// (`True` or `1.7` are refused, not read as 1), else an `ActionError` naming the seat.
 pub fn action_indices(actions: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
-    let items: Vec<Bound<'_, PyAny>> = actions.try_iter().and_then(|it| it.collect()).map_err(|_| {
+    let items: Vec<Bound<'_, PyAny>> = actions.try_iter().and_then(Iterator::collect).map_err(|_| {
         crate::errors::ActionError::new_err(format!("actions: expected a list, got {}", type_name(actions)))
     })?;
     items
