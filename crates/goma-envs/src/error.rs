@@ -208,14 +208,21 @@ pub enum ActionError {
     },
 }
 
-/// A message (in its symbolic form) that is not one of the domain's.
+/// A message (in its symbolic form) that is not one of the domain's. Shown on one line: control
+/// characters of the message (a newline in it, say) are escaped.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("message `{text}`: {reason}")]
+#[error("{}", escape_controls(&format!("message `{text}`: {reason}")))]
 pub struct MessageError {
     /// The message as given.
     pub text: String,
     /// What was not understood.
     pub reason: String,
+}
+
+/// `text` with its control characters escaped (`\n`, `\u{1b}`, ...): user text in a one-line
+/// error stays on one line.
+pub fn escape_controls(text: &str) -> String {
+    text.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
 }
 
 impl MessageError {
