@@ -111,3 +111,48 @@ fn empty_folder() {
     let e = goma_envs::household::load_episodes(&dir).unwrap_err().to_string();
     assert!(e.contains("no episode files"), "{e}");
 }
+
+/// The tiny episode with its graph edited by `f(nodes, edges)`, and the error for it.
+fn graph_mutation(tag: &str, goal: Value, f: impl FnOnce(&mut Vec<Value>, &mut Vec<Value>)) -> String {
+    mutate(tag, |v| {
+        v["task_goal"]["0"] = goal;
+        let g = v["init_graph"].as_object_mut().unwrap();
+        let mut nodes = g["nodes"].as_array().unwrap().clone();
+        let mut edges = g["edges"].as_array().unwrap().clone();
+        f(&mut nodes, &mut edges);
+        g.insert("nodes".into(), Value::Array(nodes));
+        g.insert("edges".into(), Value::Array(edges));
+    })
+}
+
+fn node_mut(nodes: &mut [Value], id: u64) -> &mut Value {
+    nodes.iter_mut().find(|n| n["id"] == id).unwrap()
+}
+
+#[test]
+fn goals_that_could_never_be_met_are_refused_at_load() {
+    // The only fork lies in a cabinet (22) that is closed and cannot be opened.
+    let e = graph_mutation("sealed", serde_json::json!({"on_cutleryfork_20": 1}), |nodes, _| {
+        node_mut(nodes, 22)["properties"] = serde_json::json!(["CONTAINERS", "SURFACES"]);
+    });
+    assert!(e.contains("task_goal.0.on_cutleryfork_20") && e.contains("closed and cannot be opened"), "{e}");
+    // The fork lies nowhere: no INSIDE edges from it.
+    let e = graph_mutation("nowhere", serde_json::json!({"on_cutleryfork_20": 1}), |_, edges| {
+        edges.retain(|x| x["from_id"] != 32);
+    });
+    assert!(e.contains("is in no room"), "{e}");
+    // The fork's cabinet is inside the fridge, which is inside the cabinet.
+    let e = graph_mutation("loop", serde_json::json!({"on_cutleryfork_20": 1}), |_, edges| {
+        edges.push(serde_json::json!({"from_id": 22, "relation_type": "INSIDE", "to_id": 21}));
+        edges.push(serde_json::json!({"from_id": 21, "relation_type": "INSIDE", "to_id": 22}));
+    });
+    assert!(e.contains("loop of INSIDE edges"), "{e}");
+    // Two plates on a plate: the target plate cannot be on itself.
+    let e = graph_mutation("onitself", serde_json::json!({"on_plate_30": 2}), |_, _| {});
+    assert!(e.contains("needs 2 grabbable plate") && e.contains("has 1"), "{e}");
+    // A sealed target for INSIDE.
+    let e = graph_mutation("sealedtarget", serde_json::json!({"inside_apple_24": 1}), |nodes, _| {
+        node_mut(nodes, 24)["properties"] = serde_json::json!(["CONTAINERS"]);
+    });
+    assert!(e.contains("closed and cannot be opened"), "{e}");
+}

@@ -229,14 +229,56 @@ fn check_satisfiable(graph: &SceneGraph, pred: &Predicate) -> Result<(), String>
     if target.is_character() || target.is_room() || !target.has(needed_property) {
         return Err(format!("cannot be satisfied: target {target} has no {needed_property} property"));
     }
-    let available = graph.nodes().iter().filter(|n| n.class_name == pred.class && n.is_grabbable()).count();
+    if let Some(why) = unreachable(graph, target.id) {
+        return Err(format!("cannot be satisfied: target {target} {why}"));
+    }
+    if pred.relation == PlaceRelation::Inside && target.is_closed() && !target.can_open() {
+        return Err(format!("cannot be satisfied: target {target} is closed and cannot be opened"));
+    }
+    let candidates: Vec<&Node> =
+        graph.nodes().iter().filter(|n| n.class_name == pred.class && n.is_grabbable() && n.id != target.id).collect();
+    let lost: Vec<String> =
+        candidates.iter().filter_map(|n| unreachable(graph, n.id).map(|why| format!("{n} {why}"))).collect();
+    let available = candidates.len() - lost.len();
     if available < pred.count as usize {
+        let why = if lost.is_empty() { String::new() } else { format!(" ({})", lost.join("; ")) };
         return Err(format!(
-            "cannot be satisfied: needs {} grabbable {} but the graph has {available}",
+            "cannot be satisfied: needs {} grabbable {} that can be fetched but the graph has {available}{why}",
             pred.count, pred.class
         ));
     }
     Ok(())
+}
+
+/// Why node `id` can never be reached, if so: no room up its INSIDE chain (it lies nowhere, or
+/// the chain loops), a loop of INSIDE edges above it, or a closed container above it that
+/// cannot be opened.
+fn unreachable(graph: &SceneGraph, id: NodeId) -> Option<String> {
+    let holders = containers_above(graph, id);
+    let mut sorted: Vec<NodeId> = holders.iter().copied().collect();
+    sorted.sort_unstable();
+    if let Some(p) = sorted.iter().find(|&&c| containers_above(graph, c).contains(&c)).and_then(|&c| graph.node(c)) {
+        return Some(format!("is in a loop of INSIDE edges through {p}"));
+    }
+    if graph.room_of(id).is_none() {
+        return Some("is in no room (no INSIDE edges lead to one)".into());
+    }
+    let sealed = sorted.iter().filter_map(|&c| graph.node(c)).find(|p| p.is_closed() && !p.can_open());
+    sealed.map(|p| format!("is inside {p}, which is closed and cannot be opened"))
+}
+
+/// Every node other than a room that `id` is inside of, however deep.
+fn containers_above(graph: &SceneGraph, id: NodeId) -> HashSet<NodeId> {
+    let mut seen = HashSet::new();
+    let mut todo = vec![id];
+    while let Some(at) = todo.pop() {
+        for parent in graph.targets(at, Relation::Inside) {
+            if graph.node(parent).is_some_and(|p| !p.is_room()) && seen.insert(parent) {
+                todo.push(parent);
+            }
+        }
+    }
+    seen
 }
 
 fn preprocess(raw: RawGraph, path: &Path, init_rooms: &[String]) -> Result<SceneGraph, HouseholdError> {
