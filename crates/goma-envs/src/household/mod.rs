@@ -6,6 +6,7 @@
 pub mod agents;
 pub mod assistant;
 pub mod belief;
+mod bitset;
 pub mod builtin;
 pub mod env;
 pub mod episode;

@@ -8,6 +8,7 @@ use std::collections::HashMap;
 
 use goma_core::{astar_limited, SearchLimit};
 
+use super::bitset::BitSet;
 use super::executor::{ScriptLine, Verb};
 use super::goal::Predicate;
 use super::graph::{NodeId, SceneGraph};
@@ -83,11 +84,16 @@ impl Cand {
 struct State {
     at: NodeId,
     hands: [u8; 2],
+    /// Candidates delivered, by index (at most [`MAX_CANDS`], so one `u32`).
     delivered: u32,
-    opened: u32,
+    /// Containers opened, by index into the model's `containers` (any number: the episode's).
+    opened: BitSet,
 }
 
+/// The most candidate objects one plan considers: their set is a `u32`, a hand holds an index
+/// as a `u8`.
 const MAX_CANDS: usize = 30;
+const _: () = assert!(MAX_CANDS <= 32 && MAX_CANDS < u8::MAX as usize);
 
 /// Candidates kept per task beyond its need (the cheapest by a one-step estimate).
 pub const SPARE_CANDIDATES: usize = 1;
@@ -265,7 +271,8 @@ impl<'a> Model<'a> {
             hands[k] = cands.iter().position(|c| c.obj == *h).map_or(u8::MAX, |i| i as u8 + 1);
         }
         hands.sort_unstable();
-        let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened: 0 };
+        let opened = BitSet::with_capacity(containers.len());
+        let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened };
         // Plan for what the candidates can achieve: a goal that needs objects nobody can see yet
         // still lets the agent deliver what it can.
         let tasks: Vec<Task> = input
@@ -348,7 +355,7 @@ impl<'a> Model<'a> {
         let mut target_walks = 0;
         for &(id, rem, blocker) in &per_target {
             target_walks += rem.div_ceil(2).saturating_sub(u32::from(s.at == id));
-            if blocker.is_some_and(|b| s.opened >> b & 1 == 0) {
+            if blocker.is_some_and(|b| !s.opened.contains(b)) {
                 h += 1;
             }
         }
@@ -370,7 +377,7 @@ impl<'a> Model<'a> {
                     && c.place.is_some()
                     && s.delivered >> i & 1 == 0
                     && !s.hands.contains(&(i as u8 + 1))
-                    && c.blocker.is_none_or(|b| s.opened >> b & 1 == 1)
+                    && c.blocker.is_none_or(|b| s.opened.contains(b))
             })
             .count() as u32
     }
@@ -405,9 +412,9 @@ impl<'a> Model<'a> {
             }
             if s.at == target {
                 match self.target_blocker[self.cands[i].task] {
-                    Some(b) if s.opened >> b & 1 == 0 => {
+                    Some(b) if !s.opened.contains(b) => {
                         if free > 0 {
-                            out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
+                            out.push((State { opened: s.opened.with(b), ..s.clone() }, 1));
                         }
                     }
                     _ => {
@@ -448,8 +455,8 @@ impl<'a> Model<'a> {
             let last = *c.chain.last().expect("non-empty chain");
             if s.at == last {
                 match c.blocker {
-                    Some(b) if s.opened >> b & 1 == 0 => {
-                        out.push((State { opened: s.opened | 1 << b, ..s.clone() }, 1));
+                    Some(b) if !s.opened.contains(b) => {
+                        out.push((State { opened: s.opened.with(b), ..s.clone() }, 1));
                     }
                     _ => {
                         let mut hands = s.hands;
@@ -536,7 +543,7 @@ fn action_between(
         return ScriptLine::new(Verb::Walk, class(graph, b.at), b.at);
     }
     if a.opened != b.opened {
-        let k = (a.opened ^ b.opened).trailing_zeros() as usize;
+        let k = (0..containers.len()).find(|&k| b.opened.contains(k) && !a.opened.contains(k)).expect("one opened");
         return ScriptLine::new(Verb::Open, class(graph, containers[k]), containers[k]);
     }
     if a.delivered != b.delivered {
