@@ -1,5 +1,5 @@
-//! Apartments with more closed containers than a machine word has bits: the planner's set of
-//! opened containers must hold any count (the tests run with overflow checks on).
+//! Apartments with more closed containers than a `u32` has bits: the planner's set of opened
+//! containers must hold any count (the tests run with overflow checks on).
 
 mod common;
 
@@ -41,10 +41,10 @@ fn apartment(per_class: u32) -> Value {
 }
 
 #[test]
-fn an_apartment_with_more_containers_than_bits_in_a_word_is_planned_correctly() {
+fn an_apartment_with_more_closed_containers_than_a_u32_has_bits_is_planned_correctly() {
     let dir = common::temp_dir("many-containers");
-    // 64 containers fill one word; 80 need two.
-    for per_class in [32, 40] {
+    // 32 containers fit the planner's `u32`; 64 and 80 do not.
+    for per_class in [16, 32, 40] {
         let path = dir.join(format!("cabinets_{}.json", 2 * per_class));
         std::fs::write(&path, apartment(per_class).to_string()).unwrap();
         let ep = load_episode(&path).unwrap();

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 
 use goma_core::{astar_limited, SearchLimit};
 
-use super::bitset::BitSet;
+use super::bitset::{BitSet, Wide};
 use super::executor::{ScriptLine, Verb};
 use super::goal::Predicate;
 use super::graph::{NodeId, SceneGraph};
@@ -81,13 +81,14 @@ impl Cand {
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-struct State {
+struct State<O> {
     at: NodeId,
     hands: [u8; 2],
     /// Candidates delivered, by index (at most [`MAX_CANDS`], so one `u32`).
     delivered: u32,
-    /// Containers opened, by index into the model's `containers` (any number: the episode's).
-    opened: BitSet,
+    /// Containers opened, by index into the model's `containers` (as many as the episode has:
+    /// a `u32` when they fit, else [`Wide`]).
+    opened: O,
 }
 
 /// The most candidate objects one plan considers: their set is a `u32`, a hand holds an index
@@ -110,13 +111,21 @@ pub const VALUE_SLACK: u32 = 3;
 
 /// Plan toward `tasks` and return the first action.
 pub fn plan(input: &PlanInput<'_>) -> Plan {
-    let Some((model, start)) = Model::new(input) else { return NOTHING_TO_DO };
+    let Some(model) = Model::new(input) else { return NOTHING_TO_DO };
+    match model.start::<u32>() {
+        Some(start) => plan_from(&model, &start, input),
+        None => plan_from(&model, &model.start::<Wide>().expect("any count"), input),
+    }
+}
+
+/// [`plan`] from `start`.
+fn plan_from<O: BitSet>(model: &Model<'_>, start: &State<O>, input: &PlanInput<'_>) -> Plan {
     let limit = SearchLimit { max_expansions: input.max_expansions };
     let result = astar_limited(
-        &start,
-        &|s: &State| model.successors(s),
-        &|s: &State| model.heuristic(s),
-        &|s: &State| model.is_goal(s),
+        start,
+        &|s: &State<O>| model.successors(s),
+        &|s: &State<O>| model.heuristic(s),
+        &|s: &State<O>| model.is_goal(s),
         limit,
     );
     let (path, cost, complete) = match result {
@@ -137,16 +146,24 @@ const NOTHING_TO_DO: Plan = Plan { first: None, cost: f64::INFINITY, complete: t
 /// Costs-to-go of every next action the plan model allows: `Q(a) = 1 + cost of the best plan
 /// after a` (one A* per action). Empty when there is nothing to do.
 pub fn action_values(input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
-    let Some((model, start)) = Model::new(input) else { return Vec::new() };
-    if model.is_goal(&start) {
+    let Some(model) = Model::new(input) else { return Vec::new() };
+    match model.start::<u32>() {
+        Some(start) => values_from(&model, &start, input),
+        None => values_from(&model, &model.start::<Wide>().expect("any count"), input),
+    }
+}
+
+/// [`action_values`] from `start`.
+fn values_from<O: BitSet>(model: &Model<'_>, start: &State<O>, input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
+    if model.is_goal(start) {
         return Vec::new();
     }
     let limit = SearchLimit { max_expansions: input.max_expansions };
     // Costs-to-go proved by earlier searches are a perfect heuristic for later ones.
-    let mut exact: HashMap<State, u32> = HashMap::new();
+    let mut exact: HashMap<State<O>, u32> = HashMap::new();
     // The best plan first: actions whose lower bound exceeds its cost by more than
     // VALUE_SLACK steps carry negligible Boltzmann mass and are left out.
-    let (origin, best) = model.best_plan(&start, input.at_next_walk, limit, &mut exact);
+    let (origin, best) = model.best_plan(start, input.at_next_walk, limit, &mut exact);
     let mut values = Vec::new();
     for (next, step) in model.successors(&origin) {
         if let Some(b) = best {
@@ -154,9 +171,9 @@ pub fn action_values(input: &PlanInput<'_>) -> Vec<(ScriptLine, f64)> {
                 continue;
             }
         }
-        let h = |x: &State| exact.get(x).copied().unwrap_or_else(|| model.heuristic(x));
-        let rest = match astar_limited(&next, &|s: &State| model.successors(s), h, &|s: &State| model.is_goal(s), limit)
-        {
+        let h = |x: &State<O>| exact.get(x).copied().unwrap_or_else(|| model.heuristic(x));
+        let succ = |s: &State<O>| model.successors(s);
+        let rest = match astar_limited(&next, &succ, h, &|s: &State<O>| model.is_goal(s), limit) {
             Ok(Some((path, c))) => {
                 for (node, l) in path.iter().cloned().zip(model.to_go(&path, c)) {
                     exact.entry(node).or_insert(l);
@@ -185,6 +202,8 @@ struct Model<'a> {
     prev_twin: Vec<Option<usize>>,
     /// Per task, the bit mask of its candidates.
     task_mask: Vec<u32>,
+    /// Where the agent starts and its hands (candidate index + 1, `u8::MAX` for another object).
+    start: (NodeId, [u8; 2]),
     /// Some candidate's source is some task's target.
     source_is_target: bool,
 }
@@ -253,8 +272,8 @@ fn candidates(input: &PlanInput<'_>, containers: &mut Vec<NodeId>) -> Vec<Cand> 
 }
 
 impl<'a> Model<'a> {
-    /// The model of `input` and its start state; None when the candidates can achieve nothing.
-    fn new(input: &PlanInput<'a>) -> Option<(Self, State)> {
+    /// The model of `input`; None when the candidates can achieve nothing.
+    fn new(input: &PlanInput<'a>) -> Option<Self> {
         let mut containers: Vec<NodeId> = Vec::new();
         let cands = candidates(input, &mut containers);
         let target_blocker: Vec<Option<usize>> = input
@@ -271,8 +290,7 @@ impl<'a> Model<'a> {
             hands[k] = cands.iter().position(|c| c.obj == *h).map_or(u8::MAX, |i| i as u8 + 1);
         }
         hands.sort_unstable();
-        let opened = BitSet::with_capacity(containers.len());
-        let start = State { at: input.at.unwrap_or(0), hands, delivered: 0, opened };
+        let start = (input.at.unwrap_or(0), hands);
         // Plan for what the candidates can achieve: a goal that needs objects nobody can see yet
         // still lets the agent deliver what it can.
         let tasks: Vec<Task> = input
@@ -310,19 +328,26 @@ impl<'a> Model<'a> {
             prev_twin,
             task_mask,
             source_is_target,
+            start,
         };
-        Some((model, start))
+        Some(model)
     }
 
-    fn delivered_for(&self, s: &State, t: usize) -> u32 {
+    /// The start state, its opened containers an `O`; `None` when they do not fit one.
+    fn start<O: BitSet>(&self) -> Option<State<O>> {
+        let (at, hands) = self.start;
+        Some(State { at, hands, delivered: 0, opened: O::empty(self.containers.len())? })
+    }
+
+    fn delivered_for<O: BitSet>(&self, s: &State<O>, t: usize) -> u32 {
         (s.delivered & self.task_mask[t]).count_ones()
     }
 
-    fn held_for(&self, s: &State, t: usize) -> u32 {
+    fn held_for<O: BitSet>(&self, s: &State<O>, t: usize) -> u32 {
         s.hands.iter().filter(|&&h| h != 0 && h != u8::MAX && self.cands[h as usize - 1].task == t).count() as u32
     }
 
-    fn is_goal(&self, s: &State) -> bool {
+    fn is_goal<O: BitSet>(&self, s: &State<O>) -> bool {
         self.tasks.iter().enumerate().all(|(t, task)| self.delivered_for(s, t) >= task.need)
     }
 
@@ -330,7 +355,7 @@ impl<'a> Model<'a> {
     /// target with r objects to go needs ceil(r/2) visits and u objects to fetch need ceil(u/2)
     /// source visits, less the one the agent is at; a closed container must be opened when the
     /// open sources cannot supply a task, and a closed target before its first put.
-    fn heuristic(&self, s: &State) -> u32 {
+    fn heuristic<O: BitSet>(&self, s: &State<O>) -> u32 {
         let mut h = 0;
         let mut ungrabbed_total = 0;
         let mut opens = 0;
@@ -369,7 +394,7 @@ impl<'a> Model<'a> {
     }
 
     /// Candidates of task `t` still at their place, not behind a closed container.
-    fn open_supply(&self, s: &State, t: usize) -> u32 {
+    fn open_supply<O: BitSet>(&self, s: &State<O>, t: usize) -> u32 {
         (0..self.cands.len())
             .filter(|&i| {
                 let c = &self.cands[i];
@@ -384,7 +409,7 @@ impl<'a> Model<'a> {
 
     /// The next states of the plan model with their step costs: deliver what is held, fetch
     /// more, and the walks these need.
-    fn successors(&self, s: &State) -> Vec<(State, u32)> {
+    fn successors<O: BitSet>(&self, s: &State<O>) -> Vec<(State<O>, u32)> {
         let mut out = Vec::new();
         let mut walks: Vec<NodeId> = Vec::new();
         self.deliveries(s, &mut out, &mut walks);
@@ -398,7 +423,7 @@ impl<'a> Model<'a> {
     }
 
     /// Put held objects at their targets (opening a closed target first), or walk there.
-    fn deliveries(&self, s: &State, out: &mut Vec<(State, u32)>, walks: &mut Vec<NodeId>) {
+    fn deliveries<O: BitSet>(&self, s: &State<O>, out: &mut Vec<(State<O>, u32)>, walks: &mut Vec<NodeId>) {
         let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
         for &h in &s.hands {
             if h == 0 || h == u8::MAX {
@@ -432,7 +457,7 @@ impl<'a> Model<'a> {
     }
 
     /// Grab more candidates with a free hand (opening their container first), or walk to them.
-    fn fetches(&self, s: &State, out: &mut Vec<(State, u32)>, walks: &mut Vec<NodeId>) {
+    fn fetches<O: BitSet>(&self, s: &State<O>, out: &mut Vec<(State<O>, u32)>, walks: &mut Vec<NodeId>) {
         let free = usize::from(s.hands[0] == 0) + usize::from(s.hands[1] == 0);
         if free == 0 {
             return;
@@ -476,7 +501,7 @@ impl<'a> Model<'a> {
 
     /// Cost-to-go of every node on a path: every step costs 1 but a grab, which costs its
     /// candidate's grab cost (the one hand that is new after the step).
-    fn to_go(&self, path: &[State], total: u32) -> Vec<u32> {
+    fn to_go<O: BitSet>(&self, path: &[State<O>], total: u32) -> Vec<u32> {
         let mut left = total;
         let mut out = vec![total];
         for w in path.windows(2) {
@@ -490,19 +515,19 @@ impl<'a> Model<'a> {
     /// The best plan from `start`: the state actions are scored from (`start`, or the plan's
     /// state before its first walk with `at_next_walk`) and its cost-to-go, recording the
     /// plan's costs-to-go in `exact`. No cost when the search fails.
-    fn best_plan(
+    fn best_plan<O: BitSet>(
         &self,
-        start: &State,
+        start: &State<O>,
         at_next_walk: bool,
         limit: SearchLimit,
-        exact: &mut HashMap<State, u32>,
-    ) -> (State, Option<u32>) {
+        exact: &mut HashMap<State<O>, u32>,
+    ) -> (State<O>, Option<u32>) {
         let mut origin = start.clone();
         let found = astar_limited(
             start,
-            &|s: &State| self.successors(s),
-            &|s: &State| self.heuristic(s),
-            &|s: &State| self.is_goal(s),
+            &|s: &State<O>| self.successors(s),
+            &|s: &State<O>| self.heuristic(s),
+            &|s: &State<O>| self.is_goal(s),
             limit,
         );
         let Ok(Some((path, c))) = found else { return (origin, None) };
@@ -522,7 +547,7 @@ impl<'a> Model<'a> {
     }
 
     /// The script line that takes plan state `a` to `b`.
-    fn action_between(&self, a: &State, b: &State) -> ScriptLine {
+    fn action_between<O: BitSet>(&self, a: &State<O>, b: &State<O>) -> ScriptLine {
         action_between(self.graph, &self.cands, &self.containers, &self.tasks, a, b)
     }
 }
@@ -531,13 +556,13 @@ fn class(graph: &SceneGraph, id: NodeId) -> &str {
     graph.node(id).map_or("unknown", |n| n.class_name.as_str())
 }
 
-fn action_between(
+fn action_between<O: BitSet>(
     graph: &SceneGraph,
     cands: &[Cand],
     containers: &[NodeId],
     tasks: &[Task],
-    a: &State,
-    b: &State,
+    a: &State<O>,
+    b: &State<O>,
 ) -> ScriptLine {
     if a.at != b.at {
         return ScriptLine::new(Verb::Walk, class(graph, b.at), b.at);
