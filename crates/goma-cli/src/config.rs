@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, bail, Context, Result};
 use clap::parser::ValueSource;
 use clap::ArgMatches;
-use goma_envs::settings::{SettingValue, Settings, SETTING_NAMES};
+use goma_envs::settings::{self, SettingValue, Settings, SETTING_NAMES};
+use goma_envs::SettingsError;
 
 use crate::{BatchArgs, EvalArgs, GridArgs};
 
@@ -18,6 +19,30 @@ pub fn default_help(name: &str, text: &str) -> String {
     match default {
         Some(v) => format!("{text} (default: {v})"),
         None => text.to_string(),
+    }
+}
+
+/// A clap value parser for a count flag: a whole number checked by the library's `check`
+/// ([`goma_envs::settings::runs`], `jobs`, ...), its error naming `flag` and the bounds.
+pub fn count<T: 'static>(
+    flag: &'static str,
+    check: fn(&str, i128) -> Result<T, SettingsError>,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |text: &str| {
+        let t = text.trim();
+        let value = match t.parse::<i128>() {
+            Ok(v) => v,
+            // Digits too many for any bound: out of range, not malformed.
+            Err(_) if !t.is_empty() && t.trim_start_matches('-').bytes().all(|b| b.is_ascii_digit()) => {
+                if t.starts_with('-') {
+                    i128::MIN
+                } else {
+                    i128::MAX
+                }
+            }
+            Err(_) => return Err(format!("`{text}` is not a whole number")),
+        };
+        check(flag, value).map_err(|e| e.to_string())
     }
 }
 
@@ -117,7 +142,9 @@ fn fill_batch(
     methods: &mut Option<Vec<String>>,
     out: &mut Option<PathBuf>,
 ) -> Result<()> {
-    fill(m, c, "runs", &["runs", "seeds"], &mut b.runs)?;
+    if !given(m, "seeds") {
+        fill(m, c, "runs", &["runs", "seeds"], &mut b.runs)?;
+    }
     fill(m, c, "episodes", &["episodes"], &mut b.episodes)?;
     fill(m, c, "levels", &["levels"], &mut b.levels)?;
     fill(m, c, "jobs", &["jobs"], &mut b.jobs)?;
@@ -128,11 +155,19 @@ fn fill_batch(
     if let Some(s) = seed {
         b.seed = s;
     }
+    let here = |key: &str, e: SettingsError| anyhow!("{}: `{key}`: {e}", c.path.display());
+    if let Some(n) = b.runs {
+        settings::runs("runs", n.into()).map_err(|e| here("runs", e))?;
+    }
+    if let Some(n) = b.jobs {
+        settings::jobs("jobs", n as i128).map_err(|e| here("jobs", e))?;
+    }
     Ok(())
 }
 
 /// `goma eval --config FILE`: the file's flags wherever the command line gave none.
 pub fn apply_eval(m: &ArgMatches, args: &mut EvalArgs) -> Result<()> {
+    args.batch.runs = args.batch.seeds.or(args.batch.runs);
     let Some(path) = args.config.clone() else { return Ok(()) };
     let c = ConfigFile::read(&path, &EVAL_KEYS, true)?;
     fill(m, &c, "domain", &["domain"], &mut args.domain)?;
@@ -163,6 +198,7 @@ pub fn apply_eval(m: &ArgMatches, args: &mut EvalArgs) -> Result<()> {
 /// `goma grid --config FILE`: the file's flags wherever the command line gave none (settings
 /// belong in `condition`).
 pub fn apply_grid(m: &ArgMatches, args: &mut GridArgs) -> Result<()> {
+    args.batch.runs = args.batch.seeds.or(args.batch.runs);
     let Some(path) = args.config.clone() else { return Ok(()) };
     let c = ConfigFile::read(&path, &GRID_KEYS, false)?;
     fill_batch(m, &c, &mut args.batch, &mut args.methods, &mut args.out)?;

@@ -13,10 +13,10 @@ use goma_envs::eval::{self, Batch, EpisodeRecord};
 use goma_envs::grid::{Condition, GridPlan};
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{parse_script, run_script};
-use goma_envs::settings::Settings;
+use goma_envs::settings::{self, Settings};
 
 mod config;
-use config::default_help;
+use config::{count, default_help};
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
@@ -90,11 +90,11 @@ struct EpisodeArgs {
     /// Method.
     #[arg(long, default_value = "no-comm")]
     method: String,
-    /// Run index.
-    #[arg(long, default_value_t = 0)]
+    /// Run index (0 to 99999).
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = count("--run", settings::run_index))]
     run: u32,
-    /// Base seed.
-    #[arg(long, default_value_t = 0)]
+    /// Base seed (0 to 2^64 - 1).
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = count("--seed", settings::seed))]
     seed: u64,
     #[command(flatten)]
     goma: GomaArgs,
@@ -164,7 +164,8 @@ struct EvalArgs {
 /// GOMA's settings (the defaults shown are the library's, read from it).
 #[derive(clap::Args, Clone)]
 struct GomaArgs {
-    #[arg(long, help = default_help("particles", "Particles L of the human's belief"))]
+    #[arg(long, allow_negative_numbers = true, value_parser = count("--particles", settings::particles),
+          help = default_help("particles", "Particles L of the human's belief (1 to 10000)"))]
     particles: Option<usize>,
     #[arg(long, help = default_help("beta", "Boltzmann rationality β of policies (per step of cost)"))]
     beta: Option<f64>,
@@ -209,20 +210,23 @@ impl GomaArgs {
 /// What every batch of episodes takes: runs, scenario files, seed, threads.
 #[derive(clap::Args)]
 struct BatchArgs {
-    /// Runs per scenario (household 3, overcooked 10 seeds; `--seeds` is the same flag).
-    #[arg(long, alias = "seeds")]
+    /// Runs per scenario, 1 to 100000 (household 3, overcooked 10 seeds).
+    #[arg(long, allow_negative_numbers = true, value_parser = count("--runs", settings::runs))]
     runs: Option<u32>,
+    /// The same as --runs (Overcooked's seeds).
+    #[arg(long, conflicts_with = "runs", allow_negative_numbers = true, value_parser = count("--seeds", settings::runs))]
+    seeds: Option<u32>,
     /// Household: a WAH episode file or a folder of them (default: the 25 built-in scenarios).
     #[arg(long)]
     episodes: Option<PathBuf>,
     /// Overcooked: a level file or a folder of them (default: the 4 built-in recipes).
     #[arg(long)]
     levels: Option<PathBuf>,
-    /// Base seed.
-    #[arg(long, default_value_t = 0)]
+    /// Base seed (0 to 2^64 - 1).
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = count("--seed", settings::seed))]
     seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Worker threads, 1 to 4 per core (default: all cores).
+    #[arg(long, allow_negative_numbers = true, value_parser = count("--jobs", settings::jobs))]
     jobs: Option<usize>,
 }
 
@@ -280,11 +284,11 @@ struct GridArgs {
 struct BenchArgs {
     /// Domain to benchmark: household or overcooked.
     domain: String,
-    /// Comma-separated particle counts.
-    #[arg(long, value_delimiter = ',', default_value = "10,50,200")]
+    /// Comma-separated particle counts (each 1 to 10000).
+    #[arg(long, value_delimiter = ',', default_value = "10,50,200", value_parser = count("--particles", settings::particles))]
     particles: Vec<usize>,
-    /// Comma-separated thread counts.
-    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    /// Comma-separated thread counts (each 1 to 4 per core).
+    #[arg(long, value_delimiter = ',', default_value = "1,2", value_parser = count("--threads", settings::jobs))]
     threads: Vec<usize>,
     /// Repetitions of each decision.
     #[arg(long, default_value_t = 5)]

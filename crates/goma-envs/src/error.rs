@@ -13,6 +13,9 @@ pub enum HouseholdError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The file was refused before parsing: not a regular file, or too large.
+    #[error(transparent)]
+    Input(#[from] crate::input::InputError),
     /// A field is missing, malformed or inconsistent.
     #[error("{}: field `{field}`: {msg}", path.display())]
     Field {
@@ -64,6 +67,9 @@ pub enum LevelError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The file was refused before parsing: not a regular file, or too large.
+    #[error(transparent)]
+    Input(#[from] crate::input::InputError),
     /// The text is not a valid level.
     #[error("{origin}:{line}:{column}: {msg}")]
     Format {

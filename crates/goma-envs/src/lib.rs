@@ -11,6 +11,7 @@ pub mod error;
 pub mod eval;
 pub mod grid;
 pub mod household;
+pub mod input;
 pub mod overcooked;
 pub mod picture;
 pub mod settings;

@@ -34,6 +34,66 @@ pub struct Settings {
     pub ask_every: Option<u32>,
 }
 
+/// The most particles L a run may ask for (memory and time grow linearly with them).
+pub const MAX_PARTICLES: usize = 10_000;
+
+/// The most runs (Overcooked seeds) per scenario a batch may ask for; run indices are below it.
+pub const MAX_RUNS: u32 = 100_000;
+
+/// Worker threads allowed per core: `--jobs` and `jobs=` take at most [`max_jobs`].
+pub const JOBS_PER_CORE: usize = 4;
+
+/// The most worker threads a batch may start: [`JOBS_PER_CORE`] per available core.
+pub fn max_jobs() -> usize {
+    JOBS_PER_CORE * std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
+/// `value`, given for `name` (a flag or an argument, as the caller spells it), if it is a whole
+/// number from `lo` to `hi`; else an error naming `name` and the bounds.
+pub fn bounded(name: &str, value: i128, lo: i128, hi: i128) -> Result<i128, SettingsError> {
+    if (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SettingsError::value(name, format!("{name} must be a whole number from {lo} to {hi}, got {value}")))
+    }
+}
+
+/// Runs per scenario given for `name`: 1 to [`MAX_RUNS`].
+pub fn runs(name: &str, value: i128) -> Result<u32, SettingsError> {
+    Ok(bounded(name, value, 1, i128::from(MAX_RUNS))? as u32)
+}
+
+/// A run index given for `name`: 0 to [`MAX_RUNS`] − 1.
+pub fn run_index(name: &str, value: i128) -> Result<u32, SettingsError> {
+    Ok(bounded(name, value, 0, i128::from(MAX_RUNS) - 1)? as u32)
+}
+
+/// A base seed given for `name`: any 64-bit unsigned number.
+pub fn seed(name: &str, value: i128) -> Result<u64, SettingsError> {
+    Ok(bounded(name, value, 0, i128::from(u64::MAX))? as u64)
+}
+
+/// Worker threads given for `name`: 1 to [`max_jobs`].
+pub fn jobs(name: &str, value: i128) -> Result<usize, SettingsError> {
+    let most = max_jobs();
+    if (1..=most as i128).contains(&value) {
+        Ok(value as usize)
+    } else {
+        let cores = most / JOBS_PER_CORE;
+        Err(SettingsError::value(
+            name,
+            format!(
+                "{name} must be a whole number from 1 to {most} ({JOBS_PER_CORE} per core, {cores} cores), got {value}"
+            ),
+        ))
+    }
+}
+
+/// Particles given for `name`: 1 to [`MAX_PARTICLES`].
+pub fn particles(name: &str, value: i128) -> Result<usize, SettingsError> {
+    Ok(bounded(name, value, 1, MAX_PARTICLES as i128)? as usize)
+}
+
 /// The names [`Settings::set`] takes.
 pub const SETTING_NAMES: [&str; 12] = [
     "particles",
@@ -216,6 +276,13 @@ impl Settings {
             }
         }
         if let Some(v) = self.particles {
+            // 0 is left to GOMA's own check ("at least 1").
+            if v > MAX_PARTICLES {
+                return Err(SettingsError::value(
+                    "particles",
+                    format!("particles must be at most {MAX_PARTICLES}, got {v}"),
+                ));
+            }
             g.particles = v;
         }
         g.validate().map_err(|e| SettingsError::value("goma", format!("GOMA settings: {e}")))?;
@@ -277,11 +344,27 @@ mod tests {
         let e = s.set("particels", &SettingValue::Number(1.0)).unwrap_err().to_string();
         assert!(e.contains("unknown setting `particels`"), "{e}");
         assert!(s.set("particles", &SettingValue::Number(2.5)).unwrap_err().to_string().contains("whole number"));
+        let e = Settings { particles: Some(10_001), ..Settings::default() }.goma().unwrap_err().to_string();
+        assert_eq!(e, "particles must be at most 10000, got 10001");
         s.set("beta", &SettingValue::Number(-1.0)).unwrap();
         assert!(s.goma().unwrap_err().to_string().contains("beta"));
         let mut t = Settings::default();
         t.set("human_knows", &SettingValue::Number(1.5)).unwrap();
         assert!(t.household().unwrap_err().to_string().contains("human_knows"));
+    }
+
+    #[test]
+    fn counts_are_bounded_and_errors_name_what_was_given() {
+        assert_eq!(runs("--runs", 3).unwrap(), 3);
+        assert_eq!(runs("runs", 0).unwrap_err().to_string(), "runs must be a whole number from 1 to 100000, got 0");
+        assert!(runs("--seeds", -1).unwrap_err().to_string().starts_with("--seeds must be"));
+        assert_eq!(run_index("run", 99_999).unwrap(), 99_999);
+        assert!(run_index("run", -1).is_err() && run_index("run", 100_000).is_err());
+        assert_eq!(seed("seed", i128::from(u64::MAX)).unwrap(), u64::MAX);
+        assert!(seed("seed", 1 << 64).unwrap_err().to_string().contains("from 0 to 18446744073709551615"));
+        assert!(jobs("--jobs", 0).is_err() && jobs("--jobs", 1).is_ok());
+        assert!(jobs("--jobs", max_jobs() as i128).is_ok() && jobs("--jobs", max_jobs() as i128 + 1).is_err());
+        assert!(particles("--particles", 10_001).is_err());
     }
 
     #[test]

@@ -34,7 +34,10 @@ fn apartment(per_class: u32) -> Value {
         graph["nodes"].as_array_mut().unwrap().push(node(cabinet, "cabinet", &["CAN_OPEN", "CONTAINERS"], &["CLOSED"]));
         graph["nodes"].as_array_mut().unwrap().push(node(object, class, &["GRABBABLE", "MOVABLE"], &[]));
         for (from, to) in [(cabinet, 10), (object, cabinet), (object, 10)] {
-            graph["edges"].as_array_mut().unwrap().push(json!({"from_id": from, "relation_type": "INSIDE", "to_id": to}));
+            graph["edges"]
+                .as_array_mut()
+                .unwrap()
+                .push(json!({"from_id": from, "relation_type": "INSIDE", "to_id": to}));
         }
     }
     ep

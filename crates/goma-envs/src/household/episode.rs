@@ -4,7 +4,6 @@
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 use std::fs;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
@@ -100,17 +99,10 @@ fn field(path: &Path, field: impl Into<String>, msg: impl Into<String>) -> House
     HouseholdError::Field { path: path.to_path_buf(), field: field.into(), msg: msg.into() }
 }
 
-/// Read a file, transparently gunzipping `.gz`.
+/// Read a file within [`crate::input::EPISODE`]'s limits, transparently gunzipping `.gz`.
 fn read_text(path: &Path) -> Result<String, HouseholdError> {
-    let io = |source| HouseholdError::Io { path: path.to_path_buf(), source };
-    let bytes = fs::read(path).map_err(io)?;
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gz")) {
-        let mut s = String::new();
-        flate2::read::GzDecoder::new(&bytes[..]).read_to_string(&mut s).map_err(io)?;
-        Ok(s)
-    } else {
-        String::from_utf8(bytes).map_err(|_| field(path, "(file)", "not UTF-8 text"))
-    }
+    let bytes = crate::input::read_limited(path, crate::input::EPISODE)?;
+    String::from_utf8(bytes).map_err(|_| field(path, "(file)", "not UTF-8 text"))
 }
 
 fn is_episode_file(p: &Path) -> bool {
@@ -123,7 +115,8 @@ fn is_episode_file(p: &Path) -> bool {
 /// The episode files under `path`: the file itself, or a folder's `.json`/`.json.gz` files sorted by name.
 pub fn episode_files(path: &Path) -> Result<Vec<PathBuf>, HouseholdError> {
     let meta = fs::metadata(path).map_err(|source| HouseholdError::Io { path: path.to_path_buf(), source })?;
-    if meta.is_file() {
+    if !meta.is_dir() {
+        // A file, or something that is none: loading it says which.
         return Ok(vec![path.to_path_buf()]);
     }
     let entries = fs::read_dir(path).map_err(|source| HouseholdError::Io { path: path.to_path_buf(), source })?;
@@ -151,12 +144,14 @@ pub fn load_episode(path: &Path) -> Result<Episode, HouseholdError> {
 
 fn parse_json<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T, HouseholdError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    let value = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
         let at = e.path().to_string();
         let inner = e.into_inner();
         let at = if at == "." || at.is_empty() { "(top level)".to_string() } else { at };
         field(path, at, format!("{inner}"))
-    })
+    })?;
+    de.end().map_err(|e| field(path, "(end)", format!("more after the JSON document: {e}")))?;
+    Ok(value)
 }
 
 /// Parse an episode from JSON text; `path` is only used in error messages.

@@ -152,7 +152,11 @@ impl Level {
     /// Read and parse a level file; its name is the file stem and errors cite the path.
     pub fn load(path: impl AsRef<Path>) -> Result<Level, LevelError> {
         let path = path.as_ref();
-        let text = fs::read_to_string(path).map_err(|source| LevelError::Io { path: path.to_path_buf(), source })?;
+        let bytes = crate::input::read_limited(path, crate::input::LEVEL)?;
+        let text = String::from_utf8(bytes).map_err(|_| LevelError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidData, "stream did not contain valid UTF-8"),
+        })?;
         let name = path.file_stem().map_or_else(|| "level".to_owned(), |s| s.to_string_lossy().into_owned());
         parse(&text, &name, &path.display().to_string())
     }
