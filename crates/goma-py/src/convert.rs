@@ -33,6 +33,17 @@ pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
     Ok(s)
 }
 
+/// An integer argument `name` checked by the library's `check` ([`goma_envs::settings::seed`],
+/// `run_index`, ...): out of range, a `SettingsError` naming it (not an `OverflowError`).
+pub fn checked<T>(name: &str, value: i128, check: fn(&str, i128) -> Result<T, SettingsError>) -> PyResult<T> {
+    check(name, value).map_err(|e| PyGomaError::from(e).into())
+}
+
+/// The `run` and `seed` arguments of an episode, checked.
+pub fn run_and_seed(run: i128, seed: i128) -> PyResult<(u32, u64)> {
+    Ok((checked("run", run, goma_envs::settings::run_index)?, checked("seed", seed, goma_envs::settings::seed)?))
+}
+
 fn bad_setting(name: &str, message: impl Into<String>) -> PyErr {
     PyGomaError::from(SettingsError::value(name, message)).into()
 }

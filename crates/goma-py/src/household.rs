@@ -12,7 +12,7 @@ use goma_envs::picture::floor_plan::Watcher;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-use crate::convert::{from_json, settings, type_name};
+use crate::convert::{from_json, run_and_seed, settings, type_name};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first episode of `path`, else the built-in `scenario`, else the first built-in.
@@ -221,11 +221,12 @@ impl HouseholdHuman {
     #[pyo3(signature = (world, *, run = 0, seed = 0, asks_for_help = false, settings = None))]
     fn new(
         world: &HouseholdWorld,
-        run: u32,
-        seed: u64,
+        run: i128,
+        seed: i128,
         asks_for_help: bool,
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
         let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
         let policy = if asks_for_help {
@@ -272,12 +273,13 @@ impl HouseholdAssistant {
     fn new(
         world: &HouseholdWorld,
         method: &str,
-        run: u32,
-        seed: u64,
+        run: i128,
+        seed: i128,
         settings: Option<&Bound<'_, PyDict>>,
         message_likelihood: Option<Py<PyAny>>,
     ) -> PyResult<Self> {
         let m: HouseholdMethod = method.parse().map_err(PyGomaError::from)?;
+        let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
         let ep_seed = household::runner::episode_seed(&world.world.episode, run, seed);
         let policy =

@@ -24,7 +24,7 @@ use goma_envs::eval::{summary_json, Batch, EpisodeRecord};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use convert::{from_json, settings};
+use convert::{checked, from_json, run_and_seed, settings};
 use errors::{guarded, GomaError, PyGomaError};
 
 /// The goma version string.
@@ -51,12 +51,13 @@ fn run_episode(
     method: &str,
     scenario: Option<String>,
     path: Option<PathBuf>,
-    run: u32,
-    seed: u64,
+    run: i128,
+    seed: i128,
     settings: Option<&Bound<'_, PyDict>>,
     log: bool,
 ) -> PyResult<Py<PyAny>> {
     guarded(|| {
+        let (run, seed) = run_and_seed(run, seed)?;
         let d = domain::find(domain).map_err(PyGomaError::from)?;
         let s = self::settings(settings)?;
         let scenarios = d.scenarios(path.as_deref(), scenario.as_deref()).map_err(PyGomaError::from)?;
@@ -87,13 +88,16 @@ fn evaluate(
     py: Python<'_>,
     domain: Option<&str>,
     methods: Option<Vec<String>>,
-    runs: Option<u32>,
-    seed: u64,
+    runs: Option<i128>,
+    seed: i128,
     path: Option<PathBuf>,
-    jobs: Option<usize>,
+    jobs: Option<i128>,
     settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyAny>> {
     guarded(|| {
+        let runs = runs.map(|n| checked("runs", n, goma_envs::settings::runs)).transpose()?;
+        let jobs = jobs.map(|n| checked("jobs", n, goma_envs::settings::jobs)).transpose()?;
+        let seed = checked("seed", seed, goma_envs::settings::seed)?;
         let domains: Vec<&dyn Domain> = match domain {
             Some(d) => vec![domain::find(d).map_err(PyGomaError::from)?],
             None if path.is_some() => {

@@ -12,7 +12,7 @@ use goma_envs::overcooked::{self, Level, OvercookedMethod};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-use crate::convert::{from_json, settings};
+use crate::convert::{from_json, run_and_seed, settings};
 use crate::errors::{guarded, PyGomaError};
 
 /// The first level of `path`, else the built-in `scenario`, else Burger.
@@ -193,10 +193,11 @@ impl OvercookedHuman {
     fn new(
         kitchen: &OvercookedKitchen,
         seat: usize,
-        run: u32,
-        seed: u64,
+        run: i128,
+        seed: i128,
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = &kitchen.world;
         let episode = episode_seed(world.level(), run, seed);
@@ -237,11 +238,12 @@ impl OvercookedAssistant {
     fn new(
         kitchen: &OvercookedKitchen,
         method: &str,
-        run: u32,
-        seed: u64,
+        run: i128,
+        seed: i128,
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let method: OvercookedMethod = method.parse().map_err(PyGomaError::from)?;
+        let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = &kitchen.world;
         let episode = episode_seed(world.level(), run, seed);

@@ -8,7 +8,7 @@ use goma_envs::picture::fig3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{from_json, settings, to_json};
+use crate::convert::{from_json, run_and_seed, settings, to_json};
 use crate::errors::{guarded, PyGomaError};
 use crate::record_json;
 
@@ -41,11 +41,12 @@ fn render_episode(
     out: PathBuf,
     scenario: Option<String>,
     path: Option<PathBuf>,
-    run: u32,
-    seed: u64,
+    run: i128,
+    seed: i128,
     settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyAny>> {
     guarded(|| {
+        let (run, seed) = run_and_seed(run, seed)?;
         let d = domain::find(domain).map_err(PyGomaError::from)?;
         let s = self::settings(settings)?;
         let scenarios = d.scenarios(path.as_deref(), scenario.as_deref()).map_err(PyGomaError::from)?;
