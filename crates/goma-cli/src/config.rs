@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use clap::parser::ValueSource;
 use clap::ArgMatches;
 use goma_envs::settings::{self, SettingValue, Settings, SETTING_NAMES};
@@ -65,7 +65,8 @@ impl ConfigFile {
     /// Read and check `path`: every key must be one of `keys` or a setting (when `settings`),
     /// every setting's value valid; errors are one line naming the file and the key.
     fn read(path: &Path, keys: &[&str], settings: bool) -> Result<ConfigFile> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        let bytes = goma_envs::input::read_limited(path, goma_envs::input::CONFIG)?;
+        let text = String::from_utf8(bytes).map_err(|_| anyhow!("{}: not UTF-8 text", path.display()))?;
         let raw: toml::Table = text.parse().map_err(|e: toml::de::Error| {
             let line = e.span().and_then(|s| text.get(..s.start)).map_or(1, |t| t.matches('\n').count() + 1);
             anyhow!("{}: line {line}: {}", path.display(), e.message().trim())

@@ -60,6 +60,8 @@ fn config_files_are_held_to_the_same_bounds() {
     std::fs::write(&cfg, "jobs = 1000000000\n").unwrap();
     let line = refused(&goma().args(["eval", "overcooked", "--config"]).arg(&cfg).output().unwrap());
     assert!(line.contains("big.toml: `jobs`: jobs must be a whole number from 1 to"), "{line}");
+    let line = refused(&goma().args(["eval", "overcooked", "--config", "/dev/zero"]).output().unwrap());
+    assert_eq!(line, "error: /dev/zero: not a regular file (a device); a config file must be one");
     std::fs::write(&cfg, "particles = 1000000\n").unwrap();
     let line = refused(&goma().args(["eval", "overcooked", "--config"]).arg(&cfg).output().unwrap());
     assert!(line.contains("big.toml: `particles`: particles must be at most 10000"), "{line}");

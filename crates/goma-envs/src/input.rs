@@ -36,6 +36,9 @@ pub const LEVEL: Limit = Limit { what: "a level file", bytes: 16 * MIB };
 /// episode is about 1 MiB).
 pub const EPISODE: Limit = Limit { what: "an episode file", bytes: 64 * MIB };
 
+/// `goma --config` TOML files: 1 MiB.
+pub const CONFIG: Limit = Limit { what: "a config file", bytes: MIB };
+
 /// Why a file was not read.
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
