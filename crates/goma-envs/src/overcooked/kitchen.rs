@@ -376,8 +376,12 @@ pub struct Kitchen {
     /// Objects on cells, sorted by cell.
     objects: Vec<(Pos, Object)>,
     delivered: Vec<Dish>,
+    /// The level's recipes delivered, by index: a level lists at most `MAX_RECIPES` (checked
+    /// when it is read), so one `u64` holds them.
     delivered_mask: u64,
 }
+
+const _: () = assert!(super::level::MAX_RECIPES <= u64::BITS as usize);
 
 impl Kitchen {
     /// The start of an episode of `level` played by `agents` agents.
