@@ -96,7 +96,9 @@ def run_episode(
     ``domain`` is ``"household"`` or ``"overcooked"``. The scenario is a built-in one by name
     (``scenario``; see :func:`builtin_scenarios`), or the first of a level / episode file or
     folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
-    ``goma overcooked run`` / ``goma household run`` print.
+    ``goma overcooked run`` / ``goma household run`` print, one dict a step with the same keys in
+    both domains (``t``, ``human``, ``assistant``, ``messages``, ``goal``, ``belief``, ``scores``,
+    ``state``; the README's "Step logs" says what each holds).
     """
     return _goma.run_episode(
         domain,
@@ -124,7 +126,8 @@ def evaluate(
 
     ``records`` are the lines of ``episodes.jsonl`` and ``summary`` the document of
     ``summary.json`` (per-method table, the paired tests of ``goma`` and ``goma-value``, and the
-``bounds`` of the reference methods that ran). Both domains when ``domain`` is
+``bounds`` of the reference methods that ran; without the results folder's ``complete`` and
+``plan``). Ctrl-C stops it after the episodes in flight and raises ``KeyboardInterrupt``. Both domains when ``domain`` is
     None; ``methods`` default to the domain's methods, ``runs`` to 3 (household) or 10
     (Overcooked); ``path`` is a level or episode file or folder; ``jobs`` threads (all cores
     when None — the records do not depend on it).

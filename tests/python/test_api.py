@@ -30,6 +30,7 @@ def test_evaluate_gives_the_records_and_summary_of_goma_eval(goma_bin: Path, tmp
     summary = json.loads((tmp_path / "summary.json").read_text())
     got = goma.evaluate("overcooked", ["no-comm", "heur-comm", "goma"], runs=2, jobs=1)
     assert got["records"] == expected
+    assert summary.pop("complete") is True and set(summary.pop("plan")) == {"overcooked"}
     assert got["summary"] == summary
     table = got["summary"]["domains"]["overcooked"]["methods"]
     assert set(table) == {"no-comm", "heur-comm", "goma"}
@@ -56,12 +57,33 @@ def test_run_episode_is_the_record_of_the_cli_run_and_settings_change_it(goma_bi
     assert goma.run_episode("overcooked", "heur-comm", scenario="ramen", run=3, dawdle=0.0) != record
 
 
+STEP_KEYS = ["t", "human", "assistant", "messages", "goal", "belief", "scores", "state"]
+
+
 def test_run_episode_can_return_the_step_log() -> None:
     record = goma.run_episode("overcooked", "goma", scenario="burger", log=True)
     steps = record.pop("log")
     assert len(steps) == record["steps"]
-    assert steps[0]["t"] == 0 and len(steps[0]["actions"]) == 2
+    assert steps[0]["t"] == 0 and steps[0]["human"]["action"] and steps[0]["assistant"]["action"]
+    assert steps[0]["goal"] == ["Burger"]
     assert record == goma.run_episode("overcooked", "goma", scenario="burger")
+
+
+def test_both_domains_log_steps_of_the_same_shape() -> None:
+    logs = {d: goma.run_episode(d, "goma", log=True)["log"] for d in ("household", "overcooked")}
+    for domain, steps in logs.items():
+        for step in steps:
+            assert list(step) == STEP_KEYS, (domain, step)
+            for agent in (step["human"], step["assistant"]):
+                assert list(agent) == ["action", "error", "holding"], (domain, step)
+            assert all(list(m) == ["from", "message"] for m in step["messages"]), (domain, step)
+            assert all(list(s) == ["utterance", "score"] for s in step["scores"]), (domain, step)
+    household, overcooked = logs["household"][1], logs["overcooked"][1]
+    assert list(household) == list(overcooked)
+    assert list(household["belief"]) == ["request", "inferred", "goals"]
+    assert list(overcooked["belief"]) == ["stages"] and list(overcooked["state"]) == ["stages", "coldness"]
+    single = goma.run_episode("household", "single", log=True)["log"]
+    assert all(s["assistant"] is None and s["belief"] is None for s in single)
 
 
 def test_household_episode_from_a_file_equals_the_built_in(goma_bin: Path, tmp_path: Path) -> None:
@@ -131,7 +153,9 @@ def test_named_settings_and_bounds_reach_python(goma_bin: Path, tmp_path: Path) 
     out = cli(goma_bin, "eval", "overcooked", *args)
     assert out.returncode == 0, out.stderr
     got = goma.evaluate("overcooked", ["goma", "oracle"], runs=2, planner="prior")
-    assert got["summary"] == json.loads((tmp_path / "summary.json").read_text())
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    del summary["complete"], summary["plan"]
+    assert got["summary"] == summary
     bound = got["summary"]["domains"]["overcooked"]["bounds"]["oracle"]
     assert set(bound) == {"gain", "gain_p", "captured"} and "goma" in bound["captured"]
     with pytest.raises(goma.GomaError, match="unknown planner `lazy`"):

@@ -14,8 +14,10 @@ pub mod household;
 pub mod input;
 pub mod overcooked;
 pub mod picture;
+pub mod results;
 pub mod settings;
 pub mod stats;
+pub mod step_log;
 
 pub use error::{
     ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, SettingsError,

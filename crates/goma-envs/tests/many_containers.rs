@@ -54,12 +54,8 @@ fn an_apartment_with_more_closed_containers_than_a_u32_has_bits_is_planned_corre
         let config = HouseholdConfig { human_p_known: 1.0, ..HouseholdConfig::default() };
         let (rec, log) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 7, &config);
         assert!(rec.success, "{per_class} a class: {log:?}");
-        let opened: Vec<&str> = log
-            .iter()
-            .filter_map(|s| s.human.as_ref())
-            .map(|(action, _)| action.as_str())
-            .filter(|a| a.starts_with("[open]"))
-            .collect();
+        let opened: Vec<&str> =
+            log.iter().filter_map(|s| s.human.action.as_deref()).filter(|a| a.starts_with("[open]")).collect();
         assert_eq!(opened.len(), 2, "one cabinet a class: {opened:?}");
         assert!(rec.steps <= 12, "{} steps: {log:?}", rec.steps);
     }
