@@ -274,3 +274,12 @@ fn garbage_and_truncated_levels_never_panic() {
     }
     assert!(accepted > 0 && accepted < cases.len(), "{accepted} of {} accepted", cases.len());
 }
+
+#[test]
+fn a_delivery_window_no_one_can_reach_is_refused_at_load() {
+    let open = "-----t-\n/  -  l\n/  -  -\n*     -\n-  -  -\n-  -  p\n-----p-\n\nSimpleTomato\n\n2 1\n4 1\n";
+    assert!(goma_envs::overcooked::Level::parse(open, "open").is_ok());
+    let walled = open.replace("*     -", "*-    -");
+    let e = goma_envs::overcooked::Level::parse(&walled, "walled").unwrap_err().to_string();
+    assert!(e.contains("walled:4:1") && e.contains("no agent can reach the delivery window"), "{e}");
+}

@@ -417,7 +417,36 @@ fn parse(text: &str, name: &str, origin: &str) -> Result<Level, LevelError> {
     };
     level.recipes = parse_recipes(&cx, &recipe_section.lines, &level)?;
     level.starts = parse_starts(&cx, &agent_section.lines, &level)?;
+    check_delivery_reachable(&cx, &level, grid_lines)?;
     Ok(level)
+}
+
+/// Refuse a level whose delivery windows no agent can ever reach: none has a floor or door cell
+/// beside it that can be walked to from a start (doors open, as for one cook alone). Dishes
+/// could never be delivered and every episode would fail.
+fn check_delivery_reachable(cx: &Ctx, level: &Level, grid: &[Line]) -> Result<(), LevelError> {
+    let windows = level.cells_of_kind(CellKind::Delivery);
+    let Some(&first) = windows.first() else { return Ok(()) };
+    let walkable = |p: Pos| matches!(level.kind(p), Some(CellKind::Floor | CellKind::Door));
+    let mut seen = vec![false; level.cells().len()];
+    let mut todo: Vec<Pos> = level.starts().to_vec();
+    while let Some(p) = todo.pop() {
+        let Some(i) = level.index(p) else { continue };
+        if std::mem::replace(&mut seen[i], true) || !walkable(p) {
+            continue;
+        }
+        todo.extend(p.neighbours());
+    }
+    let reached = |p: Pos| level.index(p).is_some_and(|i| seen[i] && walkable(p));
+    if windows.iter().any(|w| w.neighbours().any(reached)) {
+        return Ok(());
+    }
+    let line = grid.get(usize::from(first.y)).map_or(1, |l| l.no);
+    Err(cx.err(
+        line,
+        usize::from(first.x) + 1,
+        "no agent can reach the delivery window: no floor beside it leads to a start",
+    ))
 }
 
 /// The grid lines and the lines after them. The grid runs from the first non-empty line to the
