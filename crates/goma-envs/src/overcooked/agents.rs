@@ -95,7 +95,7 @@ impl Planner {
     /// Seat `believer`'s picture of `kitchen` for timing its hot items, the other seat's room
     /// rebuilt from `stages` ([`Planner::timing_stages`]) and played on for `waited` steps
     /// ([`picture_after`]). For `eager`, an assembler also finds the other room's items it
-    /// pictures assembled on its plate ([`super::rollout::fill_plate`]), where they hold nothing up.
+    /// pictures assembled on its plate (`rollout::fill_plate`), where they hold nothing up.
     pub fn picture(
         self,
         kitchen: &Kitchen,
@@ -356,15 +356,17 @@ impl ProgressBelief {
     }
 
     /// The shared planner's best action for the believer on its picture of `kitchen`, having
-    /// passed `plates_sent` plates, working its items in `order` (empty: by index).
+    /// passed `plates_sent` plates, working its items in `order` (empty: by index), `bumped`
+    /// last step ([`super::traffic::bumped`]).
     pub(crate) fn best_action(
         &self,
         plan: &WorkSplit,
         kitchen: &Kitchen,
         plates_sent: usize,
         order: &[usize],
+        bumped: bool,
     ) -> Action {
-        let ctx = Ctx { world: Some(self.picture(plan, kitchen)), plates_sent, order: order.to_vec() };
+        let ctx = Ctx { world: Some(self.picture(plan, kitchen)), plates_sent, order: order.to_vec(), bumped };
         best_action(&action_values(kitchen, plan, self.seat, &ctx))
     }
 
@@ -488,9 +490,10 @@ impl SimCook {
             .collect()
     }
 
-    /// Its action: the planner's best, or a dawdle.
-    pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen) -> Action {
-        let a = self.belief.best_action(plan, kitchen, self.plates_sent, &self.order);
+    /// Its action: the planner's best, or a dawdle; `bumped` as [`super::traffic::bumped`]
+    /// says of the last step.
+    pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen, bumped: bool) -> Action {
+        let a = self.belief.best_action(plan, kitchen, self.plates_sent, &self.order, bumped);
         let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
         self.belief.note_action(a);
         a

@@ -245,7 +245,8 @@ impl KitchenHumanPolicy {
         self.human.perceive(plan, kitchen, heard);
         self.insight.after_observing(&mut self.human.belief, plan, kitchen);
         let says = self.human.answers(plan, kitchen);
-        (self.human.act(plan, kitchen), says)
+        let bumped = super::traffic::bumped(world.events(), self.human.seat);
+        (self.human.act(plan, kitchen, bumped), says)
     }
 
     /// The simulated human itself.
@@ -327,7 +328,8 @@ impl KitchenAssistantPolicy {
         let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t() };
         self.speaker.observe(&now);
         let says = self.speaker.speak(&now);
-        let a = self.belief.best_action(plan, kitchen, plates_sent, &[]);
+        let a =
+            self.belief.best_action(plan, kitchen, plates_sent, &[], super::traffic::bumped(world.events(), ASSISTANT));
         self.belief.note_action(a);
         (a, says)
     }

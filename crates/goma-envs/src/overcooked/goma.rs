@@ -112,7 +112,7 @@ impl GomaDomain for KitchenDomain<'_> {
                     return q;
                 }
                 let world = self.human_world(&stages);
-                let ctx = Ctx { world: Some(world.clone()), plates_sent: 0, order: Vec::new() };
+                let ctx = Ctx { world: Some(world.clone()), ..Ctx::default() };
                 let q = planner::action_values(&world, self.plan, HUMAN, &ctx);
                 if let Ok(mut m) = self.human_memo.lock() {
                     m.insert(stages, q.clone());

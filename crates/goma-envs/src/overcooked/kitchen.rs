@@ -247,6 +247,9 @@ pub struct KitchenLayout {
     /// Walking distances from every walkable cell (row-major; empty rows elsewhere): the
     /// planner asks for them many times a step, and the layout never changes.
     walks: Vec<Vec<Option<u16>>>,
+    /// Per cell: floor whose occupant leaves the rest of its room connected
+    /// ([`super::traffic::quiet_cells`]; team play only).
+    quiet: Vec<bool>,
 }
 
 impl KitchenLayout {
@@ -263,12 +266,13 @@ impl KitchenLayout {
         }
         let rooms = Rooms::new(&level, agents == 1);
         let by_kind = CellKind::ALL.map(|k| level.cells_of_kind(k));
-        let mut layout = Self { level, agents, rooms, by_kind, walks: Vec::new() };
+        let quiet = if agents > 1 { super::traffic::quiet_cells(&level, &rooms) } else { Vec::new() };
+        let mut layout = Self { level, agents, rooms, by_kind, walks: Vec::new(), quiet };
         layout.walks = (0..layout.level.cells().len())
             .map(|i| {
                 let p = layout.level.pos_of(i);
                 if layout.is_walkable(p) {
-                    layout.breadth_first(p)
+                    layout.breadth_first(p, &[])
                 } else {
                     Vec::new()
                 }
@@ -317,12 +321,28 @@ impl KitchenLayout {
     pub fn distances(&self, from: Pos) -> Vec<Option<u16>> {
         match self.level.index(from).and_then(|i| self.walks.get(i)) {
             Some(row) if !row.is_empty() => row.clone(),
-            _ => self.breadth_first(from),
+            _ => self.breadth_first(from, &[]),
         }
     }
 
-    /// [`KitchenLayout::distances`] by breadth-first search.
-    fn breadth_first(&self, from: Pos) -> Vec<Option<u16>> {
+    /// [`KitchenLayout::distances`] around the cells of `blocked` (other agents' cells): they
+    /// are never entered, so they and what lies only behind them stay `None`.
+    pub fn distances_avoiding(&self, from: Pos, blocked: &[Pos]) -> Vec<Option<u16>> {
+        if blocked.is_empty() {
+            self.distances(from)
+        } else {
+            self.breadth_first(from, blocked)
+        }
+    }
+
+    /// Whether an agent standing on `pos` leaves the rest of its room's floor connected
+    /// (team play; always false alone).
+    pub fn is_quiet(&self, pos: Pos) -> bool {
+        self.level.index(pos).and_then(|i| self.quiet.get(i).copied()).unwrap_or(false)
+    }
+
+    /// [`KitchenLayout::distances_avoiding`] by breadth-first search.
+    fn breadth_first(&self, from: Pos, blocked: &[Pos]) -> Vec<Option<u16>> {
         let mut dist = vec![None; self.level.cells().len()];
         let Some(i) = self.level.index(from) else { return dist };
         dist[i] = Some(0);
@@ -331,7 +351,7 @@ impl KitchenLayout {
             let d = self.level.index(p).and_then(|i| dist[i]).unwrap_or(0);
             for q in p.neighbours() {
                 if let Some(j) = self.level.index(q) {
-                    if dist[j].is_none() && self.is_walkable(q) {
+                    if dist[j].is_none() && self.is_walkable(q) && !blocked.contains(&q) {
                         dist[j] = Some(d + 1);
                         queue.push_back(q);
                     }

@@ -130,6 +130,7 @@ pub mod rollout;
 pub mod rooms;
 pub mod runner;
 pub mod speaker;
+pub mod traffic;
 pub mod work;
 
 pub use builtin::{builtin_level, builtin_levels, BUILTIN_LEVELS};

@@ -35,6 +35,7 @@ use super::level::{CellKind, Pos};
 use super::object::{ItemState, Object};
 use super::recipe::{Ingredient, Process};
 use super::rollout::rollout;
+use super::traffic;
 use super::work::WorkSplit;
 
 /// Step from which hot items are started without waiting.
@@ -54,6 +55,9 @@ pub struct Ctx {
     /// Preference order of the agent's items (indices into [`WorkSplit::items`]); items not
     /// listed come after, by index.
     pub order: Vec<usize>,
+    /// Whether the agent's move collided last step with the move of an agent of higher
+    /// priority in its room ([`super::traffic::bumped`]).
+    pub bumped: bool,
 }
 
 /// What the agent is about to do.
@@ -126,6 +130,24 @@ impl View<'_> {
     }
     fn is_assembler(&self) -> bool {
         self.seat == self.plan.assembler || self.k.num_agents() == 1
+    }
+    /// Whether the assembler is another agent of this agent's room.
+    fn assembler_here(&self) -> bool {
+        !self.is_assembler() && self.k.room_of_agent(self.plan.assembler.min(self.k.num_agents() - 1)) == self.room
+    }
+    /// Where a prepared item (or plate) goes for the assembler: a pass-through counter when
+    /// the assembler is in another room, the free counter nearest the delivery when it is in
+    /// this one (for it to collect).
+    fn hand_over(&self) -> Option<Pos> {
+        if self.assembler_here() {
+            self.staging()
+        } else {
+            self.pass_cell()
+        }
+    }
+    /// Whether other agents stand in this agent's room.
+    fn has_mates(&self) -> bool {
+        (0..self.k.num_agents()).any(|s| s != self.seat && self.k.room_of_agent(s) == self.room)
     }
     /// Whether `obj` could still become a pending dish (its ingredients fit one).
     fn fits(&self, obj: &Object) -> bool {
@@ -202,6 +224,7 @@ impl View<'_> {
                 let i = o.as_single()?;
                 (i.state == ItemState::Fresh && self.needed(i.ingredient)).then_some((p, i.ingredient))
             })
+            .filter(|&(p, ing)| !self.has_mates() || self.plan.fetcher(p, ing) == Some(self.seat))
             .filter(|&(p, ing)| {
                 if self.k.num_agents() == 1 {
                     return ing.process() != Process::Cook || self.free(CellKind::Stove, None).is_some();
@@ -274,7 +297,7 @@ fn plate_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent 
         return go(v.pass_cell());
     }
     if !v.is_assembler() {
-        return go(v.pass_cell());
+        return go(v.hand_over());
     }
     // Fresh work first (a hot item must not wait for the collecting), then collect.
     if !fresh.is_empty() {
@@ -324,7 +347,7 @@ fn fresh_item_intent(v: &View<'_>, ctx: &Ctx, ingredient: Ingredient) -> Intent 
 /// Holding prepared ingredient(s) without a plate.
 fn prepared_intent(v: &View<'_>, h: Object, fresh: &[(Pos, Ingredient)]) -> Intent {
     if !v.is_assembler() {
-        return go(v.pass_cell());
+        return go(v.hand_over());
     }
     // With fresh work left in a team, set it down near the delivery (merging onto the
     // plate would put the plate in hand, to be parked again).
@@ -360,10 +383,12 @@ fn empty_hands_intent(v: &View<'_>, ctx: &Ctx, fresh: &[(Pos, Ingredient)]) -> I
         return go(dish);
     }
     if !v.is_assembler() {
-        // A cooked item on a stove, then prepared items lying in the room.
+        // A cooked item on a stove, then prepared items lying in the room (not those handed
+        // over already when the assembler shares the room).
+        let handed = |p: Pos| v.assembler_here() && kitchen.layout().kind(p) != Some(CellKind::Stove);
         let ready = v.nearest(
             v.objects()
-                .filter(|(p, o)| !rs.is_shared(*p) && !o.has_plate() && o.is_prepared() && v.fits(o))
+                .filter(|(p, o)| !rs.is_shared(*p) && !handed(*p) && !o.has_plate() && o.is_prepared() && v.fits(o))
                 .map(|(p, _)| p),
         );
         if ready.is_some() {
@@ -468,10 +493,14 @@ fn harmful(k: &Kitchen, seat: usize, cell: Pos) -> bool {
 /// Costs-to-go of all five actions of seat `seat` (lower is better): `1 +` the steps its plan
 /// needs after the action, plus the coldness of starting a hot item early.
 pub(crate) fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ctx: &Ctx) -> Vec<(Action, f64)> {
-    let it = intent(kitchen, plan, seat, ctx);
+    let it = traffic::steer(kitchen, plan, seat, intent(kitchen, plan, seat, ctx), ctx.bumped);
     let me = kitchen.agents()[seat];
     let layout = kitchen.layout();
-    let occupied = |p: Pos| kitchen.agents().iter().enumerate().any(|(i, a)| i != seat && a.pos == p);
+    // Mates' cells (and where mates of higher priority step next) are walked around, see
+    // `traffic`; agents of other rooms never meet this one.
+    let mates = traffic::keep_clear(kitchen, plan, seat);
+    let occupied =
+        |p: Pos| mates.contains(&p) || kitchen.agents().iter().enumerate().any(|(i, a)| i != seat && a.pos == p);
     match it {
         Intent::Wait => Action::ALL
             .iter()
@@ -486,7 +515,7 @@ pub(crate) fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ct
             })
             .collect(),
         Intent::Stand { cell } => {
-            let d = layout.distances(cell);
+            let d = layout.distances_avoiding(cell, &mates);
             let togo = |p: Pos| layout.level().index(p).and_then(|i| d[i]).map_or(1e3, f64::from);
             Action::ALL
                 .iter()
@@ -514,7 +543,7 @@ pub(crate) fn action_values(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, ct
         }
         Intent::Interact { target } => {
             let togo = |from: Pos| -> f64 {
-                let d = layout.distances(from);
+                let d = layout.distances_avoiding(from, &mates);
                 let r = target
                     .neighbours()
                     .filter(|&q| layout.is_walkable(q))
@@ -577,7 +606,7 @@ mod tests {
         for j in plan.items_of(ASSISTANT) {
             sample[j] = stage as usize;
         }
-        Ctx { world: Some(picture(k, plan, HUMAN, &sample)), plates_sent: 0, order: Vec::new() }
+        Ctx { world: Some(picture(k, plan, HUMAN, &sample)), plates_sent: 0, order: Vec::new(), bumped: false }
     }
 
     #[test]
@@ -612,7 +641,7 @@ mod tests {
         for j in plan.items_of(ASSISTANT) {
             human.belief.set_factor(j, theirs.clone());
         }
-        intent(&k, &plan, HUMAN, &Ctx { world: Some(human.picture(&plan, &k)), plates_sent: 0, order: Vec::new() })
+        intent(&k, &plan, HUMAN, &Ctx { world: Some(human.picture(&plan, &k)), ..Ctx::default() })
     }
 
     #[test]

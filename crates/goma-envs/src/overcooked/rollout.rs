@@ -28,6 +28,7 @@ use super::level::{CellKind, Pos};
 use super::object::{Item, ItemState, Object};
 use super::planner::{action_values, best_action, Ctx};
 use super::recipe::Ingredient;
+use super::traffic::bumped;
 use super::work::{Stage, WorkSplit};
 
 /// The prepared form of `ingredient`, done at step `now` if cooked.
@@ -218,7 +219,7 @@ pub fn picture_after(kitchen: &Kitchen, plan: &WorkSplit, believer: usize, sampl
 /// position and hands) into `k`; everything else of `k` is left as it is.
 fn fast_forward(k: &mut Kitchen, plan: &WorkSplit, seat: usize, steps: u16) {
     let mut sim = k.clone();
-    let ctx = Ctx { world: None, plates_sent: 0, order: Vec::new() };
+    let ctx = Ctx::default();
     let mut actions = vec![Action::Stay; sim.num_agents()];
     for _ in 0..steps {
         if sim.is_done() {
@@ -266,6 +267,7 @@ pub(crate) fn rollout(
             world: None,
             plates_sent: plates[s.min(1)],
             order: if s == order.0 { order.1.to_vec() } else { Vec::new() },
+            bumped: false,
         })
         .collect();
     let mut actions = vec![Action::Stay; n];
@@ -282,6 +284,7 @@ pub(crate) fn rollout(
         let out = k.step(&actions);
         for (s, ctx) in ctxs.iter_mut().enumerate() {
             ctx.plates_sent += plates_passed(&k, &out.events, s);
+            ctx.bumped = bumped(&out.events, s);
         }
     }
     k.all_delivered().then(|| {
@@ -308,9 +311,14 @@ pub(crate) fn play_out(
     let mut k = world.clone();
     let start = k.step_count();
     let mut progress = [vec![0.0; plan.items.len()], vec![0.0; plan.items.len()]];
+    let mut events = Vec::new();
     while !k.is_done() {
-        let actions: Vec<Action> = minds.iter().map(|m| m.best_action(plan, &k, plates[m.seat.min(1)], &[])).collect();
+        let actions: Vec<Action> = minds
+            .iter()
+            .map(|m| m.best_action(plan, &k, plates[m.seat.min(1)], &[], bumped(&events, m.seat)))
+            .collect();
         let out = k.step(&actions);
+        events.clone_from(&out.events);
         for (m, p) in minds.iter_mut().zip(progress.iter_mut()) {
             let seat = m.seat.min(1);
             plates[seat] += plates_passed(&k, &out.events, seat);

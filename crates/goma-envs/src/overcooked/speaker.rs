@@ -109,7 +109,7 @@ impl Speaker for HeuristicSpeaker {
 impl Speaker for GomaAssistant {
     fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage> {
         // GOMA plans the human's room from its particles, not the assistant's picture of it.
-        let ctx = Ctx { world: None, plates_sent: now.plates_sent, order: Vec::new() };
+        let ctx = Ctx { plates_sent: now.plates_sent, ..Ctx::default() };
         self.step(now.plan, now.kitchen, now.belief, &ctx, now.t).into_iter().collect()
     }
 

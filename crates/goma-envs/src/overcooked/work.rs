@@ -5,7 +5,9 @@
 //! in (doors are walls in team play).
 //!
 //! **Work split.** One [`TaskItem`] per recipe ingredient (recipe by recipe, in the recipe's
-//! canonical order). It is fetched from a counter that holds it at the start; it is *processed*
+//! canonical order). It is fetched from a counter that holds it at the start, by the agent in
+//! that counter's room (when several agents share the room, by the one with the least work so
+//! far counting the walk to it: the items are split between them); it is *processed*
 //! (chopped or cooked) by the agent whose room has the station — the owner of the source if its
 //! room has one, else the other agent, to whom the owner passes it fresh over a pass-through
 //! counter ([`super::Rooms::shared`]). The dish is assembled by the *assembler*, the agent in the
@@ -128,6 +130,48 @@ fn reach(layout: &KitchenLayout, dist: &[Option<u16>], target: Pos) -> Option<u1
         .min()
 }
 
+/// The assembler's nominal work of plating and delivering every dish: per dish, the walk from
+/// its start to the nearest plate, from there to the delivery window, and the two interactions.
+fn plating_work(kitchen: &Kitchen, assembler: usize) -> f64 {
+    let layout = kitchen.layout();
+    let start = layout.level().starts()[assembler];
+    let from_start = layout.distances(start);
+    let plate = kitchen
+        .objects()
+        .iter()
+        .filter(|(_, o)| o.has_plate())
+        .filter_map(|&(p, _)| reach(layout, &from_start, p).map(|d| (d, p)))
+        .min();
+    let Some((to_plate, plate)) = plate else { return 0.0 };
+    let side = plate.neighbours().find(|&q| layout.is_walkable(q)).unwrap_or(start);
+    let from_plate = layout.distances(side);
+    let to_delivery = layout
+        .cells_of_kind(CellKind::Delivery)
+        .iter()
+        .filter_map(|&d| reach(layout, &from_plate, d))
+        .min()
+        .unwrap_or(0);
+    let dishes = layout.level().recipes().len() as f64;
+    dishes * (f64::from(to_plate) + f64::from(to_delivery) + 2.0)
+}
+
+/// Who fetches the item starting on `source`: the first seat whose room holds it, unless
+/// others share that room, then of them the one whose work so far (`load`) plus its walk from
+/// its start to `source` is least (ties to the lower seat).
+fn lightest(layout: &KitchenLayout, rooms: &[usize], load: &[f64], source: Pos) -> usize {
+    let rs = layout.rooms();
+    let Some(first) = (0..rooms.len()).find(|&s| rs.in_room(source, rooms[s])) else { return 0 };
+    let walk = |s: usize| {
+        let start = layout.level().starts()[s];
+        f64::from(reach(layout, &layout.distances(start), source).unwrap_or(u16::MAX))
+    };
+    (first..rooms.len())
+        .filter(|&s| rooms[s] == rooms[first])
+        .map(|s| (load[s] + walk(s), s))
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+        .map_or(first, |(_, s)| s)
+}
+
 impl WorkSplit {
     /// The plan of a kitchen at its start (the layout and initial objects).
     pub fn new(kitchen: &Kitchen) -> WorkSplit {
@@ -141,6 +185,8 @@ impl WorkSplit {
         let has_station = |seat: usize, k: CellKind| layout.cells_of_kind(k).iter().any(|&p| in_room(p, seat));
         let plates_passed = !kitchen.objects().iter().any(|(p, o)| o.has_plate() && in_room(*p, assembler));
         let mut used: Vec<Pos> = Vec::new();
+        let mut load = vec![0.0; n];
+        load[assembler] = plating_work(kitchen, assembler);
         let mut items = Vec::new();
         let mut names: Vec<Ingredient> = Vec::new();
         for (dish, recipe) in layout.level().recipes().iter().enumerate() {
@@ -156,7 +202,7 @@ impl WorkSplit {
                     .min_by_key(|p| (!(0..n).any(|s| in_room(*p, s) && s == assembler), *p));
                 let Some(source) = source else { continue };
                 used.push(source);
-                let owner = (0..n).find(|&s| in_room(source, s)).unwrap_or(0);
+                let owner = lightest(layout, &rooms, &load, source);
                 let kind = station(ing.process());
                 let processor = if has_station(owner, kind) {
                     owner
@@ -181,6 +227,7 @@ impl WorkSplit {
                 let to_station = stations.iter().filter_map(|&p| reach(layout, &d_src, p)).min().unwrap_or(3);
                 let carry = if processor == assembler { 2.0 } else { 3.0 };
                 let cook = if ing.process() == Process::Cook { f64::from(layout.level().cook_time()) } else { 0.0 };
+                load[owner] += fetch + f64::from(to_station) + 1.0 + carry;
                 items.push(TaskItem {
                     ingredient: ing,
                     dish,
@@ -238,6 +285,13 @@ impl WorkSplit {
                 k.map_or(Stage::Assembled, |k| found.remove(k).1)
             })
             .collect()
+    }
+
+    /// The seat that fetches the fresh `ing` lying on `p`: the owner of the item that starts
+    /// there, else the processor of the first item of `ing` (an item set down on its way).
+    pub(crate) fn fetcher(&self, p: Pos, ing: Ingredient) -> Option<usize> {
+        let starts_here = self.items.iter().find(|it| it.source == p && it.ingredient == ing).map(|it| it.owner);
+        starts_here.or_else(|| self.items.iter().find(|it| it.ingredient == ing).map(|it| it.processor))
     }
 
     /// The assembler's walk from shared cell `p` to the delivery (0 for other cells).

@@ -1,5 +1,5 @@
 //! One Overcooked episode as pictures — an animated GIF (the start, then one frame a step) or a
-//! PNG of the last frame; `goma render` and `goma.render_episode` call [`render_episode`].
+//! PNG of the last frame; `goma render` and `goma.render_episode` call `render_episodes`.
 //!
 //! The episode is played by the same loop as `goma overcooked run`
 //! ([`overcooked::run_episode_watched`]); each frame is [`overcooked::render::render`] of the
