@@ -122,6 +122,10 @@ pub struct EpisodeRecord {
     /// (not written) for the household, whose records are unchanged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coldness: Option<f64>,
+    /// Why the episode failed, when it did (absent, not written, when it succeeded): e.g.
+    /// `step limit 100 reached with 1 of 2 dishes delivered`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
 /// A method's row of the report.
@@ -536,6 +540,7 @@ mod tests {
             cost,
             success: true,
             coldness: None,
+            failure: None,
         }
     }
 

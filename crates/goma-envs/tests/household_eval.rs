@@ -29,6 +29,21 @@ fn tiny_episode_is_solved_by_both_methods() {
 }
 
 #[test]
+fn a_failed_episode_says_how_far_it_got_and_a_solved_one_writes_no_failure() {
+    let ep = load_episode(&common::tiny_episode_path()).unwrap();
+    let needed: u32 = ep.goal.iter().map(|p| p.count).sum();
+    // A planner with no expansions finds no plan: the human never starts.
+    let stuck = HouseholdConfig { max_expansions: 0, ..HouseholdConfig::default() };
+    let (rec, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 7, &stuck);
+    assert!(!rec.success);
+    let expected = format!("step limit {} reached with 0 of {needed} goal objects in place", rec.steps);
+    assert_eq!(rec.failure.as_deref(), Some(expected.as_str()));
+    let (rec, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 7, &HouseholdConfig::default());
+    assert!(rec.success && rec.failure.is_none());
+    assert!(!serde_json::to_string(&rec).unwrap().contains("failure"));
+}
+
+#[test]
 fn same_seed_same_episode() {
     let eps = builtin_episodes().unwrap();
     let cfg = HouseholdConfig::default();

@@ -66,3 +66,18 @@ fn every_team_method_delivers_on_gym_cookings_full_dividers() {
         .collect();
     assert_teams_deliver(&levels);
 }
+
+#[test]
+fn a_failed_episode_says_why_in_its_record_and_a_delivered_one_writes_no_failure() {
+    // Two rooms joined by pass-through counters: the board and the window on the left, the
+    // tomato and the plate on the right; alone (no door) the human cannot deliver.
+    let level = Level::parse("-----t-\n/  -  -\n*  -  p\n-------\n\nSimpleTomato\n\n1 1\n5 1\n", "divided").unwrap();
+    let methods = vec!["single".to_string(), "no-comm".to_string()];
+    let batch = evaluate(&[level], &methods, 1, 0, &KitchenConfig::default(), &Control::NONE).unwrap();
+    let (alone, team) = (&batch.records[0], &batch.records[1]);
+    assert_eq!((alone.method.as_str(), alone.success), ("single", false));
+    assert_eq!(alone.failure.as_deref(), Some("step limit 100 reached with 0 of 1 dishes delivered"));
+    assert!(serde_json::to_string(alone).unwrap().contains(r#""failure":"step limit 100"#));
+    assert!(team.success && team.failure.is_none());
+    assert!(!serde_json::to_string(team).unwrap().contains("failure"));
+}

@@ -232,6 +232,15 @@ impl World {
         goal_satisfied(&self.episode.goal, &self.graph)
     }
 
+    /// Why the goal does not hold yet, for a failed episode's record: the step limit and how
+    /// many of the goal's objects are in place.
+    pub fn shortfall(&self) -> String {
+        let goal = &self.episode.goal;
+        let placed: u32 = goal.iter().map(|p| p.satisfied_count(&self.graph).min(p.count)).sum();
+        let needed: u32 = goal.iter().map(|p| p.count).sum();
+        format!("step limit {} reached with {placed} of {needed} goal objects in place", super::runner::MAX_STEPS)
+    }
+
     /// Whether the episode is over: the goal holds or the step limit is reached.
     pub fn is_done(&self) -> bool {
         self.goal_satisfied() || self.t >= super::runner::MAX_STEPS

@@ -209,6 +209,7 @@ fn play(
         to_human = assistant_says;
     }
     let steps = world.t;
+    let success = world.goal_satisfied();
     let record = EpisodeRecord {
         domain: "household".into(),
         scenario: episode.name.clone(),
@@ -218,8 +219,9 @@ fn play(
         steps,
         utterances,
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances),
-        success: world.goal_satisfied(),
+        success,
         coldness: None,
+        failure: (!success).then(|| world.shortfall()),
     };
     (record, log)
 }

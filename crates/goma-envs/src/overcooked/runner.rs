@@ -292,6 +292,10 @@ fn record(world: &KitchenWorld, method: OvercookedMethod, run: u32, seed: u64, u
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances) + coldness,
         success,
         coldness: Some(coldness),
+        failure: (!success).then(|| {
+            let (delivered, dishes) = (kitchen.delivered().len(), kitchen.level().recipes().len());
+            format!("step limit {MAX_STEPS} reached with {delivered} of {dishes} dishes delivered")
+        }),
     }
 }
 
