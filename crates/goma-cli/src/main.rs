@@ -12,7 +12,7 @@ use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
 use goma_envs::eval::{self, Batch, BatchError, Control, EpisodeRecord};
 use goma_envs::grid::{Condition, GridPlan};
 use goma_envs::household::load_episode;
-use goma_envs::household::script::{parse_script, run_script};
+use goma_envs::household::script::{load_script, run_script};
 use goma_envs::results::{self, Mode, ResultsDir};
 use goma_envs::settings::{self, Settings};
 
@@ -397,8 +397,7 @@ fn household(cmd: HouseholdCommand) -> Result<()> {
     match cmd {
         HouseholdCommand::Script { episode, script } => {
             let ep = load_episode(&episode)?;
-            let text = fs::read_to_string(&script).with_context(|| format!("{}: cannot read", script.display()))?;
-            let lines = parse_script(&text, &script)?;
+            let lines = load_script(&script)?;
             let mut graph = ep.graph.clone();
             let stdout = std::io::stdout();
             let mut out = stdout.lock();

@@ -36,6 +36,10 @@ pub const LEVEL: Limit = Limit { what: "a level file", bytes: 16 * MIB };
 /// episode is about 1 MiB).
 pub const EPISODE: Limit = Limit { what: "an episode file", bytes: 64 * MIB };
 
+/// VirtualHome script files (`goma household script --script`): 1 MiB (a script is a few
+/// hundred bytes a line).
+pub const SCRIPT: Limit = Limit { what: "a script file", bytes: MIB };
+
 /// `goma --config` TOML files: 1 MiB.
 pub const CONFIG: Limit = Limit { what: "a config file", bytes: MIB };
 

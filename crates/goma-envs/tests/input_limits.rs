@@ -7,7 +7,8 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use goma_envs::household::load_episode;
-use goma_envs::input::{EPISODE, LEVEL};
+use goma_envs::household::script::load_script;
+use goma_envs::input::{EPISODE, LEVEL, SCRIPT};
 use goma_envs::overcooked::Level;
 
 fn sparse(path: &Path, len: u64) -> PathBuf {
@@ -84,4 +85,22 @@ fn trailing_data_after_an_episode_is_refused_naming_the_file() {
     assert!(e.starts_with(&format!("{}: field `(end)`: more after the JSON document", path.display())), "{e}");
     std::fs::write(&path, format!("{text}\n\n")).unwrap();
     load_episode(&path).expect("white space after the document is fine");
+}
+
+#[test]
+fn script_files_are_held_to_the_same_rules_and_must_be_text() {
+    let dir = common::temp_dir("scripts");
+    let pipe = fifo(&dir);
+    let e = load_script(&pipe).unwrap_err().to_string();
+    assert_eq!(e, format!("{}: not a regular file (a FIFO); a script file must be one", pipe.display()));
+    let huge = sparse(&dir.join("huge.txt"), SCRIPT.bytes + 1);
+    let e = load_script(&huge).unwrap_err().to_string();
+    assert_eq!(e, format!("{}: is more than 1 MiB, the limit for a script file", huge.display()));
+    let binary = dir.join("binary.txt");
+    std::fs::write(&binary, b"[walk] <kitchen> (11)\n[grab] <plate> (4\xff59)\n").unwrap();
+    let e = load_script(&binary).unwrap_err().to_string();
+    assert_eq!(e, format!("{}: line 2: not UTF-8 text", binary.display()));
+    let good = dir.join("good.txt");
+    std::fs::write(&good, "# a comment\n[walk] <kitchen> (11)\n").unwrap();
+    assert_eq!(load_script(&good).unwrap().len(), 1);
 }

@@ -28,6 +28,17 @@ pub struct ScriptRecord {
     pub states: BTreeMap<String, Vec<String>>,
 }
 
+/// Read (a regular file within [`crate::input::SCRIPT`]) and parse the script file `path`.
+pub fn load_script(path: &Path) -> Result<Vec<ScriptLine>, HouseholdError> {
+    let bytes = crate::input::read_limited(path, crate::input::SCRIPT)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        HouseholdError::Script { path: path.to_path_buf(), line, msg: "not UTF-8 text".into() }
+    })?;
+    parse_script(&text, path)
+}
+
 /// Parse a script file: one action a line; blank lines and `#` comments are skipped.
 pub fn parse_script(text: &str, path: &Path) -> Result<Vec<ScriptLine>, HouseholdError> {
     let mut out = Vec::new();
