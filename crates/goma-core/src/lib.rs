@@ -45,5 +45,5 @@ pub use mind::{
     Planned, Scored, TeamCost, ValueDecision,
 };
 pub use policy::{kl, Policy};
-pub use seed::{derive_seed, seeded_rng, Rng};
+pub use seed::{copy_rng, derive_seed, seeded_rng, Rng};
 pub use utterance::{Utterance, UtteranceError, Vocabulary};

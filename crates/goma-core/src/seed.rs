@@ -13,6 +13,21 @@ pub fn seeded_rng(seed: u64) -> Rng {
     Rng::seed_from_u64(seed)
 }
 
+/// An exact copy of `rng`: the same seed, stream and position, so both draw the same numbers
+/// from here on (the generator itself is not `Clone`, so that no stream is duplicated by accident).
+///
+/// ```
+/// use goma_core::{copy_rng, seeded_rng};
+/// use rand::RngExt;
+/// let mut rng = seeded_rng(7);
+/// let _: u64 = rng.random();
+/// let mut copy = copy_rng(&rng);
+/// assert_eq!(rng.random::<u64>(), copy.random::<u64>());
+/// ```
+pub fn copy_rng(rng: &Rng) -> Rng {
+    Rng::deserialize_state(&rng.serialize_state())
+}
+
 /// Derive an independent sub-seed from a base seed and a path of labels (splitmix64 mixing).
 ///
 /// ```

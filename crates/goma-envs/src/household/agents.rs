@@ -98,6 +98,20 @@ pub struct Body {
     redraws: Vec<u64>,
 }
 
+impl Clone for Body {
+    fn clone(&self) -> Self {
+        Body {
+            seat: self.seat,
+            belief: self.belief.clone(),
+            at: self.at,
+            sample: self.sample.clone(),
+            rng: goma_core::copy_rng(&self.rng),
+            seed: self.seed,
+            redraws: self.redraws.clone(),
+        }
+    }
+}
+
 impl Body {
     /// A body with an initial belief drawn with `p_known` where `forced` does not settle it
     /// ([`starting_knowledge`]).

@@ -18,7 +18,7 @@ use super::message::Message;
 use super::speaker::Speech;
 
 /// The household assistant: body, belief, goal inference and acting.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Helper {
     /// Belief, position, determinisation.
     pub body: Body,

@@ -368,7 +368,7 @@ impl HumanPolicy {
 /// The assistant (seat 1) of a [`World`]: the [`Helper`] (body, belief, goal inference,
 /// acting) and its method's [`Speaker`], stepped exactly as in the episode runner (which is a
 /// loop over this and [`HumanPolicy`]).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct AssistantPolicy {
     layout: Layout,
     /// The assistant itself (its mind, belief, goal posterior).
@@ -923,5 +923,34 @@ mod tests {
         assert!(errors[0].is_some());
         assert_eq!(world.graph, before);
         assert_eq!(world.t, 1);
+    }
+
+    #[test]
+    fn a_copy_of_an_assistant_mid_episode_goes_on_exactly_as_the_original() {
+        let config = HouseholdConfig::default();
+        let ep = builtin_episodes().unwrap().remove(0);
+        for method in
+            [HouseholdMethod::Goma, HouseholdMethod::NoComm, HouseholdMethod::GoalAgnostic, HouseholdMethod::Coela]
+        {
+            let seed = super::super::runner::episode_seed(&ep, 0, 0);
+            let mut world = World::new(ep.clone());
+            let mut human = HumanPolicy::with_assistant(&world, &config, seed);
+            let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();
+            let (mut to_h, mut to_a) = (Vec::new(), Vec::new());
+            let mut copy: Option<AssistantPolicy> = None;
+            while !world.is_done() && world.t < 12 {
+                if world.t == 4 {
+                    copy = Some(assistant.clone());
+                }
+                let (h, h_says) = human.step(&world, &to_h);
+                let (a, a_says) = assistant.step(&world, &to_a, h);
+                if let Some(c) = copy.as_mut() {
+                    assert_eq!(c.step(&world, &to_a, h), (a, a_says.clone()), "{method} at step {}", world.t);
+                }
+                world.step([h, a]).unwrap();
+                (to_h, to_a) = (a_says, h_says);
+            }
+            assert!(copy.is_some(), "{method}: the copy was stepped");
+        }
     }
 }

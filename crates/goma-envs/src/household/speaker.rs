@@ -59,8 +59,27 @@ impl Default for Speech {
     }
 }
 
+/// A speaker copied whole, behind its box: an assistant's copy (a Python step tried on a copy
+/// and kept only once it finishes) copies its speaker's state too.
+pub trait SpeakerClone {
+    /// A copy of this speaker.
+    fn clone_box(&self) -> Box<dyn Speaker>;
+}
+
+impl<T: Speaker + Clone + 'static> SpeakerClone for T {
+    fn clone_box(&self) -> Box<dyn Speaker> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn Speaker> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
 /// One method's way of speaking.
-pub trait Speaker: fmt::Debug + Send + Sync {
+pub trait Speaker: fmt::Debug + Send + Sync + SpeakerClone {
     /// Watch what the assistant perceived (`helper` has already taken it in).
     fn observe(&mut self, _scene: &Scene<'_>, _helper: &Helper, _obs: &Observation) {}
 
@@ -84,7 +103,7 @@ pub trait Speaker: fmt::Debug + Send + Sync {
 }
 
 /// `no-comm`: never speaks.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Silent;
 
 impl Speaker for Silent {
@@ -94,7 +113,7 @@ impl Speaker for Silent {
 }
 
 /// An object outside the goal classes, which `goal-agnostic` may talk about too.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Untracked {
     id: NodeId,
     /// The assistant knows where it is.
@@ -112,6 +131,12 @@ pub struct GoalAgnostic {
     human_seen: Vec<bool>,
     others: Vec<Untracked>,
     rng: Rng,
+}
+
+impl Clone for GoalAgnostic {
+    fn clone(&self) -> Self {
+        Self { human_seen: self.human_seen.clone(), others: self.others.clone(), rng: goma_core::copy_rng(&self.rng) }
+    }
 }
 
 impl GoalAgnostic {
@@ -185,7 +210,7 @@ impl Speaker for GoalAgnostic {
 /// `coela`, an LLM-free stand-in for CoELA's observed behaviour: reports what it finds and
 /// delivers for its *own* sub-goal (the request), at most [`COELA_MAX`] times an episode and
 /// [`COELA_GAP`] steps apart.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Coela {
     known_last_step: Vec<bool>,
     events: Vec<Message>,
@@ -237,7 +262,7 @@ impl Speaker for Coela {
 }
 
 /// `goma`: the utterance of highest `KL − C` (see [`goma_core::Mind::decide`]).
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Goma {
     scores: Vec<UtteranceScore>,
 }
@@ -283,7 +308,7 @@ fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -
 /// [`goma_core::TeamCost`] for [`super::goma::HouseholdView`]).
 ///
 /// [`UTTERANCE_COST`]: crate::eval::UTTERANCE_COST
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct GomaValue {
     scores: Vec<UtteranceScore>,
 }
@@ -314,7 +339,7 @@ impl Speaker for GomaValue {
 /// one a step, where an object it lacks is; under the complementary condition it also asks it,
 /// one a step, where an object the assistant lacks is, when the human knows (its rules are in
 /// the crate-private `oracle` module). Silent without the human.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Oracle;
 
 impl Speaker for Oracle {

@@ -269,6 +269,20 @@ pub struct KitchenAssistantPolicy {
     rng: Rng,
 }
 
+impl Clone for KitchenAssistantPolicy {
+    fn clone(&self) -> Self {
+        Self {
+            belief: self.belief.clone(),
+            plates: self.plates.clone(),
+            speaker: self.speaker.clone(),
+            insight: self.insight,
+            h_max: self.h_max,
+            item_names: self.item_names.clone(),
+            rng: goma_core::copy_rng(&self.rng),
+        }
+    }
+}
+
 impl KitchenAssistantPolicy {
     /// The assistant with `method` for `world` (at its start), seeded as seat 1 of the episode
     /// with seed `episode_seed`. Only the methods one can drive from outside (`goma`,
@@ -529,5 +543,32 @@ mod tests {
         let silent = KitchenAssistantPolicy::new(&world, OvercookedMethod::NoComm, &config, 0).unwrap();
         let mind = silent.mind();
         assert!(mind.knowledge.is_empty() && mind.particles.is_none() && mind.scores.is_none());
+    }
+
+    #[test]
+    fn a_copy_of_an_assistant_mid_episode_goes_on_exactly_as_the_original() {
+        let config = KitchenConfig::default();
+        let level = builtin_level("burger").unwrap();
+        for method in [OvercookedMethod::Goma, OvercookedMethod::GomaValue, OvercookedMethod::HeurComm] {
+            let seed = episode_seed(&level, 0, 0);
+            let mut world = KitchenWorld::new(&level, 2).unwrap();
+            let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap();
+            let mut assistant = KitchenAssistantPolicy::new(&world, method, &config, seed).unwrap();
+            let mut copy: Option<KitchenAssistantPolicy> = None;
+            let (mut to_h, mut to_a) = (Vec::new(), Vec::new());
+            while !world.is_done() && world.t() < 30 {
+                if world.t() == 5 {
+                    copy = Some(assistant.clone());
+                }
+                let (h, h_says) = human.step(&world, &to_h);
+                let (a, a_says) = assistant.step(&world, &to_a);
+                if let Some(c) = copy.as_mut() {
+                    assert_eq!(c.step(&world, &to_a), (a, a_says.clone()), "{method} at step {}", world.t());
+                }
+                world.step(&[h, a]).unwrap();
+                (to_h, to_a) = (a_says, h_says);
+            }
+            assert!(copy.is_some(), "{method}: the copy was stepped");
+        }
     }
 }

@@ -187,6 +187,7 @@ impl TeamCost for KitchenDomain<'_> {
 }
 
 /// The GOMA assistant's mind and what it said last.
+#[derive(Clone)]
 pub struct GomaAssistant {
     /// Particles of the human's belief.
     pub mind: Mind,
