@@ -30,6 +30,7 @@ import pathlib
 from . import _goma
 from ._goma import (
     ActionError,
+    BusyError,
     EpisodeError,
     GomaError,
     HouseholdAssistant,
@@ -55,6 +56,7 @@ EXAMPLE_EPISODE: pathlib.Path = pathlib.Path(__file__).parent / "data" / "tiny_k
 
 __all__ = [
     "ActionError",
+    "BusyError",
     "CallbackError",
     "EXAMPLE_EPISODE",
     "EpisodeError",
@@ -98,7 +100,9 @@ def run_episode(
     folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
     ``goma overcooked run`` / ``goma household run`` print, one dict a step with the same keys in
     both domains (``t``, ``human``, ``assistant``, ``messages``, ``goal``, ``belief``, ``scores``,
-    ``state``; the README's "Step logs" says what each holds).
+    ``state``; the README's "Step logs" says what each holds). Ctrl-C raises
+    ``KeyboardInterrupt`` within a tenth of a second; the episode itself cannot be stopped
+    part-way: it runs on to its end in the background, its record dropped.
     """
     return _goma.run_episode(
         domain,

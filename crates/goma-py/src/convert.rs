@@ -10,7 +10,56 @@ use crate::errors::{GomaError, PyGomaError};
 
 /// What a world's `__reduce__` returns: its class, the constructor's `(scenario, path)`, and
 /// the actions of its steps (the state `__setstate__` replays).
-pub type Reduced<'py> = (Bound<'py, pyo3::types::PyType>, (Option<String>, Option<std::path::PathBuf>), Vec<Vec<i64>>);
+pub type Reduced<'py> = (Bound<'py, pyo3::types::PyType>, Source, Vec<Vec<i64>>);
+
+/// Where a world came from: the constructor's `(scenario, path)`.
+pub type Source = (Option<String>, Option<std::path::PathBuf>);
+
+/// A world as it pickles: its source and the actions of its steps since the start, as given;
+/// unpickling re-creates it from the source and replays them (the dynamics are deterministic).
+#[derive(Debug, Clone)]
+pub struct Replayed {
+    source: Source,
+    history: Vec<Vec<i64>>,
+}
+
+impl Replayed {
+    /// A world from `source`, at its start.
+    pub fn new(source: Source) -> Self {
+        Self { source, history: Vec::new() }
+    }
+
+    /// The actions of every step since the start.
+    pub fn history(&self) -> &[Vec<i64>] {
+        &self.history
+    }
+
+    /// One more step done.
+    pub fn record(&mut self, actions: Vec<i64>) {
+        self.history.push(actions);
+    }
+
+    /// Back to the start.
+    pub fn clear(&mut self) {
+        self.history.clear();
+    }
+
+    /// What `__reduce__` returns for a world of class `class`.
+    pub fn reduce<'py>(&self, class: Bound<'py, pyo3::types::PyType>) -> Reduced<'py> {
+        (class, self.source.clone(), self.history.clone())
+    }
+}
+
+/// `__setstate__` of a world: `reset`, then `apply` each step of `history` (which records it).
+pub fn replay<W>(
+    world: &mut W,
+    history: Vec<Vec<i64>>,
+    reset: fn(&mut W),
+    apply: fn(&mut W, Vec<i64>) -> PyResult<()>,
+) -> PyResult<()> {
+    reset(world);
+    history.into_iter().try_for_each(|actions| apply(world, actions))
+}
 
 /// Settings from a Python dict of keyword values (`None`: the defaults).
 pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {

@@ -23,6 +23,13 @@ pyo3::create_exception!(
     "A picture that cannot be drawn: no summary or a malformed one, an unknown picture format, no font, a file that cannot be written."
 );
 
+pyo3::create_exception!(
+    goma,
+    BusyError,
+    GomaError,
+    "An object called while another call of it runs: from another thread, or from a callback within its own call. Give each thread its own object, or guard a shared one with a lock."
+);
+
 /// An error of goma-envs on its way to Python: `?` turns any of them into this, and this
 /// into the exception of its kind.
 #[derive(Debug)]
@@ -60,14 +67,17 @@ fn exception(e: &Error, message: String) -> PyErr {
 
 /// Run `f`, turning a Rust panic (a bug) into a `GomaError` instead of letting it reach Python.
 pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
-        let what = panic
-            .downcast_ref::<&str>()
-            .map(ToString::to_string)
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".to_string());
-        Err(GomaError::new_err(format!("internal error in goma (please report it): {what}")))
-    })
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| Err(internal_error(&*panic)))
+}
+
+/// The `GomaError` of a Rust panic (a bug) with its message.
+pub fn internal_error(panic: &(dyn std::any::Any + Send)) -> PyErr {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(ToString::to_string)
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string());
+    GomaError::new_err(format!("internal error in goma (please report it): {what}"))
 }
 
 /// Add the exception classes to the module.
@@ -80,5 +90,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ActionError", py.get_type::<ActionError>())?;
     m.add("MessageError", py.get_type::<MessageError>())?;
     m.add("PictureError", py.get_type::<PictureError>())?;
+    m.add("BusyError", py.get_type::<BusyError>())?;
     Ok(())
 }

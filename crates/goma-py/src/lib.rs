@@ -17,6 +17,7 @@ mod household;
 mod interrupt;
 mod overcooked;
 mod picture;
+mod shared;
 
 use std::path::PathBuf;
 
@@ -43,7 +44,9 @@ fn builtin_scenarios(domain: &str) -> PyResult<Vec<String>> {
 
 /// Run one episode and return its record (a dict, as one line of `episodes.jsonl`); with
 /// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints (one dict a
-/// step, the same keys in both domains: see `goma_envs::step_log`).
+/// step, the same keys in both domains: see `goma_envs::step_log`). Ctrl-C raises
+/// `KeyboardInterrupt` within a tenth of a second; the episode cannot be stopped part-way, it
+/// runs on to its end in the background and its record is dropped.
 #[pyfunction]
 #[pyo3(signature = (domain, method = "goma", *, scenario = None, path = None, run = 0, seed = 0, settings = None, log = false))]
 #[allow(clippy::too_many_arguments)]
@@ -63,7 +66,9 @@ fn run_episode(
         let d = domain::find(domain).map_err(PyGomaError::from)?;
         let s = self::settings(settings)?;
         let scenarios = d.scenarios(path.as_deref(), scenario.as_deref()).map_err(PyGomaError::from)?;
-        let out = py.detach(|| scenarios.run_episode(0, method, run, seed, &s)).map_err(PyGomaError::from)?;
+        let method = method.to_string();
+        let out = interrupt::abandonable(py, move || scenarios.run_episode(0, &method, run, seed, &s))?
+            .map_err(PyGomaError::from)?;
         let record = from_json(py, &record_json(&out.record))?;
         if log {
             let json = py.import("json")?;
