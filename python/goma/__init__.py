@@ -16,7 +16,8 @@ GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``)
 keyword arguments. Pictures: :func:`plot` draws the paper's Fig. 3 from a results folder or
 what :func:`evaluate` returns, :func:`render_episode` a household floor plan (SVG/PNG) or an
 Overcooked episode (GIF/PNG), methods side by side (the same code as ``goma plot`` and ``goma
-render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`. PettingZoo
+render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`; an object
+called while another call of it runs (from another thread) raises :class:`BusyError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
 natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """

@@ -59,5 +59,9 @@ def test_a_keyboard_interrupt_in_a_callback_is_not_a_callback_error() -> None:
     h, says = human.step(world)
     assistant.step(world, [], human_action=h)
     world.step([h, 0])
+    before = assistant.mind()
     with pytest.raises(KeyboardInterrupt):
         assistant.step(world, says, human_action=0)
+    assert assistant.mind() == before, "the interrupted step never happened"
+    action, _ = assistant.step(world, [], human_action=0)
+    assert action in range(len(world.action_names()) + 1), "it works on"
