@@ -47,7 +47,7 @@ pub fn abandonable<T: Send + 'static>(py: Python<'_>, work: impl FnOnce() -> T +
             let _ = send.send(out);
         })
         .map_err(|e| crate::errors::GomaError::new_err(format!("cannot start a worker thread: {e}")))?;
-    // Only this thread receives; the lock lets the wait run off the GIL.
+    // `detach` borrows only what is `Sync`, which a `Receiver` is not (only this thread locks).
     let receive = std::sync::Mutex::new(receive);
     loop {
         let got = py.detach(|| receive.lock().unwrap_or_else(std::sync::PoisonError::into_inner).recv_timeout(TICK));
