@@ -16,7 +16,8 @@ GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``)
 keyword arguments. Pictures: :func:`plot` draws the paper's Fig. 3 from a results folder or
 what :func:`evaluate` returns, :func:`render_episode` a household floor plan (SVG/PNG) or an
 Overcooked episode (GIF/PNG), methods side by side (the same code as ``goma plot`` and ``goma
-render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`. PettingZoo
+render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`; an object
+called while another call of it runs (from another thread) raises :class:`BusyError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
 natural language (and an LLM chat adapter) in :mod:`goma.llm`.
 """
@@ -30,6 +31,7 @@ import pathlib
 from . import _goma
 from ._goma import (
     ActionError,
+    BusyError,
     EpisodeError,
     GomaError,
     HouseholdAssistant,
@@ -55,6 +57,7 @@ EXAMPLE_EPISODE: pathlib.Path = pathlib.Path(__file__).parent / "data" / "tiny_k
 
 __all__ = [
     "ActionError",
+    "BusyError",
     "CallbackError",
     "EXAMPLE_EPISODE",
     "EpisodeError",
@@ -98,7 +101,9 @@ def run_episode(
     folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
     ``goma overcooked run`` / ``goma household run`` print, one dict a step with the same keys in
     both domains (``t``, ``human``, ``assistant``, ``messages``, ``goal``, ``belief``, ``scores``,
-    ``state``; the README's "Step logs" says what each holds).
+    ``state``; the README's "Step logs" says what each holds). Ctrl-C raises
+    ``KeyboardInterrupt`` within a tenth of a second; the episode itself cannot be stopped
+    part-way: it runs on to its end in the background, its record dropped.
     """
     return _goma.run_episode(
         domain,
