@@ -32,8 +32,8 @@ pub struct ScriptRecord {
 pub fn load_script(path: &Path) -> Result<Vec<ScriptLine>, HouseholdError> {
     let bytes = crate::input::read_limited(path, crate::input::SCRIPT)?;
     let text = String::from_utf8(bytes).map_err(|e| {
-        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let valid = std::str::from_utf8(&e.as_bytes()[..e.utf8_error().valid_up_to()]).unwrap_or_default();
+        let line = valid.matches('\n').count() + 1;
         HouseholdError::Script { path: path.to_path_buf(), line, msg: "not UTF-8 text".into() }
     })?;
     parse_script(&text, path)
