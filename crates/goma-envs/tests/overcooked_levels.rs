@@ -7,8 +7,8 @@ mod common;
 use std::collections::BTreeSet;
 
 use goma_envs::overcooked::{
-    builtin_level, builtin_levels, CellKind, Ingredient, Kitchen, Level, LevelError, Pos, Process, Recipe,
-    BUILTIN_LEVELS, DEFAULT_COOK_TIME,
+    builtin_level, builtin_levels, run_episode, CellKind, Ingredient, Kitchen, Level, LevelError, OvercookedMethod,
+    Pos, Process, Recipe, BUILTIN_LEVELS, DEFAULT_COOK_TIME,
 };
 
 #[test]
@@ -282,4 +282,23 @@ fn a_delivery_window_no_one_can_reach_is_refused_at_load() {
     let walled = open.replace("*     -", "*-    -");
     let e = goma_envs::overcooked::Level::parse(&walled, "walled").unwrap_err().to_string();
     assert!(e.contains("walled:4:1") && e.contains("no agent can reach the delivery window"), "{e}");
+}
+
+#[test]
+fn the_largest_grid_plays_without_keeping_every_distance() {
+    // 256 × 256 cells, almost all floor: distances from every cell to every cell would be
+    // 17 GB; the layout searches them when asked instead, and the episode ends at the limit
+    // with its reason (the window is 254 rows from the tomato).
+    let side = goma_envs::overcooked::level::MAX_SIDE;
+    let mut rows = vec![format!("---t{}", "-".repeat(side - 4))];
+    rows.extend((2..side).map(|_| format!("-{}-", " ".repeat(side - 2))));
+    rows.push(format!("---p-/-*{}", "-".repeat(side - 8)));
+    let text = format!("{}\n\nSimpleTomato\n\n1 1\n2 1\n", rows.join("\n"));
+    let level = Level::parse(&text, "huge").unwrap();
+    let config = goma_envs::overcooked::agents::KitchenConfig::default();
+    for method in [OvercookedMethod::Single, OvercookedMethod::NoComm] {
+        let (rec, log) = run_episode(&level, method, 0, 0, &config).unwrap();
+        assert!(!rec.success && log.len() == 100, "{method}");
+        assert_eq!(rec.failure.as_deref(), Some("step limit 100 reached with 0 of 1 dishes delivered"));
+    }
 }

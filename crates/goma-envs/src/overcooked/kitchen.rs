@@ -236,6 +236,10 @@ pub struct StepOutcome {
     pub done: bool,
 }
 
+/// At most this many walking distances are kept per layout (64 MiB): beyond, a level with
+/// `walkable × cells` more than this searches them when asked.
+const WALK_CACHE_ENTRIES: usize = 16 << 20;
+
 /// What stays fixed during an episode: the level, how many agents play, and the rooms that
 /// follow (doors are open only when one agent plays).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -268,7 +272,13 @@ impl KitchenLayout {
         let by_kind = CellKind::ALL.map(|k| level.cells_of_kind(k));
         let quiet = if agents > 1 { super::traffic::quiet_cells(&level, &rooms) } else { Vec::new() };
         let mut layout = Self { level, agents, rooms, by_kind, walks: Vec::new(), quiet };
-        layout.walks = (0..layout.level.cells().len())
+        let cells = layout.level.cells().len();
+        let walkable = (0..cells).filter(|&i| layout.is_walkable(layout.level.pos_of(i))).count();
+        if walkable.saturating_mul(cells) > WALK_CACHE_ENTRIES {
+            // A huge level: distances are searched when asked, not kept for every cell.
+            return Ok(layout);
+        }
+        layout.walks = (0..cells)
             .map(|i| {
                 let p = layout.level.pos_of(i);
                 if layout.is_walkable(p) {
