@@ -59,27 +59,12 @@ impl Default for Speech {
     }
 }
 
-/// A speaker copied whole, behind its box: an assistant's copy (a Python step tried on a copy
-/// and kept only once it finishes) copies its speaker's state too.
-pub trait SpeakerClone {
-    /// A copy of this speaker.
-    fn clone_box(&self) -> Box<dyn Speaker>;
-}
-
-impl<T: Speaker + Clone + 'static> SpeakerClone for T {
-    fn clone_box(&self) -> Box<dyn Speaker> {
-        Box::new(self.clone())
-    }
-}
-
-impl Clone for Box<dyn Speaker> {
-    fn clone(&self) -> Self {
-        self.clone_box()
-    }
-}
+// A speaker is copied whole, behind its box (`dyn_clone`): an assistant's copy (a Python step
+// tried on a copy and kept only once it finishes) copies its speaker's state too.
+dyn_clone::clone_trait_object!(Speaker);
 
 /// One method's way of speaking.
-pub trait Speaker: fmt::Debug + Send + Sync + SpeakerClone {
+pub trait Speaker: fmt::Debug + Send + Sync + dyn_clone::DynClone {
     /// Watch what the assistant perceived (`helper` has already taken it in).
     fn observe(&mut self, _scene: &Scene<'_>, _helper: &Helper, _obs: &Observation) {}
 

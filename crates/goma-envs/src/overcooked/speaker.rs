@@ -34,26 +34,11 @@ pub struct Now<'a> {
     pub t: u16,
 }
 
-/// A speaker copied whole, behind its box (see the household's `SpeakerClone`).
-pub trait SpeakerClone {
-    /// A copy of this speaker.
-    fn clone_box(&self) -> Box<dyn Speaker>;
-}
-
-impl<T: Speaker + Clone + 'static> SpeakerClone for T {
-    fn clone_box(&self) -> Box<dyn Speaker> {
-        Box::new(self.clone())
-    }
-}
-
-impl Clone for Box<dyn Speaker> {
-    fn clone(&self) -> Self {
-        self.clone_box()
-    }
-}
+// A speaker is copied whole, behind its box (see the household's speakers).
+dyn_clone::clone_trait_object!(Speaker);
 
 /// One method's way of talking to the human.
-pub trait Speaker: Send + Sync + SpeakerClone {
+pub trait Speaker: Send + Sync + dyn_clone::DynClone {
     /// Take in the step before speaking (nothing by default).
     fn observe(&mut self, _now: &Now<'_>) {}
 
