@@ -563,6 +563,9 @@ impl Planned {
     fn of(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
         let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
         let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
+        for w in scenarios.warnings(&methods) {
+            eprintln!("warning: {w}");
+        }
         let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
         Ok(Planned { domain, methods, scenarios, runs })
     }

@@ -114,3 +114,30 @@ fn an_openable_that_is_neither_open_nor_closed_is_searched_without_opening() {
         assert_eq!(failed_opens.count(), 0, "{m}: the human tried to open what cannot be opened");
     }
 }
+
+#[test]
+fn a_graph_far_larger_than_real_apartments_is_warned_about_before_goma_runs_on_it() {
+    // The tiny episode with 6,000 extra nodes (copies of an object, in its room).
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(common::tiny_episode_path()).unwrap()).unwrap();
+    let graph = &mut doc["init_graph"];
+    let room = graph["nodes"].as_array().unwrap().iter().find(|n| n["category"] == "Rooms").unwrap()["id"].clone();
+    let object = graph["nodes"].as_array().unwrap().iter().find(|n| n["category"] == "Props").unwrap().clone();
+    for k in 0..6000 {
+        let mut copy = object.clone();
+        copy["id"] = serde_json::json!(100_000 + k);
+        graph["nodes"].as_array_mut().unwrap().push(copy);
+        let edge = serde_json::json!({"from_id": 100_000 + k, "to_id": room, "relation_type": "INSIDE"});
+        graph["edges"].as_array_mut().unwrap().push(edge);
+    }
+    let dir = common::temp_dir("large-graph");
+    let path = dir.join("large.json");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let scenarios = goma_envs::domain::find("household").unwrap().scenarios(Some(&path), None).unwrap();
+    let warnings = scenarios.warnings(&["goma".to_string()]);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("nodes, over ten times the largest real WAH apartment"), "{}", warnings[0]);
+    assert!(scenarios.warnings(&["single".to_string(), "no-comm".to_string()]).is_empty());
+    let real = goma_envs::domain::find("household").unwrap().scenarios(None, None).unwrap();
+    assert!(real.warnings(&["goma".to_string()]).is_empty(), "the built-in apartments are ordinary");
+}

@@ -56,9 +56,31 @@ pub fn select_episodes(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Ep
 
 struct Episodes(Vec<Episode>, Source);
 
+/// Scene graphs above this many nodes are more than ten times the largest real WAH apartment
+/// (446 nodes).
+const LARGE_GRAPH: usize = 5000;
+
 impl Scenarios for Episodes {
     fn names(&self) -> Vec<String> {
         self.0.iter().map(|e| e.name.clone()).collect()
+    }
+
+    fn warnings(&self, methods: &[String]) -> Vec<String> {
+        if !methods.iter().any(|m| m.starts_with("goma")) {
+            return Vec::new();
+        }
+        let large = self.0.iter().filter(|e| e.graph.nodes().len() > LARGE_GRAPH);
+        large
+            .map(|e| {
+                format!(
+                    "{}: {} nodes, over ten times the largest real WAH apartment (446); GOMA's decisions grow \
+                     with the objects the assistant knows: expect minutes an episode (an apartment copied 50 \
+                     times, 17,112 nodes, took 15 min, release build, one thread)",
+                    e.name,
+                    e.graph.nodes().len()
+                )
+            })
+            .collect()
     }
 
     fn evaluate(

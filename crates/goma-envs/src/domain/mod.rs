@@ -60,6 +60,11 @@ pub trait Domain: Sync {
 pub trait Scenarios: Send + Sync {
     /// Their names, in order.
     fn names(&self) -> Vec<String>;
+    /// What a user should know before running `methods` on them, one line each (e.g. a size
+    /// that makes decisions slow); none by default.
+    fn warnings(&self, _methods: &[String]) -> Vec<String> {
+        Vec::new()
+    }
     /// Every (scenario, method, run) episode on the current rayon pool (what `goma eval`
     /// runs), under `control` (progress, resumed episodes, stopping: [`Control`]).
     fn evaluate(
