@@ -147,7 +147,7 @@ impl View<'_> {
     }
     /// Whether other agents stand in this agent's room.
     fn has_mates(&self) -> bool {
-        (0..self.k.num_agents()).any(|s| s != self.seat && self.k.room_of_agent(s) == self.room)
+        !traffic::mates(self.k, self.seat).is_empty()
     }
     /// Whether `obj` could still become a pending dish (its ingredients fit one).
     fn fits(&self, obj: &Object) -> bool {
@@ -219,12 +219,13 @@ impl View<'_> {
     /// Fresh ingredients on this room's cells this agent should pick up (to process or pass).
     fn fresh_work(&self) -> Vec<(Pos, Ingredient)> {
         let rs = self.k.rooms();
+        let shared_room = self.has_mates();
         self.objects()
             .filter_map(|(p, o)| {
                 let i = o.as_single()?;
                 (i.state == ItemState::Fresh && self.needed(i.ingredient)).then_some((p, i.ingredient))
             })
-            .filter(|&(p, ing)| !self.has_mates() || self.plan.fetcher(p, ing) == Some(self.seat))
+            .filter(|&(p, ing)| !shared_room || self.plan.fetcher(p, ing) == Some(self.seat))
             .filter(|&(p, ing)| {
                 if self.k.num_agents() == 1 {
                     return ing.process() != Process::Cook || self.free(CellKind::Stove, None).is_some();

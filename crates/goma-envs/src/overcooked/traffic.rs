@@ -88,12 +88,17 @@ pub fn bumped(events: &[Event], seat: usize) -> bool {
     events.iter().any(|e| matches!(e, Event::Collision { agents: [a, b], .. } if *b == seat && *a < seat))
 }
 
+/// The seats of the other agents in `seat`'s room (its mates), ascending.
+pub(crate) fn mates(kitchen: &Kitchen, seat: usize) -> Vec<usize> {
+    let room = kitchen.room_of_agent(seat);
+    (0..kitchen.num_agents()).filter(|&s| s != seat && kitchen.room_of_agent(s) == room).collect()
+}
+
 /// The cells `seat` walks around ([`super::planner::action_values`]): its mates' cells, and
 /// the cell each mate of higher priority is predicted to step into; empty alone in a room.
 pub(crate) fn keep_clear(kitchen: &Kitchen, plan: &WorkSplit, seat: usize) -> Vec<Pos> {
-    let room = kitchen.room_of_agent(seat);
     let mut cells = Vec::new();
-    for s in (0..kitchen.num_agents()).filter(|&s| s != seat && kitchen.room_of_agent(s) == room) {
+    for s in mates(kitchen, seat) {
         let at = kitchen.agents()[s].pos;
         cells.push(at);
         if s < seat {
@@ -142,9 +147,8 @@ impl Mate {
 pub(crate) fn steer(kitchen: &Kitchen, plan: &WorkSplit, seat: usize, intent_now: Intent, bumped: bool) -> Intent {
     let layout = kitchen.layout();
     let me = kitchen.agents()[seat].pos;
-    let room = kitchen.room_of_agent(seat);
-    let mates: Vec<Mate> = (0..kitchen.num_agents())
-        .filter(|&s| s != seat && kitchen.room_of_agent(s) == room)
+    let mates: Vec<Mate> = mates(kitchen, seat)
+        .into_iter()
         .map(|s| Mate {
             seat: s,
             pos: kitchen.agents()[s].pos,
