@@ -12,6 +12,7 @@ pub mod eval;
 pub mod grid;
 pub mod household;
 pub mod input;
+pub mod live;
 pub mod overcooked;
 pub mod picture;
 pub mod results;

@@ -116,6 +116,19 @@ impl Scenarios for Episodes {
         Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
     }
 
+    fn live(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+    ) -> Result<Box<dyn crate::live::Live>, Error> {
+        let method: HouseholdMethod = method.parse()?;
+        let config = settings.household()?;
+        Ok(Box::new(household::live::HouseholdLive::new(&self.0[index], method, run, seed, &config)?))
+    }
+
     fn render_episode(
         &self,
         index: usize,

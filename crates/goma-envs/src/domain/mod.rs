@@ -87,6 +87,16 @@ pub trait Scenarios: Send + Sync {
         seed: u64,
         settings: &Settings,
     ) -> Result<EpisodeRun, Error>;
+    /// Scenario `index` with `method`'s assistant and a person in the human's seat, run `run`
+    /// of `seed` (the episode seed `run_episode` gives): a trial of the human study.
+    fn live(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+    ) -> Result<Box<dyn crate::live::Live>, Error>;
     /// The episode of scenario `index` played by each of `methods` (same run and seed), drawn
     /// side by side into the picture file `out` (its extension names the format); what
     /// `goma render` and `goma.render_episode` write.

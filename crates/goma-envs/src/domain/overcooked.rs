@@ -95,6 +95,19 @@ impl Scenarios for Levels {
         Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
     }
 
+    fn live(
+        &self,
+        index: usize,
+        method: &str,
+        run: u32,
+        seed: u64,
+        settings: &Settings,
+    ) -> Result<Box<dyn crate::live::Live>, Error> {
+        let method: OvercookedMethod = method.parse()?;
+        let config = settings.overcooked()?;
+        Ok(Box::new(overcooked::live::KitchenLive::new(&self.0[index], method, run, seed, &config)?))
+    }
+
     fn render_episode(
         &self,
         index: usize,

@@ -389,6 +389,8 @@ pub struct AssistantPolicy {
     /// The goal posterior before the human's last action was taken as evidence: restored if
     /// the action then failed (a failed action is no evidence).
     saved_goals: Option<goma_core::GoalCheckpoint>,
+    /// The objects the human asked about and the assistant has not answered yet.
+    questions: Vec<NodeId>,
 }
 
 impl AssistantPolicy {
@@ -434,6 +436,7 @@ impl AssistantPolicy {
             seen_step: None,
             human_at: None,
             saved_goals: None,
+            questions: Vec::new(),
         })
     }
 
@@ -465,6 +468,9 @@ impl AssistantPolicy {
         self.take_outcomes(world);
         let mut outcome = Ok(());
         for m in heard {
+            if let Message::AskInfo { object, .. } = m {
+                self.questions.push(*object);
+            }
             self.assistant.hear(&self.layout, &world.graph, m, &self.config.goma);
             if self.config.known_goal && matches!(m, Message::RequestHelp(_)) {
                 self.assistant.know_goal(&world.episode.goal);
@@ -570,6 +576,7 @@ impl AssistantPolicy {
         human_line: Option<&ScriptLine>,
         insight: Option<&SimHuman>,
     ) -> (Option<ScriptLine>, Vec<Message>) {
+        let answers = self.answers(&world.graph);
         let scene = scene(&self.layout, world, self.human_at);
         let (layout, graph, t) = (scene.layout, scene.graph, scene.t);
         // Nothing to talk about before the human has said what it wants.
@@ -589,7 +596,31 @@ impl AssistantPolicy {
                 self.assistant.see_human_act(layout, graph, self.human_at, h, t);
             }
         }
-        (line, speech.messages)
+        (line, speech.messages.into_iter().chain(answers).collect())
+    }
+
+    /// Its answers to the human's questions since it last spoke: where it believes each object
+    /// is when it knows (`share_info`), `dont_know` otherwise; none from a method that does not
+    /// speak.
+    fn answers(&mut self, graph: &SceneGraph) -> Vec<Message> {
+        let asked = std::mem::take(&mut self.questions);
+        if !self.speaker.answers_questions() {
+            return Vec::new();
+        }
+        let (layout, belief) = (&self.layout, &self.assistant.body.belief);
+        let mut out: Vec<Message> = Vec::new();
+        for object in asked {
+            let class = graph.node(object).map(|n| n.class_name.clone()).unwrap_or_default();
+            let answer = layout
+                .object_of_node(object)
+                .filter(|&i| belief.knows(i, self.config.h_max))
+                .and_then(|i| super::agents::share_message(layout, graph, object, belief.belief.factor(i).argmax()))
+                .unwrap_or(Message::DontKnow { class, object });
+            if !out.contains(&answer) {
+                out.push(answer);
+            }
+        }
+        out
     }
 
     /// The best-scored candidate utterances of the last decision, best first (all of them, or

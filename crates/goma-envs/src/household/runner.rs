@@ -208,22 +208,27 @@ fn play(
         to_assistant = human_says;
         to_human = assistant_says;
     }
+    (record(&world, method, run, ep_seed, utterances), log)
+}
+
+/// The record of `world`'s episode as it stands, played by `method` in run `run` with the
+/// episode seed `seed`, its assistant having said `utterances` messages.
+pub(crate) fn record(world: &World, method: HouseholdMethod, run: u32, seed: u64, utterances: u32) -> EpisodeRecord {
     let steps = world.t;
     let success = world.goal_satisfied();
-    let record = EpisodeRecord {
+    EpisodeRecord {
         domain: "household".into(),
-        scenario: episode.name.clone(),
+        scenario: world.episode.name.clone(),
         method: method.name().into(),
         run,
-        seed: ep_seed,
+        seed,
         steps,
         utterances,
         cost: f64::from(steps) + UTTERANCE_COST * f64::from(utterances),
         success,
         coldness: None,
         failure: (!success).then(|| world.shortfall()),
-    };
-    (record, log)
+    }
 }
 
 /// The log of step `t`, just taken in `world`.

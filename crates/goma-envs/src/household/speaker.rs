@@ -85,6 +85,13 @@ pub trait Speaker: fmt::Debug + Send + Sync + dyn_clone::DynClone {
     fn reads_the_human(&self) -> bool {
         false
     }
+
+    /// Whether the assistant answers the human's questions (`Where is plate(459)?`) with what
+    /// it knows: every speaking method does; `no-comm` does not. Simulated humans never ask, so
+    /// this only matters with a person in the human's seat.
+    fn answers_questions(&self) -> bool {
+        true
+    }
 }
 
 /// `no-comm`: never speaks.
@@ -94,6 +101,10 @@ pub struct Silent;
 impl Speaker for Silent {
     fn speak(&mut self, _: &Scene<'_>, _: &Helper, _: Option<&SimHuman>) -> Speech {
         Speech::default()
+    }
+
+    fn answers_questions(&self) -> bool {
+        false
     }
 }
 

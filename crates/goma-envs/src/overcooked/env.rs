@@ -255,6 +255,21 @@ impl KitchenHumanPolicy {
     }
 }
 
+/// Add to `says` the answers to the questions in `heard` about the assistant's own items: each
+/// item's true stage (the assistant sees its own room), once.
+fn answer(says: &mut Vec<KitchenMessage>, heard: &[KitchenMessage], plan: &WorkSplit, kitchen: &Kitchen) {
+    let truth = plan.stages(kitchen);
+    for m in heard {
+        if let KitchenMessage::Ask { item } = *m {
+            let own = plan.items.get(item).is_some_and(|it| it.processor == ASSISTANT);
+            let reply = KitchenMessage::Share { item, stage: truth[item] };
+            if own && !says.contains(&reply) {
+                says.push(reply);
+            }
+        }
+    }
+}
+
 /// The assistant on seat 1 of a [`KitchenWorld`]: one body (belief, plates, the shared
 /// planner) and the method's [`Speaker`].
 pub struct KitchenAssistantPolicy {
@@ -341,7 +356,10 @@ impl KitchenAssistantPolicy {
         self.insight.after_observing(&mut self.belief, plan, kitchen);
         let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t() };
         self.speaker.observe(&now);
-        let says = self.speaker.speak(&now);
+        let mut says = self.speaker.speak(&now);
+        if self.speaker.answers_questions() {
+            answer(&mut says, heard, plan, kitchen);
+        }
         let a =
             self.belief.best_action(plan, kitchen, plates_sent, &[], super::traffic::bumped(world.events(), ASSISTANT));
         self.belief.note_action(a);

@@ -55,6 +55,13 @@ pub trait Speaker: Send + Sync + dyn_clone::DynClone {
     fn particles(&self) -> Option<usize> {
         None
     }
+
+    /// Whether the assistant answers the human's questions (`ask_info tomato`) with its own
+    /// item's stage: every speaking method does; `no-comm` does not. Simulated humans never
+    /// ask, so this only matters with a person in the human's seat.
+    fn answers_questions(&self) -> bool {
+        true
+    }
 }
 
 /// Says nothing.
@@ -64,6 +71,10 @@ pub struct Silent;
 impl Speaker for Silent {
     fn speak(&mut self, _now: &Now<'_>) -> Vec<KitchenMessage> {
         Vec::new()
+    }
+
+    fn answers_questions(&self) -> bool {
+        false
     }
 }
 
