@@ -26,6 +26,7 @@ macro_rules! out {
 
 mod config;
 mod stop;
+mod study;
 
 use config::{count, default_help};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -72,6 +73,14 @@ enum Command {
     /// (--episode or --scenario; SVG or PNG: rooms, both agents' paths, the messages) or an
     /// Overcooked kitchen (--recipe or --level; an animated GIF of every step or a PNG of its end).
     Render(RenderArgs),
+    /// The human study: serve the participants' and the researcher's pages (127.0.0.1 by
+    /// default), keeping every step, message and rating in a SQLite file. See docs/study.md.
+    Serve(study::ServeArgs),
+    /// Human study tools: export a study's database in the formats of `goma eval`.
+    Study {
+        #[command(subcommand)]
+        command: study::StudyCommand,
+    },
 }
 
 /// Arguments of `goma render`.
@@ -361,6 +370,8 @@ fn main() -> ExitCode {
             .map(|p| out!("{}", p.display()))
             .map_err(Into::into),
         Command::Render(args) => render(&args),
+        Command::Serve(args) => study::serve(&args),
+        Command::Study { command } => study::export(&command).map(|dir| out!("{}", dir.display())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

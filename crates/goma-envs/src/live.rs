@@ -32,8 +32,8 @@ pub trait Live: Send {
     /// `docs/study.md`).
     fn view(&self) -> serde_json::Value;
     /// The symbolic messages a person's chat text says (the domain's template translator);
-    /// `Err` with the sentence to show the person when nothing in it is understood.
-    fn understand(&self, text: &str) -> Result<Vec<String>, String>;
+    /// [`NotUnderstood`] with the sentence to show the person when nothing in it is understood.
+    fn understand(&self, text: &str) -> Result<Vec<String>, NotUnderstood>;
     /// The person's action `action` (as the view names it) with the symbolic messages the
     /// assistant hears this step (`heard`, as [`Live::understand`] gave them); the assistant
     /// acts once. An action the trial does not have, or a step after the end, is an error and
@@ -68,6 +68,11 @@ pub struct Said {
     /// The sentence a person reads.
     pub text: String,
 }
+
+/// A person's chat text that nothing in it is understood, with the sentence to show them.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NotUnderstood(pub String);
 
 /// A step a trial cannot take.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

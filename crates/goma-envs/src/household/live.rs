@@ -12,7 +12,7 @@ use super::message::Message;
 use super::phrase;
 use super::runner::{episode_seed, HouseholdMethod, MAX_STEPS};
 use crate::eval::EpisodeRecord;
-use crate::live::{Live, LiveError, LiveStep, Said};
+use crate::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// A household trial in progress.
 pub struct HouseholdLive {
@@ -116,7 +116,7 @@ impl Live for HouseholdLive {
         })
     }
 
-    fn understand(&self, text: &str) -> Result<Vec<String>, String> {
+    fn understand(&self, text: &str) -> Result<Vec<String>, NotUnderstood> {
         phrase::understand(text, &self.world, &self.asked).map(|ms| ms.iter().map(Message::symbolic).collect())
     }
 

@@ -19,6 +19,7 @@
 use super::env::World;
 use super::graph::{NodeId, SceneGraph, HUMAN_ID};
 use super::message::Message;
+use crate::live::NotUnderstood;
 
 /// Objects one *where* question may name by class alone.
 pub const MAX_ASKED: usize = 4;
@@ -39,17 +40,17 @@ pub fn say(message: &Message, graph: &SceneGraph) -> String {
 /// The symbolic messages a person's `text` says in `world` (from the human's seat), given the
 /// objects the assistant asked about last (`asked`); `Err` with the sentence to show when
 /// nothing in it is understood.
-pub fn understand(text: &str, world: &World, asked: &[NodeId]) -> Result<Vec<Message>, String> {
+pub fn understand(text: &str, world: &World, asked: &[NodeId]) -> Result<Vec<Message>, NotUnderstood> {
     let not_understood = || {
-        format!(
+        NotUnderstood(format!(
             "I did not understand \"{}\". I understand asking for help (\"Help me with the plates\"), \
              questions (\"Where is the plate?\"), answers (\"The plate is in the fridge\", \
              \"I don't know\").",
             text.trim()
-        )
+        ))
     };
     if text.len() > MAX_TEXT {
-        return Err(format!("a message is at most {MAX_TEXT} bytes"));
+        return Err(NotUnderstood(format!("a message is at most {MAX_TEXT} bytes")));
     }
     if let Ok(m) = world.parse_messages(&[text.trim().to_string()]) {
         return Ok(m);
@@ -229,7 +230,7 @@ mod tests {
         let dont = understand("Sorry, no idea.", &w, &[object]).expect("an answer");
         assert!(matches!(dont[..], [Message::DontKnow { object: o, .. }] if o == object));
         let err = understand("the weather is nice", &w, &[]).expect_err("nothing in it");
-        assert!(err.starts_with("I did not understand \"the weather is nice\""), "{err}");
+        assert!(err.0.starts_with("I did not understand \"the weather is nice\""), "{err}");
         assert!(understand(&"x".repeat(MAX_TEXT + 1), &w, &[]).is_err());
     }
 }

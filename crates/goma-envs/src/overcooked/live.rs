@@ -15,7 +15,7 @@ use super::runner::{episode_seed, OvercookedMethod};
 use super::work::HUMAN;
 use super::MAX_STEPS;
 use crate::eval::EpisodeRecord;
-use crate::live::{Live, LiveError, LiveStep, Said};
+use crate::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// An Overcooked trial in progress.
 pub struct KitchenLive {
@@ -141,7 +141,7 @@ impl Live for KitchenLive {
         })
     }
 
-    fn understand(&self, text: &str) -> Result<Vec<String>, String> {
+    fn understand(&self, text: &str) -> Result<Vec<String>, NotUnderstood> {
         phrase::understand(text, self.world.plan()).map(|ms| self.world.symbolic(&ms))
     }
 

@@ -7,6 +7,7 @@
 
 use super::agents::KitchenMessage;
 use super::work::{Stage, WorkSplit};
+use crate::live::NotUnderstood;
 
 /// What each stage is called in a sentence.
 fn stage_words(stage: Stage) -> &'static str {
@@ -39,9 +40,9 @@ pub fn say(message: KitchenMessage, plan: &WorkSplit) -> String {
 
 /// The symbolic messages a person's `text` says; `Err` with the sentence to show when nothing in
 /// it is understood.
-pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, String> {
+pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, NotUnderstood> {
     if text.len() > crate::household::phrase::MAX_TEXT {
-        return Err(format!("a message is at most {} bytes", crate::household::phrase::MAX_TEXT));
+        return Err(NotUnderstood(format!("a message is at most {} bytes", crate::household::phrase::MAX_TEXT)));
     }
     if let Ok(m) = KitchenMessage::parse(text.trim(), plan) {
         return Ok(vec![m]);
@@ -61,14 +62,14 @@ pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, S
     };
     if out.is_empty() {
         let names: Vec<&str> = plan.items.iter().map(|it| it.name.as_str()).collect();
-        return Err(format!(
+        return Err(NotUnderstood(format!(
             "I did not understand \"{}\". Name an item ({}) and ask how far it is (\"How far is your {}?\") \
              or say how far yours is (\"My {} is ready.\").",
             text.trim(),
             names.join(", "),
             names.first().unwrap_or(&"tomato"),
             names.first().unwrap_or(&"tomato"),
-        ));
+        )));
     }
     Ok(out)
 }
@@ -107,6 +108,6 @@ mod tests {
             Ok(vec![KitchenMessage::Share { item: 0, stage: Stage::Fresh }])
         );
         let err = understand("hello there", w.plan()).expect_err("no item");
-        assert!(err.starts_with("I did not understand \"hello there\""), "{err}");
+        assert!(err.0.starts_with("I did not understand \"hello there\""), "{err}");
     }
 }

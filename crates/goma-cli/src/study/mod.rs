@@ -1,0 +1,161 @@
+//! The human study: `goma serve` (people play goma's assistants in a browser, chat with them and
+//! rate them; everything kept in one SQLite file) and `goma study export` (that file in the
+//! formats of `goma eval`). See `docs/study.md`.
+//!
+//! `design` (the parts and the counterbalanced trials), `db` (the SQLite file), `session` (the
+//! trials in memory, replayed from the file after a restart), `server` (the HTTP routes),
+//! `report` (records, ratings, `summary.json`), `translator` (templates, or an OpenAI-compatible
+//! model), `pages` (the HTML/JS/CSS).
+
+mod db;
+mod design;
+mod pages;
+mod report;
+mod server;
+mod session;
+mod translator;
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+use anyhow::{Context, Result};
+
+use db::{Db, Participant};
+use design::{Design, StudyFile};
+
+/// Arguments of `goma serve`.
+#[derive(clap::Args)]
+pub struct ServeArgs {
+    /// The study's SQLite file (created when missing; a study resumes from it).
+    #[arg(long, default_value = "study.sqlite")]
+    pub db: PathBuf,
+    /// Where to listen (port 0: any free port, printed).
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+    /// The study's design, TOML (default: the paper's: household, five assistants).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// The researcher's token for /admin (default: the config's `admin_token`, else a random one,
+    /// printed).
+    #[arg(long)]
+    pub admin_token: Option<String>,
+    /// Participant links to create at start (added to those the file has).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=1000))]
+    pub participants: u32,
+}
+
+/// `goma study …`.
+#[derive(clap::Subcommand)]
+pub enum StudyCommand {
+    /// Write a study's episodes.jsonl, ratings.csv and summary.json (domain `human`, the formats
+    /// of `goma eval`; `goma plot DIR` draws them, ratings included).
+    Export {
+        /// The study's SQLite file.
+        #[arg(long)]
+        db: PathBuf,
+        /// The folder to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The study's design (for the methods' order; default: the paper's).
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+}
+
+/// `n` random bytes as hex (the operating system's random source).
+pub fn random_hex(n: usize) -> String {
+    let mut bytes = vec![0u8; n];
+    getrandom::fill(&mut bytes).expect("the operating system's random source");
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// A new participant with its trials.
+pub fn add_participant(design: &Design, db: &mut Db) -> Result<Participant> {
+    let plans = |number: u32| -> Vec<(design::TrialPlan, u64, String)> {
+        design
+            .trials_of(number)
+            .into_iter()
+            .map(|plan| {
+                let seed = design.live(&plan).map(|l| l.record().seed).unwrap_or_default();
+                (plan, seed, server::trial_id())
+            })
+            .collect()
+    };
+    db.add_participant(&random_hex(16), &random_hex(16), plans)
+}
+
+fn load_design(config: Option<&std::path::Path>) -> Result<(StudyFile, Design)> {
+    let file = config.map_or_else(|| Ok(StudyFile::paper()), StudyFile::read)?;
+    let design = Design::load(&file).context("the study design")?;
+    Ok((file, design))
+}
+
+/// `goma study export`.
+pub fn export(cmd: &StudyCommand) -> Result<PathBuf> {
+    let StudyCommand::Export { db, out, config } = cmd;
+    if !db.is_file() {
+        anyhow::bail!("{}: no such study database", db.display());
+    }
+    let (file, design) = load_design(config.as_deref())?;
+    let db = Db::open(db)?;
+    let export = report::Export::of(&db, &design.methods(), file.seed)?;
+    export.write(out)?;
+    Ok(out.clone())
+}
+
+/// `goma serve`: until SIGINT or SIGTERM (requests in flight finish first).
+pub fn serve(args: &ServeArgs) -> Result<()> {
+    let (file, design) = load_design(args.config.as_deref())?;
+    let mut db = Db::open(&args.db)?;
+    for _ in 0..args.participants {
+        add_participant(&design, &mut db)?;
+    }
+    let admin_token = args.admin_token.clone().or(file.admin_token).unwrap_or_else(|| random_hex(16));
+    let translator = translator::Translator::new(file.translator.as_ref())?;
+    let sessions = session::Sessions::default();
+    let app = Arc::new(server::App { design, db: Mutex::new(db), sessions, admin_token, translator });
+    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the server")?;
+    runtime.block_on(listen(args, app))
+}
+
+async fn listen(args: &ServeArgs, app: Arc<server::App>) -> Result<()> {
+    let listener =
+        tokio::net::TcpListener::bind(args.addr).await.with_context(|| format!("cannot listen on {}", args.addr))?;
+    let addr = listener.local_addr()?;
+    if !addr.ip().is_loopback() {
+        eprintln!("warning: listening on {addr}, reachable from other machines");
+    }
+    announce(&app, addr, args.admin_token.is_none())?;
+    axum::serve(listener, server::router(app)).with_graceful_shutdown(stopped()).await.context("the server failed")?;
+    eprintln!("stopped");
+    Ok(())
+}
+
+/// Print where the study is, the participants' links, and (when it was not given) the token.
+fn announce(app: &server::App, addr: SocketAddr, show_token: bool) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "listening on http://{addr}")?;
+    writeln!(out, "researcher: http://{addr}/admin")?;
+    if show_token {
+        writeln!(out, "admin token: {}", app.admin_token)?;
+    }
+    for p in app.db.lock().expect("db lock").participants()? {
+        writeln!(out, "participant {}: http://{addr}/p/{}", p.number, p.token)?;
+    }
+    Ok(out.flush()?)
+}
+
+/// SIGINT or SIGTERM.
+async fn stopped() {
+    use tokio::signal::unix::{signal, SignalKind};
+    let (Ok(mut term), Ok(mut int)) = (signal(SignalKind::terminate()), signal(SignalKind::interrupt())) else {
+        return std::future::pending().await;
+    };
+    tokio::select! {
+        _ = term.recv() => {}
+        _ = int.recv() => {}
+    }
+    eprintln!("stopping: finishing the requests in flight");
+}

@@ -1,0 +1,393 @@
+//! The study's HTTP server (axum): the participant's pages and API, the researcher's page and
+//! API, every input checked (see `docs/study.md`). Blocking work — a step of the assistant, the
+//! database — runs on tokio's blocking threads.
+
+use std::sync::{Arc, Mutex};
+
+use axum::extract::rejection::JsonRejection;
+use axum::extract::{DefaultBodyLimit, Path, State};
+use axum::http::{header, HeaderMap, StatusCode};
+use axum::response::{Html, IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde::Deserialize;
+use serde_json::json;
+
+use super::db::{Db, Participant, Ratings, Trial};
+use super::design::Design;
+use super::session::{self, Sessions};
+use super::{pages, random_hex, report};
+
+/// The longest chat message, in bytes.
+pub const MAX_CHAT: usize = 500;
+
+/// The largest request body, in bytes.
+const MAX_BODY: usize = 16 * 1024;
+
+/// What every handler shares.
+pub struct App {
+    /// The design.
+    pub design: Design,
+    /// The database.
+    pub db: Mutex<Db>,
+    /// The trials in memory.
+    pub sessions: Sessions,
+    /// The researcher's token.
+    pub admin_token: String,
+    /// The chat's translator.
+    pub translator: super::translator::Translator,
+}
+
+/// An error answer: a status and a message, as `{"error": …}` (with the trial's state, when the
+/// page should show it instead).
+#[derive(Debug)]
+pub struct Failure {
+    status: StatusCode,
+    message: String,
+    state: Option<serde_json::Value>,
+}
+
+impl Failure {
+    fn new(status: StatusCode, message: impl Into<String>) -> Failure {
+        Failure { status, message: message.into(), state: None }
+    }
+}
+
+impl IntoResponse for Failure {
+    fn into_response(self) -> Response {
+        let mut body = json!({"error": self.message});
+        if let Some(state) = self.state {
+            body["state"] = state;
+        }
+        (self.status, Json(body)).into_response()
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Failure {
+        eprintln!("error: {e:#}");
+        Failure::new(StatusCode::INTERNAL_SERVER_ERROR, format!("the server failed: {e:#}"))
+    }
+}
+
+type Answer<T> = Result<T, Failure>;
+
+/// The router of the whole study.
+pub fn router(app: Arc<App>) -> Router {
+    Router::new()
+        .route("/", get(|| async { Html(pages::INDEX) }))
+        .route("/p/{token}", get(participant_page))
+        .route("/admin", get(|| async { Html(pages::ADMIN) }))
+        .route("/static/{file}", get(static_file))
+        .route("/api/p/{token}", get(participant_state))
+        .route("/api/p/{token}/consent", post(consent))
+        .route("/api/p/{token}/trial/{id}", get(trial_state))
+        .route("/api/p/{token}/trial/{id}/step", post(step))
+        .route("/api/p/{token}/trial/{id}/chat", post(chat))
+        .route("/api/p/{token}/trial/{id}/rating", post(rate))
+        .route("/api/admin/progress", get(admin_progress))
+        .route("/api/admin/participants", post(admin_new_participant))
+        .route("/api/admin/summary", get(admin_summary))
+        .route("/api/admin/fig3.svg", get(admin_fig3))
+        .fallback(|| async { Failure::new(StatusCode::NOT_FOUND, "no such page") })
+        .layer(DefaultBodyLimit::max(MAX_BODY))
+        .with_state(app)
+}
+
+/// Run `f` on a blocking thread.
+async fn blocking<T: Send + 'static>(f: impl FnOnce() -> Answer<T> + Send + 'static) -> Answer<T> {
+    tokio::task::spawn_blocking(f).await.map_err(|e| Failure::new(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?
+}
+
+async fn static_file(Path(file): Path<String>) -> Answer<Response> {
+    let (body, kind) = match file.as_str() {
+        "study.js" => (pages::STUDY_JS, "text/javascript; charset=utf-8"),
+        "admin.js" => (pages::ADMIN_JS, "text/javascript; charset=utf-8"),
+        "study.css" => (pages::STUDY_CSS, "text/css; charset=utf-8"),
+        _ => return Err(Failure::new(StatusCode::NOT_FOUND, "no such file")),
+    };
+    Ok(([(header::CONTENT_TYPE, kind), (header::CACHE_CONTROL, "no-cache")], body).into_response())
+}
+
+/// A token is 32 hex digits; anything else is no participant's (checked before the database).
+fn well_formed(token: &str) -> bool {
+    token.len() == 32 && token.bytes().all(|b| b.is_ascii_hexdigit())
+}
+
+fn find_participant(app: &App, token: &str) -> Answer<Participant> {
+    let none = || Failure::new(StatusCode::NOT_FOUND, "no such participant link");
+    if !well_formed(token) {
+        return Err(none());
+    }
+    app.db.lock().expect("db lock").participant(token)?.ok_or_else(none)
+}
+
+async fn participant_page(State(app): State<Arc<App>>, Path(token): Path<String>) -> Answer<Response> {
+    blocking(move || find_participant(&app, &token)).await?;
+    Ok(Html(pages::PARTICIPANT).into_response())
+}
+
+/// A POST's checks: the participant's CSRF value in `X-Goma-Csrf`, and no foreign `Origin`.
+fn check_post(headers: &HeaderMap, participant: &Participant) -> Answer<()> {
+    let host = headers.get(header::HOST).and_then(|h| h.to_str().ok()).unwrap_or("");
+    if let Some(origin) = headers.get(header::ORIGIN) {
+        let origin = origin.to_str().unwrap_or("");
+        if origin != format!("http://{host}") {
+            return Err(Failure::new(StatusCode::FORBIDDEN, format!("requests from {origin} are refused")));
+        }
+    }
+    let csrf = headers.get("x-goma-csrf").and_then(|h| h.to_str().ok()).unwrap_or("");
+    if csrf.is_empty() || csrf != participant.csrf {
+        return Err(Failure::new(StatusCode::FORBIDDEN, "missing or wrong X-Goma-Csrf header (reload the page)"));
+    }
+    Ok(())
+}
+
+/// A JSON body, or a 4xx naming what is wrong with it.
+fn body<T>(json: Result<Json<T>, JsonRejection>) -> Answer<T> {
+    json.map(|Json(v)| v).map_err(|e| Failure::new(e.status(), format!("bad request body: {}", e.body_text())))
+}
+
+/// The trial this participant may act in now: its first trial not both over and rated.
+fn current(trials: &[Trial]) -> Option<&Trial> {
+    trials.iter().find(|t| !(t.record.is_some() && t.rated))
+}
+
+async fn participant_state(State(app): State<Arc<App>>, Path(token): Path<String>) -> Answer<Json<serde_json::Value>> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        let trials = app.db.lock().expect("db lock").trials(Some(p.id))?;
+        let list: Vec<serde_json::Value> = trials
+            .iter()
+            .map(|t| json!({"id": t.public_id, "position": t.plan.position, "domain": t.plan.domain,
+                            "label": t.label, "done": t.record.is_some(), "rated": t.rated}))
+            .collect();
+        let now = current(&trials).map(|t| t.public_id.clone());
+        Ok(Json(json!({"consented": p.consented, "csrf": p.csrf, "trials": list, "finished": now.is_none(), "current": now})))
+    })
+    .await
+}
+
+async fn consent(
+    State(app): State<Arc<App>>,
+    Path(token): Path<String>,
+    headers: HeaderMap,
+    json: Result<Json<serde_json::Value>, JsonRejection>,
+) -> Answer<StatusCode> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        check_post(&headers, &p)?;
+        body(json)?;
+        app.db.lock().expect("db lock").consent(p.id)?;
+        Ok(StatusCode::NO_CONTENT)
+    })
+    .await
+}
+
+/// The participant's trial `id`: 404 unless it is theirs.
+fn find_trial(app: &App, p: &Participant, id: &str) -> Answer<(Trial, Vec<Trial>)> {
+    let trials = app.db.lock().expect("db lock").trials(Some(p.id))?;
+    let trial = trials.iter().find(|t| t.public_id == id).cloned();
+    trial.map(|t| (t, trials)).ok_or_else(|| Failure::new(StatusCode::NOT_FOUND, "no such trial"))
+}
+
+/// The participant may act in `trial` now: consented, and every earlier trial over and rated.
+fn may_play(p: &Participant, trial: &Trial, trials: &[Trial]) -> Answer<()> {
+    if !p.consented {
+        return Err(Failure::new(StatusCode::CONFLICT, "consent first"));
+    }
+    if current(trials).is_none_or(|c| c.id != trial.id) {
+        return Err(Failure::new(StatusCode::CONFLICT, "this is not the current trial (rate the one before first)"));
+    }
+    Ok(())
+}
+
+fn state_of(app: &App, trial: &Trial, slot: &session::Slot) -> Answer<serde_json::Value> {
+    let messages = app.db.lock().expect("db lock").messages(trial.id)?;
+    let live = slot.lock().expect("trial lock");
+    Ok(session::state(trial, live.as_ref(), &messages))
+}
+
+async fn trial_state(
+    State(app): State<Arc<App>>,
+    Path((token, id)): Path<(String, String)>,
+) -> Answer<Json<serde_json::Value>> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        let (trial, _) = find_trial(&app, &p, &id)?;
+        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+        Ok(Json(state_of(&app, &trial, &slot)?))
+    })
+    .await
+}
+
+/// `POST …/step`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StepBody {
+    t: u32,
+    action: String,
+}
+
+async fn step(
+    State(app): State<Arc<App>>,
+    Path((token, id)): Path<(String, String)>,
+    headers: HeaderMap,
+    json: Result<Json<StepBody>, JsonRejection>,
+) -> Answer<Json<serde_json::Value>> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        check_post(&headers, &p)?;
+        let request = body(json)?;
+        let (trial, trials) = find_trial(&app, &p, &id)?;
+        may_play(&p, &trial, &trials)?;
+        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+        {
+            let mut live = slot.lock().expect("trial lock");
+            if live.is_done() || live.t() != request.t {
+                let why = if live.is_done() { "the trial is over" } else { "that step was taken already" };
+                drop(live);
+                return Err(Failure { state: Some(state_of(&app, &trial, &slot)?), ..Failure::new(StatusCode::CONFLICT, why) });
+            }
+            match session::play(&app.db, &app.translator, &trial, live.as_mut(), &request.action) {
+                Ok(_) => {}
+                Err(e) => {
+                    if let Some(bad) = e.downcast_ref::<goma_envs::live::LiveError>() {
+                        return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()));
+                    }
+                    drop(live);
+                    app.sessions.drop_trial(trial.id);
+                    return Err(e.into());
+                }
+            }
+        }
+        let (trial, _) = find_trial(&app, &p, &id)?;
+        Ok(Json(state_of(&app, &trial, &slot)?))
+    })
+    .await
+}
+
+/// `POST …/chat`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ChatBody {
+    text: String,
+}
+
+async fn chat(
+    State(app): State<Arc<App>>,
+    Path((token, id)): Path<(String, String)>,
+    headers: HeaderMap,
+    json: Result<Json<ChatBody>, JsonRejection>,
+) -> Answer<Json<serde_json::Value>> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        check_post(&headers, &p)?;
+        let text = body(json)?.text;
+        if text.len() > MAX_CHAT {
+            return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_CHAT} bytes")));
+        }
+        if text.trim().is_empty() || text.chars().any(|c| c.is_control() && c != '\n') {
+            return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "a message is text, not empty, without control characters"));
+        }
+        let (trial, trials) = find_trial(&app, &p, &id)?;
+        may_play(&p, &trial, &trials)?;
+        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+        {
+            let live = slot.lock().expect("trial lock");
+            if live.is_done() || !live.has_chat() {
+                return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
+            }
+            let understood = app.translator.understand(live.as_ref(), &text).map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
+            app.db.lock().expect("db lock").add_chat(trial.id, live.t(), &text, &understood)?;
+        }
+        let understood = app.db.lock().expect("db lock").messages(trial.id)?.last().map(|m| m.symbolic.clone());
+        Ok(Json(json!({"understood": understood.unwrap_or_default(), "state": state_of(&app, &trial, &slot)?})))
+    })
+    .await
+}
+
+async fn rate(
+    State(app): State<Arc<App>>,
+    Path((token, id)): Path<(String, String)>,
+    headers: HeaderMap,
+    json: Result<Json<Ratings>, JsonRejection>,
+) -> Answer<StatusCode> {
+    blocking(move || {
+        let p = find_participant(&app, &token)?;
+        check_post(&headers, &p)?;
+        let ratings = body(json)?;
+        let items = [ratings.helpful, ratings.understands, ratings.useful, ratings.too_much];
+        if items.iter().any(|v| !(1..=7).contains(v)) {
+            return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "each rating is an integer from 1 to 7"));
+        }
+        let (trial, _) = find_trial(&app, &p, &id)?;
+        if trial.record.is_none() {
+            return Err(Failure::new(StatusCode::CONFLICT, "the trial is not over yet"));
+        }
+        if !app.db.lock().expect("db lock").rate(trial.id, ratings)? {
+            return Err(Failure::new(StatusCode::CONFLICT, "this trial is rated already"));
+        }
+        app.sessions.drop_trial(trial.id);
+        Ok(StatusCode::NO_CONTENT)
+    })
+    .await
+}
+
+/// The researcher's token in `Authorization: Bearer …`, or 401.
+fn admin(app: &App, headers: &HeaderMap) -> Answer<()> {
+    let given = headers.get(header::AUTHORIZATION).and_then(|h| h.to_str().ok()).and_then(|h| h.strip_prefix("Bearer "));
+    match given {
+        Some(t) if constant_time_eq(t.as_bytes(), app.admin_token.as_bytes()) => Ok(()),
+        _ => Err(Failure::new(StatusCode::UNAUTHORIZED, "missing or wrong admin token")),
+    }
+}
+
+/// Equality that takes as long for any two strings of one length.
+fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+}
+
+async fn admin_progress(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Json<serde_json::Value>> {
+    admin(&app, &headers)?;
+    blocking(move || Ok(Json(report::progress(&app.db.lock().expect("db lock"))?))).await
+}
+
+async fn admin_new_participant(
+    State(app): State<Arc<App>>,
+    headers: HeaderMap,
+    json: Result<Json<serde_json::Value>, JsonRejection>,
+) -> Answer<Json<serde_json::Value>> {
+    admin(&app, &headers)?;
+    body(json)?;
+    blocking(move || {
+        let p = super::add_participant(&app.design, &mut app.db.lock().expect("db lock"))?;
+        Ok(Json(json!({"token": p.token, "link": format!("/p/{}", p.token), "number": p.number})))
+    })
+    .await
+}
+
+async fn admin_summary(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Json<serde_json::Value>> {
+    admin(&app, &headers)?;
+    blocking(move || {
+        let export = report::Export::of(&app.db.lock().expect("db lock"), &app.design.methods(), app.design.seed)?;
+        Ok(Json(export.summary))
+    })
+    .await
+}
+
+async fn admin_fig3(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Response> {
+    admin(&app, &headers)?;
+    blocking(move || {
+        let export = report::Export::of(&app.db.lock().expect("db lock"), &app.design.methods(), app.design.seed)?;
+        let svg = goma_envs::picture::fig3::summary_svg(&export.summary)
+            .map_err(|e| Failure::new(StatusCode::CONFLICT, format!("no plot yet: {e}")))?;
+        Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
+    })
+    .await
+}
+
+/// A fresh random id (for trials).
+pub fn trial_id() -> String {
+    random_hex(8)
+}
