@@ -238,6 +238,28 @@ impl MessageError {
     }
 }
 
+/// A rating of the human study that is not one: an item off the 7-point Likert scale, or a line
+/// of a ratings CSV that cannot be read (see [`crate::ratings`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RatingError {
+    /// An item's score outside 1..=7.
+    #[error("rating item `{item}`: {value} is not on the 7-point scale (1 to 7)")]
+    Scale {
+        /// The item, one of [`crate::ratings::ITEMS`].
+        item: String,
+        /// The score given.
+        value: i64,
+    },
+    /// A line of a ratings CSV that cannot be read.
+    #[error("ratings CSV line {line}: {msg}")]
+    Csv {
+        /// 1-based line number (where the record starts).
+        line: usize,
+        /// What is wrong, naming the field.
+        msg: String,
+    },
+}
+
 /// A picture that cannot be drawn: a results folder or summary that is missing or malformed, an
 /// unknown picture format, no font, a file that cannot be written (see [`crate::picture`]).
 #[derive(Debug, thiserror::Error)]

@@ -4,7 +4,8 @@
 //! loads real Watch-And-Help episodes (and ships its own apartments), with simulated humans, the
 //! paper's baselines, the episode runner and the paper's metrics; and a two-room, partially
 //! observable Overcooked kitchen with cooking and cooling ([`overcooked`]); and their pictures
-//! ([`picture`]: the paper's Fig. 3 from results, Overcooked episodes as GIF/PNG).
+//! ([`picture`]: the paper's Fig. 3 from results, Overcooked episodes as GIF/PNG); and the human
+//! study's Likert ratings of the assistants ([`ratings`]).
 
 pub mod domain;
 pub mod error;
@@ -14,13 +15,14 @@ pub mod household;
 pub mod input;
 pub mod overcooked;
 pub mod picture;
+pub mod ratings;
 pub mod results;
 pub mod settings;
 pub mod stats;
 pub mod step_log;
 
 pub use error::{
-    ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, SettingsError,
-    UnknownName,
+    ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, RatingError,
+    SettingsError, UnknownName,
 };
 pub use eval::{EpisodeRecord, MethodSummary};

@@ -7,6 +7,10 @@
 //! grey below a line; speedup with its 95% interval as whiskers. The paired tests of
 //! `summary.json` are marked after each bar: `*` for goma's test against that method, `†` for
 //! goma-value's, one to three marks by p-value, as the figure's note says.
+//!
+//! A domain whose entry has `"ratings"` (the human study's, [`crate::ratings`]) gets one more
+//! row, the paper's Fig. 3d: one panel per Likert item, each method's mean rating on the fixed
+//! 1..7 scale with its 95% interval. [`summary_svg`] gives the figure as SVG text in memory.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -22,6 +26,7 @@ use super::font::{load_font, FAMILY as FONT};
 use super::frame::Frame;
 use crate::error::PictureError;
 use crate::eval::TESTED;
+use crate::ratings::{RatingSummary, ITEMS, SCALE, TITLES};
 
 /// `summary.json` as `goma eval --out` writes it (only the fields the figure needs).
 #[derive(Deserialize)]
@@ -35,6 +40,9 @@ struct DomainSummary {
     methods: BTreeMap<String, MethodRow>,
     #[serde(default)]
     tests: BTreeMap<String, Test>,
+    /// The human study's ratings per method, when the domain has any.
+    #[serde(default)]
+    ratings: BTreeMap<String, RatingSummary>,
 }
 
 #[derive(Deserialize)]
@@ -161,6 +169,9 @@ struct Panel {
     title: String,
     axis: &'static str,
     slots: Vec<Option<Bar>>,
+    /// A fixed x axis (the Likert scale's), bars starting at its low end; `None`: from 0 to
+    /// past the longest bar.
+    range: Option<(f64, f64)>,
 }
 
 /// How many marks a p-value earns: 1 for p < 0.05, 2 for p < 0.01, 3 for p < 0.001.
@@ -189,7 +200,7 @@ fn bar_marks(summary: &DomainSummary, metric: Metric, m: &str) -> String {
 }
 
 /// The methods of a summary in drawing order: team methods, then references.
-fn ordered(methods: &BTreeMap<String, MethodRow>) -> (Vec<&str>, Vec<&str>) {
+fn ordered<V>(methods: &BTreeMap<String, V>) -> (Vec<&str>, Vec<&str>) {
     let mut team: Vec<&str> = ORDER.iter().copied().filter(|m| methods.contains_key(*m)).collect();
     let others = methods.keys().map(String::as_str).filter(|m| !ORDER.contains(m) && !REFERENCES.contains(m));
     team.extend(others);
@@ -205,15 +216,52 @@ fn panel(title: String, summary: &DomainSummary, metric: Metric) -> Panel {
     };
     let (team, refs) = ordered(&summary.methods);
     // Speedup is over single: single's own bar says nothing.
-    let skip = |m: &&str| !(metric == Metric::Speedup && *m == "single");
-    let mut slots: Vec<Option<Bar>> = team.into_iter().filter(skip).filter_map(|m| bar(m, false).map(Some)).collect();
-    let refs: Vec<Bar> = refs.into_iter().filter_map(|m| bar(m, true)).collect();
+    let team = team.into_iter().filter(|m| !(metric == Metric::Speedup && *m == "single"));
+    Panel { title, axis: metric.axis(cold), slots: slots(team, &refs, bar), range: None }
+}
+
+/// The bars of `team`'s methods, then, below a gap, of the references `refs`: each one `bar`
+/// gives (told whether it is a reference).
+fn slots<'a>(
+    team: impl IntoIterator<Item = &'a str>,
+    refs: &[&str],
+    bar: impl Fn(&str, bool) -> Option<Bar>,
+) -> Vec<Option<Bar>> {
+    let mut slots: Vec<Option<Bar>> = team.into_iter().filter_map(|m| bar(m, false).map(Some)).collect();
+    let refs: Vec<Bar> = refs.iter().filter_map(|m| bar(m, true)).collect();
     if !refs.is_empty() && !slots.is_empty() {
         slots.push(None);
     }
     slots.extend(refs.into_iter().map(Some));
-    Panel { title, axis: metric.axis(cold), slots }
+    slots
 }
+
+/// The x axis of the ratings panels: the 7-point scale.
+const LIKERT: (f64, f64) = (SCALE.0 as f64, SCALE.1 as f64);
+
+/// The ratings row of `domain`: one panel per Likert item, titled with its short statement, one
+/// bar per rated method (its mean; whiskers: its 95% interval, clipped to the scale).
+fn rating_panels(domain: &str, summary: &DomainSummary) -> Vec<Panel> {
+    let (team, refs) = ordered(&summary.ratings);
+    let clip = |x: f64| x.clamp(LIKERT.0, LIKERT.1);
+    ITEMS
+        .iter()
+        .zip(TITLES)
+        .map(|(item, title)| {
+            let bar = |m: &str, reference: bool| {
+                let s = summary.ratings[m].items.get(*item)?;
+                let ci = Some(s.ci95.map(clip));
+                Some(Bar { method: m.to_string(), value: s.mean, ci, reference, marks: String::new() })
+            };
+            let slots = slots(team.iter().copied(), &refs, bar);
+            Panel { title: format!("{domain}: {title}"), axis: RATING_AXIS, slots, range: Some(LIKERT) }
+        })
+        .collect()
+}
+
+const RATING_AXIS: &str = "mean rating (1 disagree .. 7 agree)";
+const RATING_NOTE: &str =
+    "Ratings: means of the 7-point Likert items after each trial; whiskers: 95% confidence interval.";
 
 /// The rows of panels of a results folder, and what the figure's note says.
 struct Figure {
@@ -237,22 +285,27 @@ fn mark_note<'a>(summaries: impl IntoIterator<Item = &'a DomainSummary>, of: &st
     note
 }
 
+/// The row of a domain's metrics: speedup, cost and, when it has one, coldness.
+fn metric_panels(domain: &str, summary: &DomainSummary) -> Vec<Panel> {
+    let cold = summary.methods.values().any(|r| r.coldness_mean.is_some());
+    let metrics: &[Metric] =
+        if cold { &[Metric::Speedup, Metric::Cost, Metric::Coldness] } else { &[Metric::Speedup, Metric::Cost] };
+    metrics.iter().map(|&m| panel(format!("{domain}: {}", m.name()), summary, m)).collect()
+}
+
 fn fig3(summary: &Summary) -> Figure {
-    let rows = summary
-        .domains
-        .iter()
-        .map(|(d, s)| {
-            let cold = s.methods.values().any(|r| r.coldness_mean.is_some());
-            let metrics: &[Metric] = if cold {
-                &[Metric::Speedup, Metric::Cost, Metric::Coldness]
-            } else {
-                &[Metric::Speedup, Metric::Cost]
-            };
-            metrics.iter().map(|&m| panel(format!("{d}: {}", m.name()), s, m)).collect()
-        })
-        .collect();
+    let mut rows = Vec::new();
+    for (d, s) in &summary.domains {
+        rows.push(metric_panels(d, s));
+        if !s.ratings.is_empty() {
+            rows.push(rating_panels(d, s));
+        }
+    }
     let mut note = mark_note(summary.domains.values(), " (speedup: of steps; cost; coldness)");
     note.push("Bars: means; whiskers: 95% confidence interval of speedup.".to_string());
+    if summary.domains.values().any(|s| !s.ratings.is_empty()) {
+        note.push(RATING_NOTE.to_string());
+    }
     note.push(REFERENCE_NOTE.to_string());
     Figure { rows, note }
 }
@@ -327,25 +380,47 @@ pub fn plot_dir(dir: &Path, out: Option<&Path>) -> Result<PathBuf, PictureError>
 /// The figure of a `summary.json` or `grid.json` document already parsed (e.g. the `"summary"`
 /// of what `goma.evaluate` returns) at `out`, a `.svg` or `.png` file.
 pub fn plot_summary(document: &serde_json::Value, out: &Path) -> Result<(), PictureError> {
-    const ORIGIN: &str = "summary";
-    draw_file(&Document::from_value(document, ORIGIN)?.figure(), ORIGIN, out)
+    draw_file(&Document::from_value(document, IN_MEMORY)?.figure(), IN_MEMORY, out)
+}
+
+/// The figure of a `summary.json` or `grid.json` document already parsed, as the text of an SVG
+/// file: what [`plot_summary`] writes to a `.svg` file.
+pub fn summary_svg(document: &serde_json::Value) -> Result<String, PictureError> {
+    let figure = Document::from_value(document, IN_MEMORY)?.figure();
+    ready(&figure, IN_MEMORY)?;
+    svg(&figure).map_err(|e| PictureError::Draw { path: PathBuf::from(IN_MEMORY), msg: e.0 })
+}
+
+/// What errors name a document given in memory by.
+const IN_MEMORY: &str = "summary";
+
+/// Whether `figure` (of the results `origin` names) can be drawn: it has a bar, and there is a
+/// font.
+fn ready(figure: &Figure, origin: &str) -> Result<(), PictureError> {
+    if figure.rows.iter().all(|r| r.iter().all(|p| p.slots.is_empty())) {
+        return Err(PictureError::NoMethods { origin: origin.to_string() });
+    }
+    load_font()?;
+    Ok(())
+}
+
+/// `figure` as the text of an SVG file.
+fn svg(figure: &Figure) -> Result<String, DrawError> {
+    let mut svg = String::new();
+    draw(&SVGBackend::with_string(&mut svg, figure_size(figure)).into_drawing_area(), figure)?;
+    Ok(svg)
 }
 
 /// Draw `figure` (of the results `origin` names) into the file `out`, in the format its extension
 /// names.
 fn draw_file(figure: &Figure, origin: &str, out: &Path) -> Result<(), PictureError> {
     let format = Format::of(out, &[Format::Svg, Format::Png])?;
-    if figure.rows.iter().all(|r| r.iter().all(|p| p.slots.is_empty())) {
-        return Err(PictureError::NoMethods { origin: origin.to_string() });
-    }
-    load_font()?;
-    let size = figure_size(figure);
+    ready(figure, origin)?;
     let drawing = |e: DrawError| PictureError::Draw { path: out.to_path_buf(), msg: e.0 };
     if format == Format::Svg {
-        let mut svg = String::new();
-        draw(&SVGBackend::with_string(&mut svg, size).into_drawing_area(), figure).map_err(drawing)?;
-        encode::write(out, svg.as_bytes())
+        encode::write(out, svg(figure).map_err(drawing)?.as_bytes())
     } else {
+        let size = figure_size(figure);
         let (width, height) = (size.0 as usize, size.1 as usize);
         let mut rgb = vec![0u8; 3 * width * height];
         draw(&BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(), figure).map_err(drawing)?;
@@ -408,7 +483,9 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
     // An empty panel (every speedup `null`: single failed everywhere) keeps one empty slot.
     let n = (panel.slots.len() as i32).max(1);
     let top = panel.slots.iter().flatten().map(Bar::tip).fold(0.0, f64::max);
-    let xmax = if top > 0.0 { top * 1.2 } else { 1.0 };
+    let (xmin, xmax) = panel.range.unwrap_or(if top > 0.0 { (0.0, top * 1.2) } else { (0.0, 1.0) });
+    // A fixed axis labels each whole number of it (the Likert scale's points).
+    let x_labels = panel.range.map_or(5, |(lo, hi)| (hi - lo) as usize + 1);
     // Slot k (from the top) is segment n - 1 - k.
     let names: Vec<String> =
         panel.slots.iter().rev().map(|s| s.as_ref().map_or_else(String::new, |b| b.method.clone())).collect();
@@ -422,14 +499,14 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         .margin_right(14)
         .x_label_area_size(52)
         .y_label_area_size(120)
-        .build_cartesian_2d(0.0..xmax, (0..n - 1).into_segmented())
+        .build_cartesian_2d(xmin..xmax, (0..n - 1).into_segmented())
         .map_err(drawing)?;
     chart
         .configure_mesh()
         .disable_y_mesh()
         .y_labels(n as usize)
         .y_label_formatter(&label)
-        .x_labels(5)
+        .x_labels(x_labels)
         .x_label_formatter(&|x| format!("{x}"))
         .x_desc(panel.axis)
         .light_line_style(TRANSPARENT)
@@ -441,13 +518,13 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         let i = n - 1 - k as i32;
         let Some(b) = slot else {
             let line = PathElement::new(
-                vec![(0.0, SegmentValue::CenterOf(i)), (xmax, SegmentValue::CenterOf(i))],
+                vec![(xmin, SegmentValue::CenterOf(i)), (xmax, SegmentValue::CenterOf(i))],
                 RGBColor(0x77, 0x77, 0x77).stroke_width(1),
             );
             chart.draw_series(std::iter::once(line)).map_err(drawing)?;
             continue;
         };
-        draw_bar(&mut chart, b, i)?;
+        draw_bar(&mut chart, b, i, xmin)?;
     }
     Ok(())
 }
@@ -455,14 +532,14 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, SegmentedCoord>>;
 type SegmentedCoord = plotters::coord::ranged1d::SegmentedCoord<plotters::coord::types::RangedCoordi32>;
 
-/// A bar in segment `i`: its rectangle, whiskers and marker.
-fn draw_bar<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, b: &Bar, i: i32) -> Drawn {
+/// A bar in segment `i` from `base`: its rectangle, whiskers and marker.
+fn draw_bar<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, b: &Bar, i: i32, base: f64) -> Drawn {
     let fill = if b.reference { REFERENCE_GREY } else { colour(&b.method) };
     let mut rect =
-        Rectangle::new([(0.0, SegmentValue::Exact(i)), (b.value, SegmentValue::Exact(i + 1))], fill.filled());
+        Rectangle::new([(base, SegmentValue::Exact(i)), (b.value, SegmentValue::Exact(i + 1))], fill.filled());
     rect.set_margin(5, 5, 0, 0);
     let mut edge =
-        Rectangle::new([(0.0, SegmentValue::Exact(i)), (b.value, SegmentValue::Exact(i + 1))], BLACK.stroke_width(1));
+        Rectangle::new([(base, SegmentValue::Exact(i)), (b.value, SegmentValue::Exact(i + 1))], BLACK.stroke_width(1));
     edge.set_margin(5, 5, 0, 0);
     chart.draw_series([rect, edge]).map_err(drawing)?;
     if let Some([lo, hi]) = b.ci {
@@ -551,5 +628,79 @@ mod tests {
         let e = plot_summary(&summary(&["goma"], &json!({})), Path::new("f.pdf")).unwrap_err().to_string();
         assert_eq!(e, "f.pdf: unknown picture format (give a .svg or .png file)");
         assert!(!out.exists());
+    }
+
+    /// The figure of `doc`, as drawn.
+    fn figure_of(doc: &serde_json::Value) -> Figure {
+        Document::from_value(doc, "test").unwrap().figure()
+    }
+
+    /// `doc` with made-up ratings of `methods` in its household entry.
+    fn with_some_ratings(mut doc: serde_json::Value, methods: &[&str]) -> serde_json::Value {
+        let ratings: Vec<crate::ratings::Rating> = methods
+            .iter()
+            .enumerate()
+            .flat_map(|(k, m)| {
+                (0..3u8).map(move |p| {
+                    serde_json::from_value(json!({
+                        "participant": p, "trial": format!("t{p}{k}"), "domain": "human", "scenario": "s",
+                        "method": m, "run": 0, "helpful": 2 + p + k as u8, "understands": 3, "useful": 4,
+                        "too_much": 7 - p,
+                    }))
+                    .unwrap()
+                })
+            })
+            .collect();
+        let names: Vec<String> = methods.iter().map(ToString::to_string).collect();
+        crate::ratings::with_ratings(
+            &mut doc["domains"]["household"],
+            &crate::ratings::summarize_ratings(&ratings, &names),
+        );
+        doc
+    }
+
+    #[test]
+    fn ratings_get_a_row_of_one_panel_per_item_on_the_likert_scale() {
+        let doc =
+            with_some_ratings(summary(&["single", "no-comm", "goma", "oracle"], &json!({})), &["goma", "no-comm"]);
+        let figure = figure_of(&doc);
+        assert_eq!(figure.rows.len(), 2);
+        let row = &figure.rows[1];
+        let titles: Vec<&str> = row.iter().map(|p| p.title.as_str()).collect();
+        assert_eq!(titles, TITLES.map(|t| format!("household: {t}")));
+        for p in row {
+            assert_eq!(p.range, Some((1.0, 7.0)));
+            let methods: Vec<&str> = p.slots.iter().flatten().map(|b| b.method.as_str()).collect();
+            assert_eq!(methods, ["no-comm", "goma"], "the figure's method order");
+        }
+        let helpful = row[0].slots[1].as_ref().unwrap();
+        assert!((helpful.value - 3.0).abs() < 1e-12, "goma's helpful: 2, 3, 4");
+        // 3 ± 2.48, clipped to the scale.
+        let [lo, hi] = helpful.ci.unwrap();
+        assert!((lo - 1.0).abs() < 1e-12 && (hi - 5.484).abs() < 1e-3, "{lo} {hi}");
+        let svg = summary_svg(&doc).unwrap();
+        for title in TITLES {
+            assert!(svg.contains(&format!("household: {title}")), "no panel {title}");
+        }
+        assert!(svg.contains(RATING_NOTE));
+        assert_eq!(svg, svg_of(&doc, "ratings"), "summary_svg draws what plot_summary writes");
+    }
+
+    #[test]
+    fn a_summary_without_ratings_draws_as_before() {
+        let doc = summary(&["single", "no-comm", "goma"], &json!({}));
+        let figure = figure_of(&doc);
+        let panels: Vec<usize> = figure.rows.iter().map(Vec::len).collect();
+        assert_eq!(panels, [2], "speedup and cost only");
+        assert!(figure.rows.iter().flatten().all(|p| p.range.is_none()));
+        assert!(!figure.note.iter().any(|l| l == RATING_NOTE));
+        assert_eq!(figure_size(&figure), (2 * PANEL_WIDTH, panel_height(3) + NOTE_LINE * 4 + 12));
+        let svg = summary_svg(&doc).unwrap();
+        assert!(!svg.contains("Helpful") && !svg.contains("mean rating"));
+        assert_eq!(svg, svg_of(&doc, "plain"));
+        // Empty ratings are no ratings.
+        let mut empty = doc.clone();
+        empty["domains"]["household"]["ratings"] = json!({});
+        assert_eq!(summary_svg(&empty).unwrap(), svg);
     }
 }

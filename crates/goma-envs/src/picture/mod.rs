@@ -4,7 +4,8 @@
 //!   (the Overcooked kitchen: [`crate::overcooked::render`]);
 //! - [`encode`]: picture files — the [`Format`] a file name asks for, PNG and animated GIF;
 //! - [`font`]: the one font of every picture with text ([`load_font`], `GOMA_FONT`);
-//! - [`fig3`]: the paper's Fig. 3 from `summary.json` or `grid.json` (`goma plot`, `goma.plot`);
+//! - [`fig3`]: the paper's Fig. 3 from `summary.json` or `grid.json` (`goma plot`, `goma.plot`), with
+//!   the human study's ratings as Fig. 3d when a domain has them;
 //! - [`kitchen`]: an Overcooked episode as a GIF or PNG (`goma render`, `goma.render_episode`);
 //! - [`floor_plan`]: the household seen from above with both agents' paths and the messages,
 //!   the paper's Fig. 5 (plotters), and the step-by-step [`floor_plan::Watcher`] of PettingZoo's
