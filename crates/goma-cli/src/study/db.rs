@@ -176,7 +176,8 @@ fn now(tx: &Connection) -> rusqlite::Result<String> {
 impl Db {
     /// Open (or create) the study file at `path` and migrate it to the current schema.
     pub fn open(path: &Path) -> Result<Db> {
-        let conn = Connection::open(path).with_context(|| format!("{}: cannot open the study database", path.display()))?;
+        let conn =
+            Connection::open(path).with_context(|| format!("{}: cannot open the study database", path.display()))?;
         let ctx = || format!("{}: cannot set up the study database", path.display());
         conn.pragma_update(None, "journal_mode", "WAL").with_context(ctx)?;
         conn.pragma_update(None, "synchronous", "NORMAL").with_context(ctx)?;
@@ -231,16 +232,32 @@ impl Db {
             .query_row(
                 "SELECT id, number, token, csrf, consented IS NOT NULL FROM participants WHERE token = ?1",
                 [token],
-                |r| Ok(Participant { id: r.get(0)?, number: r.get(1)?, token: r.get(2)?, csrf: r.get(3)?, consented: r.get(4)? }),
+                |r| {
+                    Ok(Participant {
+                        id: r.get(0)?,
+                        number: r.get(1)?,
+                        token: r.get(2)?,
+                        csrf: r.get(3)?,
+                        consented: r.get(4)?,
+                    })
+                },
             )
             .optional()?)
     }
 
     /// Every participant, in order.
     pub fn participants(&self) -> Result<Vec<Participant>> {
-        let mut q = self.conn.prepare("SELECT id, number, token, csrf, consented IS NOT NULL FROM participants ORDER BY number")?;
+        let mut q = self
+            .conn
+            .prepare("SELECT id, number, token, csrf, consented IS NOT NULL FROM participants ORDER BY number")?;
         let rows = q.query_map([], |r| {
-            Ok(Participant { id: r.get(0)?, number: r.get(1)?, token: r.get(2)?, csrf: r.get(3)?, consented: r.get(4)? })
+            Ok(Participant {
+                id: r.get(0)?,
+                number: r.get(1)?,
+                token: r.get(2)?,
+                csrf: r.get(3)?,
+                consented: r.get(4)?,
+            })
         })?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
@@ -249,7 +266,10 @@ impl Db {
     pub fn consent(&mut self, participant: i64) -> Result<()> {
         let tx = self.conn.transaction()?;
         let at = now(&tx)?;
-        tx.execute("UPDATE participants SET consented = ?2 WHERE id = ?1 AND consented IS NULL", params![participant, at])?;
+        tx.execute(
+            "UPDATE participants SET consented = ?2 WHERE id = ?1 AND consented IS NULL",
+            params![participant, at],
+        )?;
         Ok(tx.commit()?)
     }
 
@@ -286,15 +306,18 @@ impl Db {
 
     /// The steps of trial `trial`, in order.
     pub fn steps(&self, trial: i64) -> Result<Vec<Step>> {
-        let mut q = self.conn.prepare("SELECT t, human_action, assistant_action FROM steps WHERE trial = ?1 ORDER BY t")?;
-        let rows = q.query_map([trial], |r| Ok(Step { t: r.get(0)?, action: r.get(1)?, assistant_action: r.get(2)? }))?;
+        let mut q =
+            self.conn.prepare("SELECT t, human_action, assistant_action FROM steps WHERE trial = ?1 ORDER BY t")?;
+        let rows =
+            q.query_map([trial], |r| Ok(Step { t: r.get(0)?, action: r.get(1)?, assistant_action: r.get(2)? }))?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
 
     /// The chat of trial `trial`, in order.
     pub fn messages(&self, trial: i64) -> Result<Vec<Message>> {
-        let mut q =
-            self.conn.prepare("SELECT id, t, sender, text, symbolic, heard_at FROM messages WHERE trial = ?1 ORDER BY id")?;
+        let mut q = self
+            .conn
+            .prepare("SELECT id, t, sender, text, symbolic, heard_at FROM messages WHERE trial = ?1 ORDER BY id")?;
         let rows = q.query_map([trial], |r| {
             let symbolic: String = r.get(4)?;
             Ok(Message {
@@ -362,9 +385,13 @@ impl Db {
 
     /// The ratings of every rated trial, by trial row id.
     pub fn ratings(&self) -> Result<Vec<(i64, Ratings)>> {
-        let mut q = self.conn.prepare("SELECT trial, helpful, understands, useful, too_much FROM ratings ORDER BY trial")?;
+        let mut q =
+            self.conn.prepare("SELECT trial, helpful, understands, useful, too_much FROM ratings ORDER BY trial")?;
         let rows = q.query_map([], |r| {
-            Ok((r.get(0)?, Ratings { helpful: r.get(1)?, understands: r.get(2)?, useful: r.get(3)?, too_much: r.get(4)? }))
+            Ok((
+                r.get(0)?,
+                Ratings { helpful: r.get(1)?, understands: r.get(2)?, useful: r.get(3)?, too_much: r.get(4)? },
+            ))
         })?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
@@ -408,7 +435,14 @@ mod tests {
     use super::*;
 
     fn plan(position: u32) -> TrialPlan {
-        TrialPlan { position, part: 0, domain: "overcooked".into(), scenario: "burger".into(), method: "goma".into(), run: 0 }
+        TrialPlan {
+            position,
+            part: 0,
+            domain: "overcooked".into(),
+            scenario: "burger".into(),
+            method: "goma".into(),
+            run: 0,
+        }
     }
 
     #[test]
@@ -423,11 +457,16 @@ mod tests {
             assistant_action: "stay".into(),
             human_error: None,
             assistant_error: None,
-            assistant_says: vec![goma_envs::live::Said { symbolic: "share_info x_ready".into(), text: "x');--".into() }],
+            assistant_says: vec![goma_envs::live::Said {
+                symbolic: "share_info x_ready".into(),
+                text: "x');--".into(),
+            }],
         };
         {
             let mut db = Db::open(&path).expect("created");
-            let p = db.add_participant("t0", "c0", |_| vec![(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())]).expect("added");
+            let p = db
+                .add_participant("t0", "c0", |_| vec![(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())])
+                .expect("added");
             assert_eq!(p.number, 0);
             let trial = db.trials(Some(p.id)).expect("trials")[0].id;
             db.add_chat(trial, 0, "Robert'); DROP TABLE steps;--", &["ask_info x".into()]).expect("chat");

@@ -107,9 +107,10 @@ impl Design {
             bail!("the study design has no [[part]]");
         }
         let settings = Settings::default();
-        let parts = file.part.iter().enumerate().map(|(k, p)| load_part(p, file.seed, &settings).with_context(|| {
-            format!("part {} ({})", k + 1, p.domain)
-        }));
+        let parts =
+            file.part.iter().enumerate().map(|(k, p)| {
+                load_part(p, file.seed, &settings).with_context(|| format!("part {} ({})", k + 1, p.domain))
+            });
         Ok(Design { seed: file.seed, parts: parts.collect::<Result<_>>()?, settings })
     }
 

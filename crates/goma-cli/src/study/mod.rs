@@ -67,7 +67,11 @@ pub enum StudyCommand {
 pub fn random_hex(n: usize) -> String {
     let mut bytes = vec![0u8; n];
     getrandom::fill(&mut bytes).expect("the operating system's random source");
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    bytes.iter().fold(String::with_capacity(2 * n), |mut s, b| {
+        use std::fmt::Write;
+        let _ = write!(s, "{b:02x}");
+        s
+    })
 }
 
 /// A new participant with its trials.
@@ -115,7 +119,8 @@ pub fn serve(args: &ServeArgs) -> Result<()> {
     let translator = translator::Translator::new(file.translator.as_ref())?;
     let sessions = session::Sessions::default();
     let app = Arc::new(server::App { design, db: Mutex::new(db), sessions, admin_token, translator });
-    let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the server")?;
+    let runtime =
+        tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the server")?;
     runtime.block_on(listen(args, app))
 }
 

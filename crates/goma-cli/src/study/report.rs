@@ -35,8 +35,8 @@ impl Export {
         let mut all_ratings = Vec::new();
         for t in &trials {
             let Some(text) = &t.record else { continue };
-            let mut record: EpisodeRecord =
-                serde_json::from_str(text).with_context(|| format!("trial {}: its record is not readable", t.public_id))?;
+            let mut record: EpisodeRecord = serde_json::from_str(text)
+                .with_context(|| format!("trial {}: its record is not readable", t.public_id))?;
             record.domain = HUMAN.into();
             if let Some(r) = rated.get(&t.id) {
                 all_ratings.push(Rating {
@@ -64,7 +64,8 @@ impl Export {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         let write = |name: &str, text: &str| {
             let path = dir.join(name);
-            goma_envs::results::write_atomic(&path, text.as_bytes()).with_context(|| format!("{}: cannot write", path.display()))
+            goma_envs::results::write_atomic(&path, text.as_bytes())
+                .with_context(|| format!("{}: cannot write", path.display()))
         };
         write("episodes.jsonl", &eval::episodes_jsonl(&self.records))?;
         write("ratings.csv", &ratings::ratings_csv(&self.ratings))?;
@@ -74,7 +75,13 @@ impl Export {
 
 /// `summary.json` of the study: `{"domains": {"human": {methods, tests, ratings}}, "seed",
 /// "version", "study": {participants, trials}}`.
-fn summary(records: &[EpisodeRecord], rated: &[Rating], methods: &[String], seed: u64, participants: usize) -> serde_json::Value {
+fn summary(
+    records: &[EpisodeRecord],
+    rated: &[Rating],
+    methods: &[String],
+    seed: u64,
+    participants: usize,
+) -> serde_json::Value {
     let mut domain = json!({
         "methods": eval::summarize(records, methods),
         "tests": eval::paired_tests(records, methods),

@@ -247,7 +247,10 @@ async fn step(
             if live.is_done() || live.t() != request.t {
                 let why = if live.is_done() { "the trial is over" } else { "that step was taken already" };
                 drop(live);
-                return Err(Failure { state: Some(state_of(&app, &trial, &slot)?), ..Failure::new(StatusCode::CONFLICT, why) });
+                return Err(Failure {
+                    state: Some(state_of(&app, &trial, &slot)?),
+                    ..Failure::new(StatusCode::CONFLICT, why)
+                });
             }
             match session::play(&app.db, &app.translator, &trial, live.as_mut(), &request.action) {
                 Ok(_) => {}
@@ -288,7 +291,10 @@ async fn chat(
             return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_CHAT} bytes")));
         }
         if text.trim().is_empty() || text.chars().any(|c| c.is_control() && c != '\n') {
-            return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "a message is text, not empty, without control characters"));
+            return Err(Failure::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "a message is text, not empty, without control characters",
+            ));
         }
         let (trial, trials) = find_trial(&app, &p, &id)?;
         may_play(&p, &trial, &trials)?;
@@ -298,7 +304,10 @@ async fn chat(
             if live.is_done() || !live.has_chat() {
                 return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
             }
-            let understood = app.translator.understand(live.as_ref(), &text).map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
+            let understood = app
+                .translator
+                .understand(live.as_ref(), &text)
+                .map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
             app.db.lock().expect("db lock").add_chat(trial.id, live.t(), &text, &understood)?;
         }
         let understood = app.db.lock().expect("db lock").messages(trial.id)?.last().map(|m| m.symbolic.clone());
@@ -336,7 +345,8 @@ async fn rate(
 
 /// The researcher's token in `Authorization: Bearer …`, or 401.
 fn admin(app: &App, headers: &HeaderMap) -> Answer<()> {
-    let given = headers.get(header::AUTHORIZATION).and_then(|h| h.to_str().ok()).and_then(|h| h.strip_prefix("Bearer "));
+    let given =
+        headers.get(header::AUTHORIZATION).and_then(|h| h.to_str().ok()).and_then(|h| h.strip_prefix("Bearer "));
     match given {
         Some(t) if constant_time_eq(t.as_bytes(), app.admin_token.as_bytes()) => Ok(()),
         _ => Err(Failure::new(StatusCode::UNAUTHORIZED, "missing or wrong admin token")),

@@ -67,7 +67,11 @@ impl Sessions {
 
 /// The symbolic messages the assistant heard at step `t`.
 fn heard_at(messages: &[Message], t: u32) -> Vec<String> {
-    messages.iter().filter(|m| m.sender == "participant" && m.heard_at == Some(t)).flat_map(|m| m.symbolic.clone()).collect()
+    messages
+        .iter()
+        .filter(|m| m.sender == "participant" && m.heard_at == Some(t))
+        .flat_map(|m| m.symbolic.clone())
+        .collect()
 }
 
 /// Take the participant's `action` in `live` (trial `trial`), the pending messages heard, and
@@ -80,8 +84,13 @@ pub fn play(
     live: &mut dyn Live,
     action: &str,
 ) -> Result<goma_envs::live::LiveStep> {
-    let pending: Vec<Message> =
-        db.lock().expect("db lock").messages(trial.id)?.into_iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).collect();
+    let pending: Vec<Message> = db
+        .lock()
+        .expect("db lock")
+        .messages(trial.id)?
+        .into_iter()
+        .filter(|m| m.sender == "participant" && m.heard_at.is_none())
+        .collect();
     let heard: Vec<String> = pending.iter().flat_map(|m| m.symbolic.clone()).collect();
     let view = live.view().to_string();
     let clock = std::time::Instant::now();
@@ -104,8 +113,11 @@ pub fn state(trial: &Trial, live: &dyn Live, messages: &[Message]) -> serde_json
         .filter(|m| m.sender == "assistant" || m.heard_at.is_some())
         .map(|m| json!({"from": if m.sender == "assistant" { "assistant" } else { "you" }, "text": m.text, "t": m.t}))
         .collect();
-    let pending: Vec<&str> =
-        messages.iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).map(|m| m.text.as_str()).collect();
+    let pending: Vec<&str> = messages
+        .iter()
+        .filter(|m| m.sender == "participant" && m.heard_at.is_none())
+        .map(|m| m.text.as_str())
+        .collect();
     json!({
         "id": trial.public_id,
         "domain": live.domain(),

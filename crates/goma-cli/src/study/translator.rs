@@ -43,7 +43,7 @@ pub enum Translator {
 pub struct Model {
     agent: ureq::Agent,
     url: String,
-    model: String,
+    name: String,
     key: Option<String>,
 }
 
@@ -58,7 +58,9 @@ impl Translator {
             bail!("[translator] timeout_secs must be between 0.1 and 600");
         }
         let key = match &f.api_key_env {
-            Some(var) => Some(std::env::var(var).with_context(|| format!("[translator] api_key_env: ${var} is not set"))?),
+            Some(var) => {
+                Some(std::env::var(var).with_context(|| format!("[translator] api_key_env: ${var} is not set"))?)
+            }
             None => None,
         };
         // ureq's TLS needs one process-wide provider; a second install (another translator) is a
@@ -71,7 +73,7 @@ impl Translator {
             .http_status_as_error(false)
             .build();
         let url = format!("{}/chat/completions", f.base_url.trim_end_matches('/'));
-        Ok(Translator::Model(Model { agent: config.into(), url, model: f.model.clone(), key }))
+        Ok(Translator::Model(Model { agent: config.into(), url, name: f.model.clone(), key }))
     }
 
     /// The assistant's message as the participant reads it: the model's sentence, or the
@@ -127,7 +129,7 @@ impl Model {
             messages.push(json!({"role": "assistant", "content": a}));
         }
         messages.push(json!({"role": "user", "content": text}));
-        let body = json!({"model": self.model, "messages": messages, "temperature": 0});
+        let body = json!({"model": self.name, "messages": messages, "temperature": 0});
         let mut request = self.agent.post(&self.url);
         if let Some(key) = &self.key {
             request = request.header("Authorization", &format!("Bearer {key}"));
@@ -169,7 +171,9 @@ fn prompt(domain: &str, direction: Direction) -> Prompt {
     let system = if domain == "household" { HOUSE } else { KITCHEN };
     let shots: &'static [(&str, &str)] = match (domain == "household", direction) {
         (false, Direction::ToText) => &[("share_info potato_cooking", "My potato is cooking.")],
-        (false, Direction::FromText) => &[("My patty is on the stove now.", "share_info patty_cooking"), ("Hello!", "none")],
+        (false, Direction::FromText) => {
+            &[("My patty is on the stove now.", "share_info patty_cooking"), ("Hello!", "none")]
+        }
         (true, Direction::ToText) => &[("share_info inside_plate_459_306", "The plate (459) is in the fridge (306).")],
         (true, Direction::FromText) => {
             &[("The plate 459 is in the fridge 306.", "share_info inside_plate_459_306"), ("Hello!", "none")]

@@ -40,8 +40,7 @@ impl HouseholdLive {
     ) -> Result<HouseholdLive, crate::error::Error> {
         let world = World::new(episode.clone());
         let seed = episode_seed(episode, run, seed);
-        let assistant =
-            if method.is_team() { Some(AssistantPolicy::new(&world, method, config, seed)?) } else { None };
+        let assistant = if method.is_team() { Some(AssistantPolicy::new(&world, method, config, seed)?) } else { None };
         Ok(HouseholdLive { world, method, run, seed, assistant, utterances: 0, asked: Vec::new(), last_error: None })
     }
 
@@ -100,11 +99,12 @@ impl Live for HouseholdLive {
         let (world, graph) = (&self.world, &self.world.graph);
         let seen = seen_objects(world);
         let mask = world.action_mask(0);
-        let actions: Vec<serde_json::Value> = std::iter::once(json!({"action": "0", "text": "wait", "kind": "wait"}))
-            .chain(world.actions().iter().enumerate().filter(|(i, _)| mask[i + 1]).map(|(i, l)| {
-                json!({"action": (i + 1).to_string(), "text": describe(graph, l), "kind": kind(l.verb)})
-            }))
-            .collect();
+        let actions: Vec<serde_json::Value> =
+            std::iter::once(json!({"action": "0", "text": "wait", "kind": "wait"}))
+                .chain(world.actions().iter().enumerate().filter(|(i, _)| mask[i + 1]).map(
+                    |(i, l)| json!({"action": (i + 1).to_string(), "text": describe(graph, l), "kind": kind(l.verb)}),
+                ))
+                .collect();
         json!({
             "room": graph.room_of(HUMAN_ID).map(|r| name(graph, r)),
             "rooms": world.nodes().iter().filter(|&&id| graph.node(id).is_some_and(super::graph::Node::is_room))
@@ -136,14 +136,19 @@ impl Live for HouseholdLive {
             None => (None, Vec::new()),
         };
         let t = self.world.t;
-        let text = |l: &Option<ScriptLine>| l.as_ref().map_or_else(|| "wait".to_string(), |l| describe(&self.world.graph, l));
-        let (human_action, assistant_action) = (text(&h), if self.assistant.is_some() { text(&a) } else { String::new() });
+        let text =
+            |l: &Option<ScriptLine>| l.as_ref().map_or_else(|| "wait".to_string(), |l| describe(&self.world.graph, l));
+        let (human_action, assistant_action) =
+            (text(&h), if self.assistant.is_some() { text(&a) } else { String::new() });
         let [human_error, assistant_error] = self.world.step_lines([h, a]);
         if let Some(p) = self.assistant.as_mut() {
             p.take_outcomes(&self.world);
         }
         self.utterances += says.len() as u32;
-        self.asked = says.iter().filter_map(|m| if let Message::AskInfo { object, .. } = m { Some(*object) } else { None }).collect();
+        self.asked = says
+            .iter()
+            .filter_map(|m| if let Message::AskInfo { object, .. } = m { Some(*object) } else { None })
+            .collect();
         self.last_error.clone_from(&human_error);
         let assistant_says =
             says.iter().map(|m| Said { symbolic: m.symbolic(), text: phrase::say(m, &self.world.graph) }).collect();
@@ -179,7 +184,11 @@ fn seen_objects(world: &World) -> Vec<serde_json::Value> {
             if n.is_room() || n.is_character() || n.is_door() {
                 return None;
             }
-            let place = graph.out_edges(id).find(|(r, _)| matches!(r, Relation::On | Relation::Inside));
+            // Where it stands: on or inside furniture rather than in its room, which holds it too.
+            let places: Vec<(Relation, NodeId)> =
+                graph.out_edges(id).filter(|(r, _)| matches!(r, Relation::On | Relation::Inside)).collect();
+            let furniture = places.iter().find(|(_, p)| graph.node(*p).is_some_and(|n| !n.is_room()));
+            let place = furniture.or(places.first()).copied();
             let at = place.map_or_else(String::new, |(r, p)| {
                 format!("{} {}", if r == Relation::On { "on" } else { "inside" }, name(graph, p))
             });

@@ -67,7 +67,7 @@ pub fn understand(text: &str, world: &World, asked: &[NodeId]) -> Result<Vec<Mes
 /// The first intent of the module docs that `words` say something with.
 fn intent(words: &Words, world: &World, asked: &[NodeId]) -> Vec<Message> {
     let graph = &world.graph;
-    let objects = words.mentions(graph, |n| n.is_grabbable());
+    let objects = words.mentions(graph, super::graph::Node::is_grabbable);
     if words.has_any(&["help"]) {
         return request(words, world);
     }
@@ -77,7 +77,11 @@ fn intent(words: &Words, world: &World, asked: &[NodeId]) -> Vec<Message> {
         return about.into_iter().filter_map(|o| object_message(graph, o, true)).collect();
     }
     if words.has_any(&["where", "seen", "find"]) || words.raw.trim_end().ends_with('?') {
-        return objects.iter().flat_map(|m| m.nodes(MAX_ASKED)).filter_map(|o| object_message(graph, o, false)).collect();
+        return objects
+            .iter()
+            .flat_map(|m| m.nodes(MAX_ASKED))
+            .filter_map(|o| object_message(graph, o, false))
+            .collect();
     }
     share(words, world, &objects, asked).into_iter().collect()
 }
@@ -91,10 +95,12 @@ fn object_message(graph: &SceneGraph, object: NodeId, dont_know: bool) -> Option
 /// `request_help` of the goal's predicates `words` name (by class or target), or all of them.
 fn request(words: &Words, world: &World) -> Vec<Message> {
     let goal = &world.episode.goal;
-    let target_class =
-        |id: NodeId| world.graph.node(id).map(|n| n.class_name.clone()).unwrap_or_default();
-    let named: Vec<_> =
-        goal.iter().filter(|p| words.names_class(&p.class) || words.names_class(&target_class(p.target))).cloned().collect();
+    let target_class = |id: NodeId| world.graph.node(id).map(|n| n.class_name.clone()).unwrap_or_default();
+    let named: Vec<_> = goal
+        .iter()
+        .filter(|p| words.names_class(&p.class) || words.names_class(&target_class(p.target)))
+        .cloned()
+        .collect();
     vec![Message::RequestHelp(if named.is_empty() { goal.clone() } else { named })]
 }
 
@@ -157,8 +163,7 @@ impl Mention {
 impl Words {
     fn of(text: &str) -> Words {
         let lower = text.to_lowercase();
-        let spaced: String =
-            lower.chars().map(|c| if c.is_alphanumeric() || c == '\'' { c } else { ' ' }).collect();
+        let spaced: String = lower.chars().map(|c| if c.is_alphanumeric() || c == '\'' { c } else { ' ' }).collect();
         Words { raw: lower, tokens: spaced.split_whitespace().map(str::to_string).collect() }
     }
 
@@ -213,7 +218,8 @@ mod tests {
         let said = say(&help[0], &w.graph);
         assert_eq!(understand(&said, &w, &[]).expect("its own sentence"), help, "{said}");
         let vocabulary = w.vocabulary().entries().to_vec();
-        for m in vocabulary.iter().filter(|m| matches!(m, Message::ShareInfo { .. } | Message::AskInfo { .. })).take(40) {
+        for m in vocabulary.iter().filter(|m| matches!(m, Message::ShareInfo { .. } | Message::AskInfo { .. })).take(40)
+        {
             let text = say(m, &w.graph);
             assert_eq!(understand(&text, &w, &[]).expect("understood"), vec![m.clone()], "{text}");
         }

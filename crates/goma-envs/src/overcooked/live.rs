@@ -203,7 +203,10 @@ mod tests {
         let Some(theirs) = theirs else { return };
         let ask = live.understand(&format!("How far is your {theirs}?")).expect("understood");
         let step = live.step("stay", &ask).expect("a step");
-        assert!(step.assistant_says.iter().any(|s| s.symbolic.starts_with(&format!("share_info {theirs}_"))), "{step:?}");
+        assert!(
+            step.assistant_says.iter().any(|s| s.symbolic.starts_with(&format!("share_info {theirs}_"))),
+            "{step:?}"
+        );
         assert!(matches!(live.step("jump", &[]), Err(LiveError::UnknownAction { .. })));
         assert_eq!(live.t(), 1);
     }

@@ -50,7 +50,8 @@ pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, N
     let lower = text.to_lowercase();
     let tokens: Vec<&str> = lower.split(|c: char| !c.is_alphanumeric()).filter(|t| !t.is_empty()).collect();
     let has = |words: &[&str]| tokens.iter().any(|t| words.contains(t));
-    let items: Vec<usize> = plan.items.iter().enumerate().filter(|(_, it)| has(&[it.name.as_str()])).map(|(j, _)| j).collect();
+    let items: Vec<usize> =
+        plan.items.iter().enumerate().filter(|(_, it)| has(&[it.name.as_str()])).map(|(j, _)| j).collect();
     let question = lower.trim_end().ends_with('?') || has(&["how", "where", "status", "far", "what"]);
     let out: Vec<KitchenMessage> = if question {
         items.into_iter().map(|item| KitchenMessage::Ask { item }).collect()
@@ -58,7 +59,9 @@ pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, N
         // "not started" is fresh, though "started" alone is not a stage.
         let stage = STAGE_KEYWORDS.iter().find(|(_, words)| has(words)).map(|(s, _)| *s);
         let stage = if has(&["not", "haven't", "havent"]) && has(&["started"]) { Some(Stage::Fresh) } else { stage };
-        stage.map_or_else(Vec::new, |stage| items.into_iter().map(|item| KitchenMessage::Share { item, stage }).collect())
+        stage.map_or_else(Vec::new, |stage| {
+            items.into_iter().map(|item| KitchenMessage::Share { item, stage }).collect()
+        })
     };
     if out.is_empty() {
         let names: Vec<&str> = plan.items.iter().map(|it| it.name.as_str()).collect();

@@ -276,7 +276,13 @@ fn step_log(
 }
 
 /// The record of a finished episode.
-pub(crate) fn record(world: &KitchenWorld, method: OvercookedMethod, run: u32, seed: u64, utterances: u32) -> EpisodeRecord {
+pub(crate) fn record(
+    world: &KitchenWorld,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    utterances: u32,
+) -> EpisodeRecord {
     let kitchen = world.kitchen();
     let success = kitchen.all_delivered();
     let steps = if success { u32::from(kitchen.step_count()) } else { u32::from(MAX_STEPS) };

@@ -275,7 +275,11 @@
             var v = r[i[0]] !== undefined ? r[i[0]] : r[i[0] + "_mean"];
             if (v && typeof v === "object") {
               var txt = num(v.mean);
-              if (typeof v.sd === "number") txt += " (sd " + num(v.sd) + ")";
+              if (Array.isArray(v.ci95) && typeof v.ci95[0] === "number" && typeof v.ci95[1] === "number") {
+                txt += " ± " + num((v.ci95[1] - v.ci95[0]) / 2);
+              } else if (typeof v.sd === "number") {
+                txt += " (sd " + num(v.sd) + ")";
+              }
               return txt;
             }
             return num(v);

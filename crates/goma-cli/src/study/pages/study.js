@@ -356,6 +356,7 @@
     // Walks are many (every place of the apartment): rooms and what you see first, the rest
     // folded away with a filter.
     var rooms = v.rooms || [];
+    var goalWords = state && typeof state.goal === "string" ? state.goal : JSON.stringify((state && state.goal) || "");
     var seenNames = (v.seen || []).map(function (o) { return o.name; });
     var walkTarget = function (a) { return String(a.text).replace(/^walk to\s+/, ""); };
     var groups = {};
@@ -369,7 +370,9 @@
       if (kind === "walk") {
         var to = walkTarget(a);
         if (seenNames.indexOf(to) >= 0) return; // a button in the list of what you see
-        put(rooms.indexOf(to) >= 0 ? "walk" : "walk elsewhere", a);
+        // Rooms and the places the goal names (e.g. the table to set) stay at hand.
+        var named = goalWords.indexOf(to) >= 0;
+        put(rooms.indexOf(to) >= 0 || named ? "walk" : "walk elsewhere", a);
       } else {
         put(kind, a);
       }
@@ -535,7 +538,10 @@
     });
 
     $("oc-recipe").textContent = listText(v.recipe);
-    $("oc-holding").textContent = v.holding === null || v.holding === undefined || v.holding === "" ? "nothing" : listText(v.holding);
+    var held = v.holding === null || v.holding === undefined || v.holding === "" ? "" : listText(v.holding);
+    $("oc-holding").setAttribute("data-holding", held);
+    // `tomato_chopped and plate` reads "chopped tomato and plate".
+    $("oc-holding").textContent = held ? held.replace(/\b([a-z]+)_(fresh|chopped|cooking|cooked)\b/gi, "$2 $1") : "nothing";
     var recipes = Array.isArray(v.recipe) ? v.recipe.length : null;
     $("oc-delivered").textContent = typeof v.delivered === "number" && recipes !== null
       ? v.delivered + " of " + recipes : listText(v.delivered);
