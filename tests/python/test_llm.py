@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import threading
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-from typing import Any, Iterator, List
+from typing import Any, Callable, Iterator, List, Optional
 
 import pytest
 
@@ -97,9 +97,10 @@ def test_failing_callbacks_are_named_and_the_next_step_works() -> None:
 
 
 class ChatServer:
-    """A local server answering POST /v1/chat/completions from a list of canned replies."""
+    """A local server answering POST /v1/chat/completions from a list of canned replies (an int
+    is an HTTP error status), or, with `answer`, with `answer(the last message's content)`."""
 
-    def __init__(self, replies: List[Any]) -> None:
+    def __init__(self, replies: List[Any], answer: Optional[Callable[[str], Any]] = None) -> None:
         self.replies = list(replies)
         self.requests: List[dict[str, Any]] = []
         outer = self
@@ -108,7 +109,7 @@ class ChatServer:
             def do_POST(self) -> None:  # noqa: N802 - the http.server API
                 body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
                 outer.requests.append({"path": self.path, "body": body, "auth": self.headers.get("Authorization")})
-                reply = outer.replies.pop(0)
+                reply = answer(body["messages"][-1]["content"]) if answer else outer.replies.pop(0)
                 if isinstance(reply, int):
                     self.send_response(reply)
                     self.end_headers()

@@ -7,14 +7,13 @@ import io
 import json
 import os
 import subprocess
-import threading
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
-from typing import Any, Dict, Iterator, List, Tuple
+from typing import Dict, Iterator, List, Tuple
 
 import pytest
 
 from study_helpers import StudyServer, overcooked_part
+from test_llm import ChatServer
 
 GOMA = Path(os.environ.get("GOMA_BIN", "target/debug/goma"))
 
@@ -92,49 +91,21 @@ def test_export_of_a_missing_database_is_a_clear_error(tmp_path: Path) -> None:
     assert not (tmp_path / "none.sqlite").exists()
 
 
-class FakeModel:
-    """An OpenAI-compatible chat endpoint on loopback (no real model runs here): English to
-    symbolic answers with `answers[text]` (or `none`), symbolic to English with `MODEL SAYS …`."""
-
-    def __init__(self, answers: Dict[str, str]) -> None:
-        self.requests: List[Dict[str, Any]] = []
-        outer = self
-
-        class Handler(BaseHTTPRequestHandler):
-            def do_POST(self) -> None:  # noqa: N802 - the http.server API
-                body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
-                outer.requests.append(body)
-                asked = body["messages"][-1]["content"]
-                reply = answers.get(asked, f"MODEL SAYS {asked}" if "_" in asked else "none")
-                data = json.dumps({"choices": [{"index": 0, "message": {"role": "assistant", "content": reply}}]}).encode()
-                self.send_response(200)
-                self.send_header("Content-Type", "application/json")
-                self.send_header("Content-Length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-
-            def log_message(self, *args: Any) -> None:
-                pass
-
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
-        self.thread.start()
-        self.url = f"http://127.0.0.1:{self.server.server_address[1]}/v1"
-
-    def close(self) -> None:
-        self.server.shutdown()
-        self.server.server_close()
+def model_answer(asked: str) -> str:
+    """An OpenAI-compatible model on loopback (no real model runs here): English to symbolic
+    from a table (else `none`), symbolic to English as `MODEL SAYS …`."""
+    table = {"Any news from the other side of the kitchen?": "ask_info tomato", "Tell me a joke": "tell_joke now"}
+    return table.get(asked, f"MODEL SAYS {asked}" if "_" in asked else "none")
 
 
 @pytest.fixture
-def model() -> Iterator[FakeModel]:
-    m = FakeModel({"Any news from the other side of the kitchen?": "ask_info tomato",
-                   "Tell me a joke": "tell_joke now"})
+def model() -> Iterator[ChatServer]:
+    m = ChatServer([], answer=model_answer)
     yield m
     m.close()
 
 
-def start_with_model(tmp_path: Path, model: FakeModel) -> Tuple[StudyServer, str, str, str]:
+def start_with_model(tmp_path: Path, model: ChatServer) -> Tuple[StudyServer, str, str, str]:
     server = StudyServer.start(GOMA, tmp_path, [overcooked_part(["goma"], ["burger"])],
                                translator={"base_url": model.url, "model": "local"})
     token = server.new_participant()["token"]
@@ -144,7 +115,7 @@ def start_with_model(tmp_path: Path, model: FakeModel) -> Tuple[StudyServer, str
 
 
 def test_a_model_translates_what_the_templates_do_not_and_its_nonsense_is_refused(
-        tmp_path: Path, model: FakeModel) -> None:
+        tmp_path: Path, model: ChatServer) -> None:
     server, token, csrf, trial = start_with_model(tmp_path, model)
     with server:
         path = f"/trial/{trial}/chat"

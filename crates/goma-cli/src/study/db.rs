@@ -227,38 +227,14 @@ impl Db {
 
     /// The participant whose link has `token`.
     pub fn participant(&self, token: &str) -> Result<Option<Participant>> {
-        Ok(self
-            .conn
-            .query_row(
-                "SELECT id, number, token, csrf, consented IS NOT NULL FROM participants WHERE token = ?1",
-                [token],
-                |r| {
-                    Ok(Participant {
-                        id: r.get(0)?,
-                        number: r.get(1)?,
-                        token: r.get(2)?,
-                        csrf: r.get(3)?,
-                        consented: r.get(4)?,
-                    })
-                },
-            )
-            .optional()?)
+        let sql = format!("SELECT {PARTICIPANT} FROM participants WHERE token = ?1");
+        Ok(self.conn.query_row(&sql, [token], participant_row).optional()?)
     }
 
     /// Every participant, in order.
     pub fn participants(&self) -> Result<Vec<Participant>> {
-        let mut q = self
-            .conn
-            .prepare("SELECT id, number, token, csrf, consented IS NOT NULL FROM participants ORDER BY number")?;
-        let rows = q.query_map([], |r| {
-            Ok(Participant {
-                id: r.get(0)?,
-                number: r.get(1)?,
-                token: r.get(2)?,
-                csrf: r.get(3)?,
-                consented: r.get(4)?,
-            })
-        })?;
+        let mut q = self.conn.prepare(&format!("SELECT {PARTICIPANT} FROM participants ORDER BY number"))?;
+        let rows = q.query_map([], participant_row)?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
 
@@ -395,6 +371,13 @@ impl Db {
         })?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
+}
+
+/// The columns [`participant_row`] reads.
+const PARTICIPANT: &str = "id, number, token, csrf, consented IS NOT NULL";
+
+fn participant_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<Participant> {
+    Ok(Participant { id: r.get(0)?, number: r.get(1)?, token: r.get(2)?, csrf: r.get(3)?, consented: r.get(4)? })
 }
 
 fn insert_trial(tx: &Transaction<'_>, participant: i64, plan: &TrialPlan, seed: u64, public_id: &str) -> Result<()> {

@@ -132,10 +132,29 @@ async fn listen(args: &ServeArgs, app: Arc<server::App>) -> Result<()> {
         eprintln!("warning: listening on {addr}, reachable from other machines");
     }
     announce(&app, addr, args.admin_token.is_none())?;
-    axum::serve(listener, server::router(app)).with_graceful_shutdown(stopped()).await.context("the server failed")?;
+    let stop = Arc::new(tokio::sync::Notify::new());
+    let signalled = stop.clone();
+    let shutdown = async move {
+        stopped().await;
+        signalled.notify_one();
+    };
+    let serving = axum::serve(listener, server::router(app)).with_graceful_shutdown(shutdown);
+    // Requests in flight get `GRACE` to finish; a client that never finishes sending does not
+    // keep the server up.
+    let deadline = async {
+        stop.notified().await;
+        tokio::time::sleep(GRACE).await;
+    };
+    tokio::select! {
+        done = serving => done.context("the server failed")?,
+        () = deadline => eprintln!("stopping: requests still open after {} s are dropped", GRACE.as_secs()),
+    }
     eprintln!("stopped");
     Ok(())
 }
+
+/// How long requests in flight have to finish once the server is told to stop.
+const GRACE: std::time::Duration = std::time::Duration::from_secs(10);
 
 /// Print where the study is, the participants' links, and (when it was not given) the token.
 fn announce(app: &server::App, addr: SocketAddr, show_token: bool) -> Result<()> {

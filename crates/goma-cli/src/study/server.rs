@@ -21,6 +21,9 @@ use super::{pages, random_hex, report};
 /// The longest chat message, in bytes.
 pub const MAX_CHAT: usize = 500;
 
+/// The most chat messages that may wait for the participant's next step.
+pub const MAX_PENDING: usize = 5;
+
 /// The largest request body, in bytes.
 const MAX_BODY: usize = 16 * 1024;
 
@@ -90,8 +93,28 @@ pub fn router(app: Arc<App>) -> Router {
         .route("/api/admin/summary", get(admin_summary))
         .route("/api/admin/fig3.svg", get(admin_fig3))
         .fallback(|| async { Failure::new(StatusCode::NOT_FOUND, "no such page") })
+        .method_not_allowed_fallback(|| async {
+            Failure::new(StatusCode::METHOD_NOT_ALLOWED, "method not allowed here")
+        })
+        .layer(axum::middleware::map_response(secure_headers))
         .layer(DefaultBodyLimit::max(MAX_BODY))
         .with_state(app)
+}
+
+/// Headers every answer carries: no framing, no referrer (the URL holds the participant's
+/// token), only this server's scripts and styles.
+async fn secure_headers(mut response: Response) -> Response {
+    let h = response.headers_mut();
+    h.insert(header::REFERRER_POLICY, header::HeaderValue::from_static("no-referrer"));
+    h.insert(header::X_FRAME_OPTIONS, header::HeaderValue::from_static("DENY"));
+    h.insert(header::X_CONTENT_TYPE_OPTIONS, header::HeaderValue::from_static("nosniff"));
+    h.insert(
+        header::CONTENT_SECURITY_POLICY,
+        header::HeaderValue::from_static(
+            "default-src 'self'; img-src 'self' blob: data:; style-src 'self'; frame-ancestors 'none'; form-action 'self'",
+        ),
+    );
+    response
 }
 
 /// Run `f` on a blocking thread.
@@ -143,9 +166,18 @@ fn check_post(headers: &HeaderMap, participant: &Participant) -> Answer<()> {
     Ok(())
 }
 
-/// A JSON body, or a 4xx naming what is wrong with it.
-fn body<T>(json: Result<Json<T>, JsonRejection>) -> Answer<T> {
-    json.map(|Json(v)| v).map_err(|e| Failure::new(e.status(), format!("bad request body: {}", e.body_text())))
+/// The request's JSON body.
+type Body = Result<Json<serde_json::Value>, JsonRejection>;
+
+/// A JSON object body as `T`, or a 4xx naming what is wrong with it (serde would also take an
+/// array of the fields in order: refused).
+fn body<T: serde::de::DeserializeOwned>(json: Body) -> Answer<T> {
+    let Json(value) = json.map_err(|e| Failure::new(e.status(), format!("bad request body: {}", e.body_text())))?;
+    if !value.is_object() {
+        return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "bad request body: expected a JSON object"));
+    }
+    serde_json::from_value(value)
+        .map_err(|e| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, format!("bad request body: {e}")))
 }
 
 /// The trial this participant may act in now: its first trial not both over and rated.
@@ -172,12 +204,12 @@ async fn consent(
     State(app): State<Arc<App>>,
     Path(token): Path<String>,
     headers: HeaderMap,
-    json: Result<Json<serde_json::Value>, JsonRejection>,
+    json: Body,
 ) -> Answer<StatusCode> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
         check_post(&headers, &p)?;
-        body(json)?;
+        body::<serde_json::Map<String, serde_json::Value>>(json)?;
         app.db.lock().expect("db lock").consent(p.id)?;
         Ok(StatusCode::NO_CONTENT)
     })
@@ -233,12 +265,12 @@ async fn step(
     State(app): State<Arc<App>>,
     Path((token, id)): Path<(String, String)>,
     headers: HeaderMap,
-    json: Result<Json<StepBody>, JsonRejection>,
+    json: Body,
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
         check_post(&headers, &p)?;
-        let request = body(json)?;
+        let request: StepBody = body(json)?;
         let (trial, trials) = find_trial(&app, &p, &id)?;
         may_play(&p, &trial, &trials)?;
         let slot = app.sessions.get(&app.design, &app.db, &trial)?;
@@ -281,12 +313,12 @@ async fn chat(
     State(app): State<Arc<App>>,
     Path((token, id)): Path<(String, String)>,
     headers: HeaderMap,
-    json: Result<Json<ChatBody>, JsonRejection>,
+    json: Body,
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
         check_post(&headers, &p)?;
-        let text = body(json)?.text;
+        let text = body::<ChatBody>(json)?.text;
         if text.len() > MAX_CHAT {
             return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_CHAT} bytes")));
         }
@@ -299,19 +331,24 @@ async fn chat(
         let (trial, trials) = find_trial(&app, &p, &id)?;
         may_play(&p, &trial, &trials)?;
         let slot = app.sessions.get(&app.design, &app.db, &trial)?;
-        {
+        let understood = {
             let live = slot.lock().expect("trial lock");
             if live.is_done() || !live.has_chat() {
                 return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
+            }
+            let messages = app.db.lock().expect("db lock").messages(trial.id)?;
+            if messages.iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).count() >= MAX_PENDING {
+                let why = format!("at most {MAX_PENDING} messages wait for your next move");
+                return Err(Failure::new(StatusCode::TOO_MANY_REQUESTS, why));
             }
             let understood = app
                 .translator
                 .understand(live.as_ref(), &text)
                 .map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
             app.db.lock().expect("db lock").add_chat(trial.id, live.t(), &text, &understood)?;
-        }
-        let understood = app.db.lock().expect("db lock").messages(trial.id)?.last().map(|m| m.symbolic.clone());
-        Ok(Json(json!({"understood": understood.unwrap_or_default(), "state": state_of(&app, &trial, &slot)?})))
+            understood
+        };
+        Ok(Json(json!({"understood": understood, "state": state_of(&app, &trial, &slot)?})))
     })
     .await
 }
@@ -320,12 +357,12 @@ async fn rate(
     State(app): State<Arc<App>>,
     Path((token, id)): Path<(String, String)>,
     headers: HeaderMap,
-    json: Result<Json<Ratings>, JsonRejection>,
+    json: Body,
 ) -> Answer<StatusCode> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
         check_post(&headers, &p)?;
-        let ratings = body(json)?;
+        let ratings: Ratings = body(json)?;
         let items = [ratings.helpful, ratings.understands, ratings.useful, ratings.too_much];
         if items.iter().any(|v| !(1..=7).contains(v)) {
             return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "each rating is an integer from 1 to 7"));
@@ -366,10 +403,10 @@ async fn admin_progress(State(app): State<Arc<App>>, headers: HeaderMap) -> Answ
 async fn admin_new_participant(
     State(app): State<Arc<App>>,
     headers: HeaderMap,
-    json: Result<Json<serde_json::Value>, JsonRejection>,
+    json: Body,
 ) -> Answer<Json<serde_json::Value>> {
     admin(&app, &headers)?;
-    body(json)?;
+    body::<serde_json::Map<String, serde_json::Value>>(json)?;
     blocking(move || {
         let p = super::add_participant(&app.design, &mut app.db.lock().expect("db lock"))?;
         Ok(Json(json!({"token": p.token, "link": format!("/p/{}", p.token), "number": p.number})))
