@@ -14,6 +14,7 @@ import json
 import os
 import re
 import sqlite3
+import tempfile
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -43,7 +44,9 @@ CHROMIUM_FLAGS = [
 ]
 HOUSEHOLD_SCENARIO = "builtin00_setup_table_apt0"
 OVERCOOKED_LEVEL = "burger"
-SCREENSHOTS = {"household": ROOT / "docs" / "study-household.png", "overcooked": ROOT / "docs" / "study-overcooked.png"}
+# The two play pages are photographed every run; `GOMA_SCREENSHOTS=docs` puts them where the
+# README shows them (docs/study-household.png, docs/study-overcooked.png), else a temp folder.
+SHOTS = Path(os.environ.get("GOMA_SCREENSHOTS", "")) if os.environ.get("GOMA_SCREENSHOTS") else None
 STEP_TIMEOUT_MS = 30_000
 RATINGS = {
     "household": {"helpful": 6, "understands": 5, "useful": 6, "too_much": 2},
@@ -121,8 +124,19 @@ READ_JS = r"""() => {
 }"""
 
 
+def wait_until(page: "Page", predicate: str, arg: Any = None, timeout: float = STEP_TIMEOUT_MS) -> None:
+    """Poll `predicate` (a JS expression, or a function of `arg`) in the page until it holds.
+    Playwright's `wait_for_function` runs its predicate through `eval`, which the pages' Content
+    Security Policy forbids (as it should); `evaluate` goes through the DevTools protocol."""
+    deadline = time.monotonic() + timeout / 1000
+    while not (page.evaluate(predicate, arg) if arg is not None else page.evaluate(predicate)):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"waited {timeout / 1000:.0f} s for {predicate} ({arg!r})")
+        page.wait_for_timeout(20)
+
+
 def read(page: "Page") -> Dict[str, Any]:
-    page.wait_for_function("document.body.dataset.busy !== 'true'", timeout=STEP_TIMEOUT_MS)
+    wait_until(page, "document.body.dataset.busy !== 'true'")
     state: Dict[str, Any] = page.evaluate(READ_JS)
     return state
 
@@ -133,11 +147,10 @@ def assistant_lines(state: Dict[str, Any]) -> List[str]:
 
 def wait_for_step(page: "Page", t: int) -> bool:
     """Wait until the step counter passes `t`; whether it went to exactly `t + 1`."""
-    page.wait_for_function(
-        "(t) => Number(document.getElementById('step-counter').dataset.t) > t"
-        " && document.body.dataset.busy !== 'true'",
-        arg=t,
-        timeout=STEP_TIMEOUT_MS,
+    wait_until(
+        page,
+        "(t) => Number(document.getElementById('step-counter').dataset.t) > t && document.body.dataset.busy !== 'true'",
+        t,
     )
     now: int = page.evaluate("Number(document.getElementById('step-counter').dataset.t)")
     return now == t + 1
@@ -148,9 +161,7 @@ def say(page: "Page", played: Played, text: str) -> None:
     before = len([m for m in read(page)["chat"] if m["from"] == "you"])
     page.fill("#chat-input", text)
     page.press("#chat-input", "Enter")
-    page.wait_for_function(
-        "(n) => document.querySelectorAll('#chat-log li[data-from=\"you\"]').length > n", arg=before, timeout=STEP_TIMEOUT_MS
-    )
+    wait_until(page, "(n) => document.querySelectorAll('#chat-log li[data-from=\"you\"]').length > n", before)
     assert page.input_value("#chat-input") == "", "a sent message stays in the box"
     pending = [m["text"] for m in read(page)["chat"] if m["pending"]]
     assert text in pending, pending
@@ -162,7 +173,7 @@ def check_not_understood(page: "Page") -> None:
     """A sentence no template parses: the server's 422 text shows by the box, the text stays."""
     page.fill("#chat-input", NOT_UNDERSTOOD)
     page.click("#chat-send")
-    page.wait_for_function("document.getElementById('chat-error').textContent.length > 0", timeout=STEP_TIMEOUT_MS)
+    wait_until(page, "document.getElementById('chat-error').textContent.length > 0")
     assert page.inner_text("#chat-error").startswith("I did not understand"), page.inner_text("#chat-error")
     assert page.input_value("#chat-input") == NOT_UNDERSTOOD
     page.fill("#chat-input", "")
@@ -184,9 +195,11 @@ def rate(page: "Page", played: Played) -> None:
 
 
 def screenshot(page: "Page", domain: str) -> None:
-    path = SCREENSHOTS[domain]
+    folder = SHOTS if SHOTS is not None else Path(tempfile.gettempdir()) / "goma-study-screenshots"
+    path = (folder if folder.is_absolute() else ROOT / folder) / f"study-{domain}.png"
     path.parent.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(path))
+    assert path.stat().st_size > 10_000, f"{path}: an empty screenshot"
 
 
 # ---- the household participant ---------------------------------------------------------------
@@ -354,9 +367,7 @@ def step_in_another_tab(page: "Page", played: Played, mem: HouseholdMemory) -> D
     finally:
         other.close()
     page.click('#hh-actions button[data-action="0"]')  # "wait", from the stale tab
-    page.wait_for_function(
-        "(t) => Number(document.getElementById('step-counter').dataset.t) === t + 1", arg=t, timeout=STEP_TIMEOUT_MS
-    )
+    wait_until(page, "(t) => Number(document.getElementById('step-counter').dataset.t) === t + 1", t)
     assert page.is_hidden("#error-banner"), page.inner_text("#error-banner")
     page.reload()
     page.wait_for_selector("#household-view button[data-action]", timeout=STEP_TIMEOUT_MS)
@@ -534,6 +545,8 @@ def test_a_scripted_participant_plays_both_domains_and_the_database_holds_what_i
                 context = browser.new_context(viewport={"width": 1280, "height": 800})
                 page = context.new_page()
                 page.on("pageerror", lambda e: page_errors.append(str(e)))
+                # The pages keep to their Content Security Policy: a violation is an error too.
+                page.on("console", lambda m: page_errors.append(m.text) if "Content Security Policy" in m.text else None)
                 page.goto(server.link(participant))
                 page.click("#consent-agree")
                 page.wait_for_selector("#hh-actions button[data-action]", timeout=STEP_TIMEOUT_MS)

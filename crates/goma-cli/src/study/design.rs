@@ -176,6 +176,11 @@ fn load_part(file: &PartFile, seed: u64, settings: &Settings) -> Result<Part> {
     for m in &file.methods {
         scenarios.live(chosen[0], m, 0, seed, settings).with_context(|| format!("method {m}"))?;
     }
+    // Every scenario's first view once now, so that what a domain builds once per scenario (the
+    // household's numbered action list) is not built while participants wait.
+    for &i in &chosen {
+        scenarios.live(i, &file.methods[0], 0, seed, settings)?.view();
+    }
     let names = chosen.iter().map(|&i| all[i].clone()).collect();
     Ok(Part { domain, scenarios, chosen, names, methods: file.methods.clone() })
 }

@@ -237,7 +237,7 @@ fn may_play(p: &Participant, trial: &Trial, trials: &[Trial]) -> Answer<()> {
 fn state_of(app: &App, trial: &Trial, slot: &session::Slot) -> Answer<serde_json::Value> {
     let messages = app.db.lock().expect("db lock").messages(trial.id)?;
     let live = slot.lock().expect("trial lock");
-    Ok(session::state(trial, live.as_ref(), &messages))
+    Ok(session::state(trial, &live, &messages))
 }
 
 async fn trial_state(
@@ -284,7 +284,7 @@ async fn step(
                     ..Failure::new(StatusCode::CONFLICT, why)
                 });
             }
-            match session::play(&app.db, &app.translator, &trial, live.as_mut(), &request.action) {
+            match session::play(&app.db, &app.translator, &trial, &mut live, &request.action) {
                 Ok(_) => {}
                 Err(e) => {
                     if let Some(bad) = e.downcast_ref::<goma_envs::live::LiveError>() {
@@ -296,7 +296,6 @@ async fn step(
                 }
             }
         }
-        let (trial, _) = find_trial(&app, &p, &id)?;
         Ok(Json(state_of(&app, &trial, &slot)?))
     })
     .await
@@ -343,7 +342,7 @@ async fn chat(
             }
             let understood = app
                 .translator
-                .understand(live.as_ref(), &text)
+                .understand(live.live(), &text)
                 .map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
             app.db.lock().expect("db lock").add_chat(trial.id, live.t(), &text, &understood)?;
             understood

@@ -15,7 +15,34 @@ use super::design::Design;
 use super::translator::Translator;
 
 /// A live trial, locked while a step runs.
-pub type Slot = Arc<Mutex<Box<dyn Live>>>;
+pub type Slot = Arc<Mutex<Playing>>;
+
+/// A trial in progress with its current view (a household view lists every action the executor
+/// would take now: computed once a step, not once a request).
+pub struct Playing {
+    live: Box<dyn Live>,
+    view: serde_json::Value,
+}
+
+impl Playing {
+    fn new(live: Box<dyn Live>) -> Playing {
+        let view = live.view();
+        Playing { live, view }
+    }
+
+    /// The trial.
+    pub fn live(&self) -> &dyn Live {
+        self.live.as_ref()
+    }
+}
+
+impl std::ops::Deref for Playing {
+    type Target = dyn Live;
+
+    fn deref(&self) -> &(dyn Live + 'static) {
+        self.live.as_ref()
+    }
+}
 
 /// The trials in memory.
 #[derive(Default)]
@@ -55,7 +82,7 @@ impl Sessions {
                 );
             }
         }
-        let slot: Slot = Arc::new(Mutex::new(live));
+        let slot: Slot = Arc::new(Mutex::new(Playing::new(live)));
         Ok(self.live.lock().expect("sessions lock").entry(trial.id).or_insert(slot).clone())
     }
 
@@ -81,7 +108,7 @@ pub fn play(
     db: &Mutex<Db>,
     translator: &Translator,
     trial: &Trial,
-    live: &mut dyn Live,
+    playing: &mut Playing,
     action: &str,
 ) -> Result<goma_envs::live::LiveStep> {
     let pending: Vec<Message> = db
@@ -92,7 +119,8 @@ pub fn play(
         .filter(|m| m.sender == "participant" && m.heard_at.is_none())
         .collect();
     let heard: Vec<String> = pending.iter().flat_map(|m| m.symbolic.clone()).collect();
-    let view = live.view().to_string();
+    let view = playing.view.to_string();
+    let live = playing.live.as_mut();
     let clock = std::time::Instant::now();
     let mut step = live.step(action, &heard)?;
     let ms = clock.elapsed().as_secs_f64() * 1e3;
@@ -103,11 +131,13 @@ pub fn play(
     let ids: Vec<i64> = pending.iter().map(|m| m.id).collect();
     let new = NewStep { step: &step, action, view: &view, ms, heard: &ids, record: record.as_deref() };
     db.lock().expect("db lock").add_step(trial.id, &new)?;
+    playing.view = playing.live.view();
     Ok(step)
 }
 
 /// The trial's state as the participant's page reads it (see `docs/study.md`).
-pub fn state(trial: &Trial, live: &dyn Live, messages: &[Message]) -> serde_json::Value {
+pub fn state(trial: &Trial, playing: &Playing, messages: &[Message]) -> serde_json::Value {
+    let live = playing.live();
     let chat: Vec<serde_json::Value> = messages
         .iter()
         .filter(|m| m.sender == "assistant" || m.heard_at.is_some())
@@ -131,6 +161,6 @@ pub fn state(trial: &Trial, live: &dyn Live, messages: &[Message]) -> serde_json
         "pending": pending,
         "has_chat": live.has_chat(),
         "rated": trial.rated,
-        "view": live.view(),
+        "view": playing.view,
     })
 }

@@ -34,7 +34,8 @@ impl Domain for Household {
                 .map_err(|source| HouseholdError::Io { path: p.to_path_buf(), source })?,
             None => Source::builtin(household::builtin::builtin_texts()),
         };
-        Ok(Box::new(Episodes(episodes, source)))
+        let worlds = episodes.iter().map(|_| std::sync::OnceLock::new()).collect();
+        Ok(Box::new(Episodes(episodes, source, worlds)))
     }
 }
 
@@ -54,11 +55,20 @@ pub fn select_episodes(path: Option<&Path>, name: Option<&str>) -> Result<Vec<Ep
     Ok(found)
 }
 
-struct Episodes(Vec<Episode>, Source);
+/// The episodes, their source, and each one's start [`World`] once a trial needed it (its
+/// numbered action list is built once and shared by every trial of the episode).
+struct Episodes(Vec<Episode>, Source, Vec<std::sync::OnceLock<household::env::World>>);
 
 /// Scene graphs above this many nodes are more than ten times the largest real WAH apartment
 /// (446 nodes).
 const LARGE_GRAPH: usize = 5000;
+
+impl Episodes {
+    /// Episode `index`'s start world, shared.
+    fn world(&self, index: usize) -> &household::env::World {
+        self.2[index].get_or_init(|| household::env::World::new(self.0[index].clone()))
+    }
+}
 
 impl Scenarios for Episodes {
     fn names(&self) -> Vec<String> {
@@ -126,7 +136,7 @@ impl Scenarios for Episodes {
     ) -> Result<Box<dyn crate::live::Live>, Error> {
         let method: HouseholdMethod = method.parse()?;
         let config = settings.household()?;
-        Ok(Box::new(household::live::HouseholdLive::new(&self.0[index], method, run, seed, &config)?))
+        Ok(Box::new(household::live::HouseholdLive::new(self.world(index), method, run, seed, &config)?))
     }
 
     fn render_episode(

@@ -5,7 +5,6 @@ use serde_json::json;
 
 use super::agents::HouseholdConfig;
 use super::env::{AssistantPolicy, World, SEATS, VIEW_FIELDS};
-use super::episode::Episode;
 use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
@@ -28,18 +27,19 @@ pub struct HouseholdLive {
 }
 
 impl HouseholdLive {
-    /// Episode `episode` with `method`'s assistant (none for `single`), run `run` of the study's
-    /// `seed`: the episode seed `goma eval` gives. References that read the simulated human
-    /// (`oracle`) have no one to read: an error.
+    /// The episode of `start` (a world at its start: a clone shares its action list) with
+    /// `method`'s assistant (none for `single`), run `run` of the study's `seed`: the episode
+    /// seed `goma eval` gives. References that read the simulated human (`oracle`) have no one
+    /// to read: an error.
     pub fn new(
-        episode: &Episode,
+        start: &World,
         method: HouseholdMethod,
         run: u32,
         seed: u64,
         config: &HouseholdConfig,
     ) -> Result<HouseholdLive, crate::error::Error> {
-        let world = World::new(episode.clone());
-        let seed = episode_seed(episode, run, seed);
+        let world = start.clone();
+        let seed = episode_seed(&world.episode, run, seed);
         let assistant = if method.is_team() { Some(AssistantPolicy::new(&world, method, config, seed)?) } else { None };
         Ok(HouseholdLive { world, method, run, seed, assistant, utterances: 0, asked: Vec::new(), last_error: None })
     }
@@ -239,10 +239,10 @@ mod tests {
 
     #[test]
     fn a_replayed_trial_is_the_same_trial_and_bad_actions_change_nothing() {
-        let episode = builtin_episodes().expect("built-in").remove(0);
+        let world = World::new(builtin_episodes().expect("built-in").remove(0));
         let config = HouseholdConfig::default();
         let play = || {
-            let mut live = HouseholdLive::new(&episode, HouseholdMethod::Goma, 0, 7, &config).expect("a trial");
+            let mut live = HouseholdLive::new(&world, HouseholdMethod::Goma, 0, 7, &config).expect("a trial");
             let help = live.understand("Help me, please").expect("understood");
             let mut said = Vec::new();
             for k in 0..12 {
@@ -255,7 +255,7 @@ mod tests {
         let (a, b) = (play(), play());
         assert_eq!(a, b);
         assert!(a.0.iter().any(|s| !s.assistant_says.is_empty()), "GOMA said nothing after a help request");
-        let mut live = HouseholdLive::new(&episode, HouseholdMethod::Goma, 0, 7, &config).expect("a trial");
+        let mut live = HouseholdLive::new(&world, HouseholdMethod::Goma, 0, 7, &config).expect("a trial");
         assert!(matches!(live.step("99999999", &[]), Err(LiveError::UnknownAction { .. })));
         assert!(matches!(live.step("0", &["nonsense".into()]), Err(LiveError::Message(_))));
         assert_eq!(live.t(), 0);
