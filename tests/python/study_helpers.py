@@ -28,8 +28,9 @@ ADMIN_TOKEN = "study-test-admin-token"
 
 
 def free_port() -> int:
-    """A loopback port that was free a moment ago (bound to port 0, then closed): `goma serve`
-    takes no `--addr 127.0.0.1:0`."""
+    """A loopback port that was free a moment ago (bound to port 0, then closed). `goma serve
+    --addr 127.0.0.1:0` would pick one itself and print it; these tests name theirs, so that the
+    URL is known before the server answers."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
         port: int = s.getsockname()[1]

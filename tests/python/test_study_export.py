@@ -130,3 +130,19 @@ def test_a_model_translates_what_the_templates_do_not_and_its_nonsense_is_refuse
         assert status == 200
         said = [m["text"] for m in state["chat"] if m["from"] == "assistant"]
         assert said and all(s.startswith("MODEL SAYS share_info ") for s in said), state["chat"]
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--admin-token", "short"], "the admin token must be 12 to 256 visible ASCII characters"),
+    (["--admin-token", ""], "the admin token must be 12 to 256 visible ASCII characters"),
+    (["--config", "{dir}/bad.toml"], "unknown domain `kitchen`"),
+    (["--config", "{dir}/oracle.toml"], "method oracle"),
+])
+def test_a_server_that_cannot_serve_says_why_before_it_starts(tmp_path: Path, args: List[str], says: str) -> None:
+    (tmp_path / "bad.toml").write_text('[[part]]\ndomain = "kitchen"\nmethods = ["goma"]\n')
+    (tmp_path / "oracle.toml").write_text('[[part]]\ndomain = "household"\nmethods = ["goma", "oracle"]\n')
+    db = tmp_path / "study.sqlite"
+    argv = [str(GOMA), "serve", "--db", str(db), "--addr", "127.0.0.1:0"] + [a.format(dir=tmp_path) for a in args]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and says in done.stderr, done.stderr
+    assert "listening" not in done.stdout

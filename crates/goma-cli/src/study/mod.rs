@@ -116,6 +116,7 @@ pub fn serve(args: &ServeArgs) -> Result<()> {
         add_participant(&design, &mut db)?;
     }
     let admin_token = args.admin_token.clone().or(file.admin_token).unwrap_or_else(|| random_hex(16));
+    check_token(&admin_token)?;
     let translator = translator::Translator::new(file.translator.as_ref())?;
     let sessions = session::Sessions::default();
     let app = Arc::new(server::App { design, db: Mutex::new(db), sessions, admin_token, translator });
@@ -150,6 +151,15 @@ async fn listen(args: &ServeArgs, app: Arc<server::App>) -> Result<()> {
         () = deadline => eprintln!("stopping: requests still open after {} s are dropped", GRACE.as_secs()),
     }
     eprintln!("stopped");
+    Ok(())
+}
+
+/// A researcher's token is 12 to 256 visible ASCII characters: a short one is guessed, and an
+/// empty one would open the researcher's API to `Authorization: Bearer ` alone.
+fn check_token(token: &str) -> Result<()> {
+    if !(12..=256).contains(&token.len()) || !token.bytes().all(|b| b.is_ascii_graphic()) {
+        anyhow::bail!("the admin token must be 12 to 256 visible ASCII characters (no spaces)");
+    }
     Ok(())
 }
 
