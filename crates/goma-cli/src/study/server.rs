@@ -207,8 +207,7 @@ async fn consent(
     json: Body,
 ) -> Answer<StatusCode> {
     blocking(move || {
-        let p = find_participant(&app, &token)?;
-        check_post(&headers, &p)?;
+        let p = poster(&app, &token, &headers)?;
         body::<serde_json::Map<String, serde_json::Value>>(json)?;
         app.db.lock().expect("db lock").consent(p.id)?;
         Ok(StatusCode::NO_CONTENT)
@@ -232,6 +231,21 @@ fn may_play(p: &Participant, trial: &Trial, trials: &[Trial]) -> Answer<()> {
         return Err(Failure::new(StatusCode::CONFLICT, "this is not the current trial (rate the one before first)"));
     }
     Ok(())
+}
+
+/// The participant of a POST, its CSRF value and origin checked.
+fn poster(app: &App, token: &str, headers: &HeaderMap) -> Answer<Participant> {
+    let p = find_participant(app, token)?;
+    check_post(headers, &p)?;
+    Ok(p)
+}
+
+/// The participant's trial `id` with its live state, when it may act in it now.
+fn playable(app: &App, p: &Participant, id: &str) -> Answer<(Trial, session::Slot)> {
+    let (trial, trials) = find_trial(app, p, id)?;
+    may_play(p, &trial, &trials)?;
+    let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+    Ok((trial, slot))
 }
 
 fn state_of(app: &App, trial: &Trial, slot: &session::Slot) -> Answer<serde_json::Value> {
@@ -268,12 +282,9 @@ async fn step(
     json: Body,
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
-        let p = find_participant(&app, &token)?;
-        check_post(&headers, &p)?;
+        let p = poster(&app, &token, &headers)?;
         let request: StepBody = body(json)?;
-        let (trial, trials) = find_trial(&app, &p, &id)?;
-        may_play(&p, &trial, &trials)?;
-        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+        let (trial, slot) = playable(&app, &p, &id)?;
         {
             let mut live = slot.lock().expect("trial lock");
             if live.is_done() || live.t() != request.t {
@@ -315,8 +326,7 @@ async fn chat(
     json: Body,
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
-        let p = find_participant(&app, &token)?;
-        check_post(&headers, &p)?;
+        let p = poster(&app, &token, &headers)?;
         let text = body::<ChatBody>(json)?.text;
         if text.len() > MAX_CHAT {
             return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_CHAT} bytes")));
@@ -327,9 +337,7 @@ async fn chat(
                 "a message is text, not empty, without control characters",
             ));
         }
-        let (trial, trials) = find_trial(&app, &p, &id)?;
-        may_play(&p, &trial, &trials)?;
-        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
+        let (trial, slot) = playable(&app, &p, &id)?;
         let understood = {
             let live = slot.lock().expect("trial lock");
             if live.is_done() || !live.has_chat() {
@@ -359,8 +367,7 @@ async fn rate(
     json: Body,
 ) -> Answer<StatusCode> {
     blocking(move || {
-        let p = find_participant(&app, &token)?;
-        check_post(&headers, &p)?;
+        let p = poster(&app, &token, &headers)?;
         let ratings: Ratings = body(json)?;
         let items = [ratings.helpful, ratings.understands, ratings.useful, ratings.too_much];
         if items.iter().any(|v| !(1..=7).contains(v)) {
