@@ -12,6 +12,10 @@ use serde::Serialize;
 
 use crate::eval::EpisodeRecord;
 
+/// The longest chat text a trial reads, in bytes (both domains' templates, and the study's
+/// server, which refuses longer ones before reading them).
+pub const MAX_TEXT: usize = 500;
+
 /// A trial in progress.
 pub trait Live: Send {
     /// The domain's name (`household`, `overcooked`).

@@ -208,7 +208,7 @@ impl Db {
         &mut self,
         token: &str,
         csrf: &str,
-        design: impl Fn(u32) -> Vec<(TrialPlan, u64, String)>,
+        design: impl Fn(u32) -> Result<Vec<(TrialPlan, u64, String)>>,
     ) -> Result<Participant> {
         let tx = self.conn.transaction()?;
         let number: u32 = tx.query_row("SELECT COALESCE(MAX(number) + 1, 0) FROM participants", [], |r| r.get(0))?;
@@ -218,7 +218,7 @@ impl Db {
             params![number, token, csrf, at],
         )?;
         let id = tx.last_insert_rowid();
-        for (plan, seed, public_id) in design(number) {
+        for (plan, seed, public_id) in design(number)? {
             insert_trial(&tx, id, &plan, seed, &public_id)?;
         }
         tx.commit()?;
@@ -448,7 +448,7 @@ mod tests {
         {
             let mut db = Db::open(&path).expect("created");
             let p = db
-                .add_participant("t0", "c0", |_| vec![(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())])
+                .add_participant("t0", "c0", |_| Ok(vec![(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())]))
                 .expect("added");
             assert_eq!(p.number, 0);
             let trial = db.trials(Some(p.id)).expect("trials")[0].id;

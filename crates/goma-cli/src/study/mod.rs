@@ -76,13 +76,14 @@ pub fn random_hex(n: usize) -> String {
 
 /// A new participant with its trials.
 pub fn add_participant(design: &Design, db: &mut Db) -> Result<Participant> {
-    let plans = |number: u32| -> Vec<(design::TrialPlan, u64, String)> {
+    // A trial's seed is the episode seed its start gives (what a replay checks it against).
+    let plans = |number: u32| -> Result<Vec<(design::TrialPlan, u64, String)>> {
         design
             .trials_of(number)
             .into_iter()
             .map(|plan| {
-                let seed = design.live(&plan).map(|l| l.record().seed).unwrap_or_default();
-                (plan, seed, server::trial_id())
+                let seed = design.live(&plan)?.record().seed;
+                Ok((plan, seed, server::trial_id()))
             })
             .collect()
     };

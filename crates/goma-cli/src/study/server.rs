@@ -17,9 +17,7 @@ use super::db::{Db, Participant, Ratings, Trial};
 use super::design::Design;
 use super::session::{self, Sessions};
 use super::{pages, random_hex, report};
-
-/// The longest chat message, in bytes.
-pub const MAX_CHAT: usize = 500;
+use goma_envs::live::MAX_TEXT;
 
 /// The most chat messages that may wait for the participant's next step.
 pub const MAX_PENDING: usize = 5;
@@ -328,8 +326,8 @@ async fn chat(
     blocking(move || {
         let p = poster(&app, &token, &headers)?;
         let text = body::<ChatBody>(json)?.text;
-        if text.len() > MAX_CHAT {
-            return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_CHAT} bytes")));
+        if text.len() > MAX_TEXT {
+            return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_TEXT} bytes")));
         }
         if text.trim().is_empty() || text.chars().any(|c| c.is_control() && c != '\n') {
             return Err(Failure::new(

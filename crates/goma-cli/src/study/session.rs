@@ -61,12 +61,12 @@ impl Sessions {
             (db.steps(trial.id)?, db.messages(trial.id)?)
         };
         let mut live = design.live(&trial.plan)?;
-        if live.record().seed != trial.seed {
+        let seed = live.record().seed;
+        if seed != trial.seed {
             bail!(
-                "trial {} was made with another design (seed {}, the design now gives {}): serve it with the study's own --config",
+                "trial {} was made with another design (seed {}, the design now gives {seed}): serve it with the study's own --config",
                 trial.public_id,
                 trial.seed,
-                live.record().seed
             );
         }
         for step in &steps {

@@ -84,7 +84,7 @@ impl Translator {
             Translator::Model(m) => {
                 let asked = m.ask(&prompt(domain, Direction::ToText), symbolic);
                 match asked {
-                    Ok(text) if !text.is_empty() && text.len() <= super::server::MAX_CHAT => text,
+                    Ok(text) if !text.is_empty() && text.len() <= goma_envs::live::MAX_TEXT => text,
                     Ok(_) => template.to_string(),
                     Err(e) => {
                         eprintln!("warning: the translator's model failed ({e:#}); the template sentence is shown");

@@ -19,13 +19,10 @@
 use super::env::World;
 use super::graph::{NodeId, SceneGraph, HUMAN_ID};
 use super::message::Message;
-use crate::live::NotUnderstood;
+use crate::live::{NotUnderstood, MAX_TEXT};
 
 /// Objects one *where* question may name by class alone.
 pub const MAX_ASKED: usize = 4;
-
-/// The longest text [`understand`] reads, in bytes.
-pub const MAX_TEXT: usize = 500;
 
 /// `message` as the sentence a person reads, e.g. `plate(459) is inside fridge(306).`
 pub fn say(message: &Message, graph: &SceneGraph) -> String {

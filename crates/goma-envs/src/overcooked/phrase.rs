@@ -7,7 +7,7 @@
 
 use super::agents::KitchenMessage;
 use super::work::{Stage, WorkSplit};
-use crate::live::NotUnderstood;
+use crate::live::{NotUnderstood, MAX_TEXT};
 
 /// What each stage is called in a sentence.
 fn stage_words(stage: Stage) -> &'static str {
@@ -41,8 +41,8 @@ pub fn say(message: KitchenMessage, plan: &WorkSplit) -> String {
 /// The symbolic messages a person's `text` says; `Err` with the sentence to show when nothing in
 /// it is understood.
 pub fn understand(text: &str, plan: &WorkSplit) -> Result<Vec<KitchenMessage>, NotUnderstood> {
-    if text.len() > crate::household::phrase::MAX_TEXT {
-        return Err(NotUnderstood(format!("a message is at most {} bytes", crate::household::phrase::MAX_TEXT)));
+    if text.len() > MAX_TEXT {
+        return Err(NotUnderstood(format!("a message is at most {MAX_TEXT} bytes")));
     }
     if let Ok(m) = KitchenMessage::parse(text.trim(), plan) {
         return Ok(vec![m]);
