@@ -15,6 +15,7 @@ use goma_envs::household::load_episode;
 use goma_envs::household::script::{load_script, run_script};
 use goma_envs::results::{self, Mode, ResultsDir};
 use goma_envs::settings::{self, Settings};
+use goma_envs::table;
 
 /// Print a line on stdout. A reader that closed it (`goma eval | head`) is no error: the run
 /// goes on (its files are still written) and only the printing stops.
@@ -582,19 +583,18 @@ impl Planned {
     }
 }
 
-/// What a results folder's run is started with (and resumed only with): per domain its methods,
-/// runs and scenarios, and the provenance.
+/// What a results folder's run is started with (and resumed only with).
 fn manifest(plans: &[Planned], seed: u64, settings: &Settings) -> Result<serde_json::Value> {
-    let mut provenance = Vec::new();
-    let mut plan = serde_json::Map::new();
-    for p in plans {
-        provenance.push((p.domain.name(), p.scenarios.provenance(seed, settings)?));
-        let entry = serde_json::json!({ "methods": p.methods, "runs": p.runs, "scenarios": p.scenarios.names() });
-        plan.insert(p.domain.name().to_string(), entry);
-    }
-    let mut doc = eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
-    doc["plan"] = serde_json::Value::Object(plan);
-    Ok(doc)
+    let planned: Vec<domain::Planned<'_>> = plans
+        .iter()
+        .map(|p| domain::Planned {
+            domain: p.domain.name(),
+            methods: &p.methods,
+            runs: p.runs,
+            scenarios: &*p.scenarios,
+        })
+        .collect();
+    Ok(domain::manifest(&planned, seed, settings)?)
 }
 
 /// Run one planned domain with a progress bar: each finished episode goes to the results
@@ -676,15 +676,6 @@ fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
     scenarios * methods * runs as usize
 }
 
-/// A method's share of a bound as a percentage; `-` when the reference gained nothing (a share
-/// of no gain, or of a loss, means nothing; `summary.json` keeps the number).
-fn captured(bound: &goma_envs::eval::Bound, method: &str) -> String {
-    match bound.captured.get(method).copied().flatten() {
-        Some(c) if bound.gain > 0.0 => format!("{:.0}%", 100.0 * c + 0.0),
-        _ => "-".to_string(),
-    }
-}
-
 /// The per-method table, with one "captured" column per reference that ran.
 fn print_table(batch: &Batch, order: &[String]) {
     out!("{}", batch.domain);
@@ -705,7 +696,12 @@ fn print_table(batch: &Batch, order: &[String]) {
         if let Some(s) = batch.table.get(m) {
             let captured = refs
                 .iter()
-                .map(|r| format!(" {:>14}", if *r == m { "bound".to_string() } else { captured(&batch.bounds[*r], m) }))
+                .map(|r| {
+                    format!(
+                        " {:>14}",
+                        if *r == m { "bound".to_string() } else { table::captured(&batch.bounds[*r], m) }
+                    )
+                })
                 .collect::<Vec<_>>()
                 .concat();
             let speedup = match (s.speedup_mean, s.speedup_ci95) {
@@ -733,17 +729,8 @@ fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bou
             "bound: {reference} gains {:.2} cost over {} (p = {}); \"of {reference}\" is the share of it each method gets",
             b.gain,
             eval::SILENT,
-            p_value(b.gain_p)
+            table::p_value(b.gain_p)
         );
-    }
-}
-
-/// A p-value as the tables print it.
-fn p_value(p: f64) -> String {
-    if p < 1e-15 {
-        "<1e-15".to_string()
-    } else {
-        format!("{p:.3e}")
     }
 }
 
@@ -753,7 +740,7 @@ fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::Paire
     }
     out!("paired Wilcoxon signed-rank tests (two-sided, matched scenario and run):");
     for (name, t) in tests {
-        let fmt = p_value;
+        let fmt = table::p_value;
         let cold = t.coldness_p.map(|p| format!(" coldness p = {:<10}", fmt(p))).unwrap_or_default();
         out!("  {name:<24} steps p = {:<10} cost p = {:<10}{cold} ({} pairs)", fmt(t.steps_p), fmt(t.cost_p), t.pairs);
     }
@@ -807,84 +794,23 @@ fn grid(args: &GridArgs) -> Result<()> {
     result.map(|_| ()).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-/// One row per (condition, method): cost, utterances, coldness, share of each reference's
-/// bound, and the cost difference to no-comm with its paired p-value.
+/// The grid table (`goma_envs::table::grid_rows`), aligned or as Markdown.
 fn print_grid(done: &[(Condition, Batch)], markdown: bool) {
-    let head = ["condition", "method", "cost", "utter.", "cold", "of oracle", "of stage-oracle", "vs no-comm (p)"];
-    let mut rows = vec![head.map(str::to_string).to_vec()];
-    for (c, b) in done {
-        let silent = b.table.get(eval::SILENT).map(|s| s.cost_mean);
-        for (m, s) in order_of(b) {
-            let of = |r: &str| match b.bounds.get(r) {
-                Some(_) if r == m => format!("{:.2} gain (p {})", b.bounds[r].gain, p_value(b.bounds[r].gain_p)),
-                Some(bound) => captured(bound, m),
-                None => "-".to_string(),
-            };
-            let versus = match (silent, b.tests.get(&format!("{m}_vs_{}", eval::SILENT))) {
-                (Some(base), Some(t)) => format!("{:+.2} ({})", s.cost_mean - base, p_value(t.cost_p)),
-                _ => "-".to_string(),
-            };
-            rows.push(vec![
-                c.to_string(),
-                m.to_string(),
-                format!("{:.2}", s.cost_mean),
-                format!("{:.2}", s.utterances_mean),
-                s.coldness_mean.map_or_else(|| "-".to_string(), |v| format!("{v:.2}")),
-                of("oracle"),
-                of("stage-oracle"),
-                versus,
-            ]);
-        }
-    }
-    print_rows(&rows, markdown);
-}
-
-/// A batch's methods in the order they ran.
-fn order_of(b: &Batch) -> Vec<(&str, &goma_envs::eval::MethodSummary)> {
-    let mut seen: Vec<&str> = Vec::new();
-    for r in &b.records {
-        if !seen.contains(&r.method.as_str()) {
-            seen.push(&r.method);
-        }
-    }
-    seen.into_iter().filter_map(|m| b.table.get(m).map(|s| (m, s))).collect()
-}
-
-/// Rows as aligned columns, or as a Markdown table.
-fn print_rows(rows: &[Vec<String>], markdown: bool) {
-    let widths: Vec<usize> =
-        (0..rows[0].len()).map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0)).collect();
-    for (k, r) in rows.iter().enumerate() {
-        if markdown {
-            out!("| {} |", r.join(" | "));
-            if k == 0 {
-                out!("|{}|", vec!["---"; r.len()].join("|"));
-            }
-        } else {
-            let cells: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
-            out!("{}", cells.join("  ").trim_end());
-        }
-    }
+    let labels: Vec<(String, Vec<String>, table::DomainSummary)> =
+        done.iter().map(|(c, b)| (c.to_string(), table::order_of(b), table::DomainSummary::of(b))).collect();
+    let entries: Vec<table::GridEntry<'_>> =
+        labels.iter().map(|(label, order, summary)| table::GridEntry { label, order, summary }).collect();
+    out!("{}", table::render_rows(&table::grid_rows(&entries), markdown).trim_end());
 }
 
 fn write_grid(dir: &Path, done: &[(Condition, Batch)]) -> Result<()> {
-    let mut entries = Vec::new();
     for (c, b) in done {
         write_outputs(&dir.join(c.slug()), std::slice::from_ref(b))?;
-        entries.push(serde_json::json!({
-            "condition": c.to_string(),
-            "domain": b.domain,
-            "settings": b.provenance.settings,
-            "summary": b.summary_json()
-        }));
     }
-    let batches: Vec<Batch> = done.iter().map(|(_, b)| b.clone()).collect();
-    let mut doc = goma_envs::eval::provenance_json(&batches);
-    if let Some(top) = doc.as_object_mut() {
-        top.remove("settings");
-    }
-    doc["conditions"] = serde_json::Value::Array(entries);
-    results::write_json(&dir.join("grid.json"), &doc)?;
+    let docs: Vec<(String, serde_json::Value)> =
+        done.iter().map(|(c, b)| (c.to_string(), eval::summary_json(std::slice::from_ref(b)))).collect();
+    let conditions: Vec<(&str, &serde_json::Value)> = docs.iter().map(|(c, d)| (c.as_str(), d)).collect();
+    results::write_json(&dir.join("grid.json"), &table::grid_json(&conditions))?;
     Ok(())
 }
 

@@ -395,6 +395,9 @@ pub enum Error {
     /// A picture that cannot be drawn.
     #[error(transparent)]
     Picture(#[from] PictureError),
+    /// A sweep that cannot be planned, started or finished.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
 }
 
 impl From<std::convert::Infallible> for Error {

@@ -429,6 +429,32 @@ pub fn with_silent(names: &[String]) -> Vec<String> {
     out
 }
 
+/// The method every team's speedup is measured against.
+pub const SINGLE: &str = "single";
+
+/// Every method a batch of `names` runs, in order: [`SINGLE`] first when missing (speedup needs
+/// it; its records are left out again), then [`with_silent`]`(names)`.
+pub fn batch_methods(names: &[String]) -> Vec<String> {
+    let mut out = with_silent(names);
+    if !out.iter().any(|m| m == SINGLE) {
+        out.insert(0, SINGLE.to_string());
+    }
+    out
+}
+
+/// Every episode a batch of `names` on `scenarios` runs, in the order [`run_batch`] runs them:
+/// by scenario, then [`batch_methods`], then run.
+pub fn batch_episodes(scenarios: &[String], names: &[String], runs: u32) -> Vec<EpisodeKey> {
+    let methods = batch_methods(names);
+    let mut out = Vec::new();
+    for s in scenarios {
+        for m in &methods {
+            out.extend((0..runs).map(|r| (s.clone(), m.clone(), r)));
+        }
+    }
+    out
+}
+
 /// An episode of a batch by what names it: scenario, method and run (within one domain, seed
 /// and settings).
 pub type EpisodeKey = (String, String, u32);
@@ -475,7 +501,6 @@ pub fn run_batch<M, E>(
     domain: &str,
     scenarios: &[String],
     names: &[String],
-    single: M,
     runs: u32,
     control: &Control<'_>,
     episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, E> + Sync,
@@ -486,15 +511,11 @@ where
 {
     use rayon::prelude::*;
     let names = &with_silent(names);
-    let methods: Vec<M> =
-        names.iter().map(|m| m.parse().map_err(BatchError::UnknownMethod)).collect::<Result<_, _>>()?;
-    if methods.is_empty() {
+    if names.is_empty() {
         return Err(BatchError::NoMethods);
     }
-    let mut all_methods = methods;
-    if !all_methods.contains(&single) {
-        all_methods.insert(0, single);
-    }
+    let all_methods: Vec<M> =
+        batch_methods(names).iter().map(|m| m.parse().map_err(BatchError::UnknownMethod)).collect::<Result<_, _>>()?;
     let jobs: Vec<(usize, M, u32)> = (0..scenarios.len())
         .flat_map(|s| all_methods.iter().flat_map(move |&m| (0..runs).map(move |r| (s, m, r))))
         .collect();

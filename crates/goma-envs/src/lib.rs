@@ -21,6 +21,8 @@ pub mod results;
 pub mod settings;
 pub mod stats;
 pub mod step_log;
+pub mod sweep;
+pub mod table;
 
 pub use error::{
     ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, RatingError,

@@ -163,36 +163,8 @@ impl ResultsDir {
     /// folder with neither episodes nor `summary.json` — new, or killed before its first write —
     /// just starts); then write it as `summary.json` with `"complete": false`.
     pub fn begin(&self, manifest: &serde_json::Value) -> Result<(), ResultsError> {
-        let path = self.dir.join(SUMMARY);
-        if self.mode == Mode::Resume {
-            let text = match fs::read_to_string(&path) {
-                Err(e) if e.kind() == io::ErrorKind::NotFound && self.done.is_empty() => None,
-                Err(e) if e.kind() == io::ErrorKind::NotFound => {
-                    return Err(ResultsError::NoManifest(self.dir.clone()))
-                }
-                other => Some(other.map_err(io_error(&path))?),
-            };
-            if let Some(text) = text {
-                self.check_manifest(&path, &text, manifest)?;
-            }
-        }
+        begin(&self.dir, !self.done.is_empty(), self.mode == Mode::Resume, manifest)?;
         *self.plan.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = manifest.get("plan").cloned();
-        let mut doc = manifest.clone();
-        doc["complete"] = serde_json::Value::Bool(false);
-        write_json(&path, &doc)
-    }
-
-    /// Refuse to resume a run whose `summary.json` (`text`, at `path`) has another plan or
-    /// provenance than `manifest`.
-    fn check_manifest(&self, path: &Path, text: &str, manifest: &serde_json::Value) -> Result<(), ResultsError> {
-        let was: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| ResultsError::Io { path: path.to_path_buf(), source: io::Error::other(e) })?;
-        for what in ["plan", "settings", "seed", "sources", "version"] {
-            if was.get(what) != manifest.get(what) {
-                let was = was.get(what).map_or_else(|| "nothing recorded".to_string(), ToString::to_string);
-                return Err(ResultsError::Mismatch { dir: self.dir.clone(), what: what.into(), was });
-            }
-        }
         Ok(())
     }
 
@@ -209,8 +181,7 @@ impl ResultsDir {
     /// Append `record` to the journal as one whole line, written through. Returns false (and
     /// keeps the error for [`ResultsDir::finish`]) when it cannot be written.
     pub fn append(&self, record: &EpisodeRecord) -> bool {
-        let mut line = serde_json::to_string(record).unwrap_or_default();
-        line.push('\n');
+        let line = crate::eval::episodes_jsonl(std::slice::from_ref(record));
         let mut journal = self.journal.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let written = journal.write_all(line.as_bytes()).and_then(|()| journal.flush());
         match written {
@@ -234,20 +205,77 @@ impl ResultsDir {
     /// the `summary` with `"complete": true` and the plan, each replaced whole.
     pub fn finish(&self, records: &[EpisodeRecord], summary: &serde_json::Value) -> Result<(), ResultsError> {
         self.check()?;
-        let path = self.dir.join(EPISODES);
-        write_atomic(&path, crate::eval::episodes_jsonl(records).as_bytes())?;
-        let mut doc = summary.clone();
-        doc["complete"] = serde_json::Value::Bool(true);
-        if let Some(plan) = self.plan.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clone() {
-            doc["plan"] = plan;
-        }
-        write_json(&self.dir.join(SUMMARY), &doc)
+        let plan = self.plan.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clone();
+        finish(&self.dir, records, summary, plan)
     }
+}
+
+/// A complete run of results folder `dir`: `episodes.jsonl` becomes `records` in order and
+/// `summary.json` the `summary` with `"complete": true` and the `plan` it began with, each
+/// replaced whole.
+pub fn finish(
+    dir: &Path,
+    records: &[EpisodeRecord],
+    summary: &serde_json::Value,
+    plan: Option<serde_json::Value>,
+) -> Result<(), ResultsError> {
+    write_atomic(&dir.join(EPISODES), crate::eval::episodes_jsonl(records).as_bytes())?;
+    let mut doc = summary.clone();
+    doc["complete"] = serde_json::Value::Bool(true);
+    if let Some(plan) = plan {
+        doc["plan"] = plan;
+    }
+    write_json(&dir.join(SUMMARY), &doc)
+}
+
+/// Before a run writes into results folder `dir`: when `resuming`, check that `manifest` (the
+/// plan and provenance, as `{"plan", "settings", "seed", "sources", "version"}`) is the one its
+/// `summary.json` was started with (missing is only fine when the folder holds no episodes:
+/// `has_episodes` false — new, or killed before its first write); then write `manifest` as
+/// `summary.json` with `"complete": false`.
+pub fn begin(dir: &Path, has_episodes: bool, resuming: bool, manifest: &serde_json::Value) -> Result<(), ResultsError> {
+    let path = dir.join(SUMMARY);
+    if resuming {
+        let text = match fs::read_to_string(&path) {
+            Err(e) if e.kind() == io::ErrorKind::NotFound && !has_episodes => None,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Err(ResultsError::NoManifest(dir.to_path_buf())),
+            other => Some(other.map_err(io_error(&path))?),
+        };
+        if let Some(text) = text {
+            check_manifest(dir, &path, &text, manifest)?;
+        }
+    }
+    let mut doc = manifest.clone();
+    doc["complete"] = serde_json::Value::Bool(false);
+    write_json(&path, &doc)
+}
+
+/// Refuse to resume a run whose `summary.json` (`text`, at `path`) has another plan or
+/// provenance than `manifest`.
+fn check_manifest(dir: &Path, path: &Path, text: &str, manifest: &serde_json::Value) -> Result<(), ResultsError> {
+    let was: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| ResultsError::Io { path: path.to_path_buf(), source: io::Error::other(e) })?;
+    for what in ["plan", "settings", "seed", "sources", "version"] {
+        if was.get(what) != manifest.get(what) {
+            let was = was.get(what).map_or_else(|| "nothing recorded".to_string(), ToString::to_string);
+            return Err(ResultsError::Mismatch { dir: dir.to_path_buf(), what: what.into(), was });
+        }
+    }
+    Ok(())
+}
+
+/// Append `records` to the journal at `path` (created when missing) in one write of whole lines.
+pub fn append_journal(path: &Path, records: &[EpisodeRecord]) -> Result<(), ResultsError> {
+    let mut journal = OpenOptions::new().create(true).append(true).open(path).map_err(io_error(path))?;
+    journal
+        .write_all(crate::eval::episodes_jsonl(records).as_bytes())
+        .and_then(|()| journal.flush())
+        .map_err(io_error(path))
 }
 
 /// The records of a journal; a last line without its newline (a kill cut it short) is dropped
 /// from the file too, so that appending goes on after the last whole line.
-fn read_journal(path: &Path) -> Result<Vec<EpisodeRecord>, ResultsError> {
+pub fn read_journal(path: &Path) -> Result<Vec<EpisodeRecord>, ResultsError> {
     let text = match fs::read_to_string(path) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Vec::new()),
         other => other.map_err(io_error(path))?,

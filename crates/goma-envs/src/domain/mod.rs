@@ -134,6 +134,35 @@ pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
         .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
 }
 
+/// One domain of a batch run: its methods, runs and loaded scenarios.
+#[derive(Clone, Copy)]
+pub struct Planned<'a> {
+    /// The domain's name.
+    pub domain: &'a str,
+    /// The methods asked for.
+    pub methods: &'a [String],
+    /// Runs per scenario.
+    pub runs: u32,
+    /// The scenarios.
+    pub scenarios: &'a dyn Scenarios,
+}
+
+/// What a results folder's run is started with (and resumed only with): `"plan"`, per domain
+/// its methods, runs and scenarios, beside the provenance of `seed` and `settings`
+/// ([`crate::eval::provenance_of`]). `goma eval --out` and every cell of a sweep begin with it.
+pub fn manifest(plans: &[Planned<'_>], seed: u64, settings: &Settings) -> Result<serde_json::Value, Error> {
+    let mut provenance = Vec::new();
+    let mut plan = serde_json::Map::new();
+    for p in plans {
+        provenance.push((p.domain, p.scenarios.provenance(seed, settings)?));
+        let entry = serde_json::json!({ "methods": p.methods, "runs": p.runs, "scenarios": p.scenarios.names() });
+        plan.insert(p.domain.to_string(), entry);
+    }
+    let mut doc = crate::eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
+    doc["plan"] = serde_json::Value::Object(plan);
+    Ok(doc)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

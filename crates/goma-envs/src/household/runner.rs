@@ -324,7 +324,7 @@ pub fn evaluate(
     control: &crate::eval::Control<'_>,
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
-    crate::eval::run_batch("household", &names, methods, HouseholdMethod::Single, runs, control, |s, m, r| {
+    crate::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
         Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }

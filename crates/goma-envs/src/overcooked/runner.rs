@@ -319,7 +319,7 @@ pub fn evaluate(
     control: &crate::eval::Control<'_>,
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
-    crate::eval::run_batch("overcooked", &names, methods, OvercookedMethod::Single, runs, control, |s, m, r| {
+    crate::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
         run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec)
     })
 }
