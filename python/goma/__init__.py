@@ -19,7 +19,8 @@ Overcooked episode (GIF/PNG), methods side by side (the same code as ``goma plot
 render``). :data:`EXAMPLE_EPISODE` is a tiny household episode file to try ``path=`` with. Every error is a :class:`GomaError`; an object
 called while another call of it runs (from another thread) raises :class:`BusyError`. PettingZoo
 environments are in :mod:`goma.envs` (``pip install goma[envs]``), translators to and from
-natural language (and an LLM chat adapter) in :mod:`goma.llm`.
+natural language (and an LLM chat adapter) in :mod:`goma.llm`. :func:`sweep` runs a grid of
+experiments on this machine or on Ray (``pip install goma[ray]``), resumably (:mod:`goma.sweeps`).
 """
 
 from __future__ import annotations
@@ -44,10 +45,12 @@ from ._goma import (
     OvercookedKitchen,
     PictureError,
     SettingsError,
+    SweepError,
     builtin_scenarios,
 )
 
 from .llm import CallbackError
+from .sweeps import sweep
 
 __version__: str = _goma.__version__
 
@@ -72,11 +75,13 @@ __all__ = [
     "OvercookedKitchen",
     "PictureError",
     "SettingsError",
+    "SweepError",
     "builtin_scenarios",
     "evaluate",
     "plot",
     "render_episode",
     "run_episode",
+    "sweep",
     "__version__",
 ]
 

@@ -615,9 +615,9 @@ impl CellDir {
         self.keys.iter().filter(|k| !self.done.contains_key(*k)).cloned().collect()
     }
 
-    /// How many episodes it runs in all.
-    pub fn total(&self) -> usize {
-        self.keys.len()
+    /// Every episode it runs, in order.
+    pub fn episodes(&self) -> &[EpisodeKey] {
+        &self.keys
     }
 
     /// Whether its folder holds its complete results.

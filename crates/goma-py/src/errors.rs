@@ -25,6 +25,13 @@ pyo3::create_exception!(
 
 pyo3::create_exception!(
     goma,
+    SweepError,
+    GomaError,
+    "A sweep that cannot start or finish: its folder holds another grid or other files, or is claimed by another run; a journal that is not the cell's; scenarios that differ where a shard runs; shards that failed."
+);
+
+pyo3::create_exception!(
+    goma,
     BusyError,
     GomaError,
     "An object called while another call of it runs: from another thread, or from a callback within its own call. Give each thread its own object, or guard a shared one with a lock."
@@ -55,10 +62,12 @@ fn exception(e: &Error, message: String) -> PyErr {
         Error::Settings(_)
         | Error::UnknownName(_)
         | Error::NotAnAssistant { .. }
-        | Error::Batch(BatchError::UnknownMethod(_)) => SettingsError::new_err(message),
+        | Error::Batch(BatchError::UnknownMethod(_))
+        | Error::Sweep(goma_envs::sweep::SweepError::Grid(_)) => SettingsError::new_err(message),
         Error::Action(_) => ActionError::new_err(message),
         Error::Message(_) => MessageError::new_err(message),
         Error::Picture(_) => PictureError::new_err(message),
+        Error::Sweep(_) => SweepError::new_err(message),
         Error::Batch(BatchError::Episode { source, .. }) => exception(source, message),
         Error::Batch(BatchError::NoMethods) => SettingsError::new_err("methods: give at least one method"),
         Error::Batch(BatchError::Interrupted) => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
@@ -91,5 +100,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MessageError", py.get_type::<MessageError>())?;
     m.add("PictureError", py.get_type::<PictureError>())?;
     m.add("BusyError", py.get_type::<BusyError>())?;
+    m.add("SweepError", py.get_type::<SweepError>())?;
     Ok(())
 }

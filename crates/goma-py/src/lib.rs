@@ -18,6 +18,7 @@ mod interrupt;
 mod overcooked;
 mod picture;
 mod shared;
+mod sweep;
 
 use std::path::PathBuf;
 
@@ -146,6 +147,7 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     household::register(m)?;
     overcooked::register(m)?;
     picture::register(m)?;
+    sweep::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("UTTERANCE_COST", goma_envs::eval::UTTERANCE_COST)?;
     Ok(())
