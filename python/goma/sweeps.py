@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as futures
 import json
+import logging
 import os
 import pathlib
 import sys
@@ -174,9 +175,9 @@ class _Ray:
         self.started = not ray.is_initialized()
         if self.started:
             if address is None or address == "local":
-                ray.init(num_cpus=workers, include_dashboard=False, logging_level="warning")
+                ray.init(num_cpus=workers, include_dashboard=False, logging_level=logging.WARNING)
             else:
-                ray.init(address=address, logging_level="warning")
+                ray.init(address=address, logging_level=logging.WARNING)
         self.task = ray.remote(num_cpus=1, max_retries=retries)(_run_shard)
         self.window = 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
         self.refs: Dict[Any, _Shard] = {}
@@ -386,6 +387,9 @@ def main(argv: Optional[Sequence[str]] = None, prog: str = "python -m goma sweep
     Prints the grid table on stdout and progress on stderr; exits 0, 1 on an error (named on
     stderr), 130 on Ctrl-C.
     """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["--prog"] and len(argv) > 1:  # the name `goma sweep` runs it under
+        prog, argv = argv[1], argv[2:]
     parser = argparse.ArgumentParser(prog=prog, description="Run a grid of goma experiments, resumably, here or on Ray.")
     parser.add_argument("grid", help="the grid: a .toml, .yaml/.yml or .json file")
     parser.add_argument("--out", required=True, help="results folder (rerun the same sweep into it to resume)")

@@ -28,6 +28,7 @@ macro_rules! out {
 mod config;
 mod stop;
 mod study;
+mod sweep;
 
 use config::{count, default_help};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -77,6 +78,9 @@ enum Command {
     /// The human study: serve the participants' and the researcher's pages (127.0.0.1 by
     /// default), keeping every step, message and rating in a SQLite file. See docs/study.md.
     Serve(study::ServeArgs),
+    /// Run a grid of experiments (conditions x settings x seeds x scenario folders), resumably,
+    /// on this machine or on Ray: the Python package's `goma.sweep` (`python -m goma sweep`).
+    Sweep(sweep::SweepArgs),
     /// Human study tools: export a study's database in the formats of `goma eval`.
     Study {
         #[command(subcommand)]
@@ -373,10 +377,14 @@ fn main() -> ExitCode {
         Command::Render(args) => render(&args),
         Command::Serve(args) => study::serve(&args),
         Command::Study { command } => study::export(&command).map(|dir| out!("{}", dir.display())),
+        Command::Sweep(args) => sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if closed_stdout(&e) => ExitCode::SUCCESS,
+        Err(e) if e.downcast_ref::<sweep::Exited>().is_some() => {
+            ExitCode::from(e.downcast_ref::<sweep::Exited>().map_or(1, |x| x.0))
+        }
         Err(e) => match e.downcast_ref::<Interrupted>() {
             Some(stopped) => {
                 eprintln!("{stopped}");

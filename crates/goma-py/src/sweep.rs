@@ -109,8 +109,7 @@ impl SweepFolder {
         guarded(|| {
             let mut state = self.state.write()?;
             let cell = state.cell(index)?;
-            let doc =
-                serde_json::json!({ "episodes": cell.episodes(), "pending": cell.pending(), "complete": cell.is_complete() });
+            let doc = serde_json::json!({ "episodes": cell.episodes(), "pending": cell.pending(), "complete": cell.is_complete() });
             from_json(py, &doc)
         })
     }
