@@ -310,6 +310,25 @@ def sweep(
     doc, base = load_grid(grid)
     cells: List[Dict[str, Any]] = _goma.sweep_cells(doc, base)
     folder = _goma.SweepFolder(os.fspath(out), doc, cells, force=force)
+    try:
+        return _run(folder, cells, out, backend, address, workers, shard_size, retries, progress, started)
+    finally:
+        folder.close()
+
+
+def _run(
+    folder: Any,
+    cells: List[Dict[str, Any]],
+    out: PathLike,
+    backend: str,
+    address: Optional[str],
+    workers: Optional[int],
+    shard_size: int,
+    retries: int,
+    progress: bool,
+    started: float,
+) -> Dict[str, Any]:
+    """The body of :func:`sweep` once its folder is claimed."""
     shards, remaining, skipped, total = _plan(folder, cells, shard_size)
     summaries: Dict[int, Dict[str, Any]] = {}
     bar = _Progress(len(cells), total, 0, total - sum(remaining), progress)

@@ -64,7 +64,13 @@ fn run_shard(py: Python<'_>, cell: &Bound<'_, PyAny>, episodes: Vec<EpisodeKey>,
 /// --out` writes, and the grid table at the end.
 #[pyclass(module = "goma._goma", frozen)]
 struct SweepFolder {
-    state: Shared<Folder>,
+    /// `None` once closed.
+    state: Shared<Option<Folder>>,
+}
+
+/// The folder of an open `SweepFolder`.
+fn open(state: &mut Option<Folder>) -> PyResult<&mut Folder> {
+    state.as_mut().ok_or_else(|| crate::errors::GomaError::new_err("this SweepFolder is closed"))
 }
 
 struct Folder {
@@ -99,7 +105,7 @@ impl SweepFolder {
             let cells: Vec<Cell> = cells.iter().map(cell_of).collect::<PyResult<_>>()?;
             let dir = SweepDir::open(&out, &to_json(grid)?, &cells, force).map_err(PyGomaError::from)?;
             let (open, summaries) = (cells.iter().map(|_| None).collect(), vec![None; cells.len()]);
-            Ok(Self { state: Shared::new("SweepFolder", Folder { dir, cells, open, summaries }) })
+            Ok(Self { state: Shared::new("SweepFolder", Some(Folder { dir, cells, open, summaries })) })
         })
     }
 
@@ -108,7 +114,7 @@ impl SweepFolder {
     fn open_cell(&self, py: Python<'_>, index: usize) -> PyResult<Py<PyAny>> {
         guarded(|| {
             let mut state = self.state.write()?;
-            let cell = state.cell(index)?;
+            let cell = open(&mut state)?.cell(index)?;
             let doc = serde_json::json!({ "episodes": cell.episodes(), "pending": cell.pending(), "complete": cell.is_complete() });
             from_json(py, &doc)
         })
@@ -128,7 +134,7 @@ impl SweepFolder {
                 })
                 .collect::<PyResult<_>>()?;
             let mut state = self.state.write()?;
-            Ok(state.cell(index)?.append(records).map_err(PyGomaError::from)?)
+            Ok(open(&mut state)?.cell(index)?.append(records).map_err(PyGomaError::from)?)
         })
     }
 
@@ -136,7 +142,8 @@ impl SweepFolder {
     /// it; returns its `summary.json` text.
     fn finish_cell(&self, index: usize) -> PyResult<String> {
         guarded(|| {
-            let mut state = self.state.write()?;
+            let mut guard = self.state.write()?;
+            let state = open(&mut guard)?;
             let summary = state.cell(index)?.finish().map_err(PyGomaError::from)?;
             let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
             state.summaries[index] = Some(summary);
@@ -149,7 +156,9 @@ impl SweepFolder {
     /// when every cell is); returns the grid table as text.
     fn finish(&self) -> PyResult<String> {
         guarded(|| {
-            let state = self.state.read()?;
+            let guard = self.state.read()?;
+            let state =
+                guard.as_ref().ok_or_else(|| crate::errors::GomaError::new_err("this SweepFolder is closed"))?;
             let done: Vec<(Cell, serde_json::Value)> = state
                 .cells
                 .iter()
@@ -158,6 +167,14 @@ impl SweepFolder {
                 .collect();
             let all = done.len() == state.cells.len();
             Ok(state.dir.finish(&done, all).map_err(PyGomaError::from)?)
+        })
+    }
+
+    /// Release the folder (its lock): other runs may write into it then. Idempotent.
+    fn close(&self) -> PyResult<()> {
+        guarded(|| {
+            *self.state.write()? = None;
+            Ok(())
         })
     }
 }
