@@ -329,3 +329,12 @@ def test_the_cli_says_what_it_needs(tmp_path: Path, goma_bin: Path) -> None:
                          env=sweep_env(), capture_output=True, text=True, timeout=60)
     assert bad.returncode == 1 and "workers: a whole number of at least 1" in bad.stderr, bad.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_the_shipped_grid_is_goma_grids_default_with_two_seeds() -> None:
+    doc, base = goma.sweeps.load_grid(Path(__file__).parents[2] / "docs" / "grids" / "information.toml")
+    cells = _goma.sweep_cells(doc, base)
+    paper = [f"household:human_knows={h},assistant_knows={a}" for h in ("0", "0.15", "0.5") for a in ("0.5", "0.85", "1")]
+    paper += ["household:knowledge=complementary", "overcooked:planner=eager", "overcooked:planner=prior"]
+    assert [c["condition"] for c in cells] == [c for c in paper for _ in (0, 1)]
+    assert [c["seed"] for c in cells] == [0, 1] * 12
