@@ -24,7 +24,9 @@ import pytest
 import goma
 from goma import _goma
 
-import ray
+os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no report home from the tests' Ray
+
+import ray  # noqa: E402
 
 #: The issue's small grid: 2 conditions x 3 methods x 2 seeds (Overcooked's built-in recipes).
 SMALL = {
@@ -186,7 +188,9 @@ def finished_shards(out: Path, grid: Dict[str, Any], shard_size: int) -> Tuple[i
         path = out / cell["name"] / "episodes.jsonl"
         lines = keys(path) if path.exists() else []
         assert len(lines) == len(set(lines)), f"{cell['name']}: a record twice"
-        done = set(lines)
+        summary = out / cell["name"] / "summary.json"
+        complete = summary.exists() and json.loads(summary.read_text())["complete"]
+        done = set(order) if complete else set(lines)  # a complete cell keeps its records only
         episodes += len(done)
         shards += sum(all(e in done for e in order[k : k + shard_size]) for k in range(0, len(order), shard_size))
     folder.close()
@@ -235,6 +239,25 @@ def test_a_killed_driver_resumes_without_recomputing_or_duplicates(
     assert files(out) == files(tmp_path / "reference")
     again = goma.sweep(grid, out=out, shard_size=4, progress=False)
     assert (again["ran"], again["episodes"]) == (0, 0)
+
+
+def test_ctrl_c_keeps_what_finished_and_the_rerun_goes_on(tmp_path: Path, goma_bin: Path) -> None:
+    grid = tmp_path / "household.json"
+    grid.write_text(json.dumps(HOUSEHOLD))
+    out = tmp_path / "stopped"
+    command = [str(goma_bin), "sweep", str(grid), "--out", str(out), "--workers", "2", "--shard-size", "4"]
+    driver = subprocess.Popen(command, env=sweep_env(), start_new_session=True,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while journal_lines(out) < 20 and driver.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.killpg(driver.pid, signal.SIGINT)  # what Ctrl-C sends: the CLI and its Python alike
+    _, err = driver.communicate(timeout=60)
+    assert driver.returncode == 130, err
+    assert "finished shards are kept" in err and "run it again" in err
+    kept = journal_lines(out)
+    rerun = goma.sweep(grid, out=out, shard_size=4, progress=False)
+    assert rerun["resumed"] == kept and rerun["episodes"] + kept == 4 * 25 * 3
 
 
 def test_a_cell_is_refused_where_its_scenarios_differ(tmp_path: Path) -> None:
@@ -338,3 +361,16 @@ def test_the_shipped_grid_is_goma_grids_default_with_two_seeds() -> None:
     paper += ["household:knowledge=complementary", "overcooked:planner=eager", "overcooked:planner=prior"]
     assert [c["condition"] for c in cells] == [c for c in paper for _ in (0, 1)]
     assert [c["seed"] for c in cells] == [0, 1] * 12
+
+
+def test_the_readme_grid_is_a_grid(tmp_path: Path) -> None:
+    readme = (Path(__file__).parents[2] / "README.md").read_text()
+    block = readme.split("```toml\n# grid.toml\n", 1)[1].split("```", 1)[0]
+    (tmp_path / "grid.toml").write_text(block)
+    doc, base = goma.sweeps.load_grid(tmp_path / "grid.toml")
+    cells = _goma.sweep_cells(doc, base)
+    assert [c["name"] for c in cells][:2] == [
+        "household-knowledge=complementary-particles=10-seed=0",
+        "household-knowledge=complementary-particles=10-seed=1",
+    ]
+    assert len(cells) == 2 * 2 * 2 and cells[-1]["methods"] == ["no-comm", "goma"]
