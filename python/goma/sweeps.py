@@ -357,6 +357,9 @@ def _run(
             bar.update(episodes=len(shard.missing))
             if remaining[shard.cell] == 0:
                 finish(shard.cell)
+    except KeyboardInterrupt:
+        folder.finish()  # the table of the cells finished so far
+        raise
     finally:
         runner.close()
         bar.close()

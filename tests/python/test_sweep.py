@@ -256,6 +256,7 @@ def test_ctrl_c_keeps_what_finished_and_the_rerun_goes_on(tmp_path: Path, goma_b
     assert driver.returncode == 130, err
     assert "finished shards are kept" in err and "run it again" in err
     kept = journal_lines(out)
+    assert json.loads((out / "grid.json").read_text())["conditions"] == [], "the table of no finished cell"
     rerun = goma.sweep(grid, out=out, shard_size=4, progress=False)
     assert rerun["resumed"] == kept and rerun["episodes"] + kept == 4 * 25 * 3
 
