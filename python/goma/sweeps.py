@@ -174,8 +174,13 @@ class _Ray:
         self.ray = ray
         self.started = not ray.is_initialized()
         if self.started:
-            if address is None or address == "local":
-                ray.init(num_cpus=workers, include_dashboard=False, logging_level=logging.WARNING)
+            if address is None or address == "local":  # on loopback, as every server of goma
+                ray.init(
+                    num_cpus=workers,
+                    include_dashboard=False,
+                    logging_level=logging.WARNING,
+                    _node_ip_address="127.0.0.1",
+                )
             else:
                 ray.init(address=address, logging_level=logging.WARNING)
         self.task = ray.remote(num_cpus=1, max_retries=retries)(_run_shard)

@@ -54,7 +54,7 @@ seeds = [0, 1]
 
 @pytest.fixture(scope="module")
 def local_ray() -> Iterator[Any]:
-    ray.init(num_cpus=2, include_dashboard=False)
+    ray.init(num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1")
     try:
         yield ray
     finally:
@@ -110,6 +110,49 @@ def test_ray_gives_the_records_of_local_threads_and_of_the_cli(
     assert plotted.returncode == 0 and (tmp_path / "ray" / "grid.svg").stat().st_size > 1000, plotted.stderr
     grid_doc = json.loads((tmp_path / "ray" / "grid.json").read_text())
     assert [c["condition"] for c in grid_doc["conditions"]] == [c["label"] for c in on_ray["cells"]]
+
+
+CLUSTER = """\
+import sys
+from ray.cluster_utils import Cluster
+
+cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
+cluster.add_node(num_cpus=1)
+cluster.wait_for_nodes()
+print(cluster.address, flush=True)
+sys.stdin.read()  # until the test closes it
+cluster.shutdown()
+"""
+
+
+def test_an_existing_two_node_cluster_by_address_gives_the_same_records(tmp_path: Path, goma_bin: Path) -> None:
+    """A Ray cluster of two nodes (two raylets of one CPU each on this host, at its own address as
+    a cluster's nodes would be: Ray does not take a loopback address for a cluster it joins),
+    started apart from the sweep and joined by `goma sweep --ray ADDRESS`."""
+    local = goma.sweep(SMALL, out=tmp_path / "local", progress=False)
+    cluster = subprocess.Popen([sys.executable, "-c", CLUSTER], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True, env={**os.environ, "RAY_USAGE_STATS_ENABLED": "0"})
+    try:
+        assert cluster.stdout is not None and cluster.stdin is not None
+        address = cluster.stdout.readline().strip()  # the head's GCS
+        assert address.rsplit(":", 1)[-1].isdigit(), address
+        grid = tmp_path / "small.toml"
+        grid.write_text(SMALL_TOML)
+        run = subprocess.run([str(goma_bin), "sweep", str(grid), "--out", str(tmp_path / "cluster"), "--ray", address,
+                              "--quiet", "--shard-size", "4"], env=sweep_env(), capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        assert files(tmp_path / "cluster") == files(tmp_path / "local")
+        assert run.stdout == local["table"]
+    finally:
+        if cluster.stdin is not None:
+            cluster.stdin.close()
+        try:
+            cluster.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            cluster.kill()
+            cluster.wait(timeout=30)
+        if cluster.stdout is not None:
+            cluster.stdout.close()
 
 
 def shard_titles() -> Set[int]:
