@@ -418,3 +418,18 @@ def test_the_readme_grid_is_a_grid(tmp_path: Path) -> None:
         "household-knowledge=complementary-particles=10-seed=1",
     ]
     assert len(cells) == 2 * 2 * 2 and cells[-1]["methods"] == ["no-comm", "goma"]
+
+
+def test_scenario_files_changed_between_sweeps_are_seen(tmp_path: Path) -> None:
+    (tmp_path / "episodes").mkdir()
+    episode = tmp_path / "episodes" / "tiny.json"
+    shutil.copy(goma.EXAMPLE_EPISODE, episode)
+    grid = {"domains": ["household"], "methods": ["no-comm"], "runs": 1, "scenarios": {"household": str(tmp_path / "episodes")}}
+    before = goma.sweep(grid, out=tmp_path / "out", progress=False)
+    episode.write_text(episode.read_text() + "\n")  # the same episode, other bytes
+    with pytest.raises(goma.SweepError, match="its scenarios have changed since"):
+        goma.sweep(grid, out=tmp_path / "out", progress=False)
+    after = goma.sweep(grid, out=tmp_path / "again", progress=False)
+    planned = [json.loads((tmp_path / d / "sweep.json").read_text())["cells"][0]["hash"] for d in ("out", "again")]
+    assert planned[0] != planned[1], "this process read the files afresh"
+    assert after["cells"][0]["summary"]["sources"] != before["cells"][0]["summary"]["sources"]

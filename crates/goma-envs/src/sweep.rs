@@ -180,22 +180,25 @@ fn source_hash(scenarios: &dyn Scenarios) -> Result<String, Error> {
     Ok(p.source.json()["hash"].as_str().unwrap_or_default().to_string())
 }
 
-/// The scenarios of `domain` at `source`, from [`LOADED`] when they were loaded with `hash`
-/// (any hash when `None`), else loaded (and checked against `hash`).
+/// The scenarios of `domain` at `source`: from [`LOADED`] when they were loaded with `hash`;
+/// without a hash (planning a sweep) always read afresh, so that files changed since an earlier
+/// sweep of this process are seen. Returns them with the hash of what was read.
 fn scenarios_of(
     domain: &dyn Domain,
     source: Option<&Path>,
     hash: Option<&str>,
 ) -> Result<(Arc<dyn Scenarios>, String), Error> {
-    let mut cache = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-    let hit = cache
-        .iter()
-        .find(|((d, s, h), _)| d == domain.name() && s.as_deref() == source && hash.is_none_or(|want| want == h));
-    if let Some(((_, _, h), scenarios)) = hit {
-        return Ok((Arc::clone(scenarios), h.clone()));
+    let same = |d: &str, s: Option<&Path>| d == domain.name() && s == source;
+    if let Some(want) = hash {
+        let cache = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, scenarios)) = cache.iter().find(|((d, s, h), _)| same(d, s.as_deref()) && h == want) {
+            return Ok((Arc::clone(scenarios), want.to_string()));
+        }
     }
     let scenarios: Arc<dyn Scenarios> = Arc::from(domain.scenarios(source, None)?);
     let found = source_hash(&*scenarios)?;
+    let mut cache = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    cache.retain(|((d, s, h), _)| !(same(d, s.as_deref()) && *h == found));
     if cache.len() >= KEEP_LOADED {
         cache.remove(0);
     }
