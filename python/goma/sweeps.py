@@ -20,7 +20,7 @@ Records stream into ``out/<cell>/episodes.jsonl`` as shards finish; once a cell 
 episode its folder is exactly what ``goma eval --out`` writes for it (records in order,
 ``summary.json``). ``out/grid.json`` and ``out/grid.md`` hold the grid table (``goma plot
 out`` draws it). Running the same sweep into the same folder again resumes it: finished
-shards are skipped and no record is written twice. ``python -m goma.sweep GRID --out DIR
+shards are skipped and no record is written twice. ``python -m goma sweep GRID --out DIR
 [--ray ADDRESS]`` and ``goma sweep`` are the same on the command line.
 """
 
@@ -106,30 +106,41 @@ class _Shard:
         self.missing = missing
 
 
-def _plan(folder: Any, cells: List[Dict[str, Any]], shard_size: int) -> Tuple[List[_Shard], List[int], int, int]:
-    """The shards still to run, the episodes each cell still needs, how many shards are done,
-    and how many episodes the sweep has in all.
+class _Plan:
+    """What a sweep still runs: its ``shards``, the episodes each cell still needs
+    (``remaining``), how many shards are done (``skipped``), its episodes in all (``total``) and
+    each cell's name in the table (``labels``)."""
+
+    def __init__(self) -> None:
+        self.shards: List[_Shard] = []
+        self.remaining: List[int] = []
+        self.labels: List[str] = []
+        self.skipped = 0
+        self.total = 0
+
+
+def _plan(folder: Any, cells: List[Dict[str, Any]], shard_size: int) -> _Plan:
+    """The sweep's :class:`_Plan`.
 
     A cell's episodes, in ``goma eval``'s order, are cut into shards of ``shard_size``; a
     shard whose episodes are all in the folder is skipped, one cut short by a kill runs only
     the episodes it lacks.
     """
-    shards: List[_Shard] = []
-    remaining: List[int] = []
-    skipped = total = 0
+    plan = _Plan()
     for i, _ in enumerate(cells):
         state = folder.open_cell(i)
         pending = {tuple(e) for e in state["pending"]}
         episodes = [tuple(e) for e in state["episodes"]]
-        remaining.append(len(pending))
-        total += len(episodes)
+        plan.remaining.append(len(pending))
+        plan.labels.append(state["label"])
+        plan.total += len(episodes)
         for k in range(0, len(episodes), shard_size):
             missing = [e for e in episodes[k : k + shard_size] if e in pending]
             if missing:
-                shards.append(_Shard(i, k // shard_size, missing))
+                plan.shards.append(_Shard(i, k // shard_size, missing))
             else:
-                skipped += 1
-    return shards, remaining, skipped, total
+                plan.skipped += 1
+    return plan
 
 
 def _run_shard(cell: Dict[str, Any], episodes: List[Episode]) -> Tuple[str, List[str]]:
@@ -334,9 +345,10 @@ def _run(
     started: float,
 ) -> Dict[str, Any]:
     """The body of :func:`sweep` once its folder is claimed."""
-    shards, remaining, skipped, total = _plan(folder, cells, shard_size)
+    plan = _plan(folder, cells, shard_size)
+    shards, remaining = plan.shards, plan.remaining
     summaries: Dict[int, Dict[str, Any]] = {}
-    bar = _Progress(len(cells), total, 0, total - sum(remaining), progress)
+    bar = _Progress(len(cells), plan.total, 0, plan.total - sum(remaining), progress)
 
     def finish(i: int) -> None:
         summaries[i] = json.loads(folder.finish_cell(i))
@@ -371,10 +383,12 @@ def _run(
     table = folder.finish()
     result = {
         "out": pathlib.Path(os.fspath(out)),
-        "cells": [{"name": c["name"], "label": _label(c), "summary": summaries.get(i)} for i, c in enumerate(cells)],
+        "cells": [
+            {"name": c["name"], "label": plan.labels[i], "summary": summaries.get(i)} for i, c in enumerate(cells)
+        ],
         "table": table,
-        "shards": len(shards) + skipped,
-        "skipped": skipped,
+        "shards": len(shards) + plan.skipped,
+        "skipped": plan.skipped,
         "ran": ran,
         "episodes": bar.done_episodes - bar.resumed,
         "resumed": bar.resumed,
@@ -388,11 +402,6 @@ def _run(
             f"{first['error']}); everything else is in {os.fspath(out)}; run the same sweep again to retry them"
         )
     return result
-
-
-def _label(cell: Mapping[str, Any]) -> str:
-    source = f" {cell['source']}" if cell.get("source") else ""
-    return f"{cell['condition']} seed={cell['seed']}{source}"
 
 
 def _failure(shard: _Shard, cells: List[Dict[str, Any]], outcome: Outcome) -> Optional[Dict[str, Any]]:

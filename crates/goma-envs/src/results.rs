@@ -206,26 +206,27 @@ impl ResultsDir {
     pub fn finish(&self, records: &[EpisodeRecord], summary: &serde_json::Value) -> Result<(), ResultsError> {
         self.check()?;
         let plan = self.plan.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clone();
-        finish(&self.dir, records, summary, plan)
+        finish(&self.dir, records, summary, plan).map(|_| ())
     }
 }
 
 /// A complete run of results folder `dir`: `episodes.jsonl` becomes `records` in order and
 /// `summary.json` the `summary` with `"complete": true` and the `plan` it began with, each
-/// replaced whole.
+/// replaced whole. Returns the `summary.json` document written.
 pub fn finish(
     dir: &Path,
     records: &[EpisodeRecord],
     summary: &serde_json::Value,
     plan: Option<serde_json::Value>,
-) -> Result<(), ResultsError> {
+) -> Result<serde_json::Value, ResultsError> {
     write_atomic(&dir.join(EPISODES), crate::eval::episodes_jsonl(records).as_bytes())?;
     let mut doc = summary.clone();
     doc["complete"] = serde_json::Value::Bool(true);
     if let Some(plan) = plan {
         doc["plan"] = plan;
     }
-    write_json(&dir.join(SUMMARY), &doc)
+    write_json(&dir.join(SUMMARY), &doc)?;
+    Ok(doc)
 }
 
 /// Before a run writes into results folder `dir`: when `resuming`, check that `manifest` (the
@@ -255,13 +256,19 @@ pub fn begin(dir: &Path, has_episodes: bool, resuming: bool, manifest: &serde_js
 fn check_manifest(dir: &Path, path: &Path, text: &str, manifest: &serde_json::Value) -> Result<(), ResultsError> {
     let was: serde_json::Value = serde_json::from_str(text)
         .map_err(|e| ResultsError::Io { path: path.to_path_buf(), source: io::Error::other(e) })?;
-    for what in ["plan", "settings", "seed", "sources", "version"] {
-        if was.get(what) != manifest.get(what) {
+    match differs(&was, manifest) {
+        Some(what) => {
             let was = was.get(what).map_or_else(|| "nothing recorded".to_string(), ToString::to_string);
-            return Err(ResultsError::Mismatch { dir: dir.to_path_buf(), what: what.into(), was });
+            Err(ResultsError::Mismatch { dir: dir.to_path_buf(), what: what.into(), was })
         }
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// The first part of a run's manifest (`plan`, `settings`, `seed`, `sources`, `version`) in
+/// which the `summary.json` document `was` differs from `manifest`; `None` when it is that run's.
+pub fn differs(was: &serde_json::Value, manifest: &serde_json::Value) -> Option<&'static str> {
+    ["plan", "settings", "seed", "sources", "version"].into_iter().find(|what| was.get(what) != manifest.get(what))
 }
 
 /// Append `records` to the journal at `path` (created when missing) in one write of whole lines.

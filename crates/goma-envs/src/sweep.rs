@@ -16,7 +16,7 @@
 //!   `goma plot DIR` draws `grid.json`.
 //! - `.goma.lock` while a sweep writes into it.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -463,6 +463,8 @@ fn check_unique(cells: &[Cell]) -> Result<(), Error> {
 pub struct SweepDir {
     dir: PathBuf,
     fresh: bool,
+    /// `sweep.json` as written.
+    doc: serde_json::Value,
     _claimed: Claimed,
 }
 
@@ -495,7 +497,7 @@ impl SweepDir {
             "complete": false,
         });
         results::write_json(&path, &doc)?;
-        Ok(SweepDir { dir: dir.to_path_buf(), fresh: force, _claimed: claimed })
+        Ok(SweepDir { dir: dir.to_path_buf(), fresh: force, doc, _claimed: claimed })
     }
 
     /// The folder.
@@ -517,10 +519,11 @@ impl SweepDir {
         let manifest = cell.manifest(&loaded)?;
         let complete = is_complete(&dir, &manifest);
         let keys = cell.episodes(&loaded);
+        let planned: HashSet<EpisodeKey> = keys.iter().cloned().collect();
         let mut done = HashMap::new();
         if !complete {
             for r in results::read_journal(&journal).map_err(SweepError::from)? {
-                if !keys.contains(&key_of(&r)) || r.domain != loaded.domain.name() {
+                if !planned.contains(&key_of(&r)) || r.domain != loaded.domain.name() {
                     let what = format!("{}: holds an episode that is not one of the cell's: {r:?}", journal.display());
                     return Err(SweepError::Foreign { cell: cell.name.clone(), what }.into());
                 }
@@ -528,7 +531,7 @@ impl SweepDir {
             }
             results::begin(&dir, !done.is_empty(), true, &manifest).map_err(SweepError::from)?;
         }
-        Ok(CellDir { cell: cell.clone(), dir, loaded, manifest, keys, done, complete })
+        Ok(CellDir { cell: cell.clone(), dir, loaded, manifest, keys, planned, done, complete })
     }
 
     /// After the cells: `grid.json` and `grid.md` of those complete (`summaries`: each cell
@@ -552,12 +555,9 @@ impl SweepDir {
         results::write_json(&self.dir.join("grid.json"), &table::grid_json(&docs)).map_err(err)?;
         results::write_atomic(&self.dir.join("grid.md"), table::render_rows(&rows, true).as_bytes()).map_err(err)?;
         if all {
-            let path = self.dir.join(SWEEP);
-            let text =
-                fs::read_to_string(&path).map_err(|source| err(ResultsError::Io { path: path.clone(), source }))?;
-            let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+            let mut doc = self.doc.clone();
             doc["complete"] = serde_json::Value::Bool(true);
-            results::write_json(&path, &doc).map_err(err)?;
+            results::write_json(&self.dir.join(SWEEP), &doc).map_err(err)?;
         }
         Ok(table::render_rows(&rows, false))
     }
@@ -567,8 +567,7 @@ impl SweepDir {
 fn is_complete(dir: &Path, manifest: &serde_json::Value) -> bool {
     let Ok(text) = fs::read_to_string(dir.join(results::SUMMARY)) else { return false };
     let Ok(doc) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
-    doc["complete"] == serde_json::Value::Bool(true)
-        && ["plan", "settings", "seed", "sources", "version"].iter().all(|k| doc.get(k) == manifest.get(k))
+    doc["complete"] == serde_json::Value::Bool(true) && results::differs(&doc, manifest).is_none()
 }
 
 /// Refuse a folder whose `sweep.json` (`text`) is of other cells.
@@ -605,6 +604,8 @@ pub struct CellDir {
     loaded: Loaded,
     manifest: serde_json::Value,
     keys: Vec<EpisodeKey>,
+    /// `keys`, to look records up in.
+    planned: HashSet<EpisodeKey>,
     done: HashMap<EpisodeKey, EpisodeRecord>,
     complete: bool,
 }
@@ -631,21 +632,23 @@ impl CellDir {
     /// Append a shard's `records` to the journal — those not there yet (a retried shard's are);
     /// each must be one of the cell's episodes. Returns how many were new.
     pub fn append(&mut self, records: Vec<EpisodeRecord>) -> Result<usize, Error> {
-        let mut new = Vec::new();
+        let mut new: HashMap<EpisodeKey, EpisodeRecord> = HashMap::new();
+        let mut order = Vec::new();
         for r in records {
             let key = key_of(&r);
-            if !self.keys.contains(&key) || r.domain != self.loaded.domain.name() {
+            if !self.planned.contains(&key) || r.domain != self.loaded.domain.name() {
                 let what = format!("({}, {}, run {}) is not one of its episodes", r.scenario, r.method, r.run);
                 return Err(SweepError::Foreign { cell: self.cell.name.clone(), what }.into());
             }
-            if !self.done.contains_key(&key) && !new.iter().any(|n: &EpisodeRecord| key_of(n) == key) {
-                new.push(r);
+            if !self.done.contains_key(&key) && !new.contains_key(&key) {
+                order.push(key.clone());
+                new.insert(key, r);
             }
         }
-        results::append_journal(&self.dir.join(results::EPISODES), &new).map_err(SweepError::from)?;
-        let count = new.len();
-        self.done.extend(new.into_iter().map(|r| (key_of(&r), r)));
-        Ok(count)
+        let lines: Vec<EpisodeRecord> = order.iter().filter_map(|k| new.get(k).cloned()).collect();
+        results::append_journal(&self.dir.join(results::EPISODES), &lines).map_err(SweepError::from)?;
+        self.done.extend(new);
+        Ok(lines.len())
     }
 
     /// Once every episode is in: the folder `goma eval --out` writes for the cell (records in
@@ -662,9 +665,10 @@ impl CellDir {
             let batch =
                 l.scenarios.evaluate(&self.cell.methods, self.cell.runs, self.cell.seed, &l.settings, &control)?;
             let summary = crate::eval::summary_json(std::slice::from_ref(&batch));
-            results::finish(&self.dir, &batch.records, &summary, self.manifest.get("plan").cloned())
-                .map_err(SweepError::from)?;
+            let plan = self.manifest.get("plan").cloned();
+            let written = results::finish(&self.dir, &batch.records, &summary, plan).map_err(SweepError::from)?;
             self.complete = true;
+            return Ok(written);
         }
         let text = fs::read_to_string(&path)
             .map_err(|source| SweepError::from(ResultsError::Io { path: path.clone(), source }))?;

@@ -110,12 +110,17 @@ impl SweepFolder {
     }
 
     /// Open cell `index`: `{"episodes": every (scenario, method, run) it runs, in order,
-    /// "pending": those not run yet, "complete": whether its folder already holds its results}`.
+    /// "pending": those not run yet, "complete": whether its folder already holds its results,
+    /// "label": how the grid table names it}`.
     fn open_cell(&self, py: Python<'_>, index: usize) -> PyResult<Py<PyAny>> {
         guarded(|| {
             let mut state = self.state.write()?;
-            let cell = open(&mut state)?.cell(index)?;
-            let doc = serde_json::json!({ "episodes": cell.episodes(), "pending": cell.pending(), "complete": cell.is_complete() });
+            let folder = open(&mut state)?;
+            let label = folder.cells.get(index).map(Cell::label);
+            let cell = folder.cell(index)?;
+            let doc = serde_json::json!({
+                "episodes": cell.episodes(), "pending": cell.pending(), "complete": cell.is_complete(), "label": label,
+            });
             from_json(py, &doc)
         })
     }
