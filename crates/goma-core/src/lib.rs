@@ -41,8 +41,8 @@ pub use astar::{astar, astar_limited, Cost, SearchLimit};
 pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
 pub use mind::{
-    Agent, BoltzmannActions, ConfigError, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig, GomaDomain, Mind,
-    Planned, Scored, TeamCost, ValueDecision,
+    decide_by_playouts, Agent, BoltzmannActions, ConfigError, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig,
+    GomaDomain, Mind, Planned, PlayoutConfig, PlayoutDecision, Sample, Scored, TeamCost, ValueDecision,
 };
 pub use policy::{kl, Policy};
 pub use seed::{copy_rng, derive_seed, seeded_rng, Rng};

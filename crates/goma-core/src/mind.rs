@@ -16,7 +16,9 @@ use crate::policy::{kl, Policy};
 use crate::seed::{derive_seed, seeded_rng, Rng};
 use crate::utterance::Utterance;
 
+pub mod playout;
 mod value;
+pub use playout::{decide_by_playouts, PlayoutConfig, PlayoutDecision, Sample};
 pub use value::{Planned, TeamCost, ValueDecision};
 
 /// Whose plan.
@@ -42,11 +44,14 @@ pub struct GomaConfig {
     pub h_max: f64,
     /// Communication cost C of one utterance, subtracted from its reward.
     pub comm_cost: f64,
+    /// How GOMA-value plays the team out ([`playout`]).
+    #[serde(default)]
+    pub playout: PlayoutConfig,
 }
 
 impl Default for GomaConfig {
     fn default() -> Self {
-        Self { particles: 10, beta: 2.0, epsilon: 0.05, h_max: 0.1, comm_cost: 0.5 }
+        Self { particles: 10, beta: 2.0, epsilon: 0.05, h_max: 0.1, comm_cost: 0.5, playout: PlayoutConfig::default() }
     }
 }
 
@@ -65,6 +70,16 @@ impl GomaConfig {
         }
         if self.epsilon == 0.0 || self.epsilon > 1.0 {
             return Err(ConfigError::Epsilon(self.epsilon));
+        }
+        let p = &self.playout;
+        if p.playouts == 0 || p.horizon == 0 || p.candidates == 0 {
+            return Err(ConfigError::Playout(format!(
+                "playouts, horizon and candidates must be at least 1, got {}, {} and {}",
+                p.playouts, p.horizon, p.candidates
+            )));
+        }
+        if !(p.confidence > 0.0 && p.confidence < 1.0) {
+            return Err(ConfigError::Playout(format!("confidence must be in (0, 1), got {}", p.confidence)));
         }
         Ok(())
     }
@@ -87,6 +102,9 @@ pub enum ConfigError {
     /// ε outside (0, 1].
     #[error("epsilon must be in (0, 1], got {0}")]
     Epsilon(f64),
+    /// A play-out setting out of its range (the message names it).
+    #[error("{0}")]
+    Playout(String),
 }
 
 /// What GOMA needs from a domain: costs-to-go of next actions from an off-the-shelf planner,

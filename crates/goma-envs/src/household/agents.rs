@@ -134,6 +134,16 @@ impl Body {
         Self { seat, belief, at: None, sample, rng, seed, redraws: vec![0; layout.objects.len()] }
     }
 
+    /// A body imagined with `belief` at `at` (a play-out's human, from a particle of the
+    /// assistant's mind): its determinisation is drawn from the belief as [`Body::new`] draws it.
+    pub fn imagined(seat: usize, belief: LocationBelief, at: Option<NodeId>, seed: u64) -> Self {
+        let sample = (0..belief.belief.len())
+            .map(|i| belief.belief.factor(i).sample(&mut seeded_rng(derive_seed(seed, &[7, i as u64, 0]))))
+            .collect();
+        let redraws = vec![0; belief.belief.len()];
+        Self { seat, belief, at, sample, rng: seeded_rng(seed), seed, redraws }
+    }
+
     /// Observe and keep the determinisation consistent with the belief.
     pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph) -> Observation {
         let obs = observe(layout, graph, self.seat);
@@ -387,6 +397,11 @@ impl SimHuman {
         let forced = starting_knowledge(layout, config.knowledge, &goal, planned_request.as_deref().unwrap_or(&[]), 0);
         let body = Body::new(0, layout, graph, config.human_p_known, &forced, derive_seed(seed, &[0]));
         Self { body, goal, delegated: Vec::new(), pending_answers: Vec::new(), planned_request, config }
+    }
+
+    /// A human imagined in a play-out: `body`, pursuing `goal`, having asked for `delegated`.
+    pub fn imagined(body: Body, goal: Goal, delegated: Vec<Predicate>, config: HouseholdConfig) -> Self {
+        Self { body, goal, delegated, pending_answers: Vec::new(), planned_request: None, config }
     }
 
     /// The step-0 request: a random non-empty subset of the goal (the whole goal never), the one

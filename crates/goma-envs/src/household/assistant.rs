@@ -35,6 +35,8 @@ pub struct Helper {
     shared: Vec<bool>,
     last_said: Utterance,
     seed: u64,
+    /// In a play-out the mind is frozen: no particle propagation, no goal inference.
+    frozen: bool,
 }
 
 impl Helper {
@@ -78,6 +80,7 @@ impl Helper {
             shared: vec![false; n],
             last_said: Utterance::None,
             seed,
+            frozen: false,
         }
     }
 
@@ -167,7 +170,7 @@ impl Helper {
     /// Perceive, and propagate the particles with the human's sampled observation and what was said.
     pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Observation {
         let obs = self.body.perceive(layout, graph);
-        if self.mind.is_some() {
+        if self.mind.is_some() && !self.frozen {
             let said = std::mem::replace(&mut self.last_said, Utterance::None);
             let seed = derive_seed(self.seed, &[4, u64::from(t)]);
             let belief = self.body.belief.belief.clone();
@@ -191,7 +194,7 @@ impl Helper {
         t: u32,
     ) {
         let informative = matches!(action.verb, Verb::Grab | Verb::PutBack | Verb::PutIn | Verb::Open | Verb::Walk);
-        if !informative || self.goal_space.len() < 2 {
+        if !informative || self.goal_space.len() < 2 || self.frozen {
             return;
         }
         let Some(mut mind) = self.mind.take() else { return };
@@ -300,6 +303,17 @@ impl Helper {
             }
         }
         self.last_said = speech.said.clone();
+    }
+
+    /// This assistant as a play-out continues it: the same belief, goal posterior and work
+    /// list, its mind frozen (no propagation, no goal inference: the play-out's cost is the
+    /// plan it holds now), its body's random stream drawn afresh from `seed`.
+    pub fn frozen(&self, seed: u64) -> Self {
+        let mut copy = self.clone();
+        copy.frozen = true;
+        copy.body = Body::imagined(copy.body.seat, copy.body.belief.clone(), copy.body.at, seed);
+        copy.body.sample.clone_from(&self.body.sample);
+        copy
     }
 
     /// The seed of GOMA's decision at step `t`.

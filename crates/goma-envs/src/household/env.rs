@@ -368,6 +368,12 @@ impl HumanPolicy {
         (self.human.act(&self.layout, &world.graph), says)
     }
 
+    /// A play-out's human: `human` in `layout`, having perceived the world of step `t` up to
+    /// now (its next [`HumanPolicy::step_line`] at `t` perceives again, as the runner does).
+    pub(crate) fn imagined(layout: Layout, human: SimHuman, t: u32) -> HumanPolicy {
+        HumanPolicy { layout, human, seen_step: Some(t), asks: false }
+    }
+
     /// The simulated human itself (for the `oracle` reference, which reads its mind).
     pub(crate) fn human(&self) -> &SimHuman {
         &self.human
@@ -413,6 +419,34 @@ impl AssistantPolicy {
             ));
         }
         Ok(policy)
+    }
+
+    /// A play-out's assistant: `assistant` (a [`Helper::frozen`] copy) with a silent speaker,
+    /// at step `t`, believing the human at `human_at`; it has taken in step `t` up to its speech.
+    pub(crate) fn continuation(
+        layout: &Layout,
+        assistant: Helper,
+        human_at: Option<NodeId>,
+        t: u32,
+    ) -> AssistantPolicy {
+        let config = assistant.config.clone();
+        AssistantPolicy {
+            layout: layout.clone(),
+            assistant,
+            speaker: Box::new(super::speaker::Silent),
+            config,
+            seen_step: Some(t),
+            human_at,
+            saved_goals: None,
+            questions: Vec::new(),
+        }
+    }
+
+    /// Its action at step `t` after `speech`, as [`AssistantPolicy::respond_line`] takes it
+    /// once the speaker has spoken (a play-out's first step).
+    pub(crate) fn act_after(&mut self, world: &World, speech: &Speech) -> Option<ScriptLine> {
+        self.assistant.record(speech);
+        self.assistant.act(&self.layout, &world.graph)
     }
 
     /// The assistant of `method`, references included (None for `single`).
@@ -673,7 +707,7 @@ impl AssistantPolicy {
 
 /// Where the assistant stands in `world`: what its speaker sees.
 fn scene<'a>(layout: &'a Layout, world: &'a World, human_at: Option<NodeId>) -> Scene<'a> {
-    Scene { layout, graph: &world.graph, human_at, t: world.t }
+    Scene { layout, graph: &world.graph, human_at, t: world.t, world: Some(world) }
 }
 
 /// The assistant's mind as plain data ([`AssistantPolicy::report`]; `HouseholdAssistant.mind()`

@@ -163,6 +163,20 @@ impl Layout {
     }
 }
 
+/// Move `obj` (held by nobody) to location value `value` of `layout` (a place, not a hand):
+/// inside a room, on a surface, or inside a container, in that place's room.
+pub fn relocate(graph: &mut SceneGraph, layout: &Layout, obj: NodeId, value: usize) {
+    let Some(place) = layout.places.get(value) else { return };
+    graph.remove_out_edges(obj, &[Relation::On, Relation::Inside, Relation::Close], true);
+    graph.add_edge(obj, Relation::Inside, place.room);
+    match place.kind {
+        PlaceKind::Room => return,
+        PlaceKind::Surface => graph.add_edge(obj, Relation::On, place.id),
+        PlaceKind::Openable | PlaceKind::Container => graph.add_edge(obj, Relation::Inside, place.id),
+    }
+    graph.add_edge_both(obj, Relation::Close, place.id);
+}
+
 /// One agent's observation at a step.
 #[derive(Debug, Clone, Default)]
 pub struct Observation {

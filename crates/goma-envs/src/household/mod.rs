@@ -22,6 +22,7 @@ pub(crate) mod oracle;
 pub mod phrase;
 pub mod plan;
 pub mod planner;
+pub mod playout;
 pub mod runner;
 pub mod script;
 pub mod speaker;

@@ -187,28 +187,52 @@ fn play(
     let mut log = Vec::new();
     watch(&world, None);
     while !world.is_done() {
-        let (h, human_says) = human.step_line(&world, &to_human);
-        let (a, assistant_says) = match assistant.as_mut() {
-            Some(p) => {
-                p.listen(&world, &to_assistant);
-                p.perceive(&world);
-                hook(&world, p);
-                p.respond_line(&world, h.as_ref(), Some(human.human()))
-            }
-            None => (None, Vec::new()),
-        };
         let t = world.t;
-        let errors = world.step_lines([h, a]);
-        if let Some(p) = assistant.as_mut() {
-            p.take_outcomes(&world);
-        }
-        utterances += assistant_says.len() as u32;
-        log.push(step_log(t, &world, errors, &human_says, &assistant_says, assistant.as_ref()));
+        let step = team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, hook);
+        utterances += step.assistant_says.len() as u32;
+        log.push(step_log(t, &world, step.errors, &step.human_says, &step.assistant_says, assistant.as_ref()));
         watch(&world, log.last());
-        to_assistant = human_says;
-        to_human = assistant_says;
+        to_assistant = step.human_says;
+        to_human = step.assistant_says;
     }
     (record(&world, method, run, ep_seed, utterances), log)
+}
+
+/// What one team step did: each seat's failure message and what each agent said.
+pub(crate) struct TeamStep {
+    /// Each seat's failure message (`None`: it did it, or did nothing).
+    pub errors: [Option<String>; 2],
+    /// The human's messages (they reach the assistant at the next step).
+    pub human_says: Vec<Message>,
+    /// The assistant's messages (they reach the human at the next step).
+    pub assistant_says: Vec<Message>,
+}
+
+/// One step of the team in the household's order, the one every loop over the step API
+/// takes (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, perceives
+/// and chooses; the assistant takes in `to_assistant`, perceives, is shown to `hook`, speaks
+/// and chooses (seeing the human's choice); the world does both, the human first; the
+/// assistant takes in the outcomes.
+pub(crate) fn team_step(
+    world: &mut World,
+    human: &mut HumanPolicy,
+    assistant: Option<&mut AssistantPolicy>,
+    to_human: &[Message],
+    to_assistant: &[Message],
+    hook: &mut AssistantHook<'_>,
+) -> TeamStep {
+    let (h, human_says) = human.step_line(world, to_human);
+    let Some(p) = assistant else {
+        let errors = world.step_lines([h, None]);
+        return TeamStep { errors, human_says, assistant_says: Vec::new() };
+    };
+    p.listen(world, to_assistant);
+    p.perceive(world);
+    hook(world, p);
+    let (a, assistant_says) = p.respond_line(world, h.as_ref(), Some(human.human()));
+    let errors = world.step_lines([h, a]);
+    p.take_outcomes(world);
+    TeamStep { errors, human_says, assistant_says }
 }
 
 /// The record of `world`'s episode as it stands, played by `method` in run `run` with the

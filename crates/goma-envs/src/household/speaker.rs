@@ -37,6 +37,9 @@ pub struct Scene<'a> {
     pub human_at: Option<NodeId>,
     /// The step.
     pub t: u32,
+    /// The world itself, for speakers that play the episode out (`goma-value`), which stay
+    /// silent without it.
+    pub world: Option<&'a super::env::World>,
 }
 
 /// What a speaker said this step.
@@ -286,7 +289,7 @@ fn symbolic_scores(layout: &Layout, scores: &[goma_core::Scored]) -> Vec<Utteran
 }
 
 /// GOMA's chosen utterance as the assistant's speech: the message, and the object talked about.
-fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -> Speech {
+pub(crate) fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -> Speech {
     let messages = match &utterance {
         Utterance::None => None,
         Utterance::Share { factor, value } => share_message(layout, graph, layout.objects[*factor], value.argmax()),
@@ -298,10 +301,9 @@ fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: Utterance) -
     Speech { messages: messages.into_iter().collect(), about: about.into_iter().collect(), said: utterance }
 }
 
-/// `goma-value`: GOMA's mind, particles and candidate utterances, each scored by the team cost
-/// the shared planner expects it to save, less the [`UTTERANCE_COST`] the team is charged for it
-/// (see [`goma_core::Mind::decide_by_value`] and the household's
-/// [`goma_core::TeamCost`] for [`super::goma::HouseholdView`]).
+/// `goma-value`: GOMA's mind, particles and candidate utterances, each judged by playing the
+/// team out with and without it and said only when its saving's lower confidence bound pays
+/// the [`UTTERANCE_COST`] the team is charged for it (see [`super::playout`]).
 ///
 /// [`UTTERANCE_COST`]: crate::eval::UTTERANCE_COST
 #[derive(Debug, Clone, Default)]
@@ -312,18 +314,10 @@ pub struct GomaValue {
 impl Speaker for GomaValue {
     fn speak(&mut self, scene: &Scene<'_>, helper: &Helper, _: Option<&SimHuman>) -> Speech {
         self.scores.clear();
-        let Some(mind) = helper.mind.as_ref() else { return Speech::default() };
-        let (layout, graph) = (scene.layout, scene.graph);
-        let view = helper.view(layout, graph, scene.human_at, helper.config.score_at_next_walk);
-        let decision = mind.decide_by_value(
-            &view,
-            &helper.body.belief.belief,
-            &helper.body.sample,
-            crate::eval::UTTERANCE_COST,
-            helper.decision_seed(scene.t),
-        );
-        self.scores = symbolic_scores(layout, &decision.scores);
-        utterance_speech(layout, graph, decision.utterance)
+        let Some(world) = scene.world else { return Speech::default() };
+        let (speech, scores) = super::playout::decide(scene, helper, world);
+        self.scores = scores;
+        speech
     }
 
     fn scores(&self) -> &[UtteranceScore] {
@@ -359,6 +353,7 @@ impl Speaker for Oracle {
 mod tests {
     use super::*;
     use crate::household::agents::HouseholdConfig;
+    use crate::household::env::World;
     use crate::household::episode::load_episode;
     use crate::household::goal::{goal_classes, Predicate};
 
@@ -381,7 +376,7 @@ mod tests {
     }
 
     fn at<'a>(layout: &'a Layout, graph: &'a SceneGraph, t: u32) -> Scene<'a> {
-        Scene { layout, graph, human_at: None, t }
+        Scene { layout, graph, human_at: None, t, world: None }
     }
 
     #[test]
@@ -443,44 +438,66 @@ mod tests {
         assert!(g.scores().iter().all(|s| s.utterance == "none"), "{:?}", g.scores());
     }
 
-    #[test]
-    fn goma_value_speaks_only_where_a_message_shortens_the_teams_plan() {
-        // The tiny kitchen's goal (two plates and a fork on the kitchen table) is known; the
-        // human asked for the fork; the particles' human knows where everything is but what is
-        // forgotten below.
+    /// The tiny kitchen (goal: two plates and a fork on the kitchen table) as a world, with an
+    /// assistant that knows where everything is, knows the goal and heard the request for the
+    /// fork; the particles' human knows where everything is but what `forgotten` names.
+    fn known_goal_world(forgotten: &[NodeId]) -> (World, Layout, Helper) {
         let config = HouseholdConfig { human_p_known: 1.0, known_goal: true, ..HouseholdConfig::default() };
-        let (graph, layout, mut helper) = asked_for_a_fork_with(config);
-        helper.know_goal(
-            &load_episode(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json"))
-                .unwrap()
-                .goal,
-        );
-        let prior = helper.body.belief.prior().clone();
-        let h_max = helper.config.h_max;
-        let forget = |helper: &mut Helper, id: NodeId| {
+        let (_, layout, mut helper) = asked_for_a_fork_with(config);
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_kitchen.json");
+        let episode = load_episode(&path).unwrap();
+        helper.know_goal(&episode.goal);
+        let (prior, h_max) = (helper.body.belief.prior().clone(), helper.config.h_max);
+        for &id in forgotten {
             let i = layout.object_of_node(id).unwrap();
             helper.mind.as_mut().unwrap().forget(i, &prior, h_max);
-            i
-        };
-        // The human does not know where the wineglass is, but no plan of the team needs it: a
-        // share would change its belief and save nothing.
-        let glass = forget(&mut helper, 34);
+        }
+        (World::new(episode), layout, helper)
+    }
+
+    fn in_world<'a>(layout: &'a Layout, world: &'a World, t: u32) -> Scene<'a> {
+        Scene { layout, graph: &world.graph, human_at: None, t, world: Some(world) }
+    }
+
+    #[test]
+    fn goma_value_is_silent_where_no_message_changes_the_outcome() {
+        // The human does not know where the wineglass is, but the goal does not need it: a share
+        // would change its belief and not one step of the team's.
+        // And where the assistant, knowing the goal and every place, does the plates itself, a
+        // share of a plate the human lacks saves nothing either.
+        for forgotten in [&[34][..], &[34, 31]] {
+            let (world, layout, helper) = known_goal_world(forgotten);
+            let mut g = GomaValue::default();
+            let speech = g.speak(&in_world(&layout, &world, 0), &helper, None);
+            assert!(speech.messages.is_empty(), "{:?}", g.scores());
+            let spoken = g.scores().iter().filter(|s| s.utterance != "none");
+            assert!(spoken.clone().all(|s| s.score <= -crate::eval::UTTERANCE_COST + 1e-9), "{:?}", g.scores());
+        }
+    }
+
+    #[test]
+    fn goma_value_silence_against_itself_saves_exactly_nothing() {
+        // Common random numbers: two play-outs of silence on one sample are the same episode.
+        let (world, layout, mut helper) = known_goal_world(&[31]);
+        let fork = layout.object_of_node(32).unwrap();
+        let prior = helper.body.belief.prior().clone();
+        helper.body.belief.belief.set_factor(fork, prior);
+        helper.body.refresh_samples();
+        let scene = in_world(&layout, &world, 0);
+        for index in 0..8 {
+            let sample = goma_core::Sample { index, of: 8, seed: 40 + index as u64 };
+            let a = super::super::playout::play_out_once(&scene, &helper, &world, None, sample);
+            let b = super::super::playout::play_out_once(&scene, &helper, &world, None, sample);
+            assert_eq!(a.to_bits(), b.to_bits());
+            assert!(a >= 1.0);
+        }
+    }
+
+    #[test]
+    fn goma_value_is_silent_without_a_world_to_play_out() {
+        let (graph, layout, helper) = asked_for_a_fork();
         let mut g = GomaValue::default();
-        let speech = g.speak(&at(&layout, &graph, 0), &helper, None);
-        assert!(speech.messages.is_empty(), "{:?}", g.scores());
-        let glass_name =
-            goma_core::Vocabulary::factor_name(&super::super::goma::HouseholdVocabulary { layout: &layout }, glass);
-        let glass_share = g.scores().iter().find(|s| s.utterance.contains(&glass_name)).expect("scored");
-        assert!((glass_share.score + crate::eval::UTTERANCE_COST).abs() < 1e-9, "{glass_share:?}");
-        // Once it does not know where the plate in the living-room cabinet is either, telling it
-        // shortens the human's plan, the team's longer one, by more than the message costs.
-        let plate = forget(&mut helper, 31);
-        let speech = g.speak(&at(&layout, &graph, 1), &helper, None);
-        assert_eq!(speech.about, vec![(plate, true)], "{:?}", g.scores());
-        assert_eq!(
-            speech.messages,
-            share_message(&layout, &graph, 31, layout.place_of_node(24).unwrap()).into_iter().collect::<Vec<_>>()
-        );
+        assert!(g.speak(&at(&layout, &graph, 0), &helper, None).messages.is_empty());
     }
 
     #[test]
