@@ -189,6 +189,7 @@ pub fn apply_eval(m: &ArgMatches, args: &mut EvalArgs) -> Result<()> {
         particles => g.particles, beta => g.beta, epsilon => g.epsilon, h_max => g.h_max,
         comm_cost => g.comm_cost, human_knows => g.human_knows, assistant_knows => g.assistant_knows,
         knowledge => g.knowledge, planner => g.planner, dawdle => args.dawdle, ask_every => args.ask_every,
+        playouts => g.playouts, horizon => g.horizon, candidates => g.candidates, confidence => g.confidence,
     );
     if !given(m, "known_goal") {
         g.known_goal |= s.known_goal;

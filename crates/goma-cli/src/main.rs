@@ -164,7 +164,7 @@ struct EvalArgs {
     domain: Option<String>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
     /// single,no-comm,heur-comm,goma; both also take `goma-value` and the reference `oracle`,
-    /// overcooked the reference `stage-oracle`; those are not run by default).
+    /// overcooked the references `stage-oracle` and `stage-teller`; those are not run by default).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     #[command(flatten)]
@@ -216,6 +216,14 @@ struct GomaArgs {
     knowledge: Option<goma_envs::household::agents::Knowledge>,
     #[arg(long, help = default_help("planner", "Overcooked: how agents time hot items: eager (against the other room's stages they know; the paper's) or prior (against a prior model of the other room)"))]
     planner: Option<goma_envs::overcooked::agents::Planner>,
+    #[arg(long, help = default_help("playouts", "Household goma-value: play-outs per candidate in each of its two sets (selection, estimation)"))]
+    playouts: Option<usize>,
+    #[arg(long, help = default_help("horizon", "Household goma-value: most steps a play-out runs"))]
+    horizon: Option<u32>,
+    #[arg(long, help = default_help("candidates", "Household goma-value: most candidate utterances played out per decision"))]
+    candidates: Option<usize>,
+    #[arg(long, help = default_help("confidence", "Household goma-value: one-sided confidence of the lower bound a saving must clear to be said"))]
+    confidence: Option<f64>,
 }
 
 impl GomaArgs {
@@ -234,6 +242,10 @@ impl GomaArgs {
             planner: self.planner,
             dawdle,
             ask_every,
+            playouts: self.playouts,
+            horizon: self.horizon,
+            candidates: self.candidates,
+            confidence: self.confidence,
         }
     }
 }

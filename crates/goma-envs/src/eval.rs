@@ -227,9 +227,9 @@ pub struct PairedTest {
 /// The methods whose paired tests a report carries: the paper's speaker and ours.
 pub const TESTED: [&str; 2] = ["goma", "goma-value"];
 
-/// The reference methods (free, perfect information of some kind) whose gain over `no-comm`
-/// bounds what a speaker can win.
-pub const REFERENCES: [&str; 2] = ["oracle", "stage-oracle"];
+/// The reference methods (perfect information of some kind; `stage-teller` pays for its words)
+/// whose gain over `no-comm` bounds what a speaker can win.
+pub const REFERENCES: [&str; 3] = ["oracle", "stage-oracle", "stage-teller"];
 
 /// The method bounds are measured from: the same team, silent.
 pub const SILENT: &str = "no-comm";

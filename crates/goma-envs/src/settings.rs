@@ -32,6 +32,14 @@ pub struct Settings {
     pub dawdle: Option<f64>,
     /// Overcooked: `heur-comm` asks every this many steps (5).
     pub ask_every: Option<u32>,
+    /// Household `goma-value`: play-outs per candidate in each of its two sets (16).
+    pub playouts: Option<usize>,
+    /// Household `goma-value`: most steps of a play-out (100).
+    pub horizon: Option<u32>,
+    /// Household `goma-value`: most candidates played out per decision (8).
+    pub candidates: Option<usize>,
+    /// Household `goma-value`: one-sided confidence of the saving's lower bound (0.9).
+    pub confidence: Option<f64>,
 }
 
 /// The most particles L a run may ask for (memory and time grow linearly with them).
@@ -95,7 +103,7 @@ pub fn particles(name: &str, value: i128) -> Result<usize, SettingsError> {
 }
 
 /// The names [`Settings::set`] takes.
-pub const SETTING_NAMES: [&str; 12] = [
+pub const SETTING_NAMES: [&str; 16] = [
     "particles",
     "beta",
     "epsilon",
@@ -108,13 +116,18 @@ pub const SETTING_NAMES: [&str; 12] = [
     "planner",
     "dawdle",
     "ask_every",
+    "playouts",
+    "horizon",
+    "candidates",
+    "confidence",
 ];
 
 /// The domain a setting belongs to (`household`, `overcooked`), or `None` for GOMA's own,
 /// which every domain takes.
 pub fn domain_of(name: &str) -> Option<&'static str> {
     match name {
-        "human_knows" | "assistant_knows" | "known_goal" | "knowledge" => Some("household"),
+        "human_knows" | "assistant_knows" | "known_goal" | "knowledge" | "playouts" | "horizon" | "candidates"
+        | "confidence" => Some("household"),
         "planner" | "dawdle" | "ask_every" => Some("overcooked"),
         _ => None,
     }
@@ -165,6 +178,10 @@ impl Settings {
         match name {
             "particles" => self.particles = Some(count(number()?)? as usize),
             "ask_every" => self.ask_every = Some(count(number()?)? as u32),
+            "playouts" => self.playouts = Some(count(number()?)? as usize),
+            "horizon" => self.horizon = Some(count(number()?)? as u32),
+            "candidates" => self.candidates = Some(count(number()?)? as usize),
+            "confidence" => self.confidence = Some(number()?),
             "beta" => self.beta = Some(number()?),
             "epsilon" => self.epsilon = Some(number()?),
             "h_max" => self.h_max = Some(number()?),
@@ -198,6 +215,10 @@ impl Settings {
             self.planner.is_some(),
             self.dawdle.is_some(),
             self.ask_every.is_some(),
+            self.playouts.is_some(),
+            self.horizon.is_some(),
+            self.candidates.is_some(),
+            self.confidence.is_some(),
         ];
         SETTING_NAMES.iter().zip(given).filter(|(_, g)| *g).map(|(n, _)| *n).collect()
     }
@@ -231,6 +252,10 @@ impl Settings {
                     ("assistant_knows", json!(c.assistant_p_known)),
                     ("known_goal", json!(c.known_goal)),
                     ("knowledge", json!(c.knowledge.name())),
+                    ("playouts", json!(c.goma.playout.playouts)),
+                    ("horizon", json!(c.goma.playout.horizon)),
+                    ("candidates", json!(c.goma.playout.candidates)),
+                    ("confidence", json!(c.goma.playout.confidence)),
                 ]
             }
             "overcooked" => {
@@ -285,6 +310,11 @@ impl Settings {
             }
             g.particles = v;
         }
+        let p = &mut g.playout;
+        p.playouts = self.playouts.unwrap_or(p.playouts);
+        p.horizon = self.horizon.unwrap_or(p.horizon);
+        p.candidates = self.candidates.unwrap_or(p.candidates);
+        p.confidence = self.confidence.unwrap_or(p.confidence);
         g.validate().map_err(|e| SettingsError::value("goma", format!("GOMA settings: {e}")))?;
         Ok(g)
     }

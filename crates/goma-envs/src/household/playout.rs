@@ -67,6 +67,7 @@ pub(crate) fn decide(scene: &Scene<'_>, helper: &Helper, world: &World) -> (Spee
 
 /// One play-out of `said` (`None`: silence) on `sample` from the decision `scene` and `helper`
 /// face in `world` (for tests and inspection; [`decide`] runs many).
+#[cfg(test)]
 pub(crate) fn play_out_once(
     scene: &Scene<'_>,
     helper: &Helper,

@@ -465,6 +465,19 @@ impl SimCook {
         }
     }
 
+    /// A human imagined in a play-out: on `belief`, working its items in `order`, having
+    /// passed `plates_sent` plates, dawdling as `config` says, with its own stream from `seed`.
+    pub(crate) fn imagined(
+        belief: ProgressBelief,
+        order: Vec<usize>,
+        plates_sent: usize,
+        config: &KitchenConfig,
+        seed: u64,
+    ) -> Self {
+        let seat = belief.seat;
+        Self { seat, belief, order, plates_sent, asked: Vec::new(), dawdle: config.dawdle, rng: seeded_rng(seed) }
+    }
+
     /// Observe the kitchen (its room) and take in messages.
     pub fn perceive(&mut self, plan: &WorkSplit, kitchen: &Kitchen, heard: &[KitchenMessage]) {
         self.belief.update(plan, kitchen, &mut self.rng);

@@ -53,6 +53,11 @@ impl KitchenWorld {
         self.events.clear();
     }
 
+    /// The same world in `kitchen` instead (a play-out's imagined kitchen, of the same level).
+    pub(crate) fn imagine(&mut self, kitchen: Kitchen) {
+        self.kitchen = kitchen;
+    }
+
     /// The level.
     pub fn level(&self) -> &Level {
         &self.level
@@ -249,6 +254,18 @@ impl KitchenHumanPolicy {
         (self.human.act(plan, kitchen, bumped), says)
     }
 
+    /// A play-out's human: `cook`, having passed `plates` plates, at step `t` (it has taken
+    /// that step in: its first action is [`KitchenHumanPolicy::act_now`]).
+    pub(crate) fn imagined(cook: SimCook, plates: usize, t: u16) -> Self {
+        Self { human: cook, insight: Insight::None, plates: PlateCount { sent: plates, seen: Some(t) } }
+    }
+
+    /// Its action on what it holds now, without a new look (a play-out's first step).
+    pub(crate) fn act_now(&mut self, world: &KitchenWorld) -> Action {
+        let bumped = super::traffic::bumped(world.events(), self.human.seat);
+        self.human.act(world.plan(), world.kitchen(), bumped)
+    }
+
     /// The simulated human itself.
     pub fn human(&self) -> &SimCook {
         &self.human
@@ -276,6 +293,8 @@ pub struct KitchenAssistantPolicy {
     /// Its belief of the human's progress.
     belief: ProgressBelief,
     plates: PlateCount,
+    /// The plates the human passed, as the assistant sees them arrive.
+    human_plates: PlateCount,
     speaker: Box<dyn Speaker>,
     insight: Insight,
     /// The entropy below which it counts an item as known (GOMA's `h_max`).
@@ -290,6 +309,7 @@ impl Clone for KitchenAssistantPolicy {
         Self {
             belief: self.belief.clone(),
             plates: self.plates.clone(),
+            human_plates: self.human_plates.clone(),
             speaker: self.speaker.clone(),
             insight: self.insight,
             h_max: self.h_max,
@@ -310,7 +330,7 @@ impl KitchenAssistantPolicy {
         config: &KitchenConfig,
         episode_seed: u64,
     ) -> Result<Self, Error> {
-        let drivable = method.insight() == Insight::None;
+        let drivable = method.insight() == Insight::None && !method.reads_the_human();
         drivable.then(|| Self::with_insight(world, method, config, episode_seed)).flatten().ok_or_else(|| {
             Error::NotAnAssistant {
                 method: method.to_string(),
@@ -334,6 +354,7 @@ impl KitchenAssistantPolicy {
         Some(Self {
             belief,
             plates: PlateCount::default(),
+            human_plates: PlateCount::default(),
             speaker,
             insight: method.insight(),
             h_max: config.goma.h_max,
@@ -342,11 +363,53 @@ impl KitchenAssistantPolicy {
         })
     }
 
+    /// A play-out's assistant: `belief`, having passed `plates` plates, at step `t`, silent,
+    /// its random stream seeded with `seed` (its first action is
+    /// [`KitchenAssistantPolicy::act_now`]).
+    pub(crate) fn continuation(
+        belief: ProgressBelief,
+        plates: usize,
+        t: u16,
+        config: &KitchenConfig,
+        seed: u64,
+    ) -> Self {
+        Self {
+            belief,
+            plates: PlateCount { sent: plates, seen: Some(t) },
+            human_plates: PlateCount::default(),
+            speaker: Box::new(super::speaker::Silent),
+            insight: Insight::None,
+            h_max: config.goma.h_max,
+            item_names: Vec::new(),
+            rng: seeded_rng(seed),
+        }
+    }
+
+    /// Its action on what it believes now, without a new look (a play-out's first step).
+    pub(crate) fn act_now(&mut self, world: &KitchenWorld) -> Action {
+        let bumped = super::traffic::bumped(world.events(), ASSISTANT);
+        let a = self.belief.best_action(world.plan(), world.kitchen(), self.plates.sent, &[], bumped);
+        self.belief.note_action(a);
+        a
+    }
+
     /// Observe `world` (its own room), take in the human's messages `heard`, speak and act:
     /// returns its action and its messages.
     pub fn step(&mut self, world: &KitchenWorld, heard: &[KitchenMessage]) -> (Action, Vec<KitchenMessage>) {
+        self.step_reading(world, heard, None)
+    }
+
+    /// [`KitchenAssistantPolicy::step`] with the simulated human shown to a speaker that reads
+    /// it (the runner's, for the `stage-teller` reference).
+    pub(crate) fn step_reading(
+        &mut self,
+        world: &KitchenWorld,
+        heard: &[KitchenMessage],
+        human: Option<&SimCook>,
+    ) -> (Action, Vec<KitchenMessage>) {
         let (plan, kitchen) = (world.plan(), world.kitchen());
         let plates_sent = self.plates.update(world, ASSISTANT);
+        let human_plates = if world.seats() > 1 { self.human_plates.update(world, super::work::HUMAN) } else { 0 };
         self.belief.update(plan, kitchen, &mut self.rng);
         for m in heard {
             if let KitchenMessage::Share { item, stage } = *m {
@@ -354,7 +417,8 @@ impl KitchenAssistantPolicy {
             }
         }
         self.insight.after_observing(&mut self.belief, plan, kitchen);
-        let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t() };
+        let human = human.filter(|_| self.speaker.reads_the_human());
+        let now = Now { plan, kitchen, belief: &self.belief, plates_sent, t: world.t(), human, world, human_plates };
         self.speaker.observe(&now);
         let mut says = self.speaker.speak(&now);
         if self.speaker.answers_questions() {

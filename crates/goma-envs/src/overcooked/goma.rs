@@ -31,6 +31,7 @@ use super::kitchen::{Action, Kitchen};
 use super::planner::{self, Ctx};
 use super::rollout::{fill_plate, imagine_room, picture_after, play_out};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
+#[cfg(test)]
 use crate::eval::UTTERANCE_COST;
 use crate::step_log::{symbolic_scores, UtteranceScore};
 
@@ -199,6 +200,8 @@ pub struct GomaAssistant {
     scoring: Scoring,
     /// The configured planner (both agents time hot items with it).
     planner: Planner,
+    /// The kitchen's settings (goma-value's play-outs run the simulated human with them).
+    config: KitchenConfig,
     /// The last decision's scores, best first (top 4).
     pub last_scores: Vec<UtteranceScore>,
 }
@@ -208,8 +211,9 @@ pub struct GomaAssistant {
 pub enum Scoring {
     /// Algorithm 1: `KL − C` ([`Mind::decide`]), the `goma` method.
     Kl,
-    /// The team cost an utterance is expected to save, less [`UTTERANCE_COST`]
-    /// ([`Mind::decide_by_value`] with [`KitchenDomain`]'s [`TeamCost`]), the `goma-value` method.
+    /// The team cost an utterance saves when the episode is played out with and without it,
+    /// said only when its lower confidence bound pays [`UTTERANCE_COST`]
+    /// ([`super::playout`]), the `goma-value` method.
     Value,
 }
 
@@ -227,20 +231,15 @@ impl GomaAssistant {
             seed,
             scoring,
             planner: config.planner,
+            config: config.clone(),
             last_scores: Vec::new(),
         }
     }
 
     /// One step: propagate the particles (with what was said last step), walk their samples of
     /// the assistant's items along the prior, decide, and return the message (at most one).
-    pub fn step(
-        &mut self,
-        plan: &WorkSplit,
-        kitchen: &Kitchen,
-        belief: &ProgressBelief,
-        ctx: &Ctx,
-        t: u16,
-    ) -> Option<KitchenMessage> {
+    pub fn step(&mut self, now: &super::speaker::Now<'_>, ctx: &Ctx) -> Option<KitchenMessage> {
+        let (plan, kitchen, belief, t) = (now.plan, now.kitchen, now.belief, now.t);
         let mut domain = KitchenDomain::new(plan, kitchen, &self.template, ctx.clone());
         domain.robot_waited = belief.waited;
         domain.planner = self.planner;
@@ -260,8 +259,15 @@ impl GomaAssistant {
                 (d.utterance, d.scores)
             }
             Scoring::Value => {
-                let d = self.mind.decide_by_value(&domain, &belief.belief, &belief.sample, UTTERANCE_COST, seed);
-                (d.utterance, d.scores)
+                let start = super::playout::Start {
+                    world: now.world,
+                    belief,
+                    plates_sent: now.plates_sent,
+                    human_plates: now.human_plates,
+                    mind: &self.mind,
+                    config: &self.config,
+                };
+                super::playout::decide(&start, seed)
             }
         };
         let mut scores = symbolic_scores(&scored, plan);

@@ -126,6 +126,7 @@ pub mod object;
 pub mod observation;
 pub mod phrase;
 pub mod planner;
+pub mod playout;
 pub mod recipe;
 pub mod render;
 pub mod rollout;

@@ -21,7 +21,9 @@
 //! - references, not methods: `oracle` (both agents see the whole kitchen every step) and
 //!   `stage-oracle` (both are told the true stage of each other's items every step, for free:
 //!   the most any speaker of progress stages can convey, without paying for it): silent
-//!   assistants with an [`Insight`] granted to both agents ([`OvercookedMethod::insight`]).
+//!   assistants with an [`Insight`] granted to both agents ([`OvercookedMethod::insight`]);
+//!   `stage-teller` reads the simulated human and tells it a true stage of the assistant's
+//!   items whenever that would change its next action, paying 1 per message.
 //!
 //! Seeds: the episode seed is derived from the base seed, the level's name and the run
 //! ([`goma_core::derive_seed`]); the human, the assistant and GOMA draw from seeds derived from
@@ -34,7 +36,7 @@ use std::collections::BTreeMap;
 use goma_core::derive_seed;
 use serde::Serialize;
 
-use super::agents::KitchenConfig;
+use super::agents::{KitchenConfig, KitchenMessage};
 use super::env::{Insight, KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::goma::{GomaAssistant, Scoring};
 use super::kitchen::Action;
@@ -65,12 +67,24 @@ pub enum OvercookedMethod {
     /// Reference bound, not a method: both agents are told the true stage of each other's items
     /// every step, for free — the most that any speaker of progress stages can convey.
     StageOracle,
+    /// Reference bound, not a method: reads the human and tells it the true stage of one of the
+    /// assistant's items whenever that would change its next action, paying 1 per message
+    /// ([`super::speaker::StageTeller`]).
+    StageTeller,
 }
 
 impl OvercookedMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 7] =
-        [Self::Single, Self::NoComm, Self::HeurComm, Self::Goma, Self::GomaValue, Self::Oracle, Self::StageOracle];
+    pub const ALL: [Self; 8] = [
+        Self::Single,
+        Self::NoComm,
+        Self::HeurComm,
+        Self::Goma,
+        Self::GomaValue,
+        Self::Oracle,
+        Self::StageOracle,
+        Self::StageTeller,
+    ];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -82,7 +96,14 @@ impl OvercookedMethod {
             Self::GomaValue => "goma-value",
             Self::Oracle => "oracle",
             Self::StageOracle => "stage-oracle",
+            Self::StageTeller => "stage-teller",
         }
+    }
+
+    /// Whether its assistant reads the simulated human's mind (a reference: no assistant one
+    /// can drive from outside).
+    pub fn reads_the_human(self) -> bool {
+        self == Self::StageTeller
     }
 }
 
@@ -94,6 +115,7 @@ impl OvercookedMethod {
         match self {
             Self::Single => None,
             Self::NoComm | Self::Oracle | Self::StageOracle => Some(Box::new(Silent)),
+            Self::StageTeller => Some(Box::new(super::speaker::StageTeller)),
             Self::HeurComm => Some(Box::new(HeuristicSpeaker::new(plan, world.kitchen(), config))),
             Self::Goma | Self::GomaValue => {
                 let scoring = if self == Self::Goma { Scoring::Kl } else { Scoring::Value };
@@ -107,7 +129,9 @@ impl OvercookedMethod {
         match self {
             Self::Oracle => Insight::SeesAll,
             Self::StageOracle => Insight::StageTruth,
-            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma | Self::GomaValue => Insight::None,
+            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma | Self::GomaValue | Self::StageTeller => {
+                Insight::None
+            }
         }
     }
 }
@@ -217,32 +241,60 @@ fn play(
     watch(&world, None);
     while !world.is_done() {
         let t = world.t();
-        let clock = std::time::Instant::now();
-        let (h, human_says) = human.step(&world, &std::mem::take(&mut to_human));
-        if let Some(ts) = times.as_deref_mut() {
-            ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
-        }
-        let mut actions = vec![h];
-        let mut assistant_says = Vec::new();
-        if let Some(a) = assistant.as_mut() {
-            let clock = std::time::Instant::now();
-            let (act, says) = a.step(&world, &std::mem::take(&mut to_assistant));
-            actions.push(act);
-            assistant_says = says;
-            if let Some(ts) = times.as_deref_mut() {
-                ts.assistant_ms.push(clock.elapsed().as_secs_f64() * 1e3);
-            }
-        }
-        world.step(&actions)?;
-        let messages = sent(world.symbolic(&human_says), world.symbolic(&assistant_says));
-        utterances += assistant_says.len() as u32;
-        to_assistant = human_says;
-        to_human = assistant_says;
-        let step = step_log(&world, t, &actions, messages, assistant.as_ref());
-        watch(&world, Some(&step));
-        log.push(step);
+        let step =
+            team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, times.as_deref_mut())?;
+        let messages = sent(world.symbolic(&step.human_says), world.symbolic(&step.assistant_says));
+        utterances += step.assistant_says.len() as u32;
+        let logged = step_log(&world, t, &step.actions, messages, assistant.as_ref());
+        to_assistant = step.human_says;
+        to_human = step.assistant_says;
+        watch(&world, Some(&logged));
+        log.push(logged);
     }
     Ok((record(&world, method, run, ep_seed, utterances), log))
+}
+
+/// What one team step did: both actions and what each agent said.
+pub(crate) struct TeamStep {
+    /// Each seat's action.
+    pub actions: Vec<Action>,
+    /// The human's messages (they reach the assistant at the next step).
+    pub human_says: Vec<KitchenMessage>,
+    /// The assistant's messages (they reach the human at the next step).
+    pub assistant_says: Vec<KitchenMessage>,
+}
+
+/// One step of the team in the kitchen's order, the one every loop over the step API takes
+/// (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, looks and
+/// chooses; the assistant takes in `to_assistant`, looks, speaks (a speaker that reads the
+/// simulated human is shown it) and chooses; the kitchen steps both. Decision times go into
+/// `times` when given.
+pub(crate) fn team_step(
+    world: &mut KitchenWorld,
+    human: &mut KitchenHumanPolicy,
+    assistant: Option<&mut KitchenAssistantPolicy>,
+    to_human: &[KitchenMessage],
+    to_assistant: &[KitchenMessage],
+    mut times: Option<&mut DecisionTimes>,
+) -> Result<TeamStep, KitchenError> {
+    let clock = std::time::Instant::now();
+    let (h, human_says) = human.step(world, to_human);
+    if let Some(ts) = times.as_deref_mut() {
+        ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+    }
+    let mut actions = vec![h];
+    let mut assistant_says = Vec::new();
+    if let Some(a) = assistant {
+        let clock = std::time::Instant::now();
+        let (act, says) = a.step_reading(world, to_assistant, Some(human.human()));
+        actions.push(act);
+        assistant_says = says;
+        if let Some(ts) = times {
+            ts.assistant_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    world.step(&actions)?;
+    Ok(TeamStep { actions, human_says, assistant_says })
 }
 
 /// The log of step `t` of `world` (just stepped with `actions`).

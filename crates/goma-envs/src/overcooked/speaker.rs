@@ -8,7 +8,8 @@
 //!   advances and asks about one of the human's unassembled items (round robin) every
 //!   [`KitchenConfig::ask_every`] steps;
 //! - [`GomaAssistant`]: GOMA's alignment optimizer ([`super::goma`]), at most one utterance a
-//!   step.
+//!   step;
+//! - [`StageTeller`]: the `stage-teller` reference, which reads the simulated human.
 //!
 //! [`super::runner::OvercookedMethod::speaker`] is the one place a method picks its speaker.
 
@@ -32,6 +33,13 @@ pub struct Now<'a> {
     pub plates_sent: usize,
     /// The step index.
     pub t: u16,
+    /// The simulated human, shown only to speakers that read it (the `stage-teller`
+    /// reference) by the episode runner.
+    pub human: Option<&'a super::agents::SimCook>,
+    /// The world itself, for speakers that play the episode out (`goma-value`).
+    pub world: &'a super::env::KitchenWorld,
+    /// Plates the human passed, as the assistant saw them arrive.
+    pub human_plates: usize,
 }
 
 // A speaker is copied whole, behind its box (see the household's speakers).
@@ -61,6 +69,11 @@ pub trait Speaker: Send + Sync + dyn_clone::DynClone {
     /// ask, so this only matters with a person in the human's seat.
     fn answers_questions(&self) -> bool {
         true
+    }
+
+    /// Whether it needs the simulated human's mind (a reference, not an assistant to drive).
+    fn reads_the_human(&self) -> bool {
+        false
     }
 }
 
@@ -120,11 +133,44 @@ impl Speaker for HeuristicSpeaker {
     }
 }
 
+/// The `stage-teller` reference: it reads the simulated human (its belief and the action it
+/// would take) and tells it the true stage of one of the assistant's items — the first, in item
+/// order, it does not know — whenever hearing it would change the human's next action, paying
+/// for every message like any speaker. Its gain over `no-comm` is what a speaker of GOMA's
+/// vocabulary (stages of the assistant's items) can win after paying.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StageTeller;
+
+impl Speaker for StageTeller {
+    fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage> {
+        let Some(human) = now.human else { return Vec::new() };
+        let truth = now.plan.stages(now.kitchen);
+        let next =
+            |belief: &ProgressBelief| belief.best_action(now.plan, now.kitchen, human.plates_sent, &human.order, false);
+        let planned = next(&human.belief);
+        for j in now.plan.items_of(ASSISTANT) {
+            if human.belief.belief.factor(j).prob(truth[j] as usize) > 0.999 {
+                continue;
+            }
+            let mut told = human.belief.clone();
+            told.hear(j, truth[j]);
+            if next(&told) != planned {
+                return vec![KitchenMessage::Share { item: j, stage: truth[j] }];
+            }
+        }
+        Vec::new()
+    }
+
+    fn reads_the_human(&self) -> bool {
+        true
+    }
+}
+
 impl Speaker for GomaAssistant {
     fn speak(&mut self, now: &Now<'_>) -> Vec<KitchenMessage> {
         // GOMA plans the human's room from its particles, not the assistant's picture of it.
         let ctx = Ctx { plates_sent: now.plates_sent, ..Ctx::default() };
-        self.step(now.plan, now.kitchen, now.belief, &ctx, now.t).into_iter().collect()
+        self.step(now, &ctx).into_iter().collect()
     }
 
     fn last_scores(&self) -> &[UtteranceScore] {

@@ -80,7 +80,7 @@ struct GridEntry {
 /// Team methods in the order the paper draws them; others follow alphabetically.
 const ORDER: [&str; 7] = ["single", "no-comm", "goal-agnostic", "heur-comm", "coela", "goma", "goma-value"];
 /// Methods given free insight: drawn grey, below a separating line.
-const REFERENCES: [&str; 2] = ["oracle", "stage-oracle"];
+const REFERENCES: [&str; 3] = ["oracle", "stage-oracle", "stage-teller"];
 /// The mark of each tested method's paired tests, in [`TESTED`]'s order: `*` goma, `†` goma-value.
 const MARKS: [(&str, char); 2] = [(TESTED[0], '*'), (TESTED[1], '\u{2020}')];
 
@@ -271,7 +271,8 @@ struct Figure {
 
 const STAR_NOTE: &str = "* p<0.05, ** p<0.01, *** p<0.001: paired Wilcoxon signed-rank test";
 const DAGGER_NOTE: &str = "\u{2020} p<0.05, \u{2020}\u{2020} p<0.01, \u{2020}\u{2020}\u{2020} p<0.001: the same test";
-const REFERENCE_NOTE: &str = "Grey, below the line: references with free insight (oracle, stage-oracle).";
+const REFERENCE_NOTE: &str =
+    "Grey, below the line: references that read the truth (oracle, stage-oracle, stage-teller).";
 
 /// The note's lines on the marks: goma's (`*`), then goma-value's (`†`) when `summaries` hold any
 /// of its tests; `of` says which metric each test compares.
