@@ -160,3 +160,17 @@ def test_named_settings_and_bounds_reach_python(goma_bin: Path, tmp_path: Path) 
     assert set(bound) == {"gain", "gain_p", "captured"} and "goma" in bound["captured"]
     with pytest.raises(goma.GomaError, match="unknown planner `lazy`"):
         goma.evaluate("overcooked", ["goma"], runs=1, planner="lazy")
+
+
+def test_goma_value_evaluates_from_python_with_its_play_out_settings() -> None:
+    """goma-value runs through goma.evaluate with its play-out settings as keywords; a setting
+    out of range is an error naming it."""
+    result = goma.evaluate(
+        "household", ["no-comm", "goma-value"], runs=1, path=goma.EXAMPLE_EPISODE, playouts=4, candidates=3
+    )
+    methods = {r["method"] for r in result["records"]}
+    assert methods == {"no-comm", "goma-value"}
+    settings = result["summary"]["settings"]
+    assert (settings["playouts"], settings["candidates"], settings["horizon"]) == (4, 3, 100)
+    with pytest.raises(goma.GomaError, match="confidence"):
+        goma.evaluate("household", ["goma-value"], runs=1, path=goma.EXAMPLE_EPISODE, confidence=1.5)

@@ -109,7 +109,7 @@ def drive(scenario: str, method: str, run: int) -> dict[str, object]:
     return {"steps": steps, "utterances": utterances, "coldness": float(kitchen.coldness)}
 
 
-@pytest.mark.parametrize("method", ["goma", "heur-comm", "no-comm"])
+@pytest.mark.parametrize("method", ["goma", "goma-value", "heur-comm", "no-comm"])
 def test_a_python_loop_of_human_and_assistant_reproduces_the_batch_runner(method: str) -> None:
     for scenario, run in (("burger", 0), ("steak_fries", 2)):
         record = goma.run_episode("overcooked", method, scenario=scenario, run=run)
@@ -212,7 +212,7 @@ def test_household_bad_actions_are_errors_and_failed_ones_change_nothing() -> No
     assert (obs2["human"]["observation"][:, 1] == obs["human"]["observation"][:, 1]).all()
 
 
-@pytest.mark.parametrize("method", ["goma", "coela", "goal-agnostic", "no-comm"])
+@pytest.mark.parametrize("method", ["goma", "goma-value", "coela", "goal-agnostic", "no-comm"])
 def test_a_python_household_loop_reproduces_the_batch_runner(method: str) -> None:
     for name in goma.builtin_scenarios("household")[:2]:
         world = goma.HouseholdWorld(name)

@@ -336,6 +336,9 @@ struct BenchArgs {
     /// Repetitions of each decision.
     #[arg(long, default_value_t = 5)]
     reps: usize,
+    /// Whose decisions: goma (KL-scored) or goma-value (its play-outs).
+    #[arg(long, default_value = "goma", value_parser = ["goma", "goma-value"])]
+    method: String,
     /// Print JSON records instead of a table.
     #[arg(long)]
     json: bool,
@@ -835,7 +838,12 @@ fn write_grid(dir: &Path, done: &[(Condition, Batch)]) -> Result<()> {
 }
 
 fn bench(args: &BenchArgs) -> Result<()> {
-    let plan = BenchPlan { particles: args.particles.clone(), threads: args.threads.clone(), reps: args.reps };
+    let plan = BenchPlan {
+        particles: args.particles.clone(),
+        threads: args.threads.clone(),
+        reps: args.reps,
+        value: args.method == "goma-value",
+    };
     let rows = domain::find(&args.domain)?.bench(&plan, &|line| eprintln!("{line}"))?;
     if args.json {
         let records: Vec<&serde_json::Value> = rows.iter().map(|r| &r.record).collect();

@@ -115,3 +115,36 @@ fn goma_shares_the_timing_relevant_progress_the_human_lacks_and_nothing_else() {
 fn with_a_huge_communication_cost_goma_stays_silent() {
     assert_eq!(timing_state(1e6), Utterance::None);
 }
+
+#[test]
+fn the_stage_teller_pays_for_every_message_it_says() {
+    // The paying reference: every share it says is in the step log and in the record's cost.
+    let config = KitchenConfig::default();
+    let mut said = 0;
+    for level in builtin_levels().unwrap() {
+        for run in 0..3 {
+            let (rec, log) = run_episode(&level, OvercookedMethod::StageTeller, run, 0, &config).unwrap();
+            let logged = log.iter().flat_map(|s| &s.messages).filter(|m| m.from == "assistant").count() as u32;
+            assert_eq!(rec.utterances, logged, "{} run {run}", level.name());
+            let coldness = rec.coldness.unwrap();
+            assert!((rec.cost - (f64::from(rec.steps) + f64::from(rec.utterances) + coldness)).abs() < 1e-9);
+            said += rec.utterances;
+        }
+    }
+    assert!(said > 0, "it spoke somewhere");
+}
+
+#[test]
+fn goma_value_in_the_kitchen_plays_as_no_comm_whenever_it_stays_silent() {
+    // Its play-outs run on copies with their own random streams: an episode in which it says
+    // nothing is no-comm's, step for step; and it says at most one message a step.
+    let config = KitchenConfig::default();
+    for level in builtin_levels().unwrap() {
+        let (silent, _) = run_episode(&level, OvercookedMethod::NoComm, 0, 0, &config).unwrap();
+        let (value, log) = run_episode(&level, OvercookedMethod::GomaValue, 0, 0, &config).unwrap();
+        if value.utterances == 0 {
+            assert_eq!((value.steps, value.coldness), (silent.steps, silent.coldness), "{}", level.name());
+        }
+        assert!(log.iter().all(|s| s.messages.iter().filter(|m| m.from == "assistant").count() <= 1));
+    }
+}

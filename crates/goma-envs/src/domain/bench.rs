@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use crate::error::{Error, SettingsError};
-use crate::household::runner::benchmark_states;
+use crate::household::runner::{benchmark_states, value_benchmark_states};
 use crate::overcooked::{builtin_levels, run_episode_timed, DecisionTimes, OvercookedMethod};
 use crate::settings::Settings;
 
@@ -16,6 +16,8 @@ pub struct BenchPlan {
     pub threads: Vec<usize>,
     /// Repetitions (household: of each decision state; Overcooked: runs of each recipe).
     pub reps: usize,
+    /// Whose decisions: `goma` (KL) or `goma-value` (play-outs).
+    pub value: bool,
 }
 
 impl BenchPlan {
@@ -62,9 +64,12 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
 }
 
 /// Household: one GOMA decision (particle propagation and every planner call) on fixed
-/// mid-episode states, `reps` times each.
+/// mid-episode states, `reps` times each; with `value`, goma-value's (its play-outs).
 pub(super) fn household(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
     plan.check()?;
+    if plan.value {
+        return household_value(plan, note);
+    }
     let states = benchmark_states()?;
     note(&format!("household bench: {} decision states, {} repetitions each", states.len(), plan.reps));
     plan.each(|particles, threads| {
@@ -98,8 +103,40 @@ pub(super) fn household(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resul
     })
 }
 
+/// Household goma-value: the assistant's speech and action (every play-out of its decision) on
+/// the fixed mid-episode states of [`value_benchmark_states`], `reps` times each.
+fn household_value(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
+    plan.each(|particles, threads| {
+        let states = value_benchmark_states(particles)?;
+        note(&format!("household goma-value bench: {} decision states, {} repetitions each", states.len(), plan.reps));
+        let mut times = Vec::new();
+        for (world, policy) in &states {
+            for _ in 0..plan.reps {
+                let mut p = policy.clone();
+                let start = Instant::now();
+                p.speak_and_act(world);
+                times.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        let (p50, p99) = (percentile(&times, 0.5), percentile(&times, 0.99));
+        Ok(BenchRow {
+            record: serde_json::json!({
+                "method": "goma-value",
+                "particles": particles,
+                "threads": threads,
+                "p50_ms": p50,
+                "p99_ms": p99,
+            }),
+            line: format!(
+                "goma-value  particles {particles:>4}  threads {threads}  p50 {p50:>8.2} ms  p99 {p99:>8.2} ms"
+            ),
+        })
+    })
+}
+
 /// Overcooked: the simulated human's and the GOMA assistant's decision time per step over GOMA
-/// episodes of the built-in recipes (runs `0..reps`).
+/// (or, with `value`, goma-value) episodes of the built-in recipes (runs `0..reps`).
 pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
     plan.check()?;
     let levels = builtin_levels()?;
@@ -110,7 +147,8 @@ pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resu
         let mut times = DecisionTimes::default();
         for level in &levels {
             for run in 0..plan.reps as u32 {
-                run_episode_timed(level, OvercookedMethod::Goma, run, 0, &config, Some(&mut times))?;
+                let method = if plan.value { OvercookedMethod::GomaValue } else { OvercookedMethod::Goma };
+                run_episode_timed(level, method, run, 0, &config, Some(&mut times))?;
             }
         }
         let (mut h, mut g) = (times.human_ms, times.assistant_ms);
@@ -121,6 +159,7 @@ pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resu
         Ok(BenchRow {
             record: serde_json::json!({
                 "domain": "overcooked",
+                "method": if plan.value { "goma-value" } else { "goma" },
                 "particles": particles,
                 "threads": threads,
                 "steps": h.len(),

@@ -633,6 +633,12 @@ impl AssistantPolicy {
         (line, speech.messages.into_iter().chain(answers).collect())
     }
 
+    /// Speak and choose an action now, not seeing the human's (a benchmark of one decision,
+    /// after [`AssistantPolicy::perceive`]).
+    pub fn speak_and_act(&mut self, world: &World) -> (Option<ScriptLine>, Vec<Message>) {
+        self.respond_line(world, None, None)
+    }
+
     /// Its answers to the human's questions since it last spoke: where it believes each object
     /// is when it knows (`share_info`), `dont_know` otherwise; none from a method that does not
     /// speak.

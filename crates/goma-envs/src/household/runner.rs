@@ -318,6 +318,29 @@ pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::Househo
     Ok(states)
 }
 
+/// Fixed mid-episode goma-value states for benchmarks: the world and the assistant just before
+/// it speaks at steps 2, 5 and 8 of the first eight built-in scenarios (run 0, seed 0, the
+/// complementary condition, `particles` particles).
+pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantPolicy)>, crate::error::Error> {
+    let episodes = super::builtin::builtin_episodes()?;
+    let settings = crate::settings::Settings {
+        particles: Some(particles),
+        knowledge: Some(super::agents::Knowledge::Complementary),
+        ..Default::default()
+    };
+    let config = settings.household()?;
+    let mut states = Vec::new();
+    for ep in episodes.iter().take(8) {
+        let mut hook = |world: &World, a: &AssistantPolicy| {
+            if [2, 5, 8].contains(&world.t) {
+                states.push((world.clone(), a.clone()));
+            }
+        };
+        run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, &config, &mut hook);
+    }
+    Ok(states)
+}
+
 /// The seed of run `run` of `episode` from base seed `seed` (it follows the episode's name, not
 /// its place in a list); the human and the assistant both draw from it.
 pub fn episode_seed(episode: &Episode, run: u32, seed: u64) -> u64 {

@@ -528,7 +528,8 @@ mod tests {
     fn a_python_style_loop_over_the_policies_replays_the_runner_for_every_method() {
         let config = KitchenConfig::default();
         for level in builtin_levels().unwrap().iter().take(2) {
-            for method in OvercookedMethod::ALL {
+            // A reference that reads the simulated human (stage-teller) is no policy to drive.
+            for method in OvercookedMethod::ALL.into_iter().filter(|m| !m.reads_the_human()) {
                 let (record, log) = run_episode(level, method, 1, 0, &config).unwrap();
                 let (t, said, coldness, actions) = python_loop(level, method, 1);
                 let what = format!("{method} {}", level.name());
