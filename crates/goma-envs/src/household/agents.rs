@@ -144,6 +144,14 @@ impl Body {
         Self { seat, belief, at, sample, rng: seeded_rng(seed), seed, redraws }
     }
 
+    /// Its random streams drawn afresh from `seed` (a play-out's copy; the determinisation
+    /// stays as it is).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = seeded_rng(seed);
+        self.seed = seed;
+        self.redraws.iter_mut().for_each(|r| *r = 0);
+    }
+
     /// Observe and keep the determinisation consistent with the belief.
     pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph) -> Observation {
         let obs = observe(layout, graph, self.seat);

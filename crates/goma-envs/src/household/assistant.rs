@@ -35,8 +35,9 @@ pub struct Helper {
     shared: Vec<bool>,
     last_said: Utterance,
     seed: u64,
-    /// In a play-out the mind is frozen: no particle propagation, no goal inference.
-    frozen: bool,
+    /// In a play-out the mind is frozen: no particles, no goal inference; the work beyond the
+    /// request is what it inferred when the play-out began.
+    frozen_extra: Option<Vec<Predicate>>,
 }
 
 impl Helper {
@@ -80,7 +81,7 @@ impl Helper {
             shared: vec![false; n],
             last_said: Utterance::None,
             seed,
-            frozen: false,
+            frozen_extra: None,
         }
     }
 
@@ -170,7 +171,7 @@ impl Helper {
     /// Perceive, and propagate the particles with the human's sampled observation and what was said.
     pub fn perceive(&mut self, layout: &Layout, graph: &SceneGraph, human_at: Option<NodeId>, t: u32) -> Observation {
         let obs = self.body.perceive(layout, graph);
-        if self.mind.is_some() && !self.frozen {
+        if self.mind.is_some() {
             let said = std::mem::replace(&mut self.last_said, Utterance::None);
             let seed = derive_seed(self.seed, &[4, u64::from(t)]);
             let belief = self.body.belief.belief.clone();
@@ -194,7 +195,7 @@ impl Helper {
         t: u32,
     ) {
         let informative = matches!(action.verb, Verb::Grab | Verb::PutBack | Verb::PutIn | Verb::Open | Verb::Walk);
-        if !informative || self.goal_space.len() < 2 || self.frozen {
+        if !informative || self.goal_space.len() < 2 {
             return;
         }
         let Some(mut mind) = self.mind.take() else { return };
@@ -210,6 +211,9 @@ impl Helper {
     /// The predicates it believes the human's goal has beyond the request (marginal > 0.5, count
     /// the posterior mean given the class is wanted, rounded up).
     pub fn inferred_extra(&self) -> Vec<Predicate> {
+        if let Some(extra) = &self.frozen_extra {
+            return extra.clone();
+        }
         let Some(mind) = &self.mind else { return Vec::new() };
         let post = mind.goals();
         let mut keys: Vec<(PlaceRelation, String, NodeId)> = Vec::new();
@@ -305,15 +309,40 @@ impl Helper {
         self.last_said = speech.said.clone();
     }
 
-    /// This assistant as a play-out continues it: the same belief, goal posterior and work
-    /// list, its mind frozen (no propagation, no goal inference: the play-out's cost is the
-    /// plan it holds now), its body's random stream drawn afresh from `seed`.
-    pub fn frozen(&self, seed: u64) -> Self {
-        let mut copy = self.clone();
-        copy.frozen = true;
-        copy.body = Body::imagined(copy.body.seat, copy.body.belief.clone(), copy.body.at, seed);
-        copy.body.sample.clone_from(&self.body.sample);
-        copy
+    /// This assistant as a play-out continues it: the same body, belief and work list (the
+    /// request, and the rest it infers now), its mind frozen — no particles, no goal inference:
+    /// the play-out's cost is the plan it holds now. The goal space shrinks to the predicates
+    /// of its hypotheses in order (all that its last resort, delivering what it holds, reads).
+    pub fn frozen(&self) -> Self {
+        let mut predicates: Vec<Predicate> = Vec::new();
+        for p in self.goal_space.goals.iter().flatten() {
+            if !predicates.contains(p) {
+                predicates.push(p.clone());
+            }
+        }
+        Self {
+            frozen_extra: Some(self.inferred_extra()),
+            mind: None,
+            goal_space: GoalSpace { goals: vec![predicates], prior: vec![1.0] },
+            ..self.clone_without_mind()
+        }
+    }
+
+    /// A copy without the mind and goal space (cheap to clone from).
+    fn clone_without_mind(&self) -> Self {
+        Self {
+            body: self.body.clone(),
+            goal_space: GoalSpace { goals: Vec::new(), prior: Vec::new() },
+            request: self.request.clone(),
+            mind: None,
+            config: self.config.clone(),
+            prior: self.prior.clone(),
+            talked_about: self.talked_about.clone(),
+            shared: self.shared.clone(),
+            last_said: self.last_said.clone(),
+            seed: self.seed,
+            frozen_extra: self.frozen_extra.clone(),
+        }
     }
 
     /// The seed of GOMA's decision at step `t`.

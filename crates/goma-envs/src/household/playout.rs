@@ -49,7 +49,7 @@ pub(crate) fn decide(scene: &Scene<'_>, helper: &Helper, world: &World) -> (Spee
     let Some(mind) = helper.mind.as_ref() else { return (Speech::default(), Vec::new()) };
     let candidates = candidates(scene, helper, mind);
     let config = &helper.config.goma.playout;
-    let start = Start { scene, helper, mind, world };
+    let start = Start { scene, helper, mind, world, frozen: helper.frozen() };
     let play = |k: Option<usize>, s: Sample| start.play_out(k.map(|k| &candidates[k]), s, config.horizon);
     let d = decide_by_playouts(candidates.len(), UTTERANCE_COST, config, helper.decision_seed(scene.t), play);
     let mut scored = vec![goma_core::Scored { utterance: Utterance::None, reward: 0.0 }];
@@ -76,7 +76,11 @@ pub(crate) fn play_out_once(
     sample: Sample,
 ) -> f64 {
     let Some(mind) = helper.mind.as_ref() else { return f64::NAN };
-    Start { scene, helper, mind, world }.play_out(said, sample, helper.config.goma.playout.horizon)
+    Start { scene, helper, mind, world, frozen: helper.frozen() }.play_out(
+        said,
+        sample,
+        helper.config.goma.playout.horizon,
+    )
 }
 
 /// GOMA's candidates that pass the cheap bound, most promising first, at most as many as the
@@ -125,6 +129,8 @@ struct Start<'a> {
     helper: &'a Helper,
     mind: &'a Mind,
     world: &'a World,
+    /// The assistant's continuation ([`Helper::frozen`]), copied into every play-out.
+    frozen: Helper,
 }
 
 impl Start<'_> {
@@ -141,7 +147,8 @@ impl Start<'_> {
         let mut world = self.world.clone();
         self.imagine_world(&mut world, particle, &mut rng);
         let mut human = HumanPolicy::imagined(layout.clone(), self.imagined_human(particle, &goal, seed), t);
-        let frozen = self.helper.frozen(derive_seed(seed, &[2]));
+        let mut frozen = self.frozen.clone();
+        frozen.body.reseed(derive_seed(seed, &[2]));
         let mut assistant = AssistantPolicy::continuation(layout, frozen, self.scene.human_at, t);
         let speech = said.map_or_else(Speech::default, |u| utterance_speech(layout, self.scene.graph, u.clone()));
         let (h, mut to_assistant) = human.step_line(&world, &[]);
