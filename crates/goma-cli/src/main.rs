@@ -366,7 +366,7 @@ enum HouseholdCommand {
         #[arg(long, default_value = "0")]
         scenario: String,
         #[command(flatten)]
-        play: EpisodeArgs,
+        play: Box<EpisodeArgs>,
     },
     /// Write the built-in scenarios as WAH episode files into a folder.
     Export {

@@ -313,6 +313,7 @@ impl Helper {
     /// request, and the rest it infers now), its mind frozen — no particles, no goal inference:
     /// the play-out's cost is the plan it holds now. The goal space shrinks to the predicates
     /// of its hypotheses in order (all that its last resort, delivering what it holds, reads).
+    #[must_use]
     pub fn frozen(&self) -> Self {
         let mut predicates: Vec<Predicate> = Vec::new();
         for p in self.goal_space.goals.iter().flatten() {
