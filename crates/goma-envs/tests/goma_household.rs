@@ -252,3 +252,35 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
     assert_eq!(action.verb, Verb::Walk);
     assert_eq!(action.args[0].id, 20, "it should take the apple to the table, not search: {action}");
 }
+
+/// goma-value speaks where a share pays: built-in scenario 19 under the complementary
+/// condition with the goal told (condition 1), run 0, at step 1 — the human's part is two
+/// waterglasses it does not know are in the kitchen cabinet, the assistant does. Played out,
+/// telling it saves the team at least 3 steps (the lower confidence bound), and it is said.
+#[test]
+fn goma_value_shares_where_the_play_outs_show_a_saving_of_three_steps() {
+    use goma_envs::household::env::{AssistantPolicy, World};
+    use goma_envs::household::runner::{run_episode_with, HouseholdMethod};
+    use goma_envs::settings::Settings;
+    let episodes = goma_envs::household::builtin::builtin_episodes().unwrap();
+    let settings = Settings {
+        knowledge: Some(goma_envs::household::agents::Knowledge::Complementary),
+        known_goal: true,
+        ..Settings::default()
+    };
+    let config = settings.household().unwrap();
+    let mut at_step_one: Option<(World, AssistantPolicy)> = None;
+    run_episode_with(&episodes[19], HouseholdMethod::GomaValue, 0, 0, &config, &mut |w, a| {
+        if w.t == 1 {
+            at_step_one = Some((w.clone(), a.clone()));
+        }
+    });
+    let (world, mut policy) = at_step_one.expect("the episode reaches step 1");
+    let (_, said) = policy.speak_and_act(&world);
+    let symbolic: Vec<String> = said.iter().map(|m| m.symbolic()).collect();
+    assert_eq!(symbolic.len(), 1, "{symbolic:?}");
+    assert!(symbolic[0].starts_with("share_info inside_waterglass"), "{symbolic:?}");
+    let best = &policy.top_scores(1)[0];
+    assert_eq!(best.utterance, symbolic[0]);
+    assert!(best.score + 1.0 >= 3.0, "its saving's lower bound: {best:?}");
+}
