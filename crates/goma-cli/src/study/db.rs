@@ -3,6 +3,7 @@
 //! built from input).
 
 use std::path::Path;
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use anyhow::{bail, Context, Result};
 use rusqlite::{params, Connection, OptionalExtension, Transaction};
@@ -72,6 +73,32 @@ CREATE TABLE ratings (
 /// The open database.
 pub struct Db {
     conn: Connection,
+}
+
+/// The database behind its lock. A handler that panicked while holding it left no transaction
+/// open (a dropped transaction rolls back), so the lock is taken whatever happened.
+pub fn lock(db: &Mutex<Db>) -> MutexGuard<'_, Db> {
+    db.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Whether `e` is a write the file refused (read-only, full, gone, locked by another program):
+/// a condition of the machine, not a bug of the server.
+pub fn is_unwritable(e: &anyhow::Error) -> bool {
+    use rusqlite::ErrorCode as C;
+    e.chain().filter_map(|c| c.downcast_ref::<rusqlite::Error>()).any(|r| {
+        matches!(
+            r.sqlite_error_code(),
+            Some(
+                C::ReadOnly
+                    | C::DiskFull
+                    | C::SystemIoFailure
+                    | C::CannotOpen
+                    | C::DatabaseBusy
+                    | C::DatabaseLocked
+                    | C::PermissionDenied
+            )
+        )
+    })
 }
 
 /// A participant.
@@ -188,6 +215,19 @@ impl Db {
         Ok(db)
     }
 
+    /// Refuse a file this process cannot write: open read-only, on a read-only folder or disk,
+    /// or not writable by this user. One write that changes nothing (the schema version set to
+    /// itself) in a transaction.
+    pub fn check_writable(&mut self) -> Result<()> {
+        if self.conn.is_readonly(rusqlite::MAIN_DB)? {
+            bail!("it is read-only for this user");
+        }
+        let tx = self.conn.transaction()?;
+        let version: i64 = tx.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+        tx.pragma_update(None, "user_version", version).context("a test write failed")?;
+        Ok(tx.commit().context("a test write failed")?)
+    }
+
     fn migrate(&mut self) -> Result<()> {
         let tx = self.conn.transaction()?;
         let version: i64 = tx.query_row("PRAGMA user_version", [], |r| r.get(0))?;
@@ -202,24 +242,29 @@ impl Db {
         Ok(tx.commit()?)
     }
 
-    /// A new participant with `token` and `csrf`, and its trials as `design(number)` gives
-    /// them, each with its seed and random public id; all in one transaction.
+    /// The number the next participant gets.
+    pub fn next_number(&self) -> Result<u32> {
+        Ok(self.conn.query_row("SELECT COALESCE(MAX(number) + 1, 0) FROM participants", [], |r| r.get(0))?)
+    }
+
+    /// Participant `number` (from [`Db::next_number`]) with `token` and `csrf`, and its trials,
+    /// each with its seed and random public id; all in one transaction.
     pub fn add_participant(
         &mut self,
+        number: u32,
         token: &str,
         csrf: &str,
-        design: impl Fn(u32) -> Result<Vec<(TrialPlan, u64, String)>>,
+        trials: &[(TrialPlan, u64, String)],
     ) -> Result<Participant> {
         let tx = self.conn.transaction()?;
-        let number: u32 = tx.query_row("SELECT COALESCE(MAX(number) + 1, 0) FROM participants", [], |r| r.get(0))?;
         let at = now(&tx)?;
         tx.execute(
             "INSERT INTO participants (number, token, csrf, created) VALUES (?1, ?2, ?3, ?4)",
             params![number, token, csrf, at],
         )?;
         let id = tx.last_insert_rowid();
-        for (plan, seed, public_id) in design(number)? {
-            insert_trial(&tx, id, &plan, seed, &public_id)?;
+        for (plan, seed, public_id) in trials {
+            insert_trial(&tx, id, plan, *seed, public_id)?;
         }
         tx.commit()?;
         Ok(Participant { id, number, token: token.into(), csrf: csrf.into(), consented: false })
@@ -320,8 +365,9 @@ impl Db {
     }
 
     /// Store a step of trial `trial`: the step, the participant messages it delivered, the
-    /// assistant's messages, and the record when it ended the trial. One transaction.
-    pub fn add_step(&mut self, trial: i64, new: &NewStep<'_>) -> Result<()> {
+    /// assistant's messages (their row ids returned, in order), and the record when it ended the
+    /// trial. One transaction.
+    pub fn add_step(&mut self, trial: i64, new: &NewStep<'_>) -> Result<Vec<i64>> {
         let tx = self.conn.transaction()?;
         let at = now(&tx)?;
         let s = new.step;
@@ -334,17 +380,27 @@ impl Db {
         for id in new.heard {
             tx.execute("UPDATE messages SET heard_at = ?3 WHERE id = ?1 AND trial = ?2", params![id, trial, s.t])?;
         }
+        let mut said_ids = Vec::new();
         for said in &s.assistant_says {
             tx.execute(
                 "INSERT INTO messages (trial, t, sender, text, symbolic, heard_at, at)
                  VALUES (?1, ?2, 'assistant', ?3, ?4, ?2, ?5)",
                 params![trial, s.t, said.text, serde_json::to_string(&[&said.symbolic])?, at],
             )?;
+            said_ids.push(tx.last_insert_rowid());
         }
         if let Some(record) = new.record {
             tx.execute("UPDATE trials SET finished = ?2, record = ?3 WHERE id = ?1", params![trial, at, record])?;
         }
-        Ok(tx.commit()?)
+        tx.commit()?;
+        Ok(said_ids)
+    }
+
+    /// The assistant's message `id` as the translator's model said it (the template's sentence
+    /// was stored with the step).
+    pub fn reword(&mut self, id: i64, text: &str) -> Result<()> {
+        self.conn.execute("UPDATE messages SET text = ?2 WHERE id = ?1 AND sender = 'assistant'", params![id, text])?;
+        Ok(())
     }
 
     /// Store the ratings of trial `trial`; `false` when it was rated already (nothing changed).
@@ -448,7 +504,7 @@ mod tests {
         {
             let mut db = Db::open(&path).expect("created");
             let p = db
-                .add_participant("t0", "c0", |_| Ok(vec![(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())]))
+                .add_participant(0, "t0", "c0", &[(plan(0), 7, "a1".into()), (plan(1), 8, "a2".into())])
                 .expect("added");
             assert_eq!(p.number, 0);
             let trial = db.trials(Some(p.id)).expect("trials")[0].id;

@@ -27,6 +27,13 @@ pub struct StudyFile {
     pub part: Vec<PartFile>,
     /// An OpenAI-compatible model for the chat (default: the templates only).
     pub translator: Option<super::translator::ModelFile>,
+    /// Host names the server answers to besides the address it listens on (`name` or
+    /// `name:port`), e.g. `localhost`.
+    #[serde(default)]
+    pub allowed_hosts: Vec<String>,
+    /// The origin participants' browsers use when the server is behind a proxy (e.g.
+    /// `https://study.example.org`): links are printed with it, and POSTs from it are accepted.
+    pub public_origin: Option<String>,
 }
 
 /// One `[[part]]`.
@@ -52,6 +59,8 @@ impl StudyFile {
             seed: 0,
             admin_token: None,
             translator: None,
+            allowed_hosts: Vec::new(),
+            public_origin: None,
             part: vec![PartFile { domain: "household".into(), methods, scenarios: Vec::new(), path: None }],
         }
     }

@@ -4,11 +4,14 @@
 //!
 //! `design` (the parts and the counterbalanced trials), `db` (the SQLite file), `session` (the
 //! trials in memory, replayed from the file after a restart), `server` (the HTTP routes),
-//! `report` (records, ratings, `summary.json`), `translator` (templates, or an OpenAI-compatible
-//! model), `pages` (the HTML/JS/CSS).
+//! `origin` (the hosts and origins it answers), `listen` (its connections, bounded in number and
+//! time), `report` (records, ratings, `summary.json`), `translator` (templates, or an
+//! OpenAI-compatible model), `pages` (the HTML/JS/CSS).
 
 mod db;
 mod design;
+mod listen;
+mod origin;
 mod pages;
 mod report;
 mod server;
@@ -74,20 +77,21 @@ pub fn random_hex(n: usize) -> String {
     })
 }
 
-/// A new participant with its trials.
-pub fn add_participant(design: &Design, db: &mut Db) -> Result<Participant> {
+/// A new participant with its trials. The trials' starts are built outside the database's lock
+/// (`adding` keeps two additions from taking one number).
+pub fn add_participant(design: &Design, db: &Mutex<Db>, adding: &Mutex<()>) -> Result<Participant> {
+    let _one_at_a_time = adding.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let number = db::lock(db).next_number()?;
     // A trial's seed is the episode seed its start gives (what a replay checks it against).
-    let plans = |number: u32| -> Result<Vec<(design::TrialPlan, u64, String)>> {
-        design
-            .trials_of(number)
-            .into_iter()
-            .map(|plan| {
-                let seed = design.live(&plan)?.record().seed;
-                Ok((plan, seed, server::trial_id()))
-            })
-            .collect()
-    };
-    db.add_participant(&random_hex(16), &random_hex(16), plans)
+    let plans = design
+        .trials_of(number)
+        .into_iter()
+        .map(|plan| {
+            let seed = design.live(&plan)?.record().seed;
+            Ok((plan, seed, server::trial_id()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    db::lock(db).add_participant(number, &random_hex(16), &random_hex(16), &plans)
 }
 
 fn load_design(config: Option<&std::path::Path>) -> Result<(StudyFile, Design)> {
@@ -113,34 +117,44 @@ pub fn export(cmd: &StudyCommand) -> Result<PathBuf> {
 pub fn serve(args: &ServeArgs) -> Result<()> {
     let (file, design) = load_design(args.config.as_deref())?;
     let mut db = Db::open(&args.db)?;
+    db.check_writable().with_context(|| format!("{}: the study's file cannot be written", args.db.display()))?;
+    let (db, adding) = (Mutex::new(db), Mutex::new(()));
     for _ in 0..args.participants {
-        add_participant(&design, &mut db)?;
+        add_participant(&design, &db, &adding)?;
     }
-    let admin_token = args.admin_token.clone().or(file.admin_token).unwrap_or_else(|| random_hex(16));
+    let admin_token = args.admin_token.clone().or_else(|| file.admin_token.clone()).unwrap_or_else(|| random_hex(16));
     check_token(&admin_token)?;
     let translator = translator::Translator::new(file.translator.as_ref())?;
-    let sessions = session::Sessions::default();
-    let app = Arc::new(server::App { design, db: Mutex::new(db), sessions, admin_token, translator });
+    // The hosts are checked before anything listens (the address is known once bound).
+    origin::Origins::new(args.addr, &file.allowed_hosts, file.public_origin.as_deref())?;
     let runtime =
         tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the server")?;
-    runtime.block_on(listen(args, app))
+    runtime.block_on(async {
+        let listener = tokio::net::TcpListener::bind(args.addr)
+            .await
+            .with_context(|| format!("cannot listen on {}", args.addr))?;
+        let addr = listener.local_addr()?;
+        let origins = origin::Origins::new(addr, &file.allowed_hosts, file.public_origin.as_deref())?;
+        let sessions = session::Sessions::default();
+        let app = server::App { design, db, adding, sessions, admin_token, translator, origins };
+        listen(listener, Arc::new(app), args.admin_token.is_none()).await
+    })
 }
 
-async fn listen(args: &ServeArgs, app: Arc<server::App>) -> Result<()> {
-    let listener =
-        tokio::net::TcpListener::bind(args.addr).await.with_context(|| format!("cannot listen on {}", args.addr))?;
+async fn listen(listener: tokio::net::TcpListener, app: Arc<server::App>, show_token: bool) -> Result<()> {
     let addr = listener.local_addr()?;
     if !addr.ip().is_loopback() {
         eprintln!("warning: listening on {addr}, reachable from other machines");
     }
-    announce(&app, addr, args.admin_token.is_none())?;
+    announce(&app, addr, show_token)?;
     let stop = Arc::new(tokio::sync::Notify::new());
     let signalled = stop.clone();
     let shutdown = async move {
         stopped().await;
         signalled.notify_one();
     };
-    let serving = axum::serve(listener, server::router(app)).with_graceful_shutdown(shutdown);
+    let evicting = tokio::spawn(evict_idle_trials(app.clone()));
+    let serving = listen::serve(listener, server::router(app), shutdown);
     // Requests in flight get `GRACE` to finish; a client that never finishes sending does not
     // keep the server up.
     let deadline = async {
@@ -148,11 +162,21 @@ async fn listen(args: &ServeArgs, app: Arc<server::App>) -> Result<()> {
         tokio::time::sleep(GRACE).await;
     };
     tokio::select! {
-        done = serving => done.context("the server failed")?,
+        () = serving => {}
         () = deadline => eprintln!("stopping: requests still open after {} s are dropped", GRACE.as_secs()),
     }
+    evicting.abort();
     eprintln!("stopped");
     Ok(())
+}
+
+/// Every minute, forget the trials nobody asked for in [`session::IDLE`] (replayed when asked
+/// again).
+async fn evict_idle_trials(app: Arc<server::App>) {
+    loop {
+        tokio::time::sleep(std::time::Duration::from_secs(60)).await;
+        app.sessions.evict_idle(session::IDLE);
+    }
 }
 
 /// A researcher's token is 12 to 256 visible ASCII characters: a short one is guessed, and an
@@ -171,13 +195,14 @@ const GRACE: std::time::Duration = std::time::Duration::from_secs(10);
 fn announce(app: &server::App, addr: SocketAddr, show_token: bool) -> Result<()> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
+    let base = app.origins.base();
     writeln!(out, "listening on http://{addr}")?;
-    writeln!(out, "researcher: http://{addr}/admin")?;
+    writeln!(out, "researcher: {base}/admin")?;
     if show_token {
         writeln!(out, "admin token: {}", app.admin_token)?;
     }
-    for p in app.db.lock().expect("db lock").participants()? {
-        writeln!(out, "participant {}: http://{addr}/p/{}", p.number, p.token)?;
+    for p in db::lock(&app.db).participants()? {
+        writeln!(out, "participant {}: {base}/p/{}", p.number, p.token)?;
     }
     Ok(out.flush()?)
 }

@@ -25,15 +25,35 @@ pub struct Export {
     pub summary: serde_json::Value,
 }
 
-impl Export {
-    /// The study in `db`, summarised over `methods` (the design's; `None`: those that appear).
-    pub fn of(db: &Db, methods: &[String], seed: u64) -> Result<Export> {
+/// What an export reads from the database (read under its lock; the export is computed after).
+pub struct Stored {
+    trials: Vec<super::db::Trial>,
+    numbers: BTreeMap<i64, u32>,
+    rated: BTreeMap<i64, super::db::Ratings>,
+}
+
+impl Stored {
+    /// The trials, participants' numbers and ratings of `db`.
+    pub fn read(db: &Db) -> Result<Stored> {
         let trials = db.trials(None)?;
         let numbers: BTreeMap<i64, u32> = db.participants()?.iter().map(|p| (p.id, p.number)).collect();
         let rated: BTreeMap<i64, super::db::Ratings> = db.ratings()?.into_iter().collect();
+        Ok(Stored { trials, numbers, rated })
+    }
+}
+
+impl Export {
+    /// The study in `db`, summarised over `methods` (the design's; `None`: those that appear).
+    pub fn of(db: &Db, methods: &[String], seed: u64) -> Result<Export> {
+        Export::of_stored(&Stored::read(db)?, methods, seed)
+    }
+
+    /// The study `stored`, summarised over `methods`.
+    pub fn of_stored(stored: &Stored, methods: &[String], seed: u64) -> Result<Export> {
+        let Stored { trials, numbers, rated } = stored;
         let mut records = Vec::new();
         let mut all_ratings = Vec::new();
-        for t in &trials {
+        for t in trials {
             let Some(text) = &t.record else { continue };
             let mut record: EpisodeRecord = serde_json::from_str(text)
                 .with_context(|| format!("trial {}: its record is not readable", t.public_id))?;

@@ -1,21 +1,24 @@
 //! The study's HTTP server (axum): the participant's pages and API, the researcher's page and
 //! API, every input checked (see `docs/study.md`). Blocking work — a step of the assistant, the
-//! database — runs on tokio's blocking threads.
+//! database — runs on tokio's blocking threads; no lock is held across a call of the
+//! translator's model, and the database's lock only around the database.
 
 use std::sync::{Arc, Mutex};
 
 use axum::extract::rejection::JsonRejection;
-use axum::extract::{DefaultBodyLimit, Path, State};
+use axum::extract::{DefaultBodyLimit, Path, Request, State};
 use axum::http::{header, HeaderMap, StatusCode};
+use axum::middleware::Next;
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Json, Router};
 use serde::Deserialize;
 use serde_json::json;
 
-use super::db::{Db, Participant, Ratings, Trial};
+use super::db::{self, Db, Participant, Ratings, Trial};
 use super::design::Design;
-use super::session::{self, Sessions};
+use super::origin::Origins;
+use super::session::{self, Playing, Sessions};
 use super::{pages, random_hex, report};
 use goma_envs::live::MAX_TEXT;
 
@@ -31,12 +34,16 @@ pub struct App {
     pub design: Design,
     /// The database.
     pub db: Mutex<Db>,
+    /// Held while a participant is added (their number is the next free one).
+    pub adding: Mutex<()>,
     /// The trials in memory.
     pub sessions: Sessions,
     /// The researcher's token.
     pub admin_token: String,
     /// The chat's translator.
     pub translator: super::translator::Translator,
+    /// The hosts and origins it answers.
+    pub origins: Origins,
 }
 
 /// An error answer: a status and a message, as `{"error": …}` (with the trial's state, when the
@@ -65,9 +72,16 @@ impl IntoResponse for Failure {
 }
 
 impl From<anyhow::Error> for Failure {
+    /// The detail goes to the server's log under an id; the client reads the id only. A write
+    /// the file refused is 503 (the machine's trouble, worth a retry), anything else 500.
     fn from(e: anyhow::Error) -> Failure {
-        eprintln!("error: {e:#}");
-        Failure::new(StatusCode::INTERNAL_SERVER_ERROR, format!("the server failed: {e:#}"))
+        let id = random_hex(4);
+        eprintln!("error {id}: {e:#}");
+        if db::is_unwritable(&e) {
+            let why = format!("the study's file cannot be written now; please try again in a minute (error {id})");
+            return Failure::new(StatusCode::SERVICE_UNAVAILABLE, why);
+        }
+        Failure::new(StatusCode::INTERNAL_SERVER_ERROR, format!("internal error {id}"))
     }
 }
 
@@ -94,9 +108,41 @@ pub fn router(app: Arc<App>) -> Router {
         .method_not_allowed_fallback(|| async {
             Failure::new(StatusCode::METHOD_NOT_ALLOWED, "method not allowed here")
         })
-        .layer(axum::middleware::map_response(secure_headers))
         .layer(DefaultBodyLimit::max(MAX_BODY))
+        .layer(axum::middleware::from_fn(read_body))
+        .layer(axum::middleware::from_fn_with_state(app.clone(), check_host))
+        .layer(axum::middleware::map_response(secure_headers))
         .with_state(app)
+}
+
+/// Refuse (421) a request whose `Host` is not one this server answers to, before any handler.
+async fn check_host(State(app): State<Arc<App>>, request: Request, next: Next) -> Response {
+    let host = request.headers().get(header::HOST).and_then(|h| h.to_str().ok()).unwrap_or("");
+    if app.origins.host_allowed(host) {
+        return next.run(request).await;
+    }
+    let shown: String = host.chars().take(80).collect();
+    let why = format!("this server does not answer to host {shown:?} (see allowed_hosts in docs/study.md)");
+    Failure::new(StatusCode::MISDIRECTED_REQUEST, why).into_response()
+}
+
+/// Read the whole body within [`super::listen::BODY_TIMEOUT`] and [`MAX_BODY`] (408, 413), so
+/// that no handler waits for a client that trickles it.
+async fn read_body(request: Request, next: Next) -> Response {
+    let (parts, body) = request.into_parts();
+    let limit = super::listen::BODY_TIMEOUT;
+    match tokio::time::timeout(limit, axum::body::to_bytes(body, MAX_BODY)).await {
+        Ok(Ok(bytes)) => next.run(Request::from_parts(parts, axum::body::Body::from(bytes))).await,
+        Ok(Err(e)) if std::error::Error::source(&e).is_some_and(|s| s.is::<http_body_util::LengthLimitError>()) => {
+            Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a request body is at most {MAX_BODY} bytes"))
+                .into_response()
+        }
+        Ok(Err(_)) => Failure::new(StatusCode::BAD_REQUEST, "the request's body could not be read").into_response(),
+        Err(_) => {
+            let why = format!("the request's body did not arrive within {} s", limit.as_secs());
+            Failure::new(StatusCode::REQUEST_TIMEOUT, why).into_response()
+        }
+    }
 }
 
 /// Headers every answer carries: no framing, no referrer (the URL holds the participant's
@@ -115,9 +161,9 @@ async fn secure_headers(mut response: Response) -> Response {
     response
 }
 
-/// Run `f` on a blocking thread.
+/// Run `f` on a blocking thread (a panic in it is an internal error, its text in the log).
 async fn blocking<T: Send + 'static>(f: impl FnOnce() -> Answer<T> + Send + 'static) -> Answer<T> {
-    tokio::task::spawn_blocking(f).await.map_err(|e| Failure::new(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?
+    tokio::task::spawn_blocking(f).await.map_err(|e| Failure::from(anyhow::anyhow!("a handler failed: {e}")))?
 }
 
 async fn static_file(Path(file): Path<String>) -> Answer<Response> {
@@ -140,7 +186,7 @@ fn find_participant(app: &App, token: &str) -> Answer<Participant> {
     if !well_formed(token) {
         return Err(none());
     }
-    app.db.lock().expect("db lock").participant(token)?.ok_or_else(none)
+    db::lock(&app.db).participant(token)?.ok_or_else(none)
 }
 
 async fn participant_page(State(app): State<Arc<App>>, Path(token): Path<String>) -> Answer<Response> {
@@ -148,13 +194,14 @@ async fn participant_page(State(app): State<Arc<App>>, Path(token): Path<String>
     Ok(Html(pages::PARTICIPANT).into_response())
 }
 
-/// A POST's checks: the participant's CSRF value in `X-Goma-Csrf`, and no foreign `Origin`.
-fn check_post(headers: &HeaderMap, participant: &Participant) -> Answer<()> {
-    let host = headers.get(header::HOST).and_then(|h| h.to_str().ok()).unwrap_or("");
+/// A POST's checks: the participant's CSRF value in `X-Goma-Csrf`, and no foreign `Origin` (one
+/// of the allowed hosts, or the public origin).
+fn check_post(origins: &Origins, headers: &HeaderMap, participant: &Participant) -> Answer<()> {
     if let Some(origin) = headers.get(header::ORIGIN) {
         let origin = origin.to_str().unwrap_or("");
-        if origin != format!("http://{host}") {
-            return Err(Failure::new(StatusCode::FORBIDDEN, format!("requests from {origin} are refused")));
+        if !origins.origin_allowed(origin) {
+            let shown: String = origin.chars().take(80).collect();
+            return Err(Failure::new(StatusCode::FORBIDDEN, format!("requests from {shown} are refused")));
         }
     }
     let csrf = headers.get("x-goma-csrf").and_then(|h| h.to_str().ok()).unwrap_or("");
@@ -186,7 +233,7 @@ fn current(trials: &[Trial]) -> Option<&Trial> {
 async fn participant_state(State(app): State<Arc<App>>, Path(token): Path<String>) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
-        let trials = app.db.lock().expect("db lock").trials(Some(p.id))?;
+        let trials = db::lock(&app.db).trials(Some(p.id))?;
         let list: Vec<serde_json::Value> = trials
             .iter()
             .map(|t| json!({"id": t.public_id, "position": t.plan.position, "domain": t.plan.domain,
@@ -207,7 +254,7 @@ async fn consent(
     blocking(move || {
         let p = poster(&app, &token, &headers)?;
         body::<serde_json::Map<String, serde_json::Value>>(json)?;
-        app.db.lock().expect("db lock").consent(p.id)?;
+        db::lock(&app.db).consent(p.id)?;
         Ok(StatusCode::NO_CONTENT)
     })
     .await
@@ -215,7 +262,7 @@ async fn consent(
 
 /// The participant's trial `id`: 404 unless it is theirs.
 fn find_trial(app: &App, p: &Participant, id: &str) -> Answer<(Trial, Vec<Trial>)> {
-    let trials = app.db.lock().expect("db lock").trials(Some(p.id))?;
+    let trials = db::lock(&app.db).trials(Some(p.id))?;
     let trial = trials.iter().find(|t| t.public_id == id).cloned();
     trial.map(|t| (t, trials)).ok_or_else(|| Failure::new(StatusCode::NOT_FOUND, "no such trial"))
 }
@@ -225,8 +272,16 @@ fn may_play(p: &Participant, trial: &Trial, trials: &[Trial]) -> Answer<()> {
     if !p.consented {
         return Err(Failure::new(StatusCode::CONFLICT, "consent first"));
     }
+    is_current(trial, trials)
+}
+
+/// `trial` is the participant's current one (the only one kept in memory for them).
+fn is_current(trial: &Trial, trials: &[Trial]) -> Answer<()> {
     if current(trials).is_none_or(|c| c.id != trial.id) {
-        return Err(Failure::new(StatusCode::CONFLICT, "this is not the current trial (rate the one before first)"));
+        return Err(Failure::new(
+            StatusCode::CONFLICT,
+            "this is not the current trial (an earlier one is not over and rated, or this one is rated)",
+        ));
     }
     Ok(())
 }
@@ -234,22 +289,26 @@ fn may_play(p: &Participant, trial: &Trial, trials: &[Trial]) -> Answer<()> {
 /// The participant of a POST, its CSRF value and origin checked.
 fn poster(app: &App, token: &str, headers: &HeaderMap) -> Answer<Participant> {
     let p = find_participant(app, token)?;
-    check_post(headers, &p)?;
+    check_post(&app.origins, headers, &p)?;
     Ok(p)
 }
 
-/// The participant's trial `id` with its live state, when it may act in it now.
-fn playable(app: &App, p: &Participant, id: &str) -> Answer<(Trial, session::Slot)> {
+/// The participant's trial `id`, when they may act in it now.
+fn playable(app: &App, p: &Participant, id: &str) -> Answer<Trial> {
     let (trial, trials) = find_trial(app, p, id)?;
     may_play(p, &trial, &trials)?;
-    let slot = app.sessions.get(&app.design, &app.db, &trial)?;
-    Ok((trial, slot))
+    Ok(trial)
 }
 
-fn state_of(app: &App, trial: &Trial, slot: &session::Slot) -> Answer<serde_json::Value> {
-    let messages = app.db.lock().expect("db lock").messages(trial.id)?;
-    let live = slot.lock().expect("trial lock");
-    Ok(session::state(trial, &live, &messages))
+/// `f` on the trial's live state (replayed first when not in memory).
+fn with_trial<R>(app: &App, trial: &Trial, f: impl FnOnce(&mut Playing) -> R) -> Answer<R> {
+    Ok(app.sessions.with(&app.design, &app.db, trial, f)?)
+}
+
+/// The trial's state as the page reads it (see `docs/study.md`).
+fn state_of(app: &App, trial: &Trial, playing: &Playing) -> Answer<serde_json::Value> {
+    let messages = db::lock(&app.db).messages(trial.id)?;
+    Ok(session::state(trial, playing, &messages))
 }
 
 async fn trial_state(
@@ -258,9 +317,9 @@ async fn trial_state(
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
         let p = find_participant(&app, &token)?;
-        let (trial, _) = find_trial(&app, &p, &id)?;
-        let slot = app.sessions.get(&app.design, &app.db, &trial)?;
-        Ok(Json(state_of(&app, &trial, &slot)?))
+        let (trial, trials) = find_trial(&app, &p, &id)?;
+        is_current(&trial, &trials)?;
+        Ok(Json(with_trial(&app, &trial, |playing| state_of(&app, &trial, playing))??))
     })
     .await
 }
@@ -282,32 +341,62 @@ async fn step(
     blocking(move || {
         let p = poster(&app, &token, &headers)?;
         let request: StepBody = body(json)?;
-        let (trial, slot) = playable(&app, &p, &id)?;
-        {
-            let mut live = slot.lock().expect("trial lock");
-            if live.is_done() || live.t() != request.t {
-                let why = if live.is_done() { "the trial is over" } else { "that step was taken already" };
-                drop(live);
-                return Err(Failure {
-                    state: Some(state_of(&app, &trial, &slot)?),
-                    ..Failure::new(StatusCode::CONFLICT, why)
-                });
+        let trial = playable(&app, &p, &id)?;
+        let played = with_trial(&app, &trial, |playing| take_step(&app, &trial, playing, &request))?;
+        let played = played.inspect_err(|f| {
+            if f.status.is_server_error() {
+                app.sessions.drop_trial(trial.id);
             }
-            match session::play(&app.db, &app.translator, &trial, &mut live, &request.action) {
-                Ok(_) => {}
-                Err(e) => {
-                    if let Some(bad) = e.downcast_ref::<goma_envs::live::LiveError>() {
-                        return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()));
-                    }
-                    drop(live);
-                    app.sessions.drop_trial(trial.id);
-                    return Err(e.into());
-                }
-            }
-        }
-        Ok(Json(state_of(&app, &trial, &slot)?))
+        })?;
+        reword(&app, &trial, &played);
+        Ok(Json(with_trial(&app, &trial, |playing| state_of(&app, &trial, playing))??))
     })
     .await
+}
+
+/// The step `request` asks for, when it is the trial's next and its action is offered now
+/// (nothing is stored otherwise).
+fn take_step(app: &App, trial: &Trial, playing: &mut Playing, request: &StepBody) -> Answer<session::Played> {
+    let t = playing.t();
+    let why = if playing.is_done() {
+        Some("the trial is over".to_string())
+    } else if request.t < t {
+        Some("that step was taken already".to_string())
+    } else if request.t > t {
+        Some(format!("the trial is at step {t}"))
+    } else {
+        None
+    };
+    if let Some(why) = why {
+        return Err(Failure { state: Some(state_of(app, trial, playing)?), ..Failure::new(StatusCode::CONFLICT, why) });
+    }
+    if !playing.offers(&request.action) {
+        let shown: String = request.action.chars().take(40).collect();
+        let why = format!("action {shown:?} is not offered now (choose one of the view's actions)");
+        return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why));
+    }
+    session::play(&app.db, trial, playing, &request.action).map_err(|e| {
+        match e.downcast_ref::<goma_envs::live::LiveError>() {
+            Some(bad) => Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()),
+            None => e.into(),
+        }
+    })
+}
+
+/// The assistant's messages of `played` in the model's words, when there is a model (no lock
+/// held while it answers; the template's sentence stays when it fails).
+fn reword(app: &App, trial: &Trial, played: &session::Played) {
+    if !app.translator.has_model() {
+        return;
+    }
+    for (said, id) in played.step.assistant_says.iter().zip(&played.said) {
+        let text = app.translator.say(&trial.plan.domain, &said.symbolic, &said.text);
+        if text != said.text {
+            if let Err(e) = db::lock(&app.db).reword(*id, &text) {
+                eprintln!("warning: the model's sentence for message {id} was not stored ({e:#})");
+            }
+        }
+    }
 }
 
 /// `POST …/chat`.
@@ -325,37 +414,54 @@ async fn chat(
 ) -> Answer<Json<serde_json::Value>> {
     blocking(move || {
         let p = poster(&app, &token, &headers)?;
-        let text = body::<ChatBody>(json)?.text;
-        if text.len() > MAX_TEXT {
-            return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_TEXT} bytes")));
-        }
-        if text.trim().is_empty() || text.chars().any(|c| c.is_control() && c != '\n') {
-            return Err(Failure::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "a message is text, not empty, without control characters",
-            ));
-        }
-        let (trial, slot) = playable(&app, &p, &id)?;
-        let understood = {
-            let live = slot.lock().expect("trial lock");
-            if live.is_done() || !live.has_chat() {
-                return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
+        let text = chat_text(body::<ChatBody>(json)?.text)?;
+        let trial = playable(&app, &p, &id)?;
+        let by_templates =
+            with_trial(&app, &trial, |playing| may_chat(&app, &trial, playing).map(|()| playing.understand(&text)))??;
+        let understood = match by_templates {
+            Ok(symbolic) => symbolic,
+            Err(not_understood) => {
+                let lines = app.translator.ask_symbolic(&trial.plan.domain, &text);
+                let checked = with_trial(&app, &trial, |playing| super::translator::accepted(playing.live(), lines))?;
+                checked.ok_or_else(|| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, not_understood.0))?
             }
-            let messages = app.db.lock().expect("db lock").messages(trial.id)?;
-            if messages.iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).count() >= MAX_PENDING {
-                let why = format!("at most {MAX_PENDING} messages wait for your next move");
-                return Err(Failure::new(StatusCode::TOO_MANY_REQUESTS, why));
-            }
-            let understood = app
-                .translator
-                .understand(live.live(), &text)
-                .map_err(|why| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why.0))?;
-            app.db.lock().expect("db lock").add_chat(trial.id, live.t(), &text, &understood)?;
-            understood
         };
-        Ok(Json(json!({"understood": understood, "state": state_of(&app, &trial, &slot)?})))
+        let state = with_trial(&app, &trial, |playing| {
+            may_chat(&app, &trial, playing)?;
+            db::lock(&app.db).add_chat(trial.id, playing.t(), &text, &understood)?;
+            state_of(&app, &trial, playing)
+        })??;
+        Ok(Json(json!({"understood": understood, "state": state})))
     })
     .await
+}
+
+/// A chat message's text, checked: at most [`MAX_TEXT`] bytes, not blank, no control characters.
+fn chat_text(text: String) -> Answer<String> {
+    if text.len() > MAX_TEXT {
+        return Err(Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a message is at most {MAX_TEXT} bytes")));
+    }
+    if text.trim().is_empty() || text.chars().any(|c| c.is_control() && c != '\n') {
+        return Err(Failure::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "a message is text, not empty, without control characters",
+        ));
+    }
+    Ok(text)
+}
+
+/// The participant may chat in `playing` now: it has an assistant, is not over, and fewer than
+/// [`MAX_PENDING`] messages wait.
+fn may_chat(app: &App, trial: &Trial, playing: &Playing) -> Answer<()> {
+    if playing.is_done() || !playing.has_chat() {
+        return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
+    }
+    let messages = db::lock(&app.db).messages(trial.id)?;
+    if messages.iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).count() >= MAX_PENDING {
+        let why = format!("at most {MAX_PENDING} messages wait for your next move");
+        return Err(Failure::new(StatusCode::TOO_MANY_REQUESTS, why));
+    }
+    Ok(())
 }
 
 async fn rate(
@@ -375,7 +481,7 @@ async fn rate(
         if trial.record.is_none() {
             return Err(Failure::new(StatusCode::CONFLICT, "the trial is not over yet"));
         }
-        if !app.db.lock().expect("db lock").rate(trial.id, ratings)? {
+        if !db::lock(&app.db).rate(trial.id, ratings)? {
             return Err(Failure::new(StatusCode::CONFLICT, "this trial is rated already"));
         }
         app.sessions.drop_trial(trial.id);
@@ -401,7 +507,7 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 
 async fn admin_progress(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Json<serde_json::Value>> {
     admin(&app, &headers)?;
-    blocking(move || Ok(Json(report::progress(&app.db.lock().expect("db lock"))?))).await
+    blocking(move || Ok(Json(report::progress(&db::lock(&app.db))?))).await
 }
 
 async fn admin_new_participant(
@@ -412,7 +518,10 @@ async fn admin_new_participant(
     admin(&app, &headers)?;
     body::<serde_json::Map<String, serde_json::Value>>(json)?;
     blocking(move || {
-        let p = super::add_participant(&app.design, &mut app.db.lock().expect("db lock"))?;
+        let added = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            super::add_participant(&app.design, &app.db, &app.adding)
+        }));
+        let p = added.map_err(|_| anyhow::anyhow!("adding a participant panicked"))??;
         Ok(Json(json!({"token": p.token, "link": format!("/p/{}", p.token), "number": p.number})))
     })
     .await
@@ -421,7 +530,8 @@ async fn admin_new_participant(
 async fn admin_summary(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Json<serde_json::Value>> {
     admin(&app, &headers)?;
     blocking(move || {
-        let export = report::Export::of(&app.db.lock().expect("db lock"), &app.design.methods(), app.design.seed)?;
+        let stored = report::Stored::read(&db::lock(&app.db))?;
+        let export = report::Export::of_stored(&stored, &app.design.methods(), app.design.seed)?;
         Ok(Json(export.summary))
     })
     .await
@@ -430,7 +540,8 @@ async fn admin_summary(State(app): State<Arc<App>>, headers: HeaderMap) -> Answe
 async fn admin_fig3(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Response> {
     admin(&app, &headers)?;
     blocking(move || {
-        let export = report::Export::of(&app.db.lock().expect("db lock"), &app.design.methods(), app.design.seed)?;
+        let stored = report::Stored::read(&db::lock(&app.db))?;
+        let export = report::Export::of_stored(&stored, &app.design.methods(), app.design.seed)?;
         let svg = goma_envs::picture::fig3::summary_svg(&export.summary)
             .map_err(|e| Failure::new(StatusCode::CONFLICT, format!("no plot yet: {e}")))?;
         Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())

@@ -1,21 +1,24 @@
 //! The trials being played, kept in memory: each one's [`Live`] behind its own lock, rebuilt
-//! from the database when it is not there (after a restart, or after a write failed) by replaying
-//! its stored steps and the messages heard at each — the episodes are deterministic, and a replay
-//! that would differ from what was stored is an error, never a silent change.
+//! from the database when it is not there (after a restart, after a write failed or a step
+//! panicked, after [`IDLE`] unused) by replaying its stored steps and the messages heard at each
+//! — the episodes are deterministic, and a replay that would differ from what was stored is an
+//! error, never a silent change.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+use std::time::{Duration, Instant};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use goma_envs::live::Live;
 use serde_json::json;
 
-use super::db::{Db, Message, NewStep, Trial};
+use super::db::{self, Db, Message, NewStep, Trial};
 use super::design::Design;
-use super::translator::Translator;
 
-/// A live trial, locked while a step runs.
-pub type Slot = Arc<Mutex<Playing>>;
+/// How long a trial nobody asks for stays in memory (then it is replayed when asked again).
+pub const IDLE: Duration = Duration::from_secs(30 * 60);
 
 /// A trial in progress with its current view (a household view lists every action the executor
 /// would take now: computed once a step, not once a request).
@@ -34,6 +37,15 @@ impl Playing {
     pub fn live(&self) -> &dyn Live {
         self.live.as_ref()
     }
+
+    /// Whether the current view offers `action` (as its `actions` name them).
+    pub fn offers(&self, action: &str) -> bool {
+        let actions = self.view.get("actions").and_then(serde_json::Value::as_array);
+        actions.is_some_and(|all| {
+            all.iter()
+                .any(|a| a.as_str().or_else(|| a.get("action").and_then(serde_json::Value::as_str)) == Some(action))
+        })
+    }
 }
 
 impl std::ops::Deref for Playing {
@@ -44,52 +56,138 @@ impl std::ops::Deref for Playing {
     }
 }
 
+/// One trial's place in memory: its state once replayed (`None` before, or after a panic), and
+/// when it was last asked for.
+struct Entry {
+    playing: Mutex<Option<Playing>>,
+    used: Mutex<Instant>,
+}
+
 /// The trials in memory.
 #[derive(Default)]
 pub struct Sessions {
-    live: Mutex<HashMap<i64, Slot>>,
+    live: Mutex<HashMap<i64, Arc<Entry>>>,
+    replays: AtomicU64,
 }
 
 impl Sessions {
-    /// Trial `trial`'s live state, replayed from `db` when not in memory.
-    pub fn get(&self, design: &Design, db: &Mutex<Db>, trial: &Trial) -> Result<Slot> {
-        if let Some(slot) = self.live.lock().expect("sessions lock").get(&trial.id) {
-            return Ok(slot.clone());
+    /// `f` on trial `trial`'s live state, replayed from `db` first when not in memory; one
+    /// replay at a time per trial (other requests for it wait for that one). A panic in the
+    /// replay or in `f` is an error and the trial is forgotten: the next request replays it
+    /// afresh from the file.
+    pub fn with<R>(
+        &self,
+        design: &Design,
+        db: &Mutex<Db>,
+        trial: &Trial,
+        f: impl FnOnce(&mut Playing) -> R,
+    ) -> Result<R> {
+        let entry = self.entry(trial.id);
+        let mut slot = entry.playing.lock().unwrap_or_else(PoisonError::into_inner);
+        if slot.is_none() {
+            self.replays.fetch_add(1, Ordering::Relaxed);
+            let replayed = catch_unwind(AssertUnwindSafe(|| replay(design, db, trial)));
+            *slot = Some(self.unless_panicked(trial, &entry, replayed).and_then(|r| r)?);
         }
-        let (steps, messages) = {
-            let db = db.lock().expect("db lock");
-            (db.steps(trial.id)?, db.messages(trial.id)?)
-        };
-        let mut live = design.live(&trial.plan)?;
-        let seed = live.record().seed;
-        if seed != trial.seed {
-            bail!(
-                "trial {} was made with another design (seed {}, the design now gives {seed}): serve it with the study's own --config",
-                trial.public_id,
-                trial.seed,
-            );
+        let Some(playing) = slot.as_mut() else { bail!("trial {} is not in memory", trial.public_id) };
+        let done = catch_unwind(AssertUnwindSafe(|| f(playing)));
+        if done.is_err() {
+            *slot = None;
         }
-        for step in &steps {
-            let heard = heard_at(&messages, step.t);
-            let done = live.step(&step.action, &heard).with_context(|| format!("replaying step {}", step.t))?;
-            if done.assistant_action != step.assistant_action {
-                bail!(
-                    "replaying trial {} diverged at step {}: the assistant did `{}`, the database says `{}`",
-                    trial.public_id,
-                    step.t,
-                    done.assistant_action,
-                    step.assistant_action
-                );
+        drop(slot);
+        self.unless_panicked(trial, &entry, done)
+    }
+
+    /// Trial `id`'s entry, made when missing, marked as used now.
+    fn entry(&self, id: i64) -> Arc<Entry> {
+        let mut live = self.lock();
+        let entry = live
+            .entry(id)
+            .or_insert_with(|| Arc::new(Entry { playing: Mutex::new(None), used: Mutex::new(Instant::now()) }));
+        *entry.used.lock().unwrap_or_else(PoisonError::into_inner) = Instant::now();
+        entry.clone()
+    }
+
+    /// `done`'s value; a panic's message as an error, the trial forgotten.
+    fn unless_panicked<R>(&self, trial: &Trial, entry: &Arc<Entry>, done: std::thread::Result<R>) -> Result<R> {
+        done.map_err(|panic| {
+            let mut live = self.lock();
+            if live.get(&trial.id).is_some_and(|e| Arc::ptr_eq(e, entry)) {
+                live.remove(&trial.id);
             }
-        }
-        let slot: Slot = Arc::new(Mutex::new(Playing::new(live)));
-        Ok(self.live.lock().expect("sessions lock").entry(trial.id).or_insert(slot).clone())
+            let text = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned());
+            anyhow!("trial {} panicked: {}", trial.public_id, text.unwrap_or_default())
+        })
+    }
+
+    fn lock(&self) -> MutexGuard<'_, HashMap<i64, Arc<Entry>>> {
+        self.live.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
     /// Forget trial `trial` (over, or its memory no longer matches the database).
     pub fn drop_trial(&self, trial: i64) {
-        self.live.lock().expect("sessions lock").remove(&trial);
+        self.lock().remove(&trial);
     }
+
+    /// Forget the trials not asked for in `idle`.
+    pub fn evict_idle(&self, idle: Duration) {
+        self.lock().retain(|_, e| e.used.lock().unwrap_or_else(PoisonError::into_inner).elapsed() < idle);
+    }
+
+    /// How many replays were started (the study's tests count them).
+    #[cfg(test)]
+    pub fn replays(&self) -> u64 {
+        self.replays.load(Ordering::Relaxed)
+    }
+
+    /// How many trials are in memory.
+    #[cfg(test)]
+    pub fn in_memory(&self) -> usize {
+        self.lock().len()
+    }
+}
+
+/// Trial `trial` rebuilt from its start and its stored steps, checked against them.
+fn replay(design: &Design, db: &Mutex<Db>, trial: &Trial) -> Result<Playing> {
+    let (steps, messages) = {
+        let db = db::lock(db);
+        (db.steps(trial.id)?, db.messages(trial.id)?)
+    };
+    let clock = Instant::now();
+    let mut live = design.live(&trial.plan)?;
+    let seed = live.record().seed;
+    if seed != trial.seed {
+        bail!(
+            "trial {} was made with another design (seed {}, the design now gives {seed}): serve it with the study's own --config",
+            trial.public_id,
+            trial.seed,
+        );
+    }
+    for step in &steps {
+        let heard = heard_at(&messages, step.t);
+        let done = live.step(&step.action, &heard).with_context(|| format!("replaying step {}", step.t))?;
+        if done.assistant_action != step.assistant_action {
+            bail!(
+                "replaying trial {} diverged at step {}: the assistant did `{}`, the database says `{}`",
+                trial.public_id,
+                step.t,
+                done.assistant_action,
+                step.assistant_action
+            );
+        }
+    }
+    if !steps.is_empty() {
+        eprintln!(
+            "trial {} replayed: {} steps in {:.0} ms",
+            trial.public_id,
+            steps.len(),
+            clock.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(Playing::new(live))
 }
 
 /// The symbolic messages the assistant heard at step `t`.
@@ -101,19 +199,19 @@ fn heard_at(messages: &[Message], t: u32) -> Vec<String> {
         .collect()
 }
 
-/// Take the participant's `action` in `live` (trial `trial`), the pending messages heard, and
-/// store the step (the assistant's messages as `translator` says them); the record too when it ends the trial. On a failed write the caller must
-/// drop the trial from memory.
-pub fn play(
-    db: &Mutex<Db>,
-    translator: &Translator,
-    trial: &Trial,
-    playing: &mut Playing,
-    action: &str,
-) -> Result<goma_envs::live::LiveStep> {
-    let pending: Vec<Message> = db
-        .lock()
-        .expect("db lock")
+/// A step taken and stored: the step, and the row ids of the assistant's messages (in order).
+pub struct Played {
+    /// The step.
+    pub step: goma_envs::live::LiveStep,
+    /// The stored assistant messages.
+    pub said: Vec<i64>,
+}
+
+/// Take the participant's `action` in `playing` (trial `trial`), the pending messages heard, and
+/// store the step, the assistant's messages in the templates' words; the record too when it
+/// ends the trial. On a failed write the caller must drop the trial from memory.
+pub fn play(db: &Mutex<Db>, trial: &Trial, playing: &mut Playing, action: &str) -> Result<Played> {
+    let pending: Vec<Message> = db::lock(db)
         .messages(trial.id)?
         .into_iter()
         .filter(|m| m.sender == "participant" && m.heard_at.is_none())
@@ -121,18 +219,17 @@ pub fn play(
     let heard: Vec<String> = pending.iter().flat_map(|m| m.symbolic.clone()).collect();
     let view = playing.view.to_string();
     let live = playing.live.as_mut();
-    let clock = std::time::Instant::now();
-    let mut step = live.step(action, &heard)?;
+    let clock = Instant::now();
+    let step = live.step(action, &heard)?;
     let ms = clock.elapsed().as_secs_f64() * 1e3;
-    for said in &mut step.assistant_says {
-        said.text = translator.say(live.domain(), &said.symbolic, &said.text);
-    }
+    #[cfg(test)]
+    tests::maybe_panic(&trial.public_id);
     let record = live.is_done().then(|| serde_json::to_string(&live.record())).transpose()?;
     let ids: Vec<i64> = pending.iter().map(|m| m.id).collect();
     let new = NewStep { step: &step, action, view: &view, ms, heard: &ids, record: record.as_deref() };
-    db.lock().expect("db lock").add_step(trial.id, &new)?;
+    let said = db::lock(db).add_step(trial.id, &new)?;
     playing.view = playing.live.view();
-    Ok(step)
+    Ok(Played { step, said })
 }
 
 /// The trial's state as the participant's page reads it (see `docs/study.md`).
@@ -163,4 +260,22 @@ pub fn state(trial: &Trial, playing: &Playing, messages: &[Message]) -> serde_js
         "rated": trial.rated,
         "view": playing.view,
     })
+}
+
+#[cfg(test)]
+pub mod tests {
+    use std::sync::Mutex;
+
+    /// Set by a test: the next step of this trial (its public id) panics after the domain took
+    /// it, before it is stored.
+    pub static PANIC_NEXT_STEP: Mutex<Option<String>> = Mutex::new(None);
+
+    pub fn maybe_panic(trial: &str) {
+        let mut armed = PANIC_NEXT_STEP.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if armed.as_deref() == Some(trial) {
+            *armed = None;
+            drop(armed);
+            panic!("the test hook's panic in a step");
+        }
+    }
 }

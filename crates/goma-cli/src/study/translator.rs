@@ -3,12 +3,13 @@
 //! OpenAI-compatible chat model — asked for what the templates do not understand, and to say
 //! the assistant's messages in its own words. A model that fails, or answers with anything
 //! goma does not understand, changes nothing: the template sentence stands, or the participant
-//! reads "I did not understand".
+//! reads "I did not understand". At most [`MAX_MODEL_CALLS`] calls wait for the model at once (a
+//! call beyond is not made: as if the model failed); the server calls it with no trial locked.
 
 use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
-use goma_envs::live::{Live, NotUnderstood};
+use goma_envs::live::Live;
 use serde::Deserialize;
 use serde_json::json;
 
@@ -39,12 +40,16 @@ pub enum Translator {
     Model(Model),
 }
 
+/// The most calls of the model at once.
+pub const MAX_MODEL_CALLS: usize = 8;
+
 /// An OpenAI-compatible chat model.
 pub struct Model {
     agent: ureq::Agent,
     url: String,
     name: String,
     key: Option<String>,
+    calls: tokio::sync::Semaphore,
 }
 
 impl Translator {
@@ -73,7 +78,8 @@ impl Translator {
             .http_status_as_error(false)
             .build();
         let url = format!("{}/chat/completions", f.base_url.trim_end_matches('/'));
-        Ok(Translator::Model(Model { agent: config.into(), url, name: f.model.clone(), key }))
+        let calls = tokio::sync::Semaphore::new(MAX_MODEL_CALLS);
+        Ok(Translator::Model(Model { agent: config.into(), url, name: f.model.clone(), key, calls }))
     }
 
     /// The assistant's message as the participant reads it: the model's sentence, or the
@@ -95,34 +101,41 @@ impl Translator {
         }
     }
 
-    /// The symbolic messages of a participant's `text`: the templates', else the model's (each
-    /// line it answers must be a message `live` understands as it stands).
-    pub fn understand(&self, live: &dyn Live, text: &str) -> Result<Vec<String>, NotUnderstood> {
-        let by_templates = live.understand(text);
-        let (Err(not_understood), Translator::Model(m)) = (&by_templates, self) else { return by_templates };
-        let answer = match m.ask(&prompt(live.domain(), Direction::FromText), text) {
-            Ok(a) => a,
+    /// Whether there is a model to ask.
+    pub fn has_model(&self) -> bool {
+        matches!(self, Translator::Model(_))
+    }
+
+    /// The model's symbolic lines for a participant's `text` in `domain` (none without a model,
+    /// or when it fails); [`accepted`] checks them against the trial.
+    pub fn ask_symbolic(&self, domain: &str, text: &str) -> Vec<String> {
+        let Translator::Model(m) = self else { return Vec::new() };
+        match m.ask(&prompt(domain, Direction::FromText), text) {
+            Ok(answer) => answer
+                .lines()
+                .map(|l| l.trim().trim_matches('`').to_string())
+                .filter(|l| !l.is_empty() && !l.eq_ignore_ascii_case("none"))
+                .collect(),
             Err(e) => {
                 eprintln!("warning: the translator's model failed ({e:#})");
-                return Err(not_understood.clone());
+                Vec::new()
             }
-        };
-        let lines: Vec<String> = answer
-            .lines()
-            .map(|l| l.trim().trim_matches('`').to_string())
-            .filter(|l| !l.is_empty() && !l.eq_ignore_ascii_case("none"))
-            .collect();
-        let valid = |l: &String| live.understand(l).is_ok_and(|m| m == std::slice::from_ref(l));
-        if lines.is_empty() || !lines.iter().all(valid) {
-            return Err(not_understood.clone());
         }
-        Ok(lines)
     }
+}
+
+/// The model's `lines` when every one is a message `live` understands as it stands.
+pub fn accepted(live: &dyn Live, lines: Vec<String>) -> Option<Vec<String>> {
+    let valid = |l: &String| live.understand(l).is_ok_and(|m| m == std::slice::from_ref(l));
+    (!lines.is_empty() && lines.iter().all(valid)).then_some(lines)
 }
 
 impl Model {
     /// One chat completion: the system prompt and few-shot pairs of `prompt`, then `text`.
     fn ask(&self, prompt: &Prompt, text: &str) -> Result<String> {
+        let Ok(_call) = self.calls.try_acquire() else {
+            bail!("{MAX_MODEL_CALLS} calls wait for the model already");
+        };
         let mut messages = vec![json!({"role": "system", "content": prompt.system})];
         for (q, a) in prompt.shots {
             messages.push(json!({"role": "user", "content": q}));
