@@ -15,6 +15,7 @@ pub mod household;
 pub mod input;
 pub mod live;
 pub mod overcooked;
+pub mod phrase;
 pub mod picture;
 pub mod ratings;
 pub mod results;

@@ -20,6 +20,7 @@ pub mod live;
 pub mod message;
 pub(crate) mod oracle;
 pub mod phrase;
+pub mod phrase_names;
 pub mod plan;
 pub mod planner;
 pub mod runner;

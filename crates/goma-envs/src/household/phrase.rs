@@ -2,27 +2,41 @@
 //! assistant says as a sentence ([`say`]), and a person's free text as symbolic messages
 //! ([`understand`]) — the template translator of the human study.
 //!
-//! Understanding is by keywords, not grammar. Objects are named by class (`plate`, `plates`),
-//! optionally with their id (`plate(459)`, `plate 459`); places likewise (`fridge`,
-//! `kitchentable(231)`). Four intents, in this order:
+//! Understanding is by words, not grammar. Objects and places are named as people name them
+//! (`phrase_names`: `fork`, `wine glass`, `cupboard`, `coffee table`; plurals, one slip of the
+//! keyboard), optionally with their id (`plate(459)`, `plate 459`); where a name fits several
+//! classes (`glass`), the goal's are meant, else the person is asked which. In this order:
 //! - a symbolic message as is (`ask_info plate_459`);
-//! - *help* (`Help me with the plates`, the sentence the page offers): `request_help` of the
-//!   goal's predicates whose class or target is named, or of the whole goal when none is;
-//! - *don't know* (`I don't know`, `no idea`, `not sure`): `dont_know` of the objects named, else
-//!   of those the assistant asked about last;
-//! - *where* (`Where is the plate?`): `ask_info` of each object named (by id, else every object of
-//!   that class, at most [`MAX_ASKED`]);
-//! - *is on / in* (`the plate is in the fridge`): `share_info` of the object named (by id, else
-//!   the one the assistant asked about, else the only one of its class the person sees) at the
-//!   place named (by id, else the one of that class in the person's room, else the first).
+//! - a social line (`thanks`, `ok`, `hi there`): understood, nothing to act on;
+//! - *don't know* (`no idea`, `I haven't seen it`, `can't find the forks`): `dont_know` of the
+//!   objects named, else of those the assistant asked about last;
+//! - *where* (`any idea where the forks are?`, `have you seen a plate`, `which cabinet has the
+//!   glasses`): `ask_info` of each object named (by id, else of that class, at most
+//!   [`MAX_ASKED`]);
+//! - *a request* (`can you fetch the plates`, `I need two forks on the table please`, `you do the
+//!   glasses`): `request_help` of the goal's predicates whose class is named, else whose target
+//!   is, else of the whole goal;
+//! - *a question* by its `?` alone (`is the plate in the fridge?`): as *where*;
+//! - *is on / in* (`the plate is in the fridge`, `there's a fork on the kitchen table`, `in the
+//!   fridge` after a question): `share_info` of the object named (by id, else the one the
+//!   assistant asked about, else the one of that class that is there) at the place named (by
+//!   id, else the one holding it, else the one in the person's room, else the first).
 
 use super::env::World;
-use super::graph::{NodeId, SceneGraph, HUMAN_ID};
+use super::graph::{Node, NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
+use super::phrase_names::names_of;
 use crate::live::{NotUnderstood, MAX_TEXT};
+use crate::phrase::{self as words, Text};
 
 /// Objects one *where* question may name by class alone.
 pub const MAX_ASKED: usize = 4;
+
+/// Saying where something is (besides naming an object and a place).
+const STATEMENT: &[&str] = &[
+    "is", "are", "its", "was", "were", "theres", "there", "saw", "see", "found", "i put", "i left", "left", "sits",
+    "sitting", "lying", "kept", "stored", "i placed", "theyre",
+];
 
 /// `message` as the sentence a person reads, e.g. `plate(459) is inside fridge(306).`
 pub fn say(message: &Message, graph: &SceneGraph) -> String {
@@ -35,52 +49,182 @@ pub fn say(message: &Message, graph: &SceneGraph) -> String {
 }
 
 /// The symbolic messages a person's `text` says in `world` (from the human's seat), given the
-/// objects the assistant asked about last (`asked`); `Err` with the sentence to show when
-/// nothing in it is understood.
+/// objects the assistant asked about last (`asked`): none for a social line; `Err` with the
+/// sentence to show when nothing in it is understood.
 pub fn understand(text: &str, world: &World, asked: &[NodeId]) -> Result<Vec<Message>, NotUnderstood> {
-    let not_understood = || {
-        NotUnderstood(format!(
-            "I did not understand \"{}\". I understand asking for help (\"Help me with the plates\"), \
-             questions (\"Where is the plate?\"), answers (\"The plate is in the fridge\", \
-             \"I don't know\").",
-            text.trim()
-        ))
-    };
     if text.len() > MAX_TEXT {
         return Err(NotUnderstood(format!("a message is at most {MAX_TEXT} bytes")));
     }
     if let Ok(m) = world.parse_messages(&[text.trim().to_string()]) {
         return Ok(m);
     }
-    let words = Words::of(text);
-    let found = intent(&words, world, asked);
+    let words = Text::of(text);
+    if words::is_social(&words) {
+        return Ok(Vec::new());
+    }
+    let found = intent(&Heard::new(&words, world, asked))?;
     if found.is_empty() {
-        Err(not_understood())
-    } else {
-        Ok(found)
+        return Err(NotUnderstood(format!(
+            "I did not understand \"{}\". I understand requests (\"Can you bring the plates?\"), questions \
+             (\"Where is the plate?\"), answers (\"The plate is in the fridge\", \"I don't know\") and \"thanks\".",
+            text.trim()
+        )));
+    }
+    Ok(found)
+}
+
+/// A text with what it names in a world.
+struct Heard<'a> {
+    words: &'a Text,
+    world: &'a World,
+    asked: &'a [NodeId],
+    objects: Vec<Mention>,
+    places: Vec<Mention>,
+}
+
+impl<'a> Heard<'a> {
+    fn new(words: &'a Text, world: &'a World, asked: &'a [NodeId]) -> Heard<'a> {
+        let graph = &world.graph;
+        let objects = mentions(words, graph, Node::is_grabbable);
+        let places = mentions(words, graph, |n| !n.is_grabbable() && !n.is_character() && !n.is_door());
+        Heard { words, world, asked, objects, places }
+    }
+
+    fn goal_classes(&self) -> Vec<String> {
+        self.world.episode.goal.iter().map(|p| p.class.clone()).collect()
     }
 }
 
-/// The first intent of the module docs that `words` say something with.
-fn intent(words: &Words, world: &World, asked: &[NodeId]) -> Vec<Message> {
-    let graph = &world.graph;
-    let objects = words.mentions(graph, super::graph::Node::is_grabbable);
-    if words.has_any(&["help"]) {
-        return request(words, world);
+/// The first intent of the module docs that the text says something with.
+fn intent(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+    let w = h.words;
+    if w.has_any(words::DONT_KNOW) {
+        return dont_know(h);
     }
-    if words.has_any(&["don't", "dont", "idea", "sure", "unsure"]) {
-        let named: Vec<NodeId> = objects.iter().flat_map(|m| m.nodes(MAX_ASKED)).collect();
-        let about = if named.is_empty() { asked.to_vec() } else { named };
-        return about.into_iter().filter_map(|o| object_message(graph, o, true)).collect();
+    if w.has_any(words::QUESTION) && !h.objects.is_empty() {
+        return questions(h);
     }
-    if words.has_any(&["where", "seen", "find"]) || words.raw.trim_end().ends_with('?') {
-        return objects
-            .iter()
-            .flat_map(|m| m.nodes(MAX_ASKED))
-            .filter_map(|o| object_message(graph, o, false))
-            .collect();
+    let requests = w.has_any(words::REQUEST);
+    if requests && !w.has_any(STATEMENT) {
+        return request(h);
     }
-    share(words, world, &objects, asked).into_iter().collect()
+    if w.asks && !h.objects.is_empty() {
+        return questions(h);
+    }
+    let shared = share(h)?;
+    if shared.is_empty() && requests {
+        return request(h);
+    }
+    Ok(shared)
+}
+
+/// A name found in a text: the classes it may be, the nodes of those, the number before it and
+/// the id after it.
+#[derive(Debug, Clone)]
+struct Mention {
+    classes: Vec<String>,
+    nodes: Vec<NodeId>,
+    id: Option<NodeId>,
+}
+
+/// The names of classes of nodes `keep` accepts that the text says, in its order (the longest
+/// name at each word: `kitchen table` rather than `kitchen`).
+fn mentions(words: &Text, graph: &SceneGraph, keep: impl Fn(&Node) -> bool) -> Vec<Mention> {
+    let mut classes: Vec<&str> = graph.nodes().iter().filter(|n| keep(n)).map(|n| n.class_name.as_str()).collect();
+    classes.sort_unstable();
+    classes.dedup();
+    let names: Vec<(Vec<&str>, &str)> =
+        classes.iter().flat_map(|&c| names_of(c).into_iter().map(move |n| (n.split(' ').collect(), c))).collect();
+    let tokens = &words.tokens;
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < tokens.len() {
+        let fits = |name: &Vec<&str>| {
+            i + name.len() <= tokens.len() && name.iter().enumerate().all(|(k, w)| words::is_word(&tokens[i + k], w))
+        };
+        let longest = names.iter().filter(|(n, _)| fits(n)).map(|(n, _)| n.len()).max();
+        let Some(len) = longest else {
+            i += 1;
+            continue;
+        };
+        let exact = |n: &Vec<&str>| n.iter().enumerate().all(|(k, w)| tokens[i + k] == *w);
+        let matched: Vec<&(Vec<&str>, &str)> = names.iter().filter(|(n, _)| n.len() == len && fits(n)).collect();
+        let best: Vec<&str> = if matched.iter().any(|(n, _)| exact(n)) {
+            matched.iter().filter(|(n, _)| exact(n)).map(|(_, c)| *c).collect()
+        } else {
+            matched.iter().map(|(_, c)| *c).collect()
+        };
+        out.push(mention(graph, &keep, best, tokens.get(i + len)));
+        i += len;
+    }
+    out
+}
+
+/// The mention of `classes` (followed by `next`, an id when it is one of theirs).
+fn mention(graph: &SceneGraph, keep: &impl Fn(&Node) -> bool, classes: Vec<&str>, next: Option<&String>) -> Mention {
+    let mut classes: Vec<String> = classes.into_iter().map(str::to_string).collect();
+    classes.dedup();
+    let mut nodes: Vec<NodeId> =
+        graph.nodes().iter().filter(|n| keep(n) && classes.contains(&n.class_name)).map(|n| n.id).collect();
+    nodes.sort_unstable();
+    let id = next.and_then(|t| t.parse::<NodeId>().ok()).filter(|i| nodes.contains(i));
+    if let Some(node) = id.and_then(|i| graph.node(i)) {
+        classes = vec![node.class_name.clone()];
+    }
+    Mention { classes, nodes, id }
+}
+
+impl Mention {
+    /// Its classes, the goal's first: only the goal's when it has any of them; several others
+    /// are a question back.
+    fn meant(&self, goal: &[String]) -> Result<Vec<String>, NotUnderstood> {
+        let of_goal: Vec<String> = self.classes.iter().filter(|c| goal.contains(c)).cloned().collect();
+        if !of_goal.is_empty() {
+            return Ok(of_goal);
+        }
+        if self.classes.len() > 1 {
+            let named: Vec<&str> = self.classes.iter().map(|c| *names_of(c).get(1).unwrap_or(&c.as_str())).collect();
+            return Err(NotUnderstood(format!("Which do you mean: {}?", named.join(" or "))));
+        }
+        Ok(self.classes.clone())
+    }
+
+    /// Its nodes of `classes`: the one given by id, else the first `most`.
+    fn nodes_of(&self, graph: &SceneGraph, classes: &[String], most: usize) -> Vec<NodeId> {
+        if let Some(id) = self.id {
+            return vec![id];
+        }
+        let of = |id: &NodeId| graph.node(*id).is_some_and(|n| classes.contains(&n.class_name));
+        self.nodes.iter().copied().filter(of).take(most).collect()
+    }
+}
+
+/// `ask_info` of each object named.
+fn questions(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+    let graph = &h.world.graph;
+    let mut out = Vec::new();
+    for m in &h.objects {
+        let classes = m.meant(&h.goal_classes())?;
+        out.extend(m.nodes_of(graph, &classes, MAX_ASKED).into_iter().filter_map(|o| object_message(graph, o, false)));
+    }
+    Ok(out)
+}
+
+/// `dont_know` of the objects named (those the assistant asked about first), else of those it
+/// asked about.
+fn dont_know(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+    let graph = &h.world.graph;
+    let mut about = Vec::new();
+    for m in &h.objects {
+        let classes = m.meant(&h.goal_classes())?;
+        let asked: Vec<NodeId> =
+            h.asked.iter().copied().filter(|a| m.nodes_of(graph, &classes, usize::MAX).contains(a)).collect();
+        about.extend(if asked.is_empty() { m.nodes_of(graph, &classes, MAX_ASKED) } else { asked });
+    }
+    if about.is_empty() {
+        about = h.asked.to_vec();
+    }
+    Ok(about.into_iter().filter_map(|o| object_message(graph, o, true)).collect())
 }
 
 /// `ask_info` (or `dont_know`) of `object`.
@@ -89,113 +233,80 @@ fn object_message(graph: &SceneGraph, object: NodeId, dont_know: bool) -> Option
     Some(if dont_know { Message::DontKnow { class, object } } else { Message::AskInfo { class, object } })
 }
 
-/// `request_help` of the goal's predicates `words` name (by class or target), or all of them.
-fn request(words: &Words, world: &World) -> Vec<Message> {
-    let goal = &world.episode.goal;
-    let target_class = |id: NodeId| world.graph.node(id).map(|n| n.class_name.clone()).unwrap_or_default();
-    let named: Vec<_> = goal
-        .iter()
-        .filter(|p| words.names_class(&p.class) || words.names_class(&target_class(p.target)))
-        .cloned()
-        .collect();
-    vec![Message::RequestHelp(if named.is_empty() { goal.clone() } else { named })]
+/// `request_help` of the goal's predicates whose class is named, else whose target is, else
+/// all of them; naming only objects the goal does not have is refused, with the goal's.
+fn request(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+    let goal = &h.world.episode.goal;
+    let goal_classes = h.goal_classes();
+    let mut classes = Vec::new();
+    for m in &h.objects {
+        classes.extend(m.meant(&goal_classes).unwrap_or_else(|_| m.classes.clone()));
+    }
+    let by_class: Vec<_> = goal.iter().filter(|p| classes.contains(&p.class)).cloned().collect();
+    if !by_class.is_empty() {
+        return Ok(vec![Message::RequestHelp(by_class)]);
+    }
+    if !h.objects.is_empty() {
+        let mut wanted = goal_classes;
+        wanted.dedup();
+        return Err(NotUnderstood(format!(
+            "I can help with the task's objects only ({}); which of them do you mean?",
+            wanted.join(", ")
+        )));
+    }
+    let by_target: Vec<_> =
+        goal.iter().filter(|p| h.places.iter().any(|m| m.nodes.contains(&p.target))).cloned().collect();
+    Ok(vec![Message::RequestHelp(if by_target.is_empty() { goal.clone() } else { by_target })])
 }
 
-/// `share_info` of an object at a place, when `words` name both (see the module docs).
-fn share(words: &Words, world: &World, objects: &[Mention], asked: &[NodeId]) -> Option<Message> {
-    let graph = &world.graph;
+/// `share_info` of each object named (or the one asked about) at the place named.
+fn share(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+    let Some(place) = h.places.first() else { return Ok(Vec::new()) };
+    let graph = &h.world.graph;
+    let mut objects: Vec<Vec<NodeId>> = Vec::new();
+    for m in &h.objects {
+        let classes = m.meant(&h.goal_classes())?;
+        objects.push(m.nodes_of(graph, &classes, usize::MAX));
+    }
+    if objects.is_empty() {
+        objects.push(h.asked.first().copied().into_iter().collect());
+    }
+    Ok(objects.iter().filter_map(|candidates| share_one(h, candidates, place)).collect())
+}
+
+/// `share_info` of one of `candidates` at one of `place`'s nodes.
+fn share_one(h: &Heard<'_>, candidates: &[NodeId], place: &Mention) -> Option<Message> {
+    let (world, graph) = (h.world, &h.world.graph);
     let layout = world.layout();
-    if !words.has_any(&["on", "in", "inside", "is", "are"]) {
-        return None;
-    }
-    let mention = objects.first()?;
-    let object = mention.id.or_else(|| mention.pick(asked)).or_else(|| mention.only_seen(world))?;
-    let places = words.mentions(graph, |n| !n.is_grabbable() && !n.is_character() && !n.is_door());
-    let here = graph.room_of(HUMAN_ID);
-    let place = places.iter().find_map(|m| {
-        m.id.or_else(|| m.candidates.iter().copied().find(|&p| graph.room_of(p) == here || Some(p) == here))
-            .or_else(|| m.candidates.first().copied())
-            .filter(|&p| layout.place_of_node(p).is_some())
-    })?;
-    super::agents::share_message(&layout, graph, object, layout.place_of_node(place)?)
+    let places: Vec<NodeId> = place.id.map_or_else(
+        || place.nodes.iter().copied().filter(|&p| layout.place_of_node(p).is_some()).collect(),
+        |id| vec![id],
+    );
+    let holds = |p: NodeId, o: NodeId| {
+        graph.out_edges(o).any(|(r, to)| to == p && matches!(r, Relation::On | Relation::Inside))
+    };
+    let object = candidates
+        .iter()
+        .copied()
+        .find(|o| h.asked.contains(o))
+        .or_else(|| candidates.iter().copied().find(|&o| places.iter().any(|&p| holds(p, o))))
+        .or_else(|| candidates.iter().copied().find(|&o| seen_by_human(world, o)))
+        .or_else(|| candidates.first().copied())?;
+    let rooms = [graph.room_of(object), graph.room_of(HUMAN_ID)];
+    let at = places
+        .iter()
+        .copied()
+        .find(|&p| holds(p, object))
+        .or_else(|| rooms.iter().find_map(|&r| places.iter().copied().find(|&p| r.is_some() && graph.room_of(p) == r)))
+        .or_else(|| places.first().copied())?;
+    super::agents::share_message(&layout, graph, object, layout.place_of_node(at)?)
 }
 
-/// The words of a text, lower case, with `class(id)` and `class id` kept findable.
-struct Words {
-    raw: String,
-    tokens: Vec<String>,
-}
-
-/// A class named in a text: its nodes in the graph, and the id given with it, if any.
-struct Mention {
-    candidates: Vec<NodeId>,
-    id: Option<NodeId>,
-}
-
-impl Mention {
-    /// The node given by id, else the first `most` of the class.
-    fn nodes(&self, most: usize) -> Vec<NodeId> {
-        self.id.map_or_else(|| self.candidates.iter().copied().take(most).collect(), |id| vec![id])
-    }
-
-    /// The first of `asked` that is of this class.
-    fn pick(&self, asked: &[NodeId]) -> Option<NodeId> {
-        asked.iter().copied().find(|a| self.candidates.contains(a))
-    }
-
-    /// The only node of this class the human sees now.
-    fn only_seen(&self, world: &World) -> Option<NodeId> {
-        let view = world.view(0);
-        let nodes = world.nodes();
-        let seen: Vec<NodeId> = self
-            .candidates
-            .iter()
-            .copied()
-            .filter(|c| nodes.iter().position(|n| n == c).is_some_and(|i| view[i * super::env::VIEW_FIELDS] == 1))
-            .collect();
-        (seen.len() == 1).then(|| seen[0])
-    }
-}
-
-impl Words {
-    fn of(text: &str) -> Words {
-        let lower = text.to_lowercase();
-        let spaced: String = lower.chars().map(|c| if c.is_alphanumeric() || c == '\'' { c } else { ' ' }).collect();
-        Words { raw: lower, tokens: spaced.split_whitespace().map(str::to_string).collect() }
-    }
-
-    fn has_any(&self, words: &[&str]) -> bool {
-        self.tokens.iter().any(|t| words.contains(&t.as_str()))
-    }
-
-    /// Whether a token is `class` or its plural.
-    fn names_class(&self, class: &str) -> bool {
-        !class.is_empty() && self.tokens.iter().any(|t| is_class_word(t, class))
-    }
-
-    /// The classes of nodes accepted by `keep` that the text names, in order of the text.
-    fn mentions(&self, graph: &SceneGraph, keep: impl Fn(&super::graph::Node) -> bool) -> Vec<Mention> {
-        let mut out: Vec<(usize, Mention)> = Vec::new();
-        let mut classes: Vec<&str> = graph.nodes().iter().filter(|n| keep(n)).map(|n| n.class_name.as_str()).collect();
-        classes.sort_unstable();
-        classes.dedup();
-        for class in classes {
-            let Some(at) = self.tokens.iter().position(|t| is_class_word(t, class)) else { continue };
-            let mut candidates: Vec<NodeId> =
-                graph.nodes().iter().filter(|n| n.class_name == class && keep(n)).map(|n| n.id).collect();
-            candidates.sort_unstable();
-            let id = self.tokens.get(at + 1).and_then(|t| t.parse::<NodeId>().ok()).filter(|i| candidates.contains(i));
-            out.push((at, Mention { candidates, id }));
-        }
-        out.sort_by_key(|(at, _)| *at);
-        out.into_iter().map(|(_, m)| m).collect()
-    }
-}
-
-/// Whether `token` is `class` or its plural.
-fn is_class_word(token: &str, class: &str) -> bool {
-    let class = class.to_lowercase();
-    token == class || token.strip_suffix('s').is_some_and(|t| t == class || t.strip_suffix('e') == Some(&class))
+/// Whether the person sees `object` now.
+fn seen_by_human(world: &World, object: NodeId) -> bool {
+    let view = world.view(0);
+    let at = world.nodes().iter().position(|&n| n == object);
+    at.is_some_and(|i| view[i * super::env::VIEW_FIELDS] == 1)
 }
 
 #[cfg(test)]
@@ -232,8 +343,28 @@ mod tests {
         let Message::AskInfo { object, .. } = asked[0] else { unreachable!() };
         let dont = understand("Sorry, no idea.", &w, &[object]).expect("an answer");
         assert!(matches!(dont[..], [Message::DontKnow { object: o, .. }] if o == object));
+        assert_eq!(understand("thanks, that's great", &w, &[]), Ok(Vec::new()), "a social line");
         let err = understand("the weather is nice", &w, &[]).expect_err("nothing in it");
         assert!(err.0.starts_with("I did not understand \"the weather is nice\""), "{err}");
         assert!(understand(&"x".repeat(MAX_TEXT + 1), &w, &[]).is_err());
+    }
+}
+
+#[cfg(test)]
+mod ambiguity {
+    use super::*;
+    use crate::household::builtin::builtin_episodes;
+
+    #[test]
+    fn a_name_of_two_classes_means_the_goals_else_the_person_is_asked_which() {
+        let episodes = builtin_episodes().expect("built-in");
+        // Scenario 0 sets a table with wine glasses; scenario 1 puts cupcakes away. Both
+        // apartments have wine glasses and water glasses.
+        let table = World::new(episodes[0].clone());
+        let asked = understand("where's the glass?", &table, &[]).expect("the goal's glass");
+        assert!(asked.iter().all(|m| matches!(m, Message::AskInfo { class, .. } if class == "wineglass")), "{asked:?}");
+        let fridge = World::new(episodes[1].clone());
+        let err = understand("where's the glass?", &fridge, &[]).expect_err("which glass");
+        assert!(err.0.contains("wine glass") && err.0.contains("water glass"), "{err}");
     }
 }
