@@ -16,6 +16,8 @@ mod pages;
 mod report;
 mod server;
 mod session;
+#[cfg(test)]
+mod tests;
 mod translator;
 
 use std::net::SocketAddr;

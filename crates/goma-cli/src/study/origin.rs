@@ -43,11 +43,14 @@ impl Origins {
     /// Whether a request with `Host: host` is one for this server.
     pub fn host_allowed(&self, host: &str) -> bool {
         let host = host.to_ascii_lowercase();
-        let Some((name, port)) = split_host(&host) else { return false };
-        if self.names.iter().any(|n| *n == host || *n == name) {
-            return true;
-        }
-        if self.public.as_deref().and_then(|o| o.split_once("://")).is_some_and(|(_, a)| a == host) {
+        self.listening_or_named(&host)
+            || self.public.as_deref().and_then(|o| o.split_once("://")).is_some_and(|(_, a)| a == host)
+    }
+
+    /// Whether `host` (lower case) is the listening address or an `allowed_hosts` entry.
+    fn listening_or_named(&self, host: &str) -> bool {
+        let Some((name, port)) = split_host(host) else { return false };
+        if self.names.iter().any(|n| n == host || n == name) {
             return true;
         }
         if port != Some(self.listening.port()) {
@@ -59,12 +62,13 @@ impl Origins {
     }
 
     /// Whether a POST from a page of `origin` may act: exactly the public origin, or `http://`
-    /// an allowed host.
+    /// the listening address or an allowed host.
     pub fn origin_allowed(&self, origin: &str) -> bool {
         if self.public.as_deref().is_some_and(|p| p.eq_ignore_ascii_case(origin)) {
             return true;
         }
-        origin.strip_prefix("http://").is_some_and(|a| !a.contains('/') && self.host_allowed(a))
+        let authority = origin.strip_prefix("http://").filter(|a| !a.contains('/'));
+        authority.is_some_and(|a| self.listening_or_named(&a.to_ascii_lowercase()))
     }
 }
 
@@ -132,6 +136,7 @@ mod tests {
         assert!(o.host_allowed("study.example.org") && o.host_allowed("192.168.1.5:8080"));
         assert!(!o.host_allowed("lab.example:9001") && !o.host_allowed("evil.example:8080"));
         assert!(o.origin_allowed("https://study.example.org") && !o.origin_allowed("https://study.local:8080"));
+        assert!(!o.origin_allowed("http://study.example.org") && o.origin_allowed("http://study.local:8080"));
         assert_eq!(o.base(), "https://study.example.org");
         let err = Origins::new(addr, &[], Some("https://x.org/path")).expect_err("a path");
         assert!(err.to_string().contains("public_origin"), "{err}");
