@@ -81,6 +81,22 @@ pub fn lock(db: &Mutex<Db>) -> MutexGuard<'_, Db> {
     db.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
+/// Why a write was refused, in a participant's and a researcher's words.
+fn reason(e: &anyhow::Error) -> &'static str {
+    use rusqlite::ErrorCode as C;
+    let code =
+        e.chain().filter_map(|c| c.downcast_ref::<rusqlite::Error>()).find_map(rusqlite::Error::sqlite_error_code);
+    match code {
+        Some(C::ReadOnly | C::PermissionDenied) => {
+            "it is read-only for this user (the file, or the folder that holds it)"
+        }
+        Some(C::CannotOpen) => "it cannot be opened for writing (check the file's and its folder's permissions)",
+        Some(C::DiskFull) => "the disk is full",
+        Some(C::DatabaseBusy | C::DatabaseLocked) => "another program holds it locked",
+        _ => "a test write failed",
+    }
+}
+
 /// Whether `e` is a write the file refused (read-only, full, gone, locked by another program):
 /// a condition of the machine, not a bug of the server.
 pub fn is_unwritable(e: &anyhow::Error) -> bool {
@@ -215,17 +231,20 @@ impl Db {
         Ok(db)
     }
 
-    /// Refuse a file this process cannot write: open read-only, on a read-only folder or disk,
-    /// or not writable by this user. One write that changes nothing (the schema version set to
-    /// itself) in a transaction.
-    pub fn check_writable(&mut self) -> Result<()> {
-        if self.conn.is_readonly(rusqlite::MAIN_DB)? {
-            bail!("it is read-only for this user");
+    /// Open the study file for serving: it must be writable by this process (open read-only, on
+    /// a read-only folder or disk, or not writable by this user: refused with the reason, in our
+    /// words). One write that changes nothing (the schema version set to itself) proves it.
+    pub fn open_writable(path: &Path) -> Result<Db> {
+        let refused = |why: &str| anyhow::anyhow!("{}: the study's file cannot be written: {why}", path.display());
+        let mut db = Db::open(path).map_err(|e| if is_unwritable(&e) { refused(reason(&e)) } else { e })?;
+        if db.conn.is_readonly(rusqlite::MAIN_DB)? {
+            return Err(refused("it is read-only for this user"));
         }
-        let tx = self.conn.transaction()?;
+        let tx = db.conn.transaction()?;
         let version: i64 = tx.query_row("PRAGMA user_version", [], |r| r.get(0))?;
-        tx.pragma_update(None, "user_version", version).context("a test write failed")?;
-        Ok(tx.commit().context("a test write failed")?)
+        let written = tx.pragma_update(None, "user_version", version).and_then(|()| tx.commit());
+        written.map_err(|e| refused(reason(&e.into())))?;
+        Ok(db)
     }
 
     fn migrate(&mut self) -> Result<()> {

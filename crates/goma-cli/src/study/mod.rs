@@ -118,8 +118,7 @@ pub fn export(cmd: &StudyCommand) -> Result<PathBuf> {
 /// `goma serve`: until SIGINT or SIGTERM (requests in flight finish first).
 pub fn serve(args: &ServeArgs) -> Result<()> {
     let (file, design) = load_design(args.config.as_deref())?;
-    let mut db = Db::open(&args.db)?;
-    db.check_writable().with_context(|| format!("{}: the study's file cannot be written", args.db.display()))?;
+    let db = Db::open_writable(&args.db)?;
     let (db, adding) = (Mutex::new(db), Mutex::new(()));
     for _ in 0..args.participants {
         add_participant(&design, &db, &adding)?;

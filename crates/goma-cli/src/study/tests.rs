@@ -21,7 +21,7 @@ struct Running {
     app: Arc<server::App>,
     stop: Option<tokio::sync::oneshot::Sender<()>>,
     thread: Option<std::thread::JoinHandle<()>>,
-    _dir: TempDir,
+    dir: TempDir,
 }
 
 /// A folder removed when dropped.
@@ -75,7 +75,7 @@ impl Running {
             });
             runtime.shutdown_timeout(Duration::from_secs(5));
         });
-        Running { addr, app, stop: Some(stop), thread: Some(thread), _dir: TempDir(dir) }
+        Running { addr, app, stop: Some(stop), thread: Some(thread), dir: TempDir(dir) }
     }
 
     /// A new participant, consented: (token, csrf, their first trial's public id).
@@ -371,4 +371,22 @@ fn with_a_translator_that_sleeps_other_participants_steps_keep_their_p99() {
     eprintln!("p99 of another participant's steps: {baseline:.1} ms alone, {loaded:.1} ms while a model sleeps");
     assert!(overlapped, "the steps were measured while the model slept ({:?})", started.elapsed());
     assert!(loaded <= (baseline * 4.0).max(baseline + 500.0), "p99 {loaded:.1} ms against {baseline:.1} ms alone");
+}
+
+#[test]
+fn a_write_the_file_refuses_is_503_in_our_words_and_the_trial_then_plays_on() {
+    let server = Running::start(&design("overcooked", &["single"]));
+    let (token, csrf, trial) = server.participant();
+    let path = format!("/api/p/{token}/trial/{trial}/step");
+    // Another program holds the file locked for longer than the server waits (5 s).
+    let other = rusqlite::Connection::open(server.dir.0.join("study.sqlite")).expect("a second connection");
+    other.execute_batch("BEGIN EXCLUSIVE").expect("an exclusive lock");
+    let r = server.post(&path, &csrf, &json!({"t": 0, "action": "stay"}));
+    other.execute_batch("ROLLBACK").expect("released");
+    assert_eq!(r.0, 503, "{r:?}");
+    assert!(error(&r).starts_with("the study's file cannot be written now"), "{r:?}");
+    assert!(!error(&r).contains("locked") && !error(&r).contains("SQL"), "SQLite's text: {r:?}");
+    assert_eq!(server.steps(), 0);
+    let r = server.post(&path, &csrf, &json!({"t": 0, "action": "stay"}));
+    assert_eq!((r.0, r.1["t"].as_u64()), (200, Some(1)), "{r:?}");
 }
