@@ -143,7 +143,7 @@ def understood_chat(p: Person) -> str:
     """A chat message the trial's templates understand."""
     if p.state()["domain"] == "household":
         return "Help me with the plates"
-    r = p.chat("hello there")  # never understood: the answer names the level's items
+    r = p.chat("the weather is nice today")  # never understood: the answer names the level's items
     m = re.search(r"Name an item \(([^)]*)\)", r.text)
     assert r.status == 422 and m, r.text
     return f"How far is your {m.group(1).split(',')[0].strip()}?"
@@ -353,6 +353,10 @@ def test_kill_9_under_load_then_every_trial_resumes_where_its_file_says(serve: S
             assert me.status == 200, me.text
             for trial in me.body["trials"]:
                 r = c.request("GET", f"/api/p/{pl.token}/trial/{trial['id']}")
+                if trial["id"] != me.body["current"]:
+                    # Only the current trial is loaded (replayed); the others are refused.
+                    assert r.status == 409 and "not the current trial" in error_of(r), r.text
+                    continue
                 assert r.status == 200, r.text
                 assert r.body["t"] == steps.get(trial["id"], 0), (trial["id"], r.body["t"])
                 pending = [str(x[0]) for x in rows(
@@ -543,7 +547,7 @@ def test_chat_bodies_are_checked_and_refused_ones_store_nothing(serve: StartServ
             (p.chat("Help me\x00"), [422], ["control"]),
             (p.chat("Help \x1b[31mme"), [422], ["control"]),
             (p.chat("the weather is nice"), [422], ["I did not understand"]),
-            (p.chat("hello"), [422], ["I did not understand"]),
+            (p.chat("qwerty asdf"), [422], ["I did not understand"]),
         ]
         for r, statuses, words in cases:
             assert r.status in statuses, (r.status, r.text[:300])
@@ -555,6 +559,11 @@ def test_chat_bodies_are_checked_and_refused_ones_store_nothing(serve: StartServ
         r = p.chat("Help me with the plates")
         assert r.status == 200, r.text
         assert count(server.db, "messages") == 1
+        # A social line is chat with nothing to act on: accepted, stored, never refused.
+        for text in ["thanks!", "hello", "ok cool"]:
+            r = p.chat(text)
+            assert r.status == 200 and r.body["understood"] == [], r.text
+        assert count(server.db, "messages") == 4
     finally:
         p.close()
 
@@ -646,6 +655,13 @@ def test_steps_need_the_right_t_and_an_action_the_trial_has(serve: StartServer) 
             r = p.post(step, {"t": t, "action": first_action(s)})
             assert r.status == 409, (t, r.status, r.text)
             assert r.body["state"]["t"] == s["t"], r.text
+            said = "that step was taken already" if t < s["t"] else f"the trial is at step {s['t']}"
+            assert error_of(r) == said, (t, r.text)
+        # An action number the view does not offer (though the action table has it).
+        offered = {a["action"] for a in s["view"]["actions"]}
+        unoffered = next(str(i) for i in range(1, 100000) if str(i) not in offered)
+        r = p.post(step, {"t": s["t"], "action": unoffered})
+        assert r.status == 422 and f'action "{unoffered}" is not offered now' in error_of(r), r.text
         for body in [{"t": s["t"], "action": "99999"}, {"t": s["t"], "action": "-1"}, {"t": s["t"], "action": "walk"},
                      {"t": s["t"], "action": ""}, {"t": s["t"], "action": "1" * 1000}]:
             r = p.post(step, body)
