@@ -83,8 +83,7 @@ pub fn one_slip(a: &str, b: &str) -> bool {
     let end = ra.iter().rev().zip(rb.iter().rev()).take_while(|(x, y)| x == y).count();
     let (ma, mb) = (&ra[..ra.len() - end.min(ra.len())], &rb[..rb.len() - end.min(rb.len())]);
     match (ma.len(), mb.len()) {
-        (0, 0) => false,
-        (1, 1) | (0, 1) | (1, 0) => true,
+        (1, 0 | 1) | (0, 1) => true,
         (2, 2) => ma[0] == mb[1] && ma[1] == mb[0],
         _ => false,
     }

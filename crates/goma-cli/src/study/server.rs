@@ -133,7 +133,7 @@ async fn read_body(request: Request, next: Next) -> Response {
     let limit = super::listen::BODY_TIMEOUT;
     match tokio::time::timeout(limit, axum::body::to_bytes(body, MAX_BODY)).await {
         Ok(Ok(bytes)) => next.run(Request::from_parts(parts, axum::body::Body::from(bytes))).await,
-        Ok(Err(e)) if std::error::Error::source(&e).is_some_and(|s| s.is::<http_body_util::LengthLimitError>()) => {
+        Ok(Err(e)) if too_large(&e) => {
             Failure::new(StatusCode::PAYLOAD_TOO_LARGE, format!("a request body is at most {MAX_BODY} bytes"))
                 .into_response()
         }
@@ -159,6 +159,11 @@ async fn secure_headers(mut response: Response) -> Response {
         ),
     );
     response
+}
+
+/// Whether a body was refused for its size.
+fn too_large(e: &axum::Error) -> bool {
+    std::error::Error::source(e).is_some_and(<dyn std::error::Error>::is::<http_body_util::LengthLimitError>)
 }
 
 /// Run `f` on a blocking thread (a panic in it is an internal error, its text in the log).

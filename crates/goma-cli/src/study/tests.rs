@@ -115,18 +115,19 @@ impl Drop for Running {
 /// One request on a fresh connection (`Host` is the server's unless `headers` name one);
 /// the status and the JSON body (`Null` when it is not JSON).
 fn http(addr: SocketAddr, method: &str, path: &str, headers: &[(&str, &str)], body: Option<&Value>) -> (u16, Value) {
+    use std::fmt::Write as _;
     let mut s = TcpStream::connect(addr).expect("connected");
     s.set_read_timeout(Some(Duration::from_secs(60))).expect("a timeout");
     let body = body.map(Value::to_string).unwrap_or_default();
     let mut head = format!("{method} {path} HTTP/1.1\r\nConnection: close\r\nContent-Length: {}\r\n", body.len());
     if !headers.iter().any(|(k, _)| k.eq_ignore_ascii_case("host")) {
-        head += &format!("Host: {addr}\r\n");
+        let _ = write!(head, "Host: {addr}\r\n");
     }
     if method == "POST" {
         head += "Content-Type: application/json\r\n";
     }
     for (k, v) in headers {
-        head += &format!("{k}: {v}\r\n");
+        let _ = write!(head, "{k}: {v}\r\n");
     }
     s.write_all(format!("{head}\r\n{body}").as_bytes()).expect("sent");
     let mut answer = String::new();
@@ -164,7 +165,7 @@ fn a_connection_trickling_its_headers_is_closed_within_the_timeout_while_others_
             }
         }
         // A normal client is served meanwhile.
-        if started.elapsed().as_secs() % 3 == 0 {
+        if started.elapsed().as_secs().is_multiple_of(3) {
             assert_eq!(server.get("/static/study.css").0, 200);
         }
         if started.elapsed() > limit {
@@ -173,7 +174,7 @@ fn a_connection_trickling_its_headers_is_closed_within_the_timeout_while_others_
         std::thread::sleep(Duration::from_millis(300));
     }
     let closed = closed.expect("the trickling connection was not closed");
-    assert!(closed >= listen::HEADER_TIMEOUT - Duration::from_secs(1), "closed early: {closed:?}");
+    assert!(closed + Duration::from_secs(1) >= listen::HEADER_TIMEOUT, "closed early: {closed:?}");
     assert!(closed <= listen::HEADER_TIMEOUT + Duration::from_secs(3), "closed late: {closed:?}");
 }
 
@@ -308,7 +309,7 @@ fn sleeping_model(delay: Duration, calls: usize) -> String {
             std::thread::spawn(move || {
                 let mut stream = stream;
                 let _ = stream.set_read_timeout(Some(Duration::from_secs(5)));
-                let mut buf = [0u8; 65536];
+                let mut buf = vec![0u8; 65536];
                 let _ = stream.read(&mut buf);
                 std::thread::sleep(delay);
                 let body = json!({"choices": [{"message": {"role": "assistant", "content": "none"}}]}).to_string();

@@ -106,14 +106,14 @@ fn intent(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
     }
     let requests = w.has_any(words::REQUEST);
     if requests && !w.has_any(STATEMENT) {
-        return request(h);
+        return Ok(request(h));
     }
     if w.asks && !h.objects.is_empty() {
         return questions(h);
     }
     let shared = share(h)?;
     if shared.is_empty() && requests {
-        return request(h);
+        return Ok(request(h));
     }
     Ok(shared)
 }
@@ -234,8 +234,8 @@ fn object_message(graph: &SceneGraph, object: NodeId, dont_know: bool) -> Option
 }
 
 /// `request_help` of the goal's predicates whose class is named, else whose target is, else
-/// all of them; naming only objects the goal does not have is refused, with the goal's.
-fn request(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
+/// all of them (help is asked for, whatever else is named).
+fn request(h: &Heard<'_>) -> Vec<Message> {
     let goal = &h.world.episode.goal;
     let goal_classes = h.goal_classes();
     let mut classes = Vec::new();
@@ -244,19 +244,11 @@ fn request(h: &Heard<'_>) -> Result<Vec<Message>, NotUnderstood> {
     }
     let by_class: Vec<_> = goal.iter().filter(|p| classes.contains(&p.class)).cloned().collect();
     if !by_class.is_empty() {
-        return Ok(vec![Message::RequestHelp(by_class)]);
-    }
-    if !h.objects.is_empty() {
-        let mut wanted = goal_classes;
-        wanted.dedup();
-        return Err(NotUnderstood(format!(
-            "I can help with the task's objects only ({}); which of them do you mean?",
-            wanted.join(", ")
-        )));
+        return vec![Message::RequestHelp(by_class)];
     }
     let by_target: Vec<_> =
         goal.iter().filter(|p| h.places.iter().any(|m| m.nodes.contains(&p.target))).cloned().collect();
-    Ok(vec![Message::RequestHelp(if by_target.is_empty() { goal.clone() } else { by_target })])
+    vec![Message::RequestHelp(if by_target.is_empty() { goal.clone() } else { by_target })]
 }
 
 /// `share_info` of each object named (or the one asked about) at the place named.

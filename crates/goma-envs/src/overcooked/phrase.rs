@@ -239,7 +239,7 @@ fn names_item(words: &Text, plan: &WorkSplit, j: usize) -> bool {
     };
     let at = names_of(it.ingredient.name()).iter().filter_map(|n| said(n)).min();
     let ordinal = at.and_then(|i| i.checked_sub(1)).and_then(|i| words::ordinal(&words.tokens[i]));
-    words.tokens.iter().any(|t| *t == it.name) || at.is_some() && ordinal.is_none_or(|o| o == it.dish + 1)
+    words.tokens.contains(&it.name) || at.is_some() && ordinal.is_none_or(|o| o == it.dish + 1)
 }
 
 /// Whether dish `dish` of the level is the recipe called `recipe`.
