@@ -94,7 +94,7 @@ def test_export_of_a_missing_database_is_a_clear_error(tmp_path: Path) -> None:
 def model_answer(asked: str) -> str:
     """An OpenAI-compatible model on loopback (no real model runs here): English to symbolic
     from a table (else `none`), symbolic to English as `MODEL SAYS …`."""
-    table = {"Any news from the other side of the kitchen?": "ask_info tomato", "Tell me a joke": "tell_joke now"}
+    table = {"Anything new over there": "ask_info tomato", "Tell me a joke": "tell_joke now"}
     return table.get(asked, f"MODEL SAYS {asked}" if "_" in asked else "none")
 
 
@@ -122,7 +122,8 @@ def test_a_model_translates_what_the_templates_do_not_and_its_nonsense_is_refuse
         status, body = server.participant_post(token, csrf, path, {"text": "How far is your lettuce?"})
         assert status == 200 and body["understood"] == ["ask_info lettuce"]
         assert model.requests == [], "the templates understood it: no model call"
-        status, body = server.participant_post(token, csrf, path, {"text": "Any news from the other side of the kitchen?"})
+        # Not the templates' (no item, no question, no stage): the model's.
+        status, body = server.participant_post(token, csrf, path, {"text": "Anything new over there"})
         assert status == 200 and body["understood"] == ["ask_info tomato"], body
         status, body = server.participant_post(token, csrf, path, {"text": "Tell me a joke"})
         assert status == 422 and body["error"].startswith("I did not understand"), body
