@@ -150,3 +150,47 @@ fn at_least_nine_in_ten_household_phrasings_are_understood_rightly_and_social_li
         wrong.join("\n")
     );
 }
+
+/// Every goal class of the Watch-And-Help episodes (read from `../shared/virtualhome` when it is
+/// there; its data is never copied here), asked for and asked about by its everyday name.
+#[test]
+fn the_goal_objects_of_the_watch_and_help_episodes_are_understood_by_their_everyday_names() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/virtualhome/episodes");
+    if !dir.is_dir() {
+        eprintln!("skipped: no Watch-And-Help episodes at {}", dir.display());
+        return;
+    }
+    let episodes = goma_envs::household::load_episodes(&dir).expect("the WAH episodes");
+    let mut wrong = Vec::new();
+    let mut tried = 0;
+    for episode in &episodes {
+        let world = World::new(episode.clone());
+        for p in &world.episode.goal {
+            let names = goma_envs::household::phrase_names::names_of(&p.class);
+            let name = names.get(1).copied().unwrap_or(names[0]);
+            let cases = [
+                (format!("could you bring me the {name}?"), Meant::Request(&[])),
+                (format!("any idea where the {name} is?"), Meant::Ask("")),
+            ];
+            for (text, meant) in cases {
+                tried += 1;
+                let got = understand(&text, &world, &[]);
+                let right = match (&got, meant) {
+                    (Ok(m), Meant::Request(_)) => {
+                        matches!(&m[..], [Message::RequestHelp(preds)] if preds.iter().all(|q| q.class == p.class))
+                    }
+                    (Ok(m), _) => {
+                        !m.is_empty()
+                            && m.iter().all(|m| matches!(m, Message::AskInfo { class, .. } if *class == p.class))
+                    }
+                    _ => false,
+                };
+                if !right {
+                    wrong.push(format!("{} {text:?}: {got:?}", episode.name));
+                }
+            }
+        }
+    }
+    eprintln!("WAH goal objects: {} of {tried} understood", tried - wrong.len());
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -221,6 +221,15 @@ mod tests {
     }
 
     #[test]
+    fn allowed_hosts_and_the_public_origin_are_read_from_the_top_of_the_file() {
+        let text = "allowed_hosts = [\"localhost\"]\npublic_origin = \"https://study.example.org\"\n\
+                    [[part]]\ndomain = \"overcooked\"\nmethods = [\"goma\"]\n";
+        let file: StudyFile = toml::from_str(text).expect("a design");
+        assert_eq!(file.allowed_hosts, ["localhost"]);
+        assert_eq!(file.public_origin.as_deref(), Some("https://study.example.org"));
+    }
+
+    #[test]
     fn a_method_a_person_cannot_play_is_refused_by_name() {
         let mut file = StudyFile::paper();
         file.part[0].methods.push("oracle".into());

@@ -347,12 +347,10 @@ async fn step(
         let p = poster(&app, &token, &headers)?;
         let request: StepBody = body(json)?;
         let trial = playable(&app, &p, &id)?;
-        let played = with_trial(&app, &trial, |playing| take_step(&app, &trial, playing, &request))?;
-        let played = played.inspect_err(|f| {
-            if f.status.is_server_error() {
-                app.sessions.drop_trial(trial.id);
-            }
-        })?;
+        // A step whose write failed is forgotten with the trial's memory (replayed from the file).
+        let keep = |r: &Answer<session::Played>| r.as_ref().err().is_none_or(|f| !f.status.is_server_error());
+        let stepped = |playing: &mut Playing| take_step(&app, &trial, playing, &request);
+        let played = app.sessions.with_checked(&app.design, &app.db, &trial, stepped, keep)??;
         reword(&app, &trial, &played);
         Ok(Json(with_trial(&app, &trial, |playing| state_of(&app, &trial, playing))??))
     })

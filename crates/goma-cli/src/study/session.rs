@@ -70,6 +70,15 @@ pub struct Sessions {
     replays: AtomicU64,
 }
 
+/// `done`'s value, or its panic's message as an error.
+fn panicked<R>(trial: &Trial, done: std::thread::Result<R>) -> Result<R> {
+    done.map_err(|panic| {
+        let text =
+            panic.downcast_ref::<&str>().map(|s| (*s).to_string()).or_else(|| panic.downcast_ref::<String>().cloned());
+        anyhow!("trial {} panicked: {}", trial.public_id, text.unwrap_or_default())
+    })
+}
+
 impl Sessions {
     /// `f` on trial `trial`'s live state, replayed from `db` first when not in memory; one
     /// replay at a time per trial (other requests for it wait for that one). A panic in the
@@ -82,20 +91,32 @@ impl Sessions {
         trial: &Trial,
         f: impl FnOnce(&mut Playing) -> R,
     ) -> Result<R> {
+        self.with_checked(design, db, trial, f, |_| true)
+    }
+
+    /// [`Sessions::with`], the trial forgotten too when `keep` says its memory may no longer
+    /// match the file (a step taken whose write failed), before any other request sees it.
+    pub fn with_checked<R>(
+        &self,
+        design: &Design,
+        db: &Mutex<Db>,
+        trial: &Trial,
+        f: impl FnOnce(&mut Playing) -> R,
+        keep: impl FnOnce(&R) -> bool,
+    ) -> Result<R> {
         let entry = self.entry(trial.id);
         let mut slot = entry.playing.lock().unwrap_or_else(PoisonError::into_inner);
         if slot.is_none() {
             self.replays.fetch_add(1, Ordering::Relaxed);
             let replayed = catch_unwind(AssertUnwindSafe(|| replay(design, db, trial)));
-            *slot = Some(self.unless_panicked(trial, &entry, replayed).and_then(|r| r)?);
+            *slot = Some(panicked(trial, replayed).and_then(|r| r)?);
         }
         let Some(playing) = slot.as_mut() else { bail!("trial {} is not in memory", trial.public_id) };
-        let done = catch_unwind(AssertUnwindSafe(|| f(playing)));
-        if done.is_err() {
+        let done = panicked(trial, catch_unwind(AssertUnwindSafe(|| f(playing))));
+        if !done.as_ref().is_ok_and(keep) {
             *slot = None;
         }
-        drop(slot);
-        self.unless_panicked(trial, &entry, done)
+        done
     }
 
     /// Trial `id`'s entry, made when missing, marked as used now.
@@ -106,21 +127,6 @@ impl Sessions {
             .or_insert_with(|| Arc::new(Entry { playing: Mutex::new(None), used: Mutex::new(Instant::now()) }));
         *entry.used.lock().unwrap_or_else(PoisonError::into_inner) = Instant::now();
         entry.clone()
-    }
-
-    /// `done`'s value; a panic's message as an error, the trial forgotten.
-    fn unless_panicked<R>(&self, trial: &Trial, entry: &Arc<Entry>, done: std::thread::Result<R>) -> Result<R> {
-        done.map_err(|panic| {
-            let mut live = self.lock();
-            if live.get(&trial.id).is_some_and(|e| Arc::ptr_eq(e, entry)) {
-                live.remove(&trial.id);
-            }
-            let text = panic
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned());
-            anyhow!("trial {} panicked: {}", trial.public_id, text.unwrap_or_default())
-        })
     }
 
     fn lock(&self) -> MutexGuard<'_, HashMap<i64, Arc<Entry>>> {

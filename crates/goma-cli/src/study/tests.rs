@@ -391,3 +391,60 @@ fn a_write_the_file_refuses_is_503_in_our_words_and_the_trial_then_plays_on() {
     let r = server.post(&path, &csrf, &json!({"t": 0, "action": "stay"}));
     assert_eq!((r.0, r.1["t"].as_u64()), (200, Some(1)), "{r:?}");
 }
+
+#[test]
+fn a_body_that_does_not_arrive_is_refused_at_its_timeout() {
+    let server = Running::start(&design("overcooked", &["single"]));
+    let (token, csrf, trial) = server.participant();
+    let mut s = TcpStream::connect(server.addr).expect("connected");
+    s.set_read_timeout(Some(listen::BODY_TIMEOUT + Duration::from_secs(10))).expect("a timeout");
+    let head = format!(
+        "POST /api/p/{token}/trial/{trial}/step HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\n\
+         X-Goma-Csrf: {csrf}\r\nContent-Length: 100\r\n\r\n{{\"t\": 0,",
+        server.addr
+    );
+    let started = Instant::now();
+    s.write_all(head.as_bytes()).expect("sent");
+    let mut answer = String::new();
+    let _ = s.read_to_string(&mut answer);
+    let took = started.elapsed();
+    assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+    assert!(
+        took + Duration::from_secs(1) >= listen::BODY_TIMEOUT && took <= listen::BODY_TIMEOUT + Duration::from_secs(3),
+        "{took:?}"
+    );
+    assert_eq!(server.steps(), 0);
+}
+
+#[test]
+fn at_most_max_connections_are_open_and_the_next_is_served_when_one_closes() {
+    let server = Running::start(&design("overcooked", &["single"]));
+    let idle: Vec<TcpStream> =
+        (0..listen::MAX_CONNECTIONS).map(|_| TcpStream::connect(server.addr).expect("connected")).collect();
+    std::thread::sleep(Duration::from_millis(500));
+    // One more connects (the kernel queues it) but is not served while all are open.
+    let (addr, started) = (server.addr, Instant::now());
+    let waiting = std::thread::spawn(move || (http(addr, "GET", "/static/study.css", &[], None).0, started.elapsed()));
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(!waiting.is_finished(), "a connection beyond the bound was served");
+    drop(idle);
+    let (status, took) = waiting.join().expect("the waiting client");
+    assert_eq!(status, 200);
+    assert!(took < listen::HEADER_TIMEOUT, "served once the others closed ({took:?})");
+}
+
+#[test]
+fn an_idle_trial_is_evicted_and_replayed_when_asked_again() {
+    let server = Running::start(&design("overcooked", &["single"]));
+    let (token, csrf, trial) = server.participant();
+    let path = format!("/api/p/{token}/trial/{trial}");
+    assert_eq!(server.post(&format!("{path}/step"), &csrf, &json!({"t": 0, "action": "stay"})).0, 200);
+    server.app.sessions.evict_idle(Duration::from_secs(3600));
+    assert_eq!(server.app.sessions.in_memory(), 1, "not idle long enough");
+    let replays = server.app.sessions.replays();
+    server.app.sessions.evict_idle(Duration::ZERO);
+    assert_eq!(server.app.sessions.in_memory(), 0);
+    let r = server.get(&path);
+    assert_eq!((r.0, r.1["t"].as_u64()), (200, Some(1)), "{r:?}");
+    assert_eq!(server.app.sessions.replays() - replays, 1);
+}
