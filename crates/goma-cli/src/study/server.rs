@@ -423,6 +423,9 @@ async fn chat(
             with_trial(&app, &trial, |playing| may_chat(&app, &trial, playing).map(|()| playing.understand(&text)))??;
         let understood = match by_templates {
             Ok(symbolic) => symbolic,
+            Err(not_understood) if !app.translator.has_model() => {
+                return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, not_understood.0));
+            }
             Err(not_understood) => {
                 let lines = app.translator.ask_symbolic(&trial.plan.domain, &text);
                 let checked = with_trial(&app, &trial, |playing| super::translator::accepted(playing.live(), lines))?;
