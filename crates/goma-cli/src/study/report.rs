@@ -116,10 +116,9 @@ fn summary(
 }
 
 /// The researcher's progress view: every participant's link and trials.
-pub fn progress(db: &Db) -> Result<serde_json::Value> {
-    let trials = db.trials(None)?;
-    let people: Vec<serde_json::Value> = db
-        .participants()?
+pub fn progress(stored: &Stored, participants: &[super::db::Participant]) -> serde_json::Value {
+    let trials = &stored.trials;
+    let people: Vec<serde_json::Value> = participants
         .iter()
         .map(|p| {
             let mine: Vec<_> = trials.iter().filter(|t| t.participant == p.id).collect();
@@ -134,5 +133,5 @@ pub fn progress(db: &Db) -> Result<serde_json::Value> {
         })
         .collect();
     let done = trials.iter().filter(|t| t.record.is_some()).count();
-    Ok(json!({"participants": people, "trials": trials.len(), "done": done}))
+    json!({"participants": people, "trials": trials.len(), "done": done})
 }

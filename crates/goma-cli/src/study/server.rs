@@ -513,7 +513,14 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
 
 async fn admin_progress(State(app): State<Arc<App>>, headers: HeaderMap) -> Answer<Json<serde_json::Value>> {
     admin(&app, &headers)?;
-    blocking(move || Ok(Json(report::progress(&db::lock(&app.db))?))).await
+    blocking(move || {
+        let (stored, participants) = {
+            let db = db::lock(&app.db);
+            (report::Stored::read(&db)?, db.participants()?)
+        };
+        Ok(Json(report::progress(&stored, &participants)))
+    })
+    .await
 }
 
 async fn admin_new_participant(
