@@ -277,7 +277,7 @@ fn goma_value_shares_where_the_play_outs_show_a_saving_of_three_steps() {
     });
     let (world, mut policy) = at_step_one.expect("the episode reaches step 1");
     let (_, said) = policy.speak_and_act(&world);
-    let symbolic: Vec<String> = said.iter().map(|m| m.symbolic()).collect();
+    let symbolic: Vec<String> = said.iter().map(goma_envs::household::Message::symbolic).collect();
     assert_eq!(symbolic.len(), 1, "{symbolic:?}");
     assert!(symbolic[0].starts_with("share_info inside_waterglass"), "{symbolic:?}");
     let best = &policy.top_scores(1)[0];
