@@ -10,10 +10,10 @@ same seed gives the same records::
     result = goma.evaluate("overcooked", ["single", "no-comm", "goma"], runs=2)
     result["summary"]["domains"]["overcooked"]["methods"]["goma"]["cost_mean"]
 
-GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``) and the domains'
+GOMA's settings (``particles``, ``beta``, ``epsilon``, ``h_max``, ``comm_cost``; goma-value's
+play-outs: ``playouts``, ``horizon``, ``candidates``, ``confidence``) and the domains'
 (household: ``human_knows``, ``assistant_knows``, ``known_goal``, ``knowledge="random"`` or
-``"complementary"``, and goma-value's play-outs: ``playouts``, ``horizon``, ``candidates``,
-``confidence``; Overcooked: ``planner="eager"`` or ``"prior"``, ``dawdle``, ``ask_every``) are
+``"complementary"``; Overcooked: ``planner="eager"`` or ``"prior"``, ``dawdle``, ``ask_every``) are
 keyword arguments. Pictures: :func:`plot` draws the paper's Fig. 3 from a results folder or
 what :func:`evaluate` returns, :func:`render_episode` a household floor plan (SVG/PNG) or an
 Overcooked episode (GIF/PNG), methods side by side (the same code as ``goma plot`` and ``goma

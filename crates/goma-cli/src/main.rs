@@ -216,13 +216,13 @@ struct GomaArgs {
     knowledge: Option<goma_envs::household::agents::Knowledge>,
     #[arg(long, help = default_help("planner", "Overcooked: how agents time hot items: eager (against the other room's stages they know; the paper's) or prior (against a prior model of the other room)"))]
     planner: Option<goma_envs::overcooked::agents::Planner>,
-    #[arg(long, help = default_help("playouts", "Household goma-value: play-outs per candidate in each of its two sets (selection, estimation)"))]
+    #[arg(long, help = default_help("playouts", "goma-value: play-outs per candidate in each of its two sets (selection, estimation)"))]
     playouts: Option<usize>,
-    #[arg(long, help = default_help("horizon", "Household goma-value: most steps a play-out runs"))]
+    #[arg(long, help = default_help("horizon", "goma-value: most steps a play-out runs"))]
     horizon: Option<u32>,
-    #[arg(long, help = default_help("candidates", "Household goma-value: most candidate utterances played out per decision"))]
+    #[arg(long, help = default_help("candidates", "goma-value: most candidate utterances played out per decision"))]
     candidates: Option<usize>,
-    #[arg(long, help = default_help("confidence", "Household goma-value: one-sided confidence of the lower bound a saving must clear to be said"))]
+    #[arg(long, help = default_help("confidence", "goma-value: one-sided confidence of the lower bound a saving must clear to be said"))]
     confidence: Option<f64>,
 }
 

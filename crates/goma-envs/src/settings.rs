@@ -32,13 +32,13 @@ pub struct Settings {
     pub dawdle: Option<f64>,
     /// Overcooked: `heur-comm` asks every this many steps (5).
     pub ask_every: Option<u32>,
-    /// Household `goma-value`: play-outs per candidate in each of its two sets (16).
+    /// `goma-value`: play-outs per candidate in each of its two sets (16).
     pub playouts: Option<usize>,
-    /// Household `goma-value`: most steps of a play-out (100).
+    /// `goma-value`: most steps of a play-out (100).
     pub horizon: Option<u32>,
-    /// Household `goma-value`: most candidates played out per decision (8).
+    /// `goma-value`: most candidates played out per decision (8).
     pub candidates: Option<usize>,
-    /// Household `goma-value`: one-sided confidence of the saving's lower bound (0.9).
+    /// `goma-value`: one-sided confidence of the saving's lower bound (0.9).
     pub confidence: Option<f64>,
 }
 
@@ -126,8 +126,7 @@ pub const SETTING_NAMES: [&str; 16] = [
 /// which every domain takes.
 pub fn domain_of(name: &str) -> Option<&'static str> {
     match name {
-        "human_knows" | "assistant_knows" | "known_goal" | "knowledge" | "playouts" | "horizon" | "candidates"
-        | "confidence" => Some("household"),
+        "human_knows" | "assistant_knows" | "known_goal" | "knowledge" => Some("household"),
         "planner" | "dawdle" | "ask_every" => Some("overcooked"),
         _ => None,
     }
@@ -241,6 +240,10 @@ impl Settings {
             ("epsilon", json!(g.epsilon)),
             ("h_max", json!(g.h_max)),
             ("comm_cost", json!(g.comm_cost)),
+            ("playouts", json!(g.playout.playouts)),
+            ("horizon", json!(g.playout.horizon)),
+            ("candidates", json!(g.playout.candidates)),
+            ("confidence", json!(g.playout.confidence)),
         ] {
             out.insert(name.to_string(), value);
         }
@@ -252,10 +255,6 @@ impl Settings {
                     ("assistant_knows", json!(c.assistant_p_known)),
                     ("known_goal", json!(c.known_goal)),
                     ("knowledge", json!(c.knowledge.name())),
-                    ("playouts", json!(c.goma.playout.playouts)),
-                    ("horizon", json!(c.goma.playout.horizon)),
-                    ("candidates", json!(c.goma.playout.candidates)),
-                    ("confidence", json!(c.goma.playout.confidence)),
                 ]
             }
             "overcooked" => {
