@@ -164,7 +164,8 @@ struct EvalArgs {
     domain: Option<String>,
     /// Comma-separated methods (household: single,no-comm,goal-agnostic,coela,goma; overcooked:
     /// single,no-comm,heur-comm,goma; both also take `goma-value` and the reference `oracle`,
-    /// overcooked the references `stage-oracle` and `stage-teller`; those are not run by default).
+    /// overcooked the references `stage-oracle`, `stage-teller` and `joint-optimal`; those are not
+    /// run by default).
     #[arg(long, value_delimiter = ',')]
     methods: Option<Vec<String>>,
     #[command(flatten)]

@@ -126,6 +126,21 @@ pub struct EpisodeRecord {
     /// `step limit 100 reached with 1 of 2 dishes delivered`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+    /// A planning reference only (Overcooked's `joint-optimal`): whether its plan is the optimum
+    /// (`exact`) or the best found within its search budget (`budget`). Absent (not written)
+    /// for every other method, whose records are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound: Option<PlanBound>,
+}
+
+/// How a planning reference's plan stands to the optimum it searches for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlanBound {
+    /// The search finished: the plan is optimal, a floor for every team.
+    Exact,
+    /// The search ran out of its budget of expanded nodes: the best plan it found, no floor.
+    Budget,
 }
 
 /// A method's row of the report.
@@ -150,6 +165,12 @@ pub struct MethodSummary {
     /// Mean coldness, when the records have one (Overcooked).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coldness_mean: Option<f64>,
+    /// When the planning reference [`OPTIMAL`] ran: the mean, over the episodes paired with its
+    /// own (scenario, run), of this method's `steps + coldness` over the reference's — what the
+    /// reference minimises, so at least 1 for every team where its plan was exact; the steps
+    /// ratio wherever nothing cools. Absent (not written) otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimal_ratio: Option<f64>,
 }
 
 /// The scenarios where `single` ran and failed every episode, in order of first appearance:
@@ -204,10 +225,31 @@ pub fn summarize(records: &[EpisodeRecord], methods: &[String]) -> BTreeMap<Stri
                     .all(|r| r.coldness.is_some())
                     .then(|| mean(&col(&|r| r.coldness.unwrap_or(0.0))))
                     .filter(|_| !rs.is_empty()),
+                optimal_ratio: optimal_ratio(records, m),
             },
         );
     }
     out
+}
+
+/// The planning reference whose episodes are the floor [`MethodSummary::optimal_ratio`] is
+/// measured against.
+pub const OPTIMAL: &str = "joint-optimal";
+
+/// What [`MethodSummary::optimal_ratio`] compares: the episode's cost without its utterances.
+fn planned_cost(r: &EpisodeRecord) -> f64 {
+    f64::from(r.steps) + r.coldness.unwrap_or(0.0)
+}
+
+/// [`MethodSummary::optimal_ratio`] of `method`: `None` when [`OPTIMAL`] did not run or no
+/// episode of `method` pairs with one of its.
+fn optimal_ratio(records: &[EpisodeRecord], method: &str) -> Option<f64> {
+    let optimal = by_pair(records, OPTIMAL);
+    let ratios: Vec<f64> = by_pair(records, method)
+        .iter()
+        .filter_map(|(k, r)| optimal.get(k).map(|o| planned_cost(r) / planned_cost(o).max(1.0)))
+        .collect();
+    (!ratios.is_empty()).then(|| mean(&ratios))
 }
 
 /// Paired comparison of GOMA with another method over matched (scenario, run) pairs.
@@ -227,9 +269,9 @@ pub struct PairedTest {
 /// The methods whose paired tests a report carries: the paper's speaker and ours.
 pub const TESTED: [&str; 2] = ["goma", "goma-value"];
 
-/// The reference methods (perfect information of some kind; `stage-teller` pays for its words)
-/// whose gain over `no-comm` bounds what a speaker can win.
-pub const REFERENCES: [&str; 3] = ["oracle", "stage-oracle", "stage-teller"];
+/// The reference methods (perfect information of some kind; `stage-teller` pays for its words;
+/// `joint-optimal` plans both seats) whose gain over `no-comm` bounds what a speaker can win.
+pub const REFERENCES: [&str; 4] = ["oracle", "stage-oracle", "stage-teller", "joint-optimal"];
 
 /// The method bounds are measured from: the same team, silent.
 pub const SILENT: &str = "no-comm";
@@ -562,6 +604,7 @@ mod tests {
             success: true,
             coldness: None,
             failure: None,
+            bound: None,
         }
     }
 

@@ -252,6 +252,7 @@ pub(crate) fn record(world: &World, method: HouseholdMethod, run: u32, seed: u64
         success,
         coldness: None,
         failure: (!success).then(|| world.shortfall()),
+        bound: None,
     }
 }
 

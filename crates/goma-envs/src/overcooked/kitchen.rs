@@ -503,6 +503,11 @@ impl Kitchen {
         self.level().recipes().iter().copied().enumerate().filter(|(i, _)| self.delivered_mask & (1 << i) == 0)
     }
 
+    /// The level's recipes delivered so far, one bit per index of its recipe list.
+    pub(crate) fn delivered_mask(&self) -> u64 {
+        self.delivered_mask
+    }
+
     /// The dishes delivered so far, in order.
     pub fn delivered(&self) -> &[Dish] {
         &self.delivered

@@ -119,6 +119,7 @@ pub mod agents;
 pub mod builtin;
 pub mod env;
 pub mod goma;
+pub mod joint;
 pub mod kitchen;
 pub mod level;
 pub mod live;

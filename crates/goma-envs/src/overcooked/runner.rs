@@ -23,7 +23,10 @@
 //!   the most any speaker of progress stages can convey, without paying for it): silent
 //!   assistants with an [`Insight`] granted to both agents ([`OvercookedMethod::insight`]);
 //!   `stage-teller` reads the simulated human and tells it a true stage of the assistant's
-//!   items whenever that would change its next action, paying 1 per message.
+//!   items whenever that would change its next action, paying 1 per message; `joint-optimal`
+//!   plays both seats itself, one plan of every agent's moves searched together over the true
+//!   kitchen ([`super::joint`]): the optimum, a floor under every team, when its record says
+//!   `"bound": "exact"`.
 //!
 //! Seeds: the episode seed is derived from the base seed, the level's name and the run
 //! ([`goma_core::derive_seed`]); the human, the assistant and GOMA draw from seeds derived from
@@ -32,6 +35,7 @@
 //! step limit as their length.
 
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 
 use goma_core::derive_seed;
 use serde::Serialize;
@@ -39,7 +43,8 @@ use serde::Serialize;
 use super::agents::{KitchenConfig, KitchenMessage};
 use super::env::{Insight, KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::goma::{GomaAssistant, Scoring};
-use super::kitchen::Action;
+use super::joint::{self, JointPlan};
+use super::kitchen::{Action, Kitchen};
 use super::level::Level;
 use super::speaker::{HeuristicSpeaker, Silent, Speaker};
 use super::work::{ASSISTANT, HUMAN};
@@ -71,11 +76,15 @@ pub enum OvercookedMethod {
     /// assistant's items whenever that would change its next action, paying 1 per message
     /// ([`super::speaker::StageTeller`]).
     StageTeller,
+    /// Reference bound, not a method: both seats played by one plan, every agent's moves
+    /// searched together over the true kitchen ([`super::joint`]), no messages: the fewest
+    /// `steps + coldness` any team can take (when its record says `"bound": "exact"`).
+    JointOptimal,
 }
 
 impl OvercookedMethod {
     /// Every method, in report order.
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 9] = [
         Self::Single,
         Self::NoComm,
         Self::HeurComm,
@@ -84,6 +93,7 @@ impl OvercookedMethod {
         Self::Oracle,
         Self::StageOracle,
         Self::StageTeller,
+        Self::JointOptimal,
     ];
 
     /// The CLI name.
@@ -97,13 +107,15 @@ impl OvercookedMethod {
             Self::Oracle => "oracle",
             Self::StageOracle => "stage-oracle",
             Self::StageTeller => "stage-teller",
+            Self::JointOptimal => "joint-optimal",
         }
     }
 
-    /// Whether its assistant reads the simulated human's mind (a reference: no assistant one
-    /// can drive from outside).
+    /// Whether it needs the simulated human itself: its assistant reads the human's mind
+    /// (`stage-teller`), or it plays the human's seat too (`joint-optimal`). A reference: no
+    /// assistant one can drive from outside.
     pub fn reads_the_human(self) -> bool {
-        self == Self::StageTeller
+        matches!(self, Self::StageTeller | Self::JointOptimal)
     }
 }
 
@@ -114,7 +126,7 @@ impl OvercookedMethod {
         let plan = world.plan();
         match self {
             Self::Single => None,
-            Self::NoComm | Self::Oracle | Self::StageOracle => Some(Box::new(Silent)),
+            Self::NoComm | Self::Oracle | Self::StageOracle | Self::JointOptimal => Some(Box::new(Silent)),
             Self::StageTeller => Some(Box::new(super::speaker::StageTeller)),
             Self::HeurComm => Some(Box::new(HeuristicSpeaker::new(plan, world.kitchen(), config))),
             Self::Goma | Self::GomaValue => {
@@ -129,9 +141,13 @@ impl OvercookedMethod {
         match self {
             Self::Oracle => Insight::SeesAll,
             Self::StageOracle => Insight::StageTruth,
-            Self::Single | Self::NoComm | Self::HeurComm | Self::Goma | Self::GomaValue | Self::StageTeller => {
-                Insight::None
-            }
+            Self::Single
+            | Self::NoComm
+            | Self::HeurComm
+            | Self::Goma
+            | Self::GomaValue
+            | Self::StageTeller
+            | Self::JointOptimal => Insight::None,
         }
     }
 }
@@ -231,6 +247,10 @@ fn play(
     watch: &mut StepWatcher<'_>,
 ) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
     let ep_seed = episode_seed(level, run, seed);
+    if method == OvercookedMethod::JointOptimal {
+        let plan = joint::plan(&Kitchen::new(level, 2)?, joint::BUDGET);
+        return play_plan(level, run, ep_seed, &plan, watch);
+    }
     let team = method != OvercookedMethod::Single;
     let mut world = KitchenWorld::new(level, if team { 2 } else { 1 })?;
     let mut human = KitchenHumanPolicy::new(&world, HUMAN, config, ep_seed)?.with_insight(method.insight());
@@ -252,6 +272,33 @@ fn play(
         log.push(logged);
     }
     Ok((record(&world, method, run, ep_seed, utterances), log))
+}
+
+/// An episode of `joint-optimal`: both seats play `plan` (then stay, should it end before the
+/// dishes are delivered); nothing is said.
+fn play_plan(
+    level: &Level,
+    run: u32,
+    ep_seed: u64,
+    plan: &JointPlan,
+    watch: &mut StepWatcher<'_>,
+) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
+    let mut world = KitchenWorld::new(level, 2)?;
+    let mut log = Vec::new();
+    watch(&world, None);
+    let stay = vec![Action::Stay; 2];
+    let mut steps = plan.steps.iter();
+    while !world.is_done() {
+        let t = world.t();
+        let actions = steps.next().unwrap_or(&stay);
+        world.step(actions)?;
+        let logged = step_log(&world, t, actions, Vec::new(), None);
+        watch(&world, Some(&logged));
+        log.push(logged);
+    }
+    let mut rec = record(&world, OvercookedMethod::JointOptimal, run, ep_seed, 0);
+    rec.bound = Some(plan.bound);
+    Ok((rec, log))
 }
 
 /// What one team step did: both actions and what each agent said.
@@ -354,6 +401,7 @@ pub(crate) fn record(
             let (delivered, dishes) = (kitchen.delivered().len(), kitchen.level().recipes().len());
             format!("step limit {MAX_STEPS} reached with {delivered} of {dishes} dishes delivered")
         }),
+        bound: None,
     }
 }
 
@@ -371,7 +419,14 @@ pub fn evaluate(
     control: &crate::eval::Control<'_>,
 ) -> Result<crate::eval::Batch, crate::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
+    // joint-optimal plays the same plan in every run of a level: searched once.
+    let plans: Vec<OnceLock<JointPlan>> = levels.iter().map(|_| OnceLock::new()).collect();
     crate::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
-        run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec)
+        if m != OvercookedMethod::JointOptimal {
+            return run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec);
+        }
+        let kitchen = Kitchen::new(&levels[s], 2)?;
+        let plan = plans[s].get_or_init(|| joint::plan(&kitchen, joint::BUDGET));
+        play_plan(&levels[s], r, episode_seed(&levels[s], r, seed), plan, &mut |_, _| {}).map(|(rec, _)| rec)
     })
 }

@@ -80,7 +80,7 @@ struct GridEntry {
 /// Team methods in the order the paper draws them; others follow alphabetically.
 const ORDER: [&str; 7] = ["single", "no-comm", "goal-agnostic", "heur-comm", "coela", "goma", "goma-value"];
 /// Methods given free insight: drawn grey, below a separating line.
-const REFERENCES: [&str; 3] = ["oracle", "stage-oracle", "stage-teller"];
+const REFERENCES: [&str; 4] = ["oracle", "stage-oracle", "stage-teller", "joint-optimal"];
 /// The mark of each tested method's paired tests, in [`TESTED`]'s order: `*` goma, `†` goma-value.
 const MARKS: [(&str, char); 2] = [(TESTED[0], '*'), (TESTED[1], '\u{2020}')];
 
