@@ -10,7 +10,7 @@ use std::path::Path;
 
 use crate::domain::{self, Domain};
 use crate::error::{Error, SettingsError};
-use crate::eval::{Batch, REFERENCES, SILENT, TESTED};
+use crate::eval::{Batch, OPTIMAL, REFERENCES, SILENT, TESTED};
 use crate::settings::{SettingValue, Settings};
 
 /// One condition of a grid: a domain and the settings that differ from its defaults.
@@ -98,13 +98,14 @@ pub fn paper_grid() -> Vec<Condition> {
 }
 
 /// The methods a grid runs in `domain` when none are named: no-comm, the tested speakers and
-/// every reference the domain has.
+/// every reference the domain has but [`OPTIMAL`] (it plays no simulated human, so no setting of
+/// a condition changes it, and its search takes seconds a level).
 pub fn grid_methods(domain: &dyn Domain) -> Vec<String> {
     let about = domain.about();
     std::iter::once(SILENT)
         .chain(TESTED)
         .chain(REFERENCES)
-        .filter(|m| about.methods.contains(m))
+        .filter(|m| about.methods.contains(m) && *m != OPTIMAL)
         .map(str::to_string)
         .collect()
 }

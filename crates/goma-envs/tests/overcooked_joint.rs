@@ -44,29 +44,82 @@ fn the_handover_salad_takes_five_steps_when_the_giver_has_the_lower_seat_and_six
     }
 }
 
-#[test]
-fn plan_timing_on_shared_rooms() {
-    let dir = data("shared_rooms");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.path()).collect();
+/// The shared-room levels of `tests/data/shared_rooms`, and gym-cooking's full dividers when
+/// `../shared` holds them.
+fn room_levels() -> Vec<Level> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(data("shared_rooms")).unwrap().flatten().map(|e| e.path()).collect();
     files.sort();
     if let Some(d) = common::overcooked_levels_dir() {
-        for f in ["full-divider_salad.txt", "full-divider_tl.txt", "full-divider_tomato.txt"] {
-            files.push(d.join(f));
+        files.extend(["full-divider_salad.txt", "full-divider_tl.txt", "full-divider_tomato.txt"].map(|f| d.join(f)));
+    }
+    files.iter().map(|f| Level::load(f).unwrap_or_else(|e| panic!("{e}"))).collect()
+}
+
+/// Along an exact plan, the heuristic never promises more than the steps the plan still takes.
+#[test]
+fn the_lower_bound_never_exceeds_what_an_optimal_plan_still_needs() {
+    let mut levels = vec![level("joint/handover_salad.txt"), level("joint/handover_salad_late.txt")];
+    levels.extend(room_levels().into_iter().filter(|l| l.name().ends_with("tomato") || l.name() == "partial-divider_salad"));
+    for level in levels {
+        let mut kitchen = Kitchen::new(&level, 2).unwrap();
+        let plan = joint::plan(&kitchen, BUDGET);
+        assert_eq!(plan.bound, PlanBound::Exact, "{}", level.name());
+        for (t, actions) in plan.steps.iter().enumerate() {
+            let left = (plan.steps.len() - t) as u32;
+            let h = joint::lower_bound(&kitchen);
+            assert!(h <= left, "{} step {t}: bound {h} > {left} steps left", level.name());
+            kitchen.step(actions);
+        }
+        assert!(kitchen.all_delivered() && joint::lower_bound(&kitchen) == 0, "{}", level.name());
+    }
+}
+
+/// No team delivers with fewer `steps + coldness` than an exact `joint-optimal`; its records
+/// (and only its) say how exact they are, and the summaries' `optimal_ratio` follows them.
+#[test]
+fn no_team_beats_joint_optimal_where_it_is_exact() {
+    let levels = room_levels();
+    let methods: Vec<String> = ["no-comm", "goma", "joint-optimal"].map(String::from).to_vec();
+    let batch = evaluate(&levels, &methods, 2, 0, &KitchenConfig::default(), &Control::NONE).unwrap();
+    let planned = |r: &goma_envs::eval::EpisodeRecord| f64::from(r.steps) + r.coldness.unwrap_or(0.0);
+    let mut exact = 0;
+    for optimal in batch.records.iter().filter(|r| r.method == "joint-optimal") {
+        assert!(optimal.success && optimal.utterances == 0, "{optimal:?}");
+        if optimal.bound != Some(PlanBound::Exact) {
+            assert_eq!(optimal.bound, Some(PlanBound::Budget));
+            continue;
+        }
+        exact += 1;
+        for team in batch.records.iter().filter(|r| r.scenario == optimal.scenario && r.run == optimal.run) {
+            assert!(planned(team) >= planned(optimal), "{team:?} beats {optimal:?}");
         }
     }
-    for f in files {
-        let level = Level::load(&f).unwrap();
+    assert!(exact >= 2 * 4, "exact on the single-dish levels at least: {exact} episodes");
+    for r in batch.records.iter().filter(|r| r.method != "joint-optimal") {
+        assert!(r.bound.is_none() && !serde_json::to_string(r).unwrap().contains("bound"), "{r:?}");
+    }
+    assert_eq!(batch.table["joint-optimal"].optimal_ratio, Some(1.0));
+    assert!(batch.table["no-comm"].optimal_ratio.is_some_and(|q| q > 1.0), "{:?}", batch.table["no-comm"]);
+    let without = evaluate(&levels[..1], &methods[..1], 1, 0, &KitchenConfig::default(), &Control::NONE).unwrap();
+    assert!(without.table.values().all(|s| s.optimal_ratio.is_none()));
+    assert!(!serde_json::to_string(&without.table).unwrap().contains("optimal_ratio"));
+}
+
+#[test]
+#[ignore = "a measurement: cargo test -p goma-envs --test overcooked_joint -- --ignored --nocapture"]
+fn plan_timing_on_shared_rooms() {
+    for level in room_levels() {
+        let kitchen = Kitchen::new(&level, 2).unwrap();
         let clock = std::time::Instant::now();
-        let plan = joint::plan(&Kitchen::new(&level, 2).unwrap(), BUDGET);
+        let plan = joint::plan(&kitchen, BUDGET);
         eprintln!(
-            "{}: h0 {} {} steps {:?} expanded {} in {:.2}s",
+            "{}: lower bound {} at the start, {} steps {:?}, {} nodes expanded in {:.2} s",
             level.name(),
-            joint::lower_bound(&Kitchen::new(&level, 2).unwrap()),
+            joint::lower_bound(&kitchen),
             plan.steps.len(),
             plan.bound,
             plan.expanded,
             clock.elapsed().as_secs_f64()
         );
     }
-    let _ = (evaluate, Control::NONE);
 }

@@ -30,8 +30,13 @@ use super::object::{Item, ItemState, Object};
 use super::MAX_STEPS;
 pub use crate::eval::PlanBound;
 
-/// The expanded nodes one search may take before it settles for the best plan it has found.
+/// The expanded nodes one search may take before it settles for the best plan it has found
+/// (about 8 s and 1.1 GB on the shared-room levels, release build).
 pub const BUDGET: usize = 400_000;
+
+/// The most searches one plan runs: past them, a plan that has not delivered ends there (its
+/// agents then stay).
+pub const MAX_SEARCHES: usize = 16;
 
 /// A plan for every agent of a kitchen.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -182,12 +187,13 @@ pub fn lower_bound(kitchen: &Kitchen) -> u32 {
 /// Plan every agent's moves from `kitchen` together, within `budget` expanded nodes per search
 /// ([`BUDGET`] is the reference's): optimal when the first search finishes ([`PlanBound::Exact`]);
 /// otherwise searched again from the best node of each search until the dishes are delivered,
-/// the step limit is reached or a search makes no progress ([`PlanBound::Budget`]).
+/// the step limit is reached, a search makes no progress or [`MAX_SEARCHES`] searches ran
+/// ([`PlanBound::Budget`]).
 pub fn plan(kitchen: &Kitchen, budget: usize) -> JointPlan {
     let joint = joint_actions(kitchen.num_agents());
     let mut at = Node(kitchen.clone());
     let mut out = JointPlan { steps: Vec::new(), bound: PlanBound::Exact, expanded: 0 };
-    loop {
+    for _ in 0..MAX_SEARCHES {
         let (path, finished, expanded) = search(&at, &joint, budget);
         out.expanded += expanded;
         for pair in path.windows(2) {
@@ -208,4 +214,5 @@ pub fn plan(kitchen: &Kitchen, budget: usize) -> JointPlan {
         }
         at = Node(replayed);
     }
+    out
 }

@@ -10,7 +10,9 @@
 //! earliest relaxed delivery `T` is a lower bound for that part. A recipe list needs, of every
 //! ingredient, as many instances as the pending recipes name, and one plate per pending recipe:
 //! the `m`-th smallest `T` among the instances of a thing needed `m` times bounds its last
-//! delivery, and the bound is the largest of those. Coldness is not bounded (it counts 0), so the
+//! delivery, and the bound is the largest of those. The parts of an object merged past every
+//! pending recipe (a tomato and a lettuce together when only single-ingredient dishes are left)
+//! can never be delivered and are not counted. Coldness is not bounded (it counts 0), so the
 //! heuristic stays admissible for the planner's cost, steps plus coldness.
 
 use std::cmp::Reverse;
@@ -18,7 +20,7 @@ use std::collections::{BinaryHeap, HashMap};
 
 use crate::overcooked::kitchen::{Kitchen, KitchenLayout, Location};
 use crate::overcooked::level::{CellKind, Pos};
-use crate::overcooked::object::ItemState;
+use crate::overcooked::object::{ItemState, Object};
 use crate::overcooked::recipe::{Ingredient, Process};
 
 /// What a kitchen whose recipes cannot all be delivered any more is given: more than any
@@ -266,6 +268,21 @@ fn pack(agents: &[u16]) -> Option<u64> {
     (agents.len() <= 4).then(|| agents.iter().fold(0u64, |key, &a| (key << 16) | u64::from(a)))
 }
 
+/// Whether the ingredients of `object` are all among those of some pending recipe of
+/// `kitchen` (as many times as it names them): otherwise nothing can be taken off it again.
+fn fits_a_pending_recipe(kitchen: &Kitchen, object: &Object) -> bool {
+    kitchen.pending().any(|(_, recipe)| {
+        let mut left = recipe.ingredients().to_vec();
+        object.items().iter().all(|item| match left.iter().position(|&i| i == item.ingredient) {
+            Some(k) => {
+                left.swap_remove(k);
+                true
+            }
+            None => false,
+        })
+    })
+}
+
 /// Every part of a dish in `kitchen`: each ingredient instance (by ingredient) and each plate
 /// (`None`), where it is and how far.
 fn parts(kitchen: &Kitchen) -> Vec<(Option<Ingredient>, Part)> {
@@ -277,6 +294,9 @@ fn parts(kitchen: &Kitchen) -> Vec<(Option<Ingredient>, Part)> {
             Location::Held(i) => kitchen.agents()[i].pos,
         };
         let Some(at) = level.index(pos) else { continue };
+        if !fits_a_pending_recipe(kitchen, object) {
+            continue; // merged past any dish still to deliver: its parts never will be
+        }
         let finished = object.dish().is_some_and(|d| kitchen.pending().any(|(_, r)| r == d));
         let after_preparing = if finished { Phase::Deliver } else { Phase::Merge };
         if object.has_plate() {
