@@ -700,11 +700,16 @@ fn batch_size(scenarios: usize, names: &[String], runs: u32) -> usize {
     scenarios * methods * runs as usize
 }
 
-/// The per-method table, with one "captured" column per reference that ran.
+/// The per-method table, with one "captured" column per reference that ran, and each method's
+/// `optimal_ratio` when `joint-optimal` ran.
 fn print_table(batch: &Batch, order: &[String]) {
     out!("{}", batch.domain);
     let refs: Vec<&String> = batch.bounds.keys().collect();
-    let head = refs.iter().map(|r| format!(" {:>14}", format!("of {r}"))).collect::<Vec<_>>().concat();
+    let mut head = refs.iter().map(|r| format!(" {:>14}", format!("of {r}"))).collect::<Vec<_>>().concat();
+    let ratio = batch.table.values().any(|s| s.optimal_ratio.is_some());
+    if ratio {
+        head.push_str("  ÷optimal");
+    }
     out!(
         "{:<14} {:>8} {:>8} {:>7} {:>22} {:>7} {:>7} {:>8}{head}",
         "method",
@@ -728,6 +733,12 @@ fn print_table(batch: &Batch, order: &[String]) {
                 })
                 .collect::<Vec<_>>()
                 .concat();
+            let captured = if ratio {
+                let r = s.optimal_ratio.map_or_else(|| "-".to_string(), |r| format!("{r:.3}"));
+                format!("{captured} {r:>9}")
+            } else {
+                captured
+            };
             let speedup = match (s.speedup_mean, s.speedup_ci95) {
                 (Some(v), Some([lo, hi])) => format!("{v:>7.3} [{lo:>6.3}, {hi:>6.3}]"),
                 _ => format!("{:>22}", "-"),

@@ -35,7 +35,8 @@ fn the_handover_salad_takes_five_steps_when_the_giver_has_the_lower_seat_and_six
         let level = level(file);
         let plan = joint::plan(&Kitchen::new(&level, 2).unwrap(), BUDGET);
         assert_eq!((plan.steps.len(), plan.bound), (optimum, PlanBound::Exact), "{file}: {plan:?}");
-        let (record, log) = run_episode(&level, OvercookedMethod::JointOptimal, 0, 0, &KitchenConfig::default()).unwrap();
+        let (record, log) =
+            run_episode(&level, OvercookedMethod::JointOptimal, 0, 0, &KitchenConfig::default()).unwrap();
         assert!(record.success, "{file}: {record:?}");
         assert_eq!((record.steps, record.utterances, record.bound), (optimum as u32, 0, Some(PlanBound::Exact)));
         assert_eq!(log.len(), optimum);
@@ -47,7 +48,8 @@ fn the_handover_salad_takes_five_steps_when_the_giver_has_the_lower_seat_and_six
 /// The shared-room levels of `tests/data/shared_rooms`, and gym-cooking's full dividers when
 /// `../shared` holds them.
 fn room_levels() -> Vec<Level> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(data("shared_rooms")).unwrap().flatten().map(|e| e.path()).collect();
+    let mut files: Vec<PathBuf> =
+        std::fs::read_dir(data("shared_rooms")).unwrap().flatten().map(|e| e.path()).collect();
     files.sort();
     if let Some(d) = common::overcooked_levels_dir() {
         files.extend(["full-divider_salad.txt", "full-divider_tl.txt", "full-divider_tomato.txt"].map(|f| d.join(f)));
@@ -59,7 +61,9 @@ fn room_levels() -> Vec<Level> {
 #[test]
 fn the_lower_bound_never_exceeds_what_an_optimal_plan_still_needs() {
     let mut levels = vec![level("joint/handover_salad.txt"), level("joint/handover_salad_late.txt")];
-    levels.extend(room_levels().into_iter().filter(|l| l.name().ends_with("tomato") || l.name() == "partial-divider_salad"));
+    levels.extend(
+        room_levels().into_iter().filter(|l| l.name().ends_with("tomato") || l.name() == "partial-divider_salad"),
+    );
     for level in levels {
         let mut kitchen = Kitchen::new(&level, 2).unwrap();
         let plan = joint::plan(&kitchen, BUDGET);

@@ -55,10 +55,10 @@ pub struct JointPlan {
 struct Node(Kitchen);
 
 /// `item` with its hot-since stamp replaced by its age at step `now`.
-fn aged(item: &Item, now: u16) -> Item {
+fn aged(item: Item, now: u16) -> Item {
     match item.state {
-        ItemState::Cooked { since } => Item { state: ItemState::Cooked { since: now.saturating_sub(since) }, ..*item },
-        _ => *item,
+        ItemState::Cooked { since } => Item { state: ItemState::Cooked { since: now.saturating_sub(since) }, ..item },
+        _ => item,
     }
 }
 
@@ -66,13 +66,13 @@ fn aged(item: &Item, now: u16) -> Item {
 fn same_object(a: &Object, ta: u16, b: &Object, tb: u16) -> bool {
     a.has_plate() == b.has_plate()
         && a.items().len() == b.items().len()
-        && a.items().iter().zip(b.items()).all(|(x, y)| aged(x, ta) == aged(y, tb))
+        && a.items().iter().zip(b.items()).all(|(x, y)| aged(*x, ta) == aged(*y, tb))
 }
 
 fn hash_object<H: Hasher>(o: &Object, now: u16, state: &mut H) {
     o.has_plate().hash(state);
     for item in o.items() {
-        aged(item, now).hash(state);
+        aged(*item, now).hash(state);
     }
 }
 

@@ -140,8 +140,7 @@ impl Remaining {
             return 0;
         }
         let level = kitchen.level();
-        let agents: Vec<u16> =
-            kitchen.agents().iter().filter_map(|a| level.index(a.pos)).map(|i| i as u16).collect();
+        let agents: Vec<u16> = kitchen.agents().iter().filter_map(|a| level.index(a.pos)).map(|i| i as u16).collect();
         let mut needed: Vec<(Option<Ingredient>, usize, Vec<u32>)> = Vec::new();
         let mut need = |what: Option<Ingredient>| match needed.iter_mut().find(|(w, ..)| *w == what) {
             Some(entry) => entry.1 += 1,
@@ -313,4 +312,3 @@ fn parts(kitchen: &Kitchen) -> Vec<(Option<Ingredient>, Part)> {
     }
     out
 }
-
