@@ -11,8 +11,9 @@
 //!   [`planner`] (sub-tasks, moves, costs-to-go, timing of hot items), [`rollout`]
 //!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs, the simulated
 //!   human, messages), [`goma`] (the GOMA domain), [`speaker`] (what each method says),
-//!   [`env`](mod@env) (the step API: world, human and assistant policies — the one episode loop) and
-//!   [`runner`] (methods, batch episodes over the step API).
+//!   [`env`](mod@env) (the step API: world, human and assistant policies — the one episode loop),
+//!   [`runner`] (methods, batch episodes over the step API) and [`joint`] (the planner of the
+//!   `joint-optimal` reference: both seats searched together).
 //!
 //! ```
 //! use goma_envs::overcooked::{Action, Kitchen, Level};
