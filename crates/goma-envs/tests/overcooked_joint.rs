@@ -110,12 +110,16 @@ fn no_team_beats_joint_optimal_where_it_is_exact() {
 }
 
 #[test]
-#[ignore = "a measurement: cargo test -p goma-envs --test overcooked_joint -- --ignored --nocapture"]
+#[ignore = "a measurement: cargo test -p goma-envs --test overcooked_joint -- --ignored --nocapture \
+            (JOINT_BUDGET=N, JOINT_LEVELS=part of a name)"]
 fn plan_timing_on_shared_rooms() {
-    for level in room_levels() {
+    // The budget to measure with (default the reference's), and the levels (a name part).
+    let budget = std::env::var("JOINT_BUDGET").map_or(BUDGET, |b| b.parse().expect("JOINT_BUDGET: a count"));
+    let only = std::env::var("JOINT_LEVELS").unwrap_or_default();
+    for level in room_levels().into_iter().filter(|l| l.name().contains(only.as_str())) {
         let kitchen = Kitchen::new(&level, 2).unwrap();
         let clock = std::time::Instant::now();
-        let plan = joint::plan(&kitchen, BUDGET);
+        let plan = joint::plan(&kitchen, budget);
         eprintln!(
             "{}: lower bound {} at the start, {} steps {:?}, {} nodes expanded in {:.2} s",
             level.name(),
