@@ -51,7 +51,8 @@ fn gym_cooking_levels_are_solved_by_no_comm() {
 fn episodes_are_reproducible() {
     let level = &builtin_levels().unwrap()[0];
     let cfg = KitchenConfig::default();
-    for m in OvercookedMethod::ALL {
+    // joint-optimal searches a two-room kitchen for a minute: `overcooked_joint` tests it.
+    for m in OvercookedMethod::ALL.into_iter().filter(|&m| m != OvercookedMethod::JointOptimal) {
         let a = run_episode(level, m, 3, 9, &cfg).unwrap().0;
         let b = run_episode(level, m, 3, 9, &cfg).unwrap().0;
         assert_eq!(a, b);

@@ -98,7 +98,8 @@ fn no_team_beats_joint_optimal_where_it_is_exact() {
             assert!(planned(team) >= planned(optimal), "{team:?} beats {optimal:?}");
         }
     }
-    assert!(exact >= 2 * 4, "exact on the single-dish levels at least: {exact} episodes");
+    // Within its budget the search is exact on every one of these levels but one-room_two-dishes.
+    assert!(exact >= 2 * (levels.len() - 1), "exact in only {exact} episodes");
     for r in batch.records.iter().filter(|r| r.method != "joint-optimal") {
         assert!(r.bound.is_none() && !serde_json::to_string(r).unwrap().contains("bound"), "{r:?}");
     }
@@ -107,6 +108,21 @@ fn no_team_beats_joint_optimal_where_it_is_exact() {
     let without = evaluate(&levels[..1], &methods[..1], 1, 0, &KitchenConfig::default(), &Control::NONE).unwrap();
     assert!(without.table.values().all(|s| s.optimal_ratio.is_none()));
     assert!(!serde_json::to_string(&without.table).unwrap().contains("optimal_ratio"));
+}
+
+/// The same records on one thread and on two, and from a single episode as from a batch.
+#[test]
+fn joint_optimal_is_the_same_for_any_number_of_threads() {
+    let levels = vec![level("joint/handover_salad.txt"), level("shared_rooms/partial-divider_salad.txt")];
+    let methods = vec!["joint-optimal".to_string()];
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| evaluate(&levels, &methods, 3, 5, &KitchenConfig::default(), &Control::NONE).unwrap().records)
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one, two);
+    let alone = run_episode(&levels[1], OvercookedMethod::JointOptimal, 2, 5, &KitchenConfig::default()).unwrap().0;
+    assert!(one.contains(&alone), "{alone:?}");
 }
 
 #[test]
