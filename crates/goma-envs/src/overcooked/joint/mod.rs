@@ -31,8 +31,9 @@ use super::MAX_STEPS;
 pub use crate::eval::PlanBound;
 
 /// The expanded nodes one search may take before it settles for the best plan it has found
-/// (a search that uses it all takes about 40 s and 4.5 GB, release build; the exact plans of the
-/// shared-room levels need up to 1.4 million).
+/// (a search that uses it all takes about 40 s and 4.5 GB on a shared-room level, 7 GB on the
+/// paper's two-room kitchens, release build; the exact plans of the shared-room levels need up
+/// to 1.4 million).
 pub const BUDGET: usize = 2_000_000;
 
 /// The most searches one plan runs: past them, a plan that has not delivered ends there (its
