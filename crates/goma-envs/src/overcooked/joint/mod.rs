@@ -17,7 +17,10 @@
 //!
 //! Over [`BUDGET`] expanded nodes the search stops and the plan so far goes to the node that
 //! looked closest to done; from there it searches again, budget by budget, until the dishes are
-//! delivered or the episode's step limit ([`PlanBound::Budget`]: a plan, no longer a bound).
+//! delivered, the episode's step limit or [`MAX_SEARCHES`] ([`PlanBound::Budget`]: a plan, no
+//! longer a bound). A node keeps the kitchen it was first reached with, whose step count may be
+//! above the node's best cost; the step limit is checked on it, which can only cut plans of 99
+//! steps or more.
 
 mod remaining;
 
