@@ -340,6 +340,10 @@ struct BenchArgs {
     /// Whose decisions: goma (KL-scored) or goma-value (its play-outs).
     #[arg(long, default_value = "goma", value_parser = ["goma", "goma-value"])]
     method: String,
+    /// Overcooked: the levels of this file or folder (gym-cooking's format) instead of the
+    /// built-in recipes.
+    #[arg(long, value_name = "FILE_OR_DIR")]
+    levels: Option<std::path::PathBuf>,
     /// Print JSON records instead of a table.
     #[arg(long)]
     json: bool,
@@ -855,6 +859,7 @@ fn bench(args: &BenchArgs) -> Result<()> {
         threads: args.threads.clone(),
         reps: args.reps,
         value: args.method == "goma-value",
+        levels: args.levels.clone(),
     };
     let rows = domain::find(&args.domain)?.bench(&plan, &|line| eprintln!("{line}"))?;
     if args.json {

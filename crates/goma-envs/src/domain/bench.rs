@@ -1,10 +1,11 @@
 //! `goma bench`: decision times of each domain, measured the same way for any caller.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::error::{Error, SettingsError};
 use crate::household::runner::{benchmark_states, value_benchmark_states};
-use crate::overcooked::{builtin_levels, run_episode_timed, DecisionTimes, OvercookedMethod};
+use crate::overcooked::{run_episode_timed, DecisionTimes, OvercookedMethod};
 use crate::settings::Settings;
 
 /// What to measure: every particle count × thread count, `reps` repetitions each.
@@ -18,6 +19,8 @@ pub struct BenchPlan {
     pub reps: usize,
     /// Whose decisions: `goma` (KL) or `goma-value` (play-outs).
     pub value: bool,
+    /// Overcooked: the levels of this file or folder instead of the built-in recipes.
+    pub levels: Option<PathBuf>,
 }
 
 impl BenchPlan {
@@ -67,6 +70,13 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
 /// mid-episode states, `reps` times each; with `value`, goma-value's (its play-outs).
 pub(super) fn household(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
     plan.check()?;
+    if plan.levels.is_some() {
+        return Err(SettingsError::value(
+            "bench",
+            "--levels takes Overcooked levels; the household bench decides on fixed states",
+        )
+        .into());
+    }
     if plan.value {
         return household_value(plan, note);
     }
@@ -136,11 +146,14 @@ fn household_value(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec
 }
 
 /// Overcooked: the simulated human's and the GOMA assistant's decision time per step over GOMA
-/// (or, with `value`, goma-value) episodes of the built-in recipes (runs `0..reps`).
+/// (or, with `value`, goma-value) episodes of the built-in recipes or the levels of
+/// [`BenchPlan::levels`] (runs `0..reps`). The slowest step is reported beside the p99: where the
+/// agents share a room, a level's first step searches the team's joint plan
+/// ([`crate::overcooked::joint::together`]), remembered for the later runs.
 pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
     plan.check()?;
-    let levels = builtin_levels()?;
-    note(&format!("overcooked bench: {} recipes x {} runs of GOMA episodes", levels.len(), plan.reps));
+    let levels = super::overcooked::select_levels(plan.levels.as_deref(), None)?;
+    note(&format!("overcooked bench: {} levels x {} runs of GOMA episodes", levels.len(), plan.reps));
     plan.each(|particles, threads| {
         let settings = Settings { particles: Some(particles), ..Settings::default() };
         let config = settings.overcooked()?;
@@ -156,6 +169,7 @@ pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resu
         g.sort_by(f64::total_cmp);
         let [h50, h99, g50, g99] =
             [percentile(&h, 0.5), percentile(&h, 0.99), percentile(&g, 0.5), percentile(&g, 0.99)];
+        let [hmax, gmax] = [h.last().copied().unwrap_or(0.0), g.last().copied().unwrap_or(0.0)];
         Ok(BenchRow {
             record: serde_json::json!({
                 "domain": "overcooked",
@@ -167,9 +181,11 @@ pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resu
                 "human_p99_ms": h99,
                 "goma_p50_ms": g50,
                 "goma_p99_ms": g99,
+                "human_max_ms": hmax,
+                "goma_max_ms": gmax,
             }),
             line: format!(
-                "particles {particles:>4}  threads {threads}  human p50 {h50:>7.3} ms  p99 {h99:>7.3} ms   goma p50 {g50:>8.3} ms  p99 {g99:>8.3} ms  ({} steps)",
+                "particles {particles:>4}  threads {threads}  human p50 {h50:>7.3} ms  p99 {h99:>7.3} ms  max {hmax:>8.1} ms   goma p50 {g50:>8.3} ms  p99 {g99:>8.3} ms  max {gmax:>8.1} ms  ({} steps)",
                 h.len()
             ),
         })

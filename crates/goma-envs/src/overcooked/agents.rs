@@ -24,6 +24,7 @@ use goma_core::{seeded_rng, Rng};
 use rand::seq::SliceRandom;
 use rand::RngExt;
 
+use super::joint::Together;
 use super::kitchen::{Action, Event, Kitchen};
 use super::planner::{action_values, best_action, Ctx};
 use super::rollout::{fill_plate, picture_after};
@@ -444,6 +445,8 @@ pub struct SimCook {
     pub plates_sent: usize,
     /// Items it was asked about, answered next step.
     pub asked: Vec<usize>,
+    /// Its share of the team's joint plan, when it shares its room with the assistant.
+    together: Together,
     dawdle: f64,
     rng: Rng,
 }
@@ -460,6 +463,7 @@ impl SimCook {
             order,
             plates_sent: 0,
             asked: Vec::new(),
+            together: Together::default(),
             dawdle: config.dawdle,
             rng,
         }
@@ -475,7 +479,17 @@ impl SimCook {
         seed: u64,
     ) -> Self {
         let seat = belief.seat;
-        Self { seat, belief, order, plates_sent, asked: Vec::new(), dawdle: config.dawdle, rng: seeded_rng(seed) }
+        let together = Together::default();
+        Self {
+            seat,
+            belief,
+            order,
+            plates_sent,
+            asked: Vec::new(),
+            together,
+            dawdle: config.dawdle,
+            rng: seeded_rng(seed),
+        }
     }
 
     /// Observe the kitchen (its room) and take in messages.
@@ -506,7 +520,11 @@ impl SimCook {
     /// Its action: the planner's best, or a dawdle; `bumped` as [`super::traffic::bumped`]
     /// says of the last step.
     pub fn act(&mut self, plan: &WorkSplit, kitchen: &Kitchen, bumped: bool) -> Action {
-        let a = self.belief.best_action(plan, kitchen, self.plates_sent, &self.order, bumped);
+        let a = if Together::applies(kitchen) {
+            self.together.action(kitchen, self.seat)
+        } else {
+            self.belief.best_action(plan, kitchen, self.plates_sent, &self.order, bumped)
+        };
         let a = if self.rng.random::<f64>() < self.dawdle { Action::Stay } else { a };
         self.belief.note_action(a);
         a

@@ -18,6 +18,7 @@ use goma_core::{seeded_rng, Rng};
 use serde::Serialize;
 
 use super::agents::{plates_passed, KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
+use super::joint::Together;
 use super::kitchen::{Action, Event, Kitchen};
 use super::level::Level;
 use super::runner::{seat_seed, OvercookedMethod};
@@ -301,6 +302,8 @@ pub struct KitchenAssistantPolicy {
     h_max: f64,
     /// The items' names, for [`KitchenAssistantPolicy::mind`].
     item_names: Vec<String>,
+    /// Its share of the team's joint plan, when it shares its room with the human.
+    together: Together,
     rng: Rng,
 }
 
@@ -314,6 +317,7 @@ impl Clone for KitchenAssistantPolicy {
             insight: self.insight,
             h_max: self.h_max,
             item_names: self.item_names.clone(),
+            together: self.together.clone(),
             rng: goma_core::copy_rng(&self.rng),
         }
     }
@@ -359,6 +363,7 @@ impl KitchenAssistantPolicy {
             insight: method.insight(),
             h_max: config.goma.h_max,
             item_names: world.plan().items.iter().map(|it| it.name.clone()).collect(),
+            together: Together::default(),
             rng: seeded_rng(seed),
         })
     }
@@ -381,14 +386,27 @@ impl KitchenAssistantPolicy {
             insight: Insight::None,
             h_max: config.goma.h_max,
             item_names: Vec::new(),
+            together: Together::default(),
             rng: seeded_rng(seed),
         }
     }
 
     /// Its action on what it believes now, without a new look (a play-out's first step).
     pub(crate) fn act_now(&mut self, world: &KitchenWorld) -> Action {
-        let bumped = super::traffic::bumped(world.events(), ASSISTANT);
-        let a = self.belief.best_action(world.plan(), world.kitchen(), self.plates.sent, &[], bumped);
+        let plates_sent = self.plates.sent;
+        self.act(world, plates_sent)
+    }
+
+    /// Its action on its belief, having passed `plates_sent` plates: its half of the team's
+    /// joint plan where the two share a room ([`Together`]), else the shared planner's best.
+    fn act(&mut self, world: &KitchenWorld, plates_sent: usize) -> Action {
+        let kitchen = world.kitchen();
+        let a = if Together::applies(kitchen) {
+            self.together.action(kitchen, ASSISTANT)
+        } else {
+            let bumped = super::traffic::bumped(world.events(), ASSISTANT);
+            self.belief.best_action(world.plan(), kitchen, plates_sent, &[], bumped)
+        };
         self.belief.note_action(a);
         a
     }
@@ -424,15 +442,18 @@ impl KitchenAssistantPolicy {
         if self.speaker.answers_questions() {
             answer(&mut says, heard, plan, kitchen);
         }
-        let a =
-            self.belief.best_action(plan, kitchen, plates_sent, &[], super::traffic::bumped(world.events(), ASSISTANT));
-        self.belief.note_action(a);
-        (a, says)
+        (self.act(world, plates_sent), says)
     }
 
     /// Its belief of the human's progress.
     pub fn belief(&self) -> &ProgressBelief {
         &self.belief
+    }
+
+    /// Where it shares a room with the human: how often it replanned the team's joint plan after
+    /// the human deviated from it, by a repair and by a new search ([`Together::replans`]).
+    pub fn joint_replans(&self) -> (usize, usize) {
+        self.together.replans()
     }
 
     /// The speaker's last best-scored utterances, best first (GOMA's; empty for the others).

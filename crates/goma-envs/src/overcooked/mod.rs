@@ -12,8 +12,10 @@
 //!   (imagined kitchens and rollouts for that timing), [`agents`] (beliefs, the simulated
 //!   human, messages), [`goma`] (the GOMA domain), [`speaker`] (what each method says),
 //!   [`env`](mod@env) (the step API: world, human and assistant policies — the one episode loop),
-//!   [`runner`] (methods, batch episodes over the step API) and [`joint`] (the planner of the
-//!   `joint-optimal` reference: both seats searched together).
+//!   [`runner`] (methods, batch episodes over the step API) and [`joint`] (both seats searched
+//!   together: the `joint-optimal` reference's plan, and [`joint::together`], how agents that
+//!   share a room plan as a team; [`traffic`] keeps the way clear for the planner of agents
+//!   alone in their rooms).
 //!
 //! ```
 //! use goma_envs::overcooked::{Action, Kitchen, Level};

@@ -22,6 +22,9 @@
 //!    ([`bumped`]) — it stays one step, so the two do not try the same cell again and again.
 //!
 //! An agent alone in its room is never affected: the paper's kitchens play exactly as before.
+//! A team of two whose kitchen is one room plans together instead ([`super::joint::together`]);
+//! these rules remain the planner's where agents share one room of several, and in what the
+//! planner predicts of an agent (GOMA's picture of the human's next action).
 
 use super::kitchen::{Event, Kitchen, KitchenLayout};
 use super::level::{CellKind, Level, Pos};

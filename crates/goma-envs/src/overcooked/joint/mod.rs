@@ -23,6 +23,9 @@
 //! steps or more.
 
 mod remaining;
+pub mod together;
+
+pub use together::Together;
 
 use std::hash::{Hash, Hasher};
 
