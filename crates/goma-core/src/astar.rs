@@ -10,9 +10,10 @@ use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::ops::Add;
 
-/// A small, fast, deterministic hasher for search nodes (multiply-rotate, as in rustc's Fx).
-#[derive(Default, Clone, Copy)]
-struct NodeHasher(u64);
+/// A small, fast, deterministic hasher for search nodes (multiply-rotate, as in rustc's Fx):
+/// the one the searches' node maps use, for callers that hash nodes themselves.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NodeHasher(u64);
 
 impl Hasher for NodeHasher {
     fn finish(&self) -> u64 {
@@ -32,6 +33,9 @@ impl Hasher for NodeHasher {
         self.write_u64(u64::from(i));
     }
     fn write_u8(&mut self, i: u8) {
+        self.write_u64(u64::from(i));
+    }
+    fn write_u16(&mut self, i: u16) {
         self.write_u64(u64::from(i));
     }
     fn write_usize(&mut self, i: usize) {

@@ -37,7 +37,7 @@ pub mod policy;
 pub mod seed;
 pub mod utterance;
 
-pub use astar::{astar, astar_limited, Cost, SearchLimit};
+pub use astar::{astar, astar_limited, Cost, NodeHasher, SearchLimit};
 pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
 pub use mind::{

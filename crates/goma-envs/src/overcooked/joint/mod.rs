@@ -29,7 +29,7 @@ pub use together::Together;
 
 use std::hash::{Hash, Hasher};
 
-use goma_core::{astar_limited, SearchLimit};
+use goma_core::{astar_limited, NodeHasher, SearchLimit};
 
 use super::kitchen::{Action, Kitchen};
 use super::object::{Item, ItemState, Object};
@@ -59,8 +59,18 @@ pub struct JointPlan {
 
 /// A kitchen as what is left of its episode: equal and hashed by the agents, the objects
 /// (cooked items by how long they have been hot) and the recipes pending, not by its step count.
+/// The hash of that is computed once, when the node is made, and compared first.
 #[derive(Clone)]
-struct Node(Kitchen);
+struct Node(Kitchen, u64);
+
+impl Node {
+    fn new(kitchen: Kitchen) -> Self {
+        let mut hasher = NodeHasher::default();
+        hash_kitchen(&kitchen, &mut hasher);
+        let hash = hasher.finish();
+        Node(kitchen, hash)
+    }
+}
 
 /// `item` with its hot-since stamp replaced by its age at step `now`.
 fn aged(item: Item, now: u16) -> Item {
@@ -86,6 +96,9 @@ fn hash_object<H: Hasher>(o: &Object, now: u16, state: &mut H) {
 
 impl PartialEq for Node {
     fn eq(&self, other: &Self) -> bool {
+        if self.1 != other.1 {
+            return false;
+        }
         let (a, b) = (&self.0, &other.0);
         let (ta, tb) = (a.step_count(), b.step_count());
         let same = |x: &Option<Object>, y: &Option<Object>| match (x, y) {
@@ -105,20 +118,24 @@ impl Eq for Node {}
 
 impl Hash for Node {
     fn hash<H: Hasher>(&self, state: &mut H) {
-        let k = &self.0;
-        let now = k.step_count();
-        k.delivered_mask().hash(state);
-        for a in k.agents() {
-            a.pos.hash(state);
-            a.holding.is_some().hash(state);
-            if let Some(o) = &a.holding {
-                hash_object(o, now, state);
-            }
-        }
-        for (p, o) in k.objects() {
-            p.hash(state);
+        state.write_u64(self.1);
+    }
+}
+
+/// What a [`Node`] is hashed by.
+fn hash_kitchen<H: Hasher>(k: &Kitchen, state: &mut H) {
+    let now = k.step_count();
+    k.delivered_mask().hash(state);
+    for a in k.agents() {
+        a.pos.hash(state);
+        a.holding.is_some().hash(state);
+        if let Some(o) = &a.holding {
             hash_object(o, now, state);
         }
+    }
+    for (p, o) in k.objects() {
+        p.hash(state);
+        hash_object(o, now, state);
     }
 }
 
@@ -141,7 +158,7 @@ fn successors(node: &Node, joint: &[Vec<Action>]) -> Vec<(Node, u32)> {
     for actions in joint {
         let mut next = node.0.clone();
         next.step(actions);
-        let next = Node(next);
+        let next = Node::new(next);
         if next == *node || out.iter().any(|(n, _)| *n == next) {
             continue;
         }
@@ -158,7 +175,7 @@ fn action_between(from: &Node, to: &Node, joint: &[Vec<Action>]) -> Option<Vec<A
         .find(|actions| {
             let mut next = from.0.clone();
             next.step(actions);
-            Node(next) == *to
+            Node::new(next) == *to
         })
         .cloned()
 }
@@ -199,7 +216,7 @@ pub fn lower_bound(kitchen: &Kitchen) -> u32 {
 /// ([`PlanBound::Budget`]).
 pub fn plan(kitchen: &Kitchen, budget: usize) -> JointPlan {
     let joint = joint_actions(kitchen.num_agents());
-    let mut at = Node(kitchen.clone());
+    let mut at = Node::new(kitchen.clone());
     let mut out = JointPlan { steps: Vec::new(), bound: PlanBound::Exact, expanded: 0 };
     for _ in 0..MAX_SEARCHES {
         let (path, finished, expanded) = search(&at, &joint, budget);
@@ -220,7 +237,7 @@ pub fn plan(kitchen: &Kitchen, budget: usize) -> JointPlan {
         if path.len() < 2 || replayed.is_done() {
             return out;
         }
-        at = Node(replayed);
+        at = Node::new(replayed);
     }
     out
 }

@@ -68,7 +68,7 @@ impl Together {
     /// `seat`'s action now: its half of the joint plan, replanned first when the kitchen is not
     /// where the plan expected it.
     pub fn action(&mut self, kitchen: &Kitchen, seat: usize) -> Action {
-        let now = Node(kitchen.clone());
+        let now = Node::new(kitchen.clone());
         let deviated = self.expect.as_ref().is_some_and(|e| *e != now);
         if deviated || self.expect.is_none() || self.at >= self.plan.len() {
             self.replan(kitchen, deviated);
@@ -76,7 +76,7 @@ impl Together {
         let joint = self.plan.get(self.at).cloned().unwrap_or_else(|| vec![Action::Stay; kitchen.num_agents()]);
         let mut next = kitchen.clone();
         next.step(&joint);
-        self.expect = Some(Node(next));
+        self.expect = Some(Node::new(next));
         self.at += 1;
         joint.get(seat).copied().unwrap_or(Action::Stay)
     }
@@ -178,7 +178,7 @@ type Memory = Mutex<HashMap<Key, Arc<OnceLock<Arc<Vec<Vec<Action>>>>>>>;
 /// agent, episode and thread that asks for the same kitchen.
 pub fn remembered(kitchen: &Kitchen, budget: usize) -> Arc<Vec<Vec<Action>>> {
     static MEMORY: OnceLock<Memory> = OnceLock::new();
-    let key = Key { level: kitchen.level().clone(), node: Node(kitchen.clone()), budget };
+    let key = Key { level: kitchen.level().clone(), node: Node::new(kitchen.clone()), budget };
     let cell = {
         let mut memory = MEMORY.get_or_init(Memory::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if memory.len() >= REMEMBERED {
