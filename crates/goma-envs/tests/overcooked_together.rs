@@ -82,12 +82,12 @@ fn play_deviating(level: &Level, deviate: impl Fn(usize, Action) -> Action) -> (
 #[test]
 fn a_human_who_dawdles_makes_the_assistant_replan_and_the_team_still_finishes() {
     let level = level("shared_rooms/partial-divider_salad.txt");
-    let planned = together::remembered(&Kitchen::new(&level, 2).unwrap(), together::TEAM_BUDGET).len();
+    let planned = together::start_plan(&Kitchen::new(&level, 2).unwrap()).len();
     let (steps, replans) = play_deviating(&level, |_, a| a);
     assert_eq!((steps, replans), (planned, (0, 0)), "followed, the plan is played as planned");
     // Two dawdles where the human meant to act: each a replan, each at most a step later.
     let dawdle = |t: usize, a: Action| if t == 3 || t == 7 { Action::Stay } else { a };
-    assert_ne!(together::remembered(&Kitchen::new(&level, 2).unwrap(), together::TEAM_BUDGET)[3][0], Action::Stay);
+    assert_ne!(together::start_plan(&Kitchen::new(&level, 2).unwrap())[3][0], Action::Stay);
     let (steps, (repairs, searches)) = play_deviating(&level, dawdle);
     assert!(repairs + searches >= 1, "the assistant replanned");
     assert!(steps <= planned + 2, "{steps} steps against {planned} planned");

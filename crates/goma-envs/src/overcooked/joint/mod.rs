@@ -215,10 +215,16 @@ pub fn lower_bound(kitchen: &Kitchen) -> u32 {
 /// the step limit is reached, a search makes no progress or [`MAX_SEARCHES`] searches ran
 /// ([`PlanBound::Budget`]).
 pub fn plan(kitchen: &Kitchen, budget: usize) -> JointPlan {
+    plan_within(kitchen, budget, MAX_SEARCHES)
+}
+
+/// [`plan`] with at most `searches` searches (at least one): a plan that ran out of them ends
+/// at the best node of the last.
+pub fn plan_within(kitchen: &Kitchen, budget: usize, searches: usize) -> JointPlan {
     let joint = joint_actions(kitchen.num_agents());
     let mut at = Node::new(kitchen.clone());
     let mut out = JointPlan { steps: Vec::new(), bound: PlanBound::Exact, expanded: 0 };
-    for _ in 0..MAX_SEARCHES {
+    for _ in 0..searches.max(1) {
         let (path, finished, expanded) = search(&at, &joint, budget);
         out.expanded += expanded;
         for pair in path.windows(2) {

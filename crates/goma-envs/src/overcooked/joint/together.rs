@@ -10,7 +10,7 @@
 //! Every agent holds its own [`Together`], yet all hold the same plan: each plans from the same
 //! kitchen with the same deterministic planner and repairs by the same rule — which is how each
 //! knows the other's intent without a word. A plan is a pure function of the kitchen it starts
-//! from, so searches are remembered across agents and episodes ([`remembered`]): the same level
+//! from, so searches are remembered across agents and episodes ([`start_plan`]): the same level
 //! starts from the same kitchen in every run, and is searched once a process.
 
 use std::collections::HashMap;
@@ -26,9 +26,23 @@ use super::Node;
 /// release build; remembered, so a level's start is searched once a process).
 pub const TEAM_BUDGET: usize = 150_000;
 
-/// The expanded nodes a search takes when the team replans mid-episode and no repair of its plan
-/// delivers (a person who plays otherwise than planned; about 0.4 s a search, release build).
+/// The expanded nodes of the one search the team makes when it replans mid-episode and no
+/// repair of its plan delivers (a person who plays otherwise than planned): at most about 0.4 s
+/// a step in a release build. A plan that ends short of the window is searched on from its end.
 pub const REPLAN_BUDGET: usize = 20_000;
+
+/// A search as the team makes it: expanded nodes a search, and how many searches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct Search {
+    budget: usize,
+    searches: usize,
+}
+
+/// The search from the start of an episode: remembered, so as long as it takes.
+const TEAM_START: Search = Search { budget: TEAM_BUDGET, searches: super::MAX_SEARCHES };
+
+/// The search of a replan mid-episode: one search, bounded.
+const TEAM_REPLAN: Search = Search { budget: REPLAN_BUDGET, searches: 1 };
 
 /// The most plans remembered before the memory is cleared (it only saves time).
 const REMEMBERED: usize = 4096;
@@ -98,7 +112,7 @@ impl Together {
             }
             None => {
                 self.searches += usize::from(deviated);
-                remembered(kitchen, if kitchen.step_count() == 0 { TEAM_BUDGET } else { REPLAN_BUDGET })
+                remembered(kitchen, if kitchen.step_count() == 0 { TEAM_START } else { TEAM_REPLAN })
             }
         };
         self.at = 0;
@@ -155,12 +169,12 @@ fn delivers(kitchen: &Kitchen, plan: &[Vec<Action>]) -> Option<(u32, Vec<Vec<Act
 struct Key {
     level: Level,
     node: Node,
-    budget: usize,
+    search: Search,
 }
 
 impl PartialEq for Key {
     fn eq(&self, other: &Self) -> bool {
-        self.node == other.node && self.budget == other.budget && self.level == other.level
+        self.node == other.node && self.search == other.search && self.level == other.level
     }
 }
 
@@ -174,11 +188,17 @@ impl Hash for Key {
 
 type Memory = Mutex<HashMap<Key, Arc<OnceLock<Arc<Vec<Vec<Action>>>>>>>;
 
-/// The team's joint plan from `kitchen` ([`super::plan`] with `budget`), searched once for every
-/// agent, episode and thread that asks for the same kitchen.
-pub fn remembered(kitchen: &Kitchen, budget: usize) -> Arc<Vec<Vec<Action>>> {
+/// The team's joint plan from `kitchen` at the start of an episode ([`super::plan`] with
+/// [`TEAM_BUDGET`]), searched once for every agent, episode and thread that asks for it.
+pub fn start_plan(kitchen: &Kitchen) -> Arc<Vec<Vec<Action>>> {
+    remembered(kitchen, TEAM_START)
+}
+
+/// The team's joint plan from `kitchen` by `search`, searched once for every agent, episode and
+/// thread that asks for the same kitchen.
+fn remembered(kitchen: &Kitchen, search: Search) -> Arc<Vec<Vec<Action>>> {
     static MEMORY: OnceLock<Memory> = OnceLock::new();
-    let key = Key { level: kitchen.level().clone(), node: Node::new(kitchen.clone()), budget };
+    let key = Key { level: kitchen.level().clone(), node: Node::new(kitchen.clone()), search };
     let cell = {
         let mut memory = MEMORY.get_or_init(Memory::default).lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if memory.len() >= REMEMBERED {
@@ -186,5 +206,5 @@ pub fn remembered(kitchen: &Kitchen, budget: usize) -> Arc<Vec<Vec<Action>>> {
         }
         Arc::clone(memory.entry(key).or_default())
     };
-    Arc::clone(cell.get_or_init(|| Arc::new(super::plan(kitchen, budget).steps)))
+    Arc::clone(cell.get_or_init(|| Arc::new(super::plan_within(kitchen, search.budget, search.searches).steps)))
 }
