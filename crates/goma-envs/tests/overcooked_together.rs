@@ -102,3 +102,36 @@ fn a_human_who_plays_otherwise_is_planned_around_and_the_team_still_finishes() {
     assert!(repairs + searches >= 1);
     assert!(steps < 100, "{steps}");
 }
+
+#[test]
+#[ignore = "a measurement: cargo test --release -p goma-envs --test overcooked_together -- --ignored --nocapture"]
+fn assistant_step_times_against_a_human_who_ignores_the_plan() {
+    // The human plays a fixed pseudo-random walk for 60 steps, then the plan; the assistant's
+    // slowest step is a replan's search.
+    for name in ["partial-divider_salad", "open-divider_tl", "pillar_onion"] {
+        let level = level(&format!("shared_rooms/{name}.txt"));
+        let mut world = KitchenWorld::new(&level, 2).unwrap();
+        let mut assistant = KitchenAssistantPolicy::new(&world, OvercookedMethod::NoComm, &steady(), 0).unwrap();
+        let mut human = Together::default();
+        let mut times = Vec::new();
+        let mut t = 0usize;
+        while !world.kitchen().is_done() {
+            let h = if t < 60 { Action::ALL[(t * 7 + t / 3) % 5] } else { human.action(world.kitchen(), 0) };
+            let clock = std::time::Instant::now();
+            let (a, _) = assistant.step(&world, &[]);
+            times.push(clock.elapsed().as_secs_f64() * 1e3);
+            world.step(&[h, a]).unwrap();
+            t += 1;
+        }
+        let first = times[0];
+        let mut later = times[1..].to_vec();
+        later.sort_by(f64::total_cmp);
+        eprintln!(
+            "{name}: {t} steps, delivered {}, first step {first:.0} ms, later p50 {:.2} ms, max {:.0} ms, replans {:?}",
+            world.kitchen().all_delivered(),
+            later[later.len() / 2],
+            later.last().unwrap(),
+            assistant.joint_replans()
+        );
+    }
+}

@@ -27,8 +27,10 @@ use super::Node;
 pub const TEAM_BUDGET: usize = 150_000;
 
 /// The expanded nodes of the one search the team makes when it replans mid-episode and no
-/// repair of its plan delivers (a person who plays otherwise than planned): at most about 0.4 s
-/// a step in a release build. A plan that ends short of the window is searched on from its end.
+/// repair of its plan delivers (a person who plays otherwise than planned): the slowest
+/// assistant step 0.6–0.7 s against a human walking at random, release build on this loaded
+/// 2-core machine (`assistant_step_times_against_a_human_who_ignores_the_plan`, `--ignored`). A
+/// plan that ends short of the window is searched on from its end.
 pub const REPLAN_BUDGET: usize = 20_000;
 
 /// A search as the team makes it: expanded nodes a search, and how many searches.
