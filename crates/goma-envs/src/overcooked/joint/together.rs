@@ -26,11 +26,12 @@ use super::Node;
 /// release build; remembered, so a level's start is searched once a process).
 pub const TEAM_BUDGET: usize = 150_000;
 
-/// The expanded nodes of the one search the team makes when it replans mid-episode and no
-/// repair of its plan delivers (a person who plays otherwise than planned): the slowest
-/// assistant step 0.6–0.7 s against a human walking at random, release build on this loaded
-/// 2-core machine (`assistant_step_times_against_a_human_who_ignores_the_plan`, `--ignored`). A
-/// plan that ends short of the window is searched on from its end.
+/// The expanded nodes a search takes when the team replans mid-episode and no repair of its
+/// plan delivers (a person who plays otherwise than planned): the slowest assistant step 0.4–1.1 s
+/// against a human walking at random, release build on this loaded 2-core machine
+/// (`assistant_step_times_against_a_human_who_ignores_the_plan`, `--ignored`). A replan searches
+/// on from the best node, budget after budget, as [`super::plan`] does: one search a step instead
+/// took the p99 of a shared-room step from 0.4 ms to 12 ms (`goma bench overcooked --levels`).
 pub const REPLAN_BUDGET: usize = 20_000;
 
 /// A search as the team makes it: expanded nodes a search, and how many searches.
@@ -43,8 +44,8 @@ struct Search {
 /// The search from the start of an episode: remembered, so as long as it takes.
 const TEAM_START: Search = Search { budget: TEAM_BUDGET, searches: super::MAX_SEARCHES };
 
-/// The search of a replan mid-episode: one search, bounded.
-const TEAM_REPLAN: Search = Search { budget: REPLAN_BUDGET, searches: 1 };
+/// The search of a replan mid-episode.
+const TEAM_REPLAN: Search = Search { budget: REPLAN_BUDGET, searches: super::MAX_SEARCHES };
 
 /// The most plans remembered before the memory is cleared (it only saves time).
 const REMEMBERED: usize = 4096;
