@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, bail, Result};
 use clap::parser::ValueSource;
 use clap::ArgMatches;
-use goma_envs::settings::{self, SettingValue, Settings, SETTING_NAMES};
+use goma_envs::experiment::settings::{self, SettingValue, Settings, SETTING_NAMES};
 use goma_envs::SettingsError;
 
 use crate::{BatchArgs, EvalArgs, GridArgs};
@@ -23,7 +23,7 @@ pub fn default_help(name: &str, text: &str) -> String {
 }
 
 /// A clap value parser for a count flag: a whole number checked by the library's `check`
-/// ([`goma_envs::settings::runs`], `jobs`, ...), its error naming `flag` and the bounds.
+/// ([`goma_envs::experiment::settings::runs`], `jobs`, ...), its error naming `flag` and the bounds.
 pub fn count<T: 'static>(
     flag: &'static str,
     check: fn(&str, i128) -> Result<T, SettingsError>,

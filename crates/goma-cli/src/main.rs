@@ -9,13 +9,13 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
-use goma_envs::eval::{self, Batch, BatchError, Control, EpisodeRecord};
-use goma_envs::grid::{Condition, GridPlan};
+use goma_envs::experiment::eval::{self, Batch, BatchError, Control, EpisodeRecord};
+use goma_envs::experiment::grid::{Condition, GridPlan};
+use goma_envs::experiment::results::{self, Mode, ResultsDir};
+use goma_envs::experiment::settings::{self, Settings};
+use goma_envs::experiment::table;
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{load_script, run_script};
-use goma_envs::results::{self, Mode, ResultsDir};
-use goma_envs::settings::{self, Settings};
-use goma_envs::table;
 
 /// Print a line on stdout. A reader that closed it (`goma eval | head`) is no error: the run
 /// goes on (its files are still written) and only the printing stops.
@@ -529,7 +529,7 @@ fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, daw
 /// alone, it would ignore them silently.
 fn only_for(domain: &str, settings: &Settings) -> Result<()> {
     if let Some(name) = settings.foreign(domain).first() {
-        let owner = goma_envs::settings::domain_of(name).unwrap_or("other domain");
+        let owner = goma_envs::experiment::settings::domain_of(name).unwrap_or("other domain");
         bail!("--{} applies to the {owner} domain only, not to {domain}", name.replace('_', "-"));
     }
     Ok(())
@@ -758,7 +758,7 @@ fn print_table(batch: &Batch, order: &[String]) {
 }
 
 /// One line per reference: its gain over no-comm (the bound) and that gain's p-value.
-fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bound>) {
+fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::experiment::eval::Bound>) {
     for (reference, b) in bounds {
         out!(
             "bound: {reference} gains {:.2} cost over {} (p = {}); \"of {reference}\" is the share of it each method gets",
@@ -769,7 +769,7 @@ fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bou
     }
 }
 
-fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::PairedTest>) {
+fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::experiment::eval::PairedTest>) {
     if tests.is_empty() {
         return;
     }
@@ -794,7 +794,7 @@ fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
 
 fn grid(args: &GridArgs) -> Result<()> {
     let conditions = if args.conditions.is_empty() {
-        goma_envs::grid::paper_grid()
+        goma_envs::experiment::grid::paper_grid()
     } else {
         args.conditions.iter().map(|c| Condition::parse(c).context("--condition")).collect::<Result<_>>()?
     };
@@ -813,7 +813,7 @@ fn grid(args: &GridArgs) -> Result<()> {
     let start = Instant::now();
     let mut done = Vec::new();
     let result = pool.install(|| {
-        goma_envs::grid::run_grid(&conditions, &plan, &mut |c, b| {
+        goma_envs::experiment::grid::run_grid(&conditions, &plan, &mut |c, b| {
             bar.inc(1);
             bar.set_message(c.to_string());
             bar.suspend(|| warn_single_failed(b));
@@ -829,7 +829,7 @@ fn grid(args: &GridArgs) -> Result<()> {
     result.map(|_| ()).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-/// The grid table (`goma_envs::table::grid_rows`), aligned or as Markdown.
+/// The grid table (`goma_envs::experiment::table::grid_rows`), aligned or as Markdown.
 fn print_grid(done: &[(Condition, Batch)], markdown: bool) {
     let labels: Vec<(String, Vec<String>, table::DomainSummary)> =
         done.iter().map(|(c, b)| (c.to_string(), table::order_of(b), table::DomainSummary::of(b))).collect();

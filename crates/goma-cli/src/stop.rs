@@ -29,7 +29,7 @@ impl Signals {
         Ok(Signals { stop, term })
     }
 
-    /// The flag a batch checks ([`goma_envs::eval::Control::stop`]).
+    /// The flag a batch checks ([`goma_envs::experiment::eval::Control::stop`]).
     pub fn flag(&self) -> &AtomicBool {
         &self.stop
     }

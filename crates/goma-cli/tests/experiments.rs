@@ -55,7 +55,7 @@ fn summary_records_settings_seed_version_and_a_hash_of_the_scenarios() {
     assert_eq!(first["seed"], 7);
     assert_eq!(first["version"], env!("CARGO_PKG_VERSION"));
     let settings = first["settings"].as_object().unwrap();
-    let want = goma_envs::settings::Settings::default().effective("overcooked").unwrap();
+    let want = goma_envs::experiment::settings::Settings::default().effective("overcooked").unwrap();
     assert_eq!(settings, &want, "every Overcooked and GOMA setting with its default");
     assert_eq!(settings["dawdle"], 0.1);
     assert!(!settings.contains_key("knowledge"), "household settings stay out of an Overcooked run");
@@ -232,7 +232,7 @@ fn eval_help_shows_every_default_as_the_library_defines_it() {
             b.push(' ');
         }
     }
-    for (name, value) in goma_envs::settings::Settings::defaults() {
+    for (name, value) in goma_envs::experiment::settings::Settings::defaults() {
         let flag = format!("--{}", name.replace('_', "-"));
         let block = blocks.iter().find(|b| b.starts_with(&format!("{flag} ")) || b.starts_with(&format!("{flag} <")));
         let block = block.unwrap_or_else(|| panic!("no {flag} in eval --help:\n{help}"));

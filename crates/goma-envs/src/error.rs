@@ -239,13 +239,13 @@ impl MessageError {
 }
 
 /// A rating of the human study that is not one: an item off the 7-point Likert scale, or a line
-/// of a ratings CSV that cannot be read (see [`crate::ratings`]).
+/// of a ratings CSV that cannot be read (see [`crate::study::ratings`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum RatingError {
     /// An item's score outside 1..=7.
     #[error("rating item `{item}`: {value} is not on the 7-point scale (1 to 7)")]
     Scale {
-        /// The item, one of [`crate::ratings::ITEMS`].
+        /// The item, one of [`crate::study::ratings::ITEMS`].
         item: String,
         /// The score given.
         value: i64,
@@ -391,13 +391,13 @@ pub enum Error {
     },
     /// A batch that could not run.
     #[error(transparent)]
-    Batch(#[from] crate::eval::BatchError),
+    Batch(#[from] crate::experiment::eval::BatchError),
     /// A picture that cannot be drawn.
     #[error(transparent)]
     Picture(#[from] PictureError),
     /// A sweep that cannot be planned, started or finished.
     #[error(transparent)]
-    Sweep(#[from] crate::sweep::SweepError),
+    Sweep(#[from] crate::experiment::sweep::SweepError),
 }
 
 impl From<std::convert::Infallible> for Error {

@@ -5,28 +5,23 @@
 //! paper's baselines, the episode runner and the paper's metrics; and a two-room, partially
 //! observable Overcooked kitchen with cooking and cooling ([`overcooked`]); and their pictures
 //! ([`picture`]: the paper's Fig. 3 from results, Overcooked episodes as GIF/PNG); and the human
-//! study's Likert ratings of the assistants ([`ratings`]).
+//! study's Likert ratings of the assistants ([`study::ratings`]).
 
 pub mod domain;
 pub mod error;
-pub mod eval;
-pub mod grid;
+pub mod experiment;
 pub mod household;
 pub mod input;
-pub mod live;
 pub mod overcooked;
-pub mod phrase;
 pub mod picture;
-pub mod ratings;
-pub mod results;
-pub mod settings;
-pub mod stats;
-pub mod step_log;
-pub mod sweep;
-pub mod table;
+pub mod study;
+
+// The modules' paths before they were gathered into `experiment` and `study`.
+pub use experiment::{eval, grid, results, settings, stats, step_log, sweep, table};
+pub use study::{live, phrase, ratings};
 
 pub use error::{
     ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, RatingError,
     SettingsError, UnknownName,
 };
-pub use eval::{EpisodeRecord, MethodSummary};
+pub use experiment::eval::{EpisodeRecord, MethodSummary};

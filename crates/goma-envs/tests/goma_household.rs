@@ -259,9 +259,9 @@ fn an_assistant_that_can_fetch_nothing_delivers_what_it_holds_instead_of_wanderi
 /// telling it saves the team at least 3 steps (the lower confidence bound), and it is said.
 #[test]
 fn goma_value_shares_where_the_play_outs_show_a_saving_of_three_steps() {
+    use goma_envs::experiment::settings::Settings;
     use goma_envs::household::env::{AssistantPolicy, World};
     use goma_envs::household::runner::{run_episode_with, HouseholdMethod};
-    use goma_envs::settings::Settings;
     let episodes = goma_envs::household::builtin::builtin_episodes().unwrap();
     let settings = Settings {
         knowledge: Some(goma_envs::household::agents::Knowledge::Complementary),

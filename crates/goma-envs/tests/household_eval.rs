@@ -2,10 +2,10 @@
 
 mod common;
 
-use goma_envs::eval::{speedups, summarize};
+use goma_envs::experiment::eval::{speedups, summarize};
+use goma_envs::experiment::stats::ci95;
 use goma_envs::household::agents::HouseholdConfig;
 use goma_envs::household::{builtin_episodes, load_episode, run_episode, HouseholdMethod};
-use goma_envs::stats::ci95;
 
 #[test]
 fn builtin_scenarios_cover_four_goal_types_in_five_apartments() {

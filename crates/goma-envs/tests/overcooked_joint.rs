@@ -16,7 +16,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use goma_envs::eval::{Control, PlanBound};
+use goma_envs::experiment::eval::{Control, PlanBound};
 use goma_envs::overcooked::agents::KitchenConfig;
 use goma_envs::overcooked::joint::{self, BUDGET};
 use goma_envs::overcooked::{evaluate, run_episode, Kitchen, Level, OvercookedMethod};
@@ -85,7 +85,7 @@ fn no_team_beats_joint_optimal_where_it_is_exact() {
     let levels = room_levels();
     let methods: Vec<String> = ["no-comm", "goma", "joint-optimal"].map(String::from).to_vec();
     let batch = evaluate(&levels, &methods, 2, 0, &KitchenConfig::default(), &Control::NONE).unwrap();
-    let planned = |r: &goma_envs::eval::EpisodeRecord| f64::from(r.steps) + r.coldness.unwrap_or(0.0);
+    let planned = |r: &goma_envs::experiment::eval::EpisodeRecord| f64::from(r.steps) + r.coldness.unwrap_or(0.0);
     let mut exact = 0;
     for optimal in batch.records.iter().filter(|r| r.method == "joint-optimal") {
         assert!(optimal.success && optimal.utterances == 0, "{optimal:?}");

@@ -10,7 +10,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use goma_envs::eval::Control;
+use goma_envs::experiment::eval::Control;
 use goma_envs::overcooked::agents::KitchenConfig;
 use goma_envs::overcooked::{evaluate, Kitchen, Level};
 

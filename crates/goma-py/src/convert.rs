@@ -1,7 +1,7 @@
 //! Conversions between Python values and goma's: settings from keyword dicts, JSON documents
 //! into Python objects.
 
-use goma_envs::settings::{SettingValue, Settings};
+use goma_envs::experiment::settings::{SettingValue, Settings};
 use goma_envs::SettingsError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
@@ -82,7 +82,7 @@ pub fn settings(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
     Ok(s)
 }
 
-/// An integer argument `name` checked by the library's `check` ([`goma_envs::settings::seed`],
+/// An integer argument `name` checked by the library's `check` ([`goma_envs::experiment::settings::seed`],
 /// `run_index`, ...): out of range, a `SettingsError` naming it (not an `OverflowError`).
 pub fn checked<T>(name: &str, value: i128, check: fn(&str, i128) -> Result<T, SettingsError>) -> PyResult<T> {
     check(name, value).map_err(|e| PyGomaError::from(e).into())
@@ -90,7 +90,10 @@ pub fn checked<T>(name: &str, value: i128, check: fn(&str, i128) -> Result<T, Se
 
 /// The `run` and `seed` arguments of an episode, checked.
 pub fn run_and_seed(run: i128, seed: i128) -> PyResult<(u32, u64)> {
-    Ok((checked("run", run, goma_envs::settings::run_index)?, checked("seed", seed, goma_envs::settings::seed)?))
+    Ok((
+        checked("run", run, goma_envs::experiment::settings::run_index)?,
+        checked("seed", seed, goma_envs::experiment::settings::seed)?,
+    ))
 }
 
 /// The world a policy was made for: it refuses to play another one (its plans, beliefs and
@@ -104,8 +107,9 @@ pub struct MadeFor {
 impl MadeFor {
     /// A world called `name` with these identifying `parts` (sizes, goal, ...).
     pub fn new(name: &str, parts: &[String]) -> MadeFor {
-        let fingerprint =
-            parts.iter().fold(goma_envs::eval::stable_hash(name), |h, p| goma_envs::eval::fnv1a(h, p.as_bytes()));
+        let fingerprint = parts.iter().fold(goma_envs::experiment::eval::stable_hash(name), |h, p| {
+            goma_envs::experiment::eval::fnv1a(h, p.as_bytes())
+        });
         MadeFor { name: name.to_string(), fingerprint }
     }
 

@@ -1,6 +1,6 @@
 //! The exception hierarchy of `goma` and the one conversion of goma-envs' errors into it.
 
-use goma_envs::eval::BatchError;
+use goma_envs::experiment::eval::BatchError;
 use goma_envs::Error;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -63,7 +63,7 @@ fn exception(e: &Error, message: String) -> PyErr {
         | Error::UnknownName(_)
         | Error::NotAnAssistant { .. }
         | Error::Batch(BatchError::UnknownMethod(_))
-        | Error::Sweep(goma_envs::sweep::SweepError::Grid(_)) => SettingsError::new_err(message),
+        | Error::Sweep(goma_envs::experiment::sweep::SweepError::Grid(_)) => SettingsError::new_err(message),
         Error::Action(_) => ActionError::new_err(message),
         Error::Message(_) => MessageError::new_err(message),
         Error::Picture(_) => PictureError::new_err(message),

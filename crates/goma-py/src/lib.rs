@@ -23,7 +23,7 @@ mod sweep;
 use std::path::PathBuf;
 
 use goma_envs::domain::{self, Domain};
-use goma_envs::eval::{summary_json, Batch, EpisodeRecord};
+use goma_envs::experiment::eval::{summary_json, Batch, EpisodeRecord};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -45,7 +45,7 @@ fn builtin_scenarios(domain: &str) -> PyResult<Vec<String>> {
 
 /// Run one episode and return its record (a dict, as one line of `episodes.jsonl`); with
 /// `log=True` the dict also holds `"log"`, the step log `goma ... run` prints (one dict a
-/// step, the same keys in both domains: see `goma_envs::step_log`). Ctrl-C raises
+/// step, the same keys in both domains: see `goma_envs::experiment::step_log`). Ctrl-C raises
 /// `KeyboardInterrupt` within a tenth of a second; the episode cannot be stopped part-way, it
 /// runs on to its end in the background and its record is dropped.
 #[pyfunction]
@@ -104,9 +104,9 @@ fn evaluate(
     settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyAny>> {
     guarded(|| {
-        let runs = runs.map(|n| checked("runs", n, goma_envs::settings::runs)).transpose()?;
-        let jobs = jobs.map(|n| checked("jobs", n, goma_envs::settings::jobs)).transpose()?;
-        let seed = checked("seed", seed, goma_envs::settings::seed)?;
+        let runs = runs.map(|n| checked("runs", n, goma_envs::experiment::settings::runs)).transpose()?;
+        let jobs = jobs.map(|n| checked("jobs", n, goma_envs::experiment::settings::jobs)).transpose()?;
+        let seed = checked("seed", seed, goma_envs::experiment::settings::seed)?;
         let domains: Vec<&dyn Domain> = match domain {
             Some(d) => vec![domain::find(d).map_err(PyGomaError::from)?],
             None if path.is_some() => {
@@ -125,7 +125,10 @@ fn evaluate(
             let scenarios = d.scenarios(path.as_deref(), None).map_err(PyGomaError::from)?;
             let runs = runs.unwrap_or_else(|| d.default_runs());
             let stop = std::sync::atomic::AtomicBool::new(false);
-            let control = goma_envs::eval::Control { stop: Some(&stop), ..goma_envs::eval::Control::NONE };
+            let control = goma_envs::experiment::eval::Control {
+                stop: Some(&stop),
+                ..goma_envs::experiment::eval::Control::NONE
+            };
             let batch = interrupt::interruptible(py, &stop, || {
                 pool.install(|| scenarios.evaluate(&names, runs, seed, &s, &control))
             })?;
@@ -149,6 +152,6 @@ fn _goma(m: &Bound<'_, PyModule>) -> PyResult<()> {
     picture::register(m)?;
     sweep::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("UTTERANCE_COST", goma_envs::eval::UTTERANCE_COST)?;
+    m.add("UTTERANCE_COST", goma_envs::experiment::eval::UTTERANCE_COST)?;
     Ok(())
 }

@@ -1,12 +1,12 @@
 //! A sweep's native parts, for `goma.sweep` (the Python package drives it: reads the grid file,
 //! shards the cells' episodes, runs the shards on threads or Ray, shows progress): the grid's
 //! cells (`sweep_cells`), one shard run anywhere (`run_shard`), and the sweep's folder
-//! (`SweepFolder`), all delegating to `goma_envs::sweep`.
+//! (`SweepFolder`), all delegating to `goma_envs::experiment::sweep`.
 
 use std::path::PathBuf;
 
-use goma_envs::eval::{EpisodeKey, EpisodeRecord};
-use goma_envs::sweep::{Cell, CellDir, Grid, SweepDir};
+use goma_envs::experiment::eval::{EpisodeKey, EpisodeRecord};
+use goma_envs::experiment::sweep::{Cell, CellDir, Grid, SweepDir};
 use pyo3::prelude::*;
 
 use crate::convert::{checked, from_json, to_json};
@@ -48,7 +48,7 @@ fn sweep_cells(py: Python<'_>, grid: &Bound<'_, PyAny>, base: Option<PathBuf>) -
 fn run_shard(py: Python<'_>, cell: &Bound<'_, PyAny>, episodes: Vec<EpisodeKey>, jobs: i128) -> PyResult<Vec<String>> {
     guarded(|| {
         let cell = cell_of(cell)?;
-        let jobs = checked("jobs", jobs, goma_envs::settings::jobs)?;
+        let jobs = checked("jobs", jobs, goma_envs::experiment::settings::jobs)?;
         let records = interrupt::abandonable(py, move || {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build();
             pool.map_err(|e| e.to_string()).map(|p| p.install(|| cell.run(&episodes)))

@@ -198,7 +198,7 @@ pub struct Ratings {
 /// A step to store: what happened, what the participant was shown, and the messages.
 pub struct NewStep<'a> {
     /// The step.
-    pub step: &'a goma_envs::live::LiveStep,
+    pub step: &'a goma_envs::study::live::LiveStep,
     /// The participant's action as given.
     pub action: &'a str,
     /// The view the participant chose it in (JSON).
@@ -509,13 +509,13 @@ mod tests {
         std::fs::create_dir_all(&dir).expect("a temp dir");
         let path = dir.join("study.sqlite");
         let _ = std::fs::remove_file(&path);
-        let step = goma_envs::live::LiveStep {
+        let step = goma_envs::study::live::LiveStep {
             t: 0,
             human_action: "up".into(),
             assistant_action: "stay".into(),
             human_error: None,
             assistant_error: None,
-            assistant_says: vec![goma_envs::live::Said {
+            assistant_says: vec![goma_envs::study::live::Said {
                 symbolic: "share_info x_ready".into(),
                 text: "x');--".into(),
             }],

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use goma_envs::domain::{self, Domain, Scenarios};
-use goma_envs::live::Live;
-use goma_envs::settings::Settings;
+use goma_envs::experiment::settings::Settings;
+use goma_envs::study::live::Live;
 use serde::Deserialize;
 
 /// The most methods or scenarios one part may list.

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use goma_envs::eval::{self, EpisodeRecord};
-use goma_envs::ratings::{self, Rating};
+use goma_envs::experiment::eval::{self, EpisodeRecord};
+use goma_envs::study::ratings::{self, Rating};
 use serde_json::json;
 
 use super::db::Db;
@@ -84,7 +84,7 @@ impl Export {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
         let write = |name: &str, text: &str| {
             let path = dir.join(name);
-            goma_envs::results::write_atomic(&path, text.as_bytes())
+            goma_envs::experiment::results::write_atomic(&path, text.as_bytes())
                 .with_context(|| format!("{}: cannot write", path.display()))
         };
         write("episodes.jsonl", &eval::episodes_jsonl(&self.records))?;

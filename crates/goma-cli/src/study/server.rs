@@ -20,7 +20,7 @@ use super::design::Design;
 use super::origin::Origins;
 use super::session::{self, Playing, Sessions};
 use super::{pages, random_hex, report};
-use goma_envs::live::MAX_TEXT;
+use goma_envs::study::live::MAX_TEXT;
 
 /// The most chat messages that may wait for the participant's next step.
 pub const MAX_PENDING: usize = 5;
@@ -379,7 +379,7 @@ fn take_step(app: &App, trial: &Trial, playing: &mut Playing, request: &StepBody
         return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why));
     }
     session::play(&app.db, trial, playing, &request.action).map_err(|e| {
-        match e.downcast_ref::<goma_envs::live::LiveError>() {
+        match e.downcast_ref::<goma_envs::study::live::LiveError>() {
             Some(bad) => Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()),
             None => e.into(),
         }

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Context, Result};
-use goma_envs::live::Live;
+use goma_envs::study::live::Live;
 use serde_json::json;
 
 use super::db::{self, Db, Message, NewStep, Trial};
@@ -208,7 +208,7 @@ fn heard_at(messages: &[Message], t: u32) -> Vec<String> {
 /// A step taken and stored: the step, and the row ids of the assistant's messages (in order).
 pub struct Played {
     /// The step.
-    pub step: goma_envs::live::LiveStep,
+    pub step: goma_envs::study::live::LiveStep,
     /// The stored assistant messages.
     pub said: Vec<i64>,
 }

@@ -9,7 +9,7 @@
 use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
-use goma_envs::live::Live;
+use goma_envs::study::live::Live;
 use serde::Deserialize;
 use serde_json::json;
 
@@ -90,7 +90,7 @@ impl Translator {
             Translator::Model(m) => {
                 let asked = m.ask(&prompt(domain, Direction::ToText), symbolic);
                 match asked {
-                    Ok(text) if !text.is_empty() && text.len() <= goma_envs::live::MAX_TEXT => text,
+                    Ok(text) if !text.is_empty() && text.len() <= goma_envs::study::live::MAX_TEXT => text,
                     Ok(_) => template.to_string(),
                     Err(e) => {
                         eprintln!("warning: the translator's model failed ({e:#}); the template sentence is shown");

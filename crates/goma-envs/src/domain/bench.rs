@@ -3,9 +3,9 @@
 use std::time::Instant;
 
 use crate::error::{Error, SettingsError};
+use crate::experiment::settings::Settings;
 use crate::household::runner::{benchmark_states, value_benchmark_states};
 use crate::overcooked::{builtin_levels, run_episode_timed, DecisionTimes, OvercookedMethod};
-use crate::settings::Settings;
 
 /// What to measure: every particle count × thread count, `reps` repetitions each.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -87,7 +87,7 @@ pub(super) fn household(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resul
             }
         }
         times.sort_by(f64::total_cmp);
-        let (p50, p99, mean_calls) = (percentile(&times, 0.5), percentile(&times, 0.99), crate::stats::mean(&calls));
+        let (p50, p99, mean_calls) = (percentile(&times, 0.5), percentile(&times, 0.99), crate::experiment::stats::mean(&calls));
         Ok(BenchRow {
             record: serde_json::json!({
                 "particles": particles,

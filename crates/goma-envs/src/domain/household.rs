@@ -5,10 +5,10 @@ use std::path::Path;
 use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::HouseholdError;
 use crate::error::{Error, UnknownName};
-use crate::eval::{Batch, Control, Provenance, Source};
+use crate::experiment::eval::{Batch, Control, Provenance, Source};
+use crate::experiment::settings::Settings;
 use crate::household::{self, Episode, HouseholdMethod};
 use crate::picture::{self, EpisodePictures};
-use crate::settings::Settings;
 
 pub(super) struct Household;
 
@@ -123,7 +123,7 @@ impl Scenarios for Episodes {
         let config = settings.household()?;
         let episode = &self.0[index];
         let (record, log) = household::run_episode(episode, index, method, run, seed, &config);
-        Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
+        Ok(EpisodeRun { record, log: crate::experiment::step_log::log_json(&log) })
     }
 
     fn live(
@@ -133,7 +133,7 @@ impl Scenarios for Episodes {
         run: u32,
         seed: u64,
         settings: &Settings,
-    ) -> Result<Box<dyn crate::live::Live>, Error> {
+    ) -> Result<Box<dyn crate::study::live::Live>, Error> {
         let method: HouseholdMethod = method.parse()?;
         let config = settings.household()?;
         Ok(Box::new(household::live::HouseholdLive::new(self.world(index), method, run, seed, &config)?))

@@ -5,9 +5,9 @@
 use std::path::Path;
 
 use crate::error::{Error, UnknownName};
-use crate::eval::{Batch, Control, EpisodeRecord, Provenance};
+use crate::experiment::eval::{Batch, Control, EpisodeRecord, Provenance};
+use crate::experiment::settings::Settings;
 use crate::picture::EpisodePictures;
-use crate::settings::Settings;
 
 pub mod bench;
 mod household;
@@ -96,7 +96,7 @@ pub trait Scenarios: Send + Sync {
         run: u32,
         seed: u64,
         settings: &Settings,
-    ) -> Result<Box<dyn crate::live::Live>, Error>;
+    ) -> Result<Box<dyn crate::study::live::Live>, Error>;
     /// The episode of scenario `index` played by each of `methods` (same run and seed), drawn
     /// side by side into the picture file `out` (its extension names the format); what
     /// `goma render` and `goma.render_episode` write.
@@ -149,7 +149,7 @@ pub struct Planned<'a> {
 
 /// What a results folder's run is started with (and resumed only with): `"plan"`, per domain
 /// its methods, runs and scenarios, beside the provenance of `seed` and `settings`
-/// ([`crate::eval::provenance_of`]). `goma eval --out` and every cell of a sweep begin with it.
+/// ([`crate::experiment::eval::provenance_of`]). `goma eval --out` and every cell of a sweep begin with it.
 pub fn manifest(plans: &[Planned<'_>], seed: u64, settings: &Settings) -> Result<serde_json::Value, Error> {
     let mut provenance = Vec::new();
     let mut plan = serde_json::Map::new();
@@ -158,7 +158,7 @@ pub fn manifest(plans: &[Planned<'_>], seed: u64, settings: &Settings) -> Result
         let entry = serde_json::json!({ "methods": p.methods, "runs": p.runs, "scenarios": p.scenarios.names() });
         plan.insert(p.domain.to_string(), entry);
     }
-    let mut doc = crate::eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
+    let mut doc = crate::experiment::eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
     doc["plan"] = serde_json::Value::Object(plan);
     Ok(doc)
 }

@@ -4,10 +4,10 @@ use std::path::Path;
 
 use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
 use crate::error::{Error, LevelError, UnknownName};
-use crate::eval::{Batch, Control, Provenance, Source};
+use crate::experiment::eval::{Batch, Control, Provenance, Source};
+use crate::experiment::settings::Settings;
 use crate::overcooked::{self, Level, OvercookedMethod};
 use crate::picture::{self, EpisodePictures};
-use crate::settings::Settings;
 
 pub(super) struct Overcooked;
 
@@ -92,7 +92,7 @@ impl Scenarios for Levels {
         let method: OvercookedMethod = method.parse()?;
         let config = settings.overcooked()?;
         let (record, log) = overcooked::run_episode(&self.0[index], method, run, seed, &config)?;
-        Ok(EpisodeRun { record, log: crate::step_log::log_json(&log) })
+        Ok(EpisodeRun { record, log: crate::experiment::step_log::log_json(&log) })
     }
 
     fn live(
@@ -102,7 +102,7 @@ impl Scenarios for Levels {
         run: u32,
         seed: u64,
         settings: &Settings,
-    ) -> Result<Box<dyn crate::live::Live>, Error> {
+    ) -> Result<Box<dyn crate::study::live::Live>, Error> {
         let method: OvercookedMethod = method.parse()?;
         let config = settings.overcooked()?;
         Ok(Box::new(overcooked::live::KitchenLive::new(&self.0[index], method, run, seed, &config)?))

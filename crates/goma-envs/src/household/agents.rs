@@ -38,7 +38,7 @@ impl Knowledge {
     }
 }
 
-crate::eval::method_names!(Knowledge, "knowledge condition");
+crate::experiment::eval::method_names!(Knowledge, "knowledge condition");
 
 /// Settings of the household agents, with the paper's defaults.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,4 +1,4 @@
-//! The household with a person in the human's seat ([`crate::live::Live`]): the runner's loop
+//! The household with a person in the human's seat ([`crate::study::live::Live`]): the runner's loop
 //! (`runner::play`) with the person's action and chat where the simulated human's were.
 
 use serde_json::json;
@@ -10,8 +10,8 @@ use super::graph::{NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
 use super::phrase;
 use super::runner::{episode_seed, HouseholdMethod, MAX_STEPS};
-use crate::eval::EpisodeRecord;
-use crate::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
+use crate::experiment::eval::EpisodeRecord;
+use crate::study::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// A household trial in progress.
 pub struct HouseholdLive {

@@ -26,8 +26,8 @@ use super::env::World;
 use super::graph::{Node, NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
 use super::phrase_names::names_of;
-use crate::live::{NotUnderstood, MAX_TEXT};
-use crate::phrase::{self as words, Text};
+use crate::study::live::{NotUnderstood, MAX_TEXT};
+use crate::study::phrase::{self as words, Text};
 
 /// Objects one *where* question may name by class alone.
 pub const MAX_ASKED: usize = 4;

@@ -15,7 +15,7 @@ use super::geometry::{PlanProjection, Rect};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
 use crate::error::HouseholdError;
-use crate::step_log::SentMessage;
+use crate::experiment::step_log::SentMessage;
 
 /// What a drawn thing is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -37,8 +37,8 @@ use super::env::{AssistantPolicy, HumanPolicy, World};
 use super::goal::{goal_satisfied, Goal};
 use super::layout::{relocate, Layout};
 use super::speaker::{utterance_speech, Scene, Speech};
-use crate::eval::UTTERANCE_COST;
-use crate::step_log::UtteranceScore;
+use crate::experiment::eval::UTTERANCE_COST;
+use crate::experiment::step_log::UtteranceScore;
 
 /// A goal hypothesis counts as likely for the cheap bound above this posterior probability.
 pub const NEEDED: f64 = 0.01;
@@ -60,7 +60,10 @@ pub(crate) fn decide(scene: &Scene<'_>, helper: &Helper, world: &World) -> (Spee
         };
         scored.push(goma_core::Scored { utterance: u.clone(), reward: reward - UTTERANCE_COST });
     }
-    let scores = crate::step_log::symbolic_scores(&scored, &super::goma::HouseholdVocabulary { layout: scene.layout });
+    let scores = crate::experiment::step_log::symbolic_scores(
+        &scored,
+        &super::goma::HouseholdVocabulary { layout: scene.layout },
+    );
     let said = d.chosen.map_or(Utterance::None, |k| candidates[k].clone());
     (utterance_speech(scene.layout, scene.graph, said), scores)
 }

@@ -18,13 +18,13 @@ use super::layout::Layout;
 use super::message::Message;
 use super::plan::SEAT_IDS;
 use super::speaker::{self, Speaker};
-use crate::eval::EpisodeRecord;
-use crate::step_log::{sent, AgentStep, StepLog};
+use crate::experiment::eval::EpisodeRecord;
+use crate::experiment::step_log::{sent, AgentStep, StepLog};
 
 /// Step limit of a household episode.
 pub const MAX_STEPS: u32 = 100;
 
-pub use crate::eval::{stable_hash, UTTERANCE_COST};
+pub use crate::experiment::eval::{stable_hash, UTTERANCE_COST};
 
 /// The methods of the household domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -87,9 +87,9 @@ impl HouseholdMethod {
     }
 }
 
-crate::eval::method_names!(HouseholdMethod, "household method");
+crate::experiment::eval::method_names!(HouseholdMethod, "household method");
 
-/// One step of a household episode (see [`crate::step_log`] for the shape both domains share).
+/// One step of a household episode (see [`crate::experiment::step_log`] for the shape both domains share).
 pub type HouseholdStepLog = StepLog<GoalBelief, HouseholdState>;
 
 /// The household `belief` of a step: the assistant's belief about the human's goal.
@@ -324,7 +324,7 @@ pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::Househo
 /// complementary condition, `particles` particles).
 pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantPolicy)>, crate::error::Error> {
     let episodes = super::builtin::builtin_episodes()?;
-    let settings = crate::settings::Settings {
+    let settings = crate::experiment::settings::Settings {
         particles: Some(particles),
         knowledge: Some(super::agents::Knowledge::Complementary),
         ..Default::default()
@@ -362,17 +362,17 @@ pub fn episode_layout(episode: &Episode) -> Layout {
 pub const DEFAULT_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
 
 /// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
-/// pool — what `goma eval household` runs, under `control` ([`crate::eval::Control`]).
+/// pool — what `goma eval household` runs, under `control` ([`crate::experiment::eval::Control`]).
 pub fn evaluate(
     episodes: &[Episode],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &HouseholdConfig,
-    control: &crate::eval::Control<'_>,
-) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    control: &crate::experiment::eval::Control<'_>,
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
-    crate::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
+    crate::experiment::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
         Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }

@@ -23,7 +23,7 @@ pub const COELA_GAP: u32 = 4;
 /// Most CoELA messages in an episode.
 pub const COELA_MAX: u32 = 4;
 
-pub use crate::step_log::UtteranceScore;
+pub use crate::experiment::step_log::UtteranceScore;
 
 /// Where the assistant stands when it speaks: the layout, the graph now, where it believes the
 /// human is, and the step.
@@ -285,7 +285,7 @@ impl Speaker for Goma {
 
 /// Scored utterances in their symbolic form.
 fn symbolic_scores(layout: &Layout, scores: &[goma_core::Scored]) -> Vec<UtteranceScore> {
-    crate::step_log::symbolic_scores(scores, &super::goma::HouseholdVocabulary { layout })
+    crate::experiment::step_log::symbolic_scores(scores, &super::goma::HouseholdVocabulary { layout })
 }
 
 /// GOMA's chosen utterance as the assistant's speech: the message, and the object talked about.
@@ -305,7 +305,7 @@ pub(crate) fn utterance_speech(layout: &Layout, graph: &SceneGraph, utterance: U
 /// team out with and without it and said only when its saving's lower confidence bound pays
 /// the [`UTTERANCE_COST`] the team is charged for it (see [`super::playout`]).
 ///
-/// [`UTTERANCE_COST`]: crate::eval::UTTERANCE_COST
+/// [`UTTERANCE_COST`]: crate::experiment::eval::UTTERANCE_COST
 #[derive(Debug, Clone, Default)]
 pub struct GomaValue {
     scores: Vec<UtteranceScore>,
@@ -471,7 +471,11 @@ mod tests {
             let speech = g.speak(&in_world(&layout, &world, 0), &helper, None);
             assert!(speech.messages.is_empty(), "{:?}", g.scores());
             let spoken = g.scores().iter().filter(|s| s.utterance != "none");
-            assert!(spoken.clone().all(|s| s.score <= -crate::eval::UTTERANCE_COST + 1e-9), "{:?}", g.scores());
+            assert!(
+                spoken.clone().all(|s| s.score <= -crate::experiment::eval::UTTERANCE_COST + 1e-9),
+                "{:?}",
+                g.scores()
+            );
         }
     }
 

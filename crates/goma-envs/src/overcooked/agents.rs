@@ -54,7 +54,7 @@ impl Planner {
     }
 }
 
-crate::eval::method_names!(Planner, "planner");
+crate::experiment::eval::method_names!(Planner, "planner");
 
 impl Planner {
     /// The stage of every item an agent on `seat` times its hot items against — **the one place

@@ -24,7 +24,7 @@ use super::runner::{seat_seed, OvercookedMethod};
 use super::speaker::{Now, Speaker};
 use super::work::{WorkSplit, ASSISTANT};
 use crate::error::{ActionError, Error, KitchenError, MessageError};
-use crate::step_log::UtteranceScore;
+use crate::experiment::step_log::UtteranceScore;
 
 /// The actions' names, as error messages list them.
 const ACTION_NAMES: &str = " (up, down, left, right, stay)";

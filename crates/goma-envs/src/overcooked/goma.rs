@@ -32,8 +32,8 @@ use super::planner::{self, Ctx};
 use super::rollout::{fill_plate, imagine_room, picture_after, play_out};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
 #[cfg(test)]
-use crate::eval::UTTERANCE_COST;
-use crate::step_log::{symbolic_scores, UtteranceScore};
+use crate::experiment::eval::UTTERANCE_COST;
+use crate::experiment::step_log::{symbolic_scores, UtteranceScore};
 
 /// Costs-to-go of the five actions.
 type ActionValues = Vec<(Action, f64)>;

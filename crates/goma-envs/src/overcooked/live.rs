@@ -1,4 +1,4 @@
-//! Overcooked with a person in the human's seat (seat 0, [`crate::live::Live`]): the runner's
+//! Overcooked with a person in the human's seat (seat 0, [`crate::study::live::Live`]): the runner's
 //! loop (`runner::play`) with the person's move and chat where the simulated cook's were. The
 //! person sees only the room it stands in: the other room's cells are `?`.
 
@@ -14,8 +14,8 @@ use super::phrase;
 use super::runner::{episode_seed, OvercookedMethod};
 use super::work::HUMAN;
 use super::MAX_STEPS;
-use crate::eval::EpisodeRecord;
-use crate::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
+use crate::experiment::eval::EpisodeRecord;
+use crate::study::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// An Overcooked trial in progress.
 pub struct KitchenLive {

@@ -14,8 +14,8 @@
 
 use super::agents::KitchenMessage;
 use super::work::{Stage, WorkSplit, HUMAN};
-use crate::live::{NotUnderstood, MAX_TEXT};
-use crate::phrase::{self as words, Text};
+use crate::study::live::{NotUnderstood, MAX_TEXT};
+use crate::study::phrase::{self as words, Text};
 
 /// What each stage is called in a sentence.
 fn stage_words(stage: Stage) -> &'static str {

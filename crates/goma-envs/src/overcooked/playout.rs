@@ -35,7 +35,7 @@ use super::agents::{KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
 use super::env::{KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::rollout::picture;
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
-use crate::eval::UTTERANCE_COST;
+use crate::experiment::eval::UTTERANCE_COST;
 
 /// What one decision starts from: the world, the assistant's belief and plates, the plates it
 /// saw the human pass, its mind, the kitchen's settings.

@@ -50,9 +50,9 @@ use super::speaker::{HeuristicSpeaker, Silent, Speaker};
 use super::work::{ASSISTANT, HUMAN};
 use super::MAX_STEPS;
 use crate::error::KitchenError;
-pub use crate::eval::stable_hash;
-use crate::eval::{EpisodeRecord, UTTERANCE_COST};
-use crate::step_log::{sent, AgentStep, SentMessage, StepLog};
+pub use crate::experiment::eval::stable_hash;
+use crate::experiment::eval::{EpisodeRecord, UTTERANCE_COST};
+use crate::experiment::step_log::{sent, AgentStep, SentMessage, StepLog};
 
 /// The methods of the Overcooked experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -152,9 +152,9 @@ impl OvercookedMethod {
     }
 }
 
-crate::eval::method_names!(OvercookedMethod, "overcooked method");
+crate::experiment::eval::method_names!(OvercookedMethod, "overcooked method");
 
-/// One step of an Overcooked episode (see [`crate::step_log`] for the shape both domains share).
+/// One step of an Overcooked episode (see [`crate::experiment::step_log`] for the shape both domains share).
 pub type KitchenStepLog = StepLog<StageBelief, KitchenState>;
 
 /// The Overcooked `belief` of a step: the recipe is known, so what the assistant believes is
@@ -409,19 +409,19 @@ pub(crate) fn record(
 pub const DEFAULT_METHODS: &str = "single,no-comm,heur-comm,goma";
 
 /// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
-/// pool — what `goma eval overcooked` runs, under `control` ([`crate::eval::Control`]).
+/// pool — what `goma eval overcooked` runs, under `control` ([`crate::experiment::eval::Control`]).
 pub fn evaluate(
     levels: &[Level],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &KitchenConfig,
-    control: &crate::eval::Control<'_>,
-) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    control: &crate::experiment::eval::Control<'_>,
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
     // joint-optimal plays the same plan in every run of a level: searched once.
     let plans: Vec<OnceLock<JointPlan>> = levels.iter().map(|_| OnceLock::new()).collect();
-    crate::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
+    crate::experiment::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
         if m != OvercookedMethod::JointOptimal {
             return run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec);
         }

@@ -18,7 +18,7 @@ use super::goma::GomaAssistant;
 use super::kitchen::Kitchen;
 use super::planner::Ctx;
 use super::work::{Stage, WorkSplit, ASSISTANT, HUMAN};
-use crate::step_log::UtteranceScore;
+use crate::experiment::step_log::UtteranceScore;
 
 /// What a speaker may look at when the assistant speaks: the step, after the assistant took
 /// in its room and the human's messages.

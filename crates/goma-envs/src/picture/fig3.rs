@@ -8,7 +8,7 @@
 //! `summary.json` are marked after each bar: `*` for goma's test against that method, `†` for
 //! goma-value's, one to three marks by p-value, as the figure's note says.
 //!
-//! A domain whose entry has `"ratings"` (the human study's, [`crate::ratings`]) gets one more
+//! A domain whose entry has `"ratings"` (the human study's, [`crate::study::ratings`]) gets one more
 //! row, the paper's Fig. 3d: one panel per Likert item, each method's mean rating on the fixed
 //! 1..7 scale with its 95% interval. [`summary_svg`] gives the figure as SVG text in memory.
 
@@ -25,8 +25,8 @@ use super::encode::{self, Format};
 use super::font::{load_font, FAMILY as FONT};
 use super::frame::Frame;
 use crate::error::PictureError;
-use crate::eval::TESTED;
-use crate::ratings::{RatingSummary, ITEMS, SCALE, TITLES};
+use crate::experiment::eval::TESTED;
+use crate::study::ratings::{RatingSummary, ITEMS, SCALE, TITLES};
 
 /// `summary.json` as `goma eval --out` writes it (only the fields the figure needs).
 #[derive(Deserialize)]
@@ -638,7 +638,7 @@ mod tests {
 
     /// `doc` with made-up ratings of `methods` in its household entry.
     fn with_some_ratings(mut doc: serde_json::Value, methods: &[&str]) -> serde_json::Value {
-        let ratings: Vec<crate::ratings::Rating> = methods
+        let ratings: Vec<crate::study::ratings::Rating> = methods
             .iter()
             .enumerate()
             .flat_map(|(k, m)| {
@@ -653,9 +653,9 @@ mod tests {
             })
             .collect();
         let names: Vec<String> = methods.iter().map(ToString::to_string).collect();
-        crate::ratings::with_ratings(
+        crate::study::ratings::with_ratings(
             &mut doc["domains"]["household"],
-            &crate::ratings::summarize_ratings(&ratings, &names),
+            &crate::study::ratings::summarize_ratings(&ratings, &names),
         );
         doc
     }

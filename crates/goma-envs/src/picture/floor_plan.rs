@@ -14,11 +14,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::frame::Frame;
 use crate::error::HouseholdError;
+use crate::experiment::step_log::SentMessage;
 use crate::household::env::World;
 use crate::household::geometry::{PlanProjection, Rect};
 use crate::household::graph::NodeId;
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};
-use crate::step_log::SentMessage;
 
 /// Each seat's colour: the human blue, the assistant vermillion.
 pub const SEAT_COLOURS: [RGBColor; 2] = [RGBColor(0, 114, 178), RGBColor(213, 94, 0)];

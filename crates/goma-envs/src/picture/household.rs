@@ -15,7 +15,7 @@ use super::floor_plan::{self, Panel, Text};
 use super::frame::Frame;
 use super::EpisodePictures;
 use crate::error::{Error, PictureError};
-use crate::eval::EpisodeRecord;
+use crate::experiment::eval::EpisodeRecord;
 use crate::household::agents::HouseholdConfig;
 use crate::household::plan::{FloorPlan, Trace};
 use crate::household::{self, Episode, HouseholdMethod};

@@ -71,7 +71,7 @@ struct Played {
     frames: Vec<Frame>,
     /// Each frame's messages.
     notes: Vec<String>,
-    record: crate::eval::EpisodeRecord,
+    record: crate::experiment::eval::EpisodeRecord,
 }
 
 /// The frames of every method's episode put side by side, step by step (an episode that ended

@@ -31,7 +31,7 @@ pub use font::load_font;
 pub use frame::{Frame, Rgb};
 
 pub use crate::error::{FontError, PictureError};
-use crate::eval::EpisodeRecord;
+use crate::experiment::eval::EpisodeRecord;
 
 /// What drawing an episode wrote.
 #[derive(Debug, Clone, PartialEq)]

@@ -31,7 +31,7 @@ use goma_core::{astar_limited, SearchLimit};
 use super::kitchen::{Action, Kitchen};
 use super::object::{Item, ItemState, Object};
 use super::MAX_STEPS;
-pub use crate::eval::PlanBound;
+pub use crate::experiment::eval::PlanBound;
 
 /// The expanded nodes one search may take before it settles for the best plan it has found
 /// (a search that uses it all takes about 40 s and 4.5 GB on a shared-room level, 7 GB on the

@@ -14,8 +14,8 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::error::RatingError;
-use crate::eval::EpisodeRecord;
-use crate::stats::{ci95, mean};
+use crate::experiment::eval::EpisodeRecord;
+use crate::experiment::stats::{ci95, mean};
 
 /// The four Likert items, in the order of the CSV columns and of the figure's panels.
 pub const ITEMS: [&str; 4] = ["helpful", "understands", "useful", "too_much"];

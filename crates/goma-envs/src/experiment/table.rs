@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::eval::{Batch, Bound, MethodSummary, PairedTest, SILENT};
+use crate::experiment::eval::{Batch, Bound, MethodSummary, PairedTest, SILENT};
 
 /// A p-value as the tables print it.
 pub fn p_value(p: f64) -> String {
@@ -123,7 +123,7 @@ pub fn render_rows(rows: &[Vec<String>], markdown: bool) -> String {
 }
 
 /// `grid.json` of conditions, each a name and the `summary.json` document of its one domain
-/// (as [`crate::eval::summary_json`] writes it): per condition its name, domain, effective
+/// (as [`crate::experiment::eval::summary_json`] writes it): per condition its name, domain, effective
 /// settings and summary entry, beside the first condition's seed, goma's version and each
 /// domain's scenario source (without `settings`, which differ); what `goma plot` draws one cost
 /// panel each of.

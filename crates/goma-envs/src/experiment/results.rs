@@ -19,7 +19,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::eval::{key_of, EpisodeKey, EpisodeRecord};
+use crate::experiment::eval::{key_of, EpisodeKey, EpisodeRecord};
 
 /// The journal, then the records in order.
 pub const EPISODES: &str = "episodes.jsonl";
@@ -181,7 +181,7 @@ impl ResultsDir {
     /// Append `record` to the journal as one whole line, written through. Returns false (and
     /// keeps the error for [`ResultsDir::finish`]) when it cannot be written.
     pub fn append(&self, record: &EpisodeRecord) -> bool {
-        let line = crate::eval::episodes_jsonl(std::slice::from_ref(record));
+        let line = crate::experiment::eval::episodes_jsonl(std::slice::from_ref(record));
         let mut journal = self.journal.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let written = journal.write_all(line.as_bytes()).and_then(|()| journal.flush());
         match written {
@@ -219,7 +219,7 @@ pub fn finish(
     summary: &serde_json::Value,
     plan: Option<serde_json::Value>,
 ) -> Result<serde_json::Value, ResultsError> {
-    write_atomic(&dir.join(EPISODES), crate::eval::episodes_jsonl(records).as_bytes())?;
+    write_atomic(&dir.join(EPISODES), crate::experiment::eval::episodes_jsonl(records).as_bytes())?;
     let mut doc = summary.clone();
     doc["complete"] = serde_json::Value::Bool(true);
     if let Some(plan) = plan {
@@ -275,7 +275,7 @@ pub fn differs(was: &serde_json::Value, manifest: &serde_json::Value) -> Option<
 pub fn append_journal(path: &Path, records: &[EpisodeRecord]) -> Result<(), ResultsError> {
     let mut journal = OpenOptions::new().create(true).append(true).open(path).map_err(io_error(path))?;
     journal
-        .write_all(crate::eval::episodes_jsonl(records).as_bytes())
+        .write_all(crate::experiment::eval::episodes_jsonl(records).as_bytes())
         .and_then(|()| journal.flush())
         .map_err(io_error(path))
 }

@@ -9,10 +9,10 @@
 //!   runs; a rerun of the same grid into the folder resumes it, another grid is refused.
 //!   `"complete": true` once every cell is.
 //! - `<cell>/episodes.jsonl`, `<cell>/summary.json`: the cell's results folder
-//!   ([`crate::results`]): a journal of finished episodes while it runs (each shard's records
+//!   ([`crate::experiment::results`]): a journal of finished episodes while it runs (each shard's records
 //!   appended as whole lines; a rerun runs only the episodes missing, and a record already there
 //!   is not written twice), then the records in order and the summary.
-//! - `grid.json`, `grid.md`: the grid table of the cells that are complete ([`crate::table`]);
+//! - `grid.json`, `grid.md`: the grid table of the cells that are complete ([`crate::experiment::table`]);
 //!   `goma plot DIR` draws `grid.json`.
 //! - `.goma.lock` while a sweep writes into it.
 
@@ -25,11 +25,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::domain::{self, Domain, Planned, Scenarios};
 use crate::error::{Error, SettingsError, UnknownName};
-use crate::eval::{batch_episodes, key_of, Control, EpisodeKey, EpisodeRecord};
-use crate::grid::{grid_methods, Condition};
-use crate::results::{self, Claimed, Mode, ResultsError};
-use crate::settings::{self, SettingValue, Settings, SETTING_NAMES};
-use crate::table::{self, DomainSummary, GridEntry};
+use crate::experiment::eval::{batch_episodes, key_of, Control, EpisodeKey, EpisodeRecord};
+use crate::experiment::grid::{grid_methods, Condition};
+use crate::experiment::results::{self, Claimed, Mode, ResultsError};
+use crate::experiment::settings::{self, SettingValue, Settings, SETTING_NAMES};
+use crate::experiment::table::{self, DomainSummary, GridEntry};
 
 /// The sweep's own file: the grid, its cells, the version.
 pub const SWEEP: &str = "sweep.json";
@@ -256,7 +256,7 @@ impl Cell {
         use rayon::prelude::*;
         let loaded = self.load()?;
         let names = loaded.scenarios.names();
-        let methods = crate::eval::batch_methods(&self.methods);
+        let methods = crate::experiment::eval::batch_methods(&self.methods);
         episodes
             .par_iter()
             .map(|(scenario, method, run)| {
@@ -544,7 +544,7 @@ impl SweepDir {
             let (d, _) = c.settings()?;
             let summary: DomainSummary = serde_json::from_value(doc["domains"][d.name()].clone())
                 .map_err(|e| grid_error(format!("cell {}: its summary.json cannot be read: {e}", c.name)))?;
-            read.push((crate::eval::with_silent(&c.methods), summary));
+            read.push((crate::experiment::eval::with_silent(&c.methods), summary));
         }
         let entries: Vec<GridEntry<'_>> =
             labels.iter().zip(&read).map(|(label, (order, summary))| GridEntry { label, order, summary }).collect();
@@ -664,7 +664,7 @@ impl CellDir {
             let l = &self.loaded;
             let batch =
                 l.scenarios.evaluate(&self.cell.methods, self.cell.runs, self.cell.seed, &l.settings, &control)?;
-            let summary = crate::eval::summary_json(std::slice::from_ref(&batch));
+            let summary = crate::experiment::eval::summary_json(std::slice::from_ref(&batch));
             let plan = self.manifest.get("plan").cloned();
             let written = results::finish(&self.dir, &batch.records, &summary, plan).map_err(SweepError::from)?;
             self.complete = true;
@@ -768,8 +768,8 @@ mod tests {
         let batch =
             d.scenarios(None, None).unwrap().evaluate(&cells[0].methods, 2, 0, &settings, &Control::NONE).unwrap();
         let jsonl = fs::read_to_string(tmp.join(&cells[0].name).join(results::EPISODES)).unwrap();
-        assert_eq!(jsonl, crate::eval::episodes_jsonl(&batch.records));
-        assert_eq!(summary["domains"], crate::eval::summary_json(&[batch])["domains"]);
+        assert_eq!(jsonl, crate::experiment::eval::episodes_jsonl(&batch.records));
+        assert_eq!(summary["domains"], crate::experiment::eval::summary_json(&[batch])["domains"]);
         assert_eq!(summary["complete"], true);
         let foreign = EpisodeRecord { run: 9, ..cells[0].run(&first[..1]).unwrap().remove(0) };
         assert!(cell.append(vec![foreign]).unwrap_err().to_string().contains("not one of its episodes"));

@@ -10,7 +10,7 @@
 
 use serde::Serialize;
 
-use crate::eval::EpisodeRecord;
+use crate::experiment::eval::EpisodeRecord;
 
 /// The longest chat text a trial reads, in bytes (both domains' templates, and the study's
 /// server, which refuses longer ones before reading them).

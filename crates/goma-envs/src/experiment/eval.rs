@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::stats::{ci95, mean, wilcoxon_signed_rank_p};
+use crate::experiment::stats::{ci95, mean, wilcoxon_signed_rank_p};
 
 /// Cost of one assistant utterance in the total cost, in steps (both domains: `L + U`, plus
 /// coldness in Overcooked).
@@ -61,7 +61,7 @@ impl Source {
 /// included), the base seed and the scenario source.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Provenance {
-    /// Every setting of the domain and GOMA by name ([`crate::settings::SETTING_NAMES`]) with
+    /// Every setting of the domain and GOMA by name ([`crate::experiment::settings::SETTING_NAMES`]) with
     /// its effective value.
     pub settings: serde_json::Map<String, serde_json::Value>,
     /// The base seed.

@@ -2,7 +2,7 @@
 //! domains, each condition a batch of its own with its bounds (`goma grid`).
 //!
 //! A condition is written `DOMAIN[:NAME=VALUE,...]` with the names of
-//! [`crate::settings::SETTING_NAMES`], e.g. `household:human_knows=0.5,assistant_knows=1` or
+//! [`crate::experiment::settings::SETTING_NAMES`], e.g. `household:human_knows=0.5,assistant_knows=1` or
 //! `overcooked:planner=prior`. Values are numbers, `true`/`false`, or names.
 
 use std::fmt;
@@ -10,8 +10,8 @@ use std::path::Path;
 
 use crate::domain::{self, Domain};
 use crate::error::{Error, SettingsError};
-use crate::eval::{Batch, OPTIMAL, REFERENCES, SILENT, TESTED};
-use crate::settings::{SettingValue, Settings};
+use crate::experiment::eval::{Batch, OPTIMAL, REFERENCES, SILENT, TESTED};
+use crate::experiment::settings::{SettingValue, Settings};
 
 /// One condition of a grid: a domain and the settings that differ from its defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,7 +138,8 @@ pub fn run_grid(
         let scenarios = d.scenarios(source, None)?;
         let methods = plan.methods.clone().unwrap_or_else(|| grid_methods(d));
         let runs = plan.runs.unwrap_or_else(|| d.default_runs());
-        let batch = scenarios.evaluate(&methods, runs, plan.seed, &c.settings()?, &crate::eval::Control::NONE)?;
+        let batch =
+            scenarios.evaluate(&methods, runs, plan.seed, &c.settings()?, &crate::experiment::eval::Control::NONE)?;
         progress(c, &batch);
         out.push(batch);
     }
