@@ -14,14 +14,19 @@ pub mod household;
 pub mod input;
 pub mod overcooked;
 pub mod picture;
+pub mod refusal;
 pub mod study;
 
 // The modules' paths before they were gathered into `experiment` and `study`.
 pub use experiment::{eval, grid, results, settings, stats, step_log, sweep, table};
 pub use study::{live, phrase, ratings};
 
-pub use error::{
-    ActionError, Error, FontError, HouseholdError, KitchenError, LevelError, MessageError, PictureError, RatingError,
-    SettingsError, UnknownName,
-};
+pub use error::Error;
 pub use experiment::eval::{EpisodeRecord, MethodSummary};
+pub use experiment::settings::SettingsError;
+pub use household::error::HouseholdError;
+pub use overcooked::error::{KitchenError, LevelError};
+pub use picture::error::PictureError;
+pub use picture::font::FontError;
+pub use refusal::{ActionError, MessageError, NotAnAssistant, UnknownName};
+pub use study::ratings::RatingError;

@@ -1,7 +1,7 @@
 //! The exception hierarchy of `goma` and the one conversion of goma-envs' errors into it.
 
 use goma_envs::experiment::eval::BatchError;
-use goma_envs::Error;
+use goma_envs::{Error, KitchenError, PictureError as PictureKind};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 
@@ -37,37 +37,62 @@ pyo3::create_exception!(
     "An object called while another call of it runs: from another thread, or from a callback within its own call. Give each thread its own object, or guard a shared one with a lock."
 );
 
-/// An error of goma-envs on its way to Python: `?` turns any of them into this, and this
-/// into the exception of its kind.
+/// An error of goma-envs on its way to Python: `?` turns any of the domains' errors into this
+/// ([`PyGomaError::sweep`] a sweep's), and this into the exception of its kind.
 #[derive(Debug)]
-pub struct PyGomaError(Error);
+pub enum PyGomaError {
+    /// The domains' work.
+    Work(Error),
+    /// A sweep's own.
+    Sweep(goma_envs::experiment::sweep::SweepError),
+}
 
 impl<E: Into<Error>> From<E> for PyGomaError {
     fn from(e: E) -> Self {
-        Self(e.into())
+        Self::Work(e.into())
+    }
+}
+
+impl PyGomaError {
+    /// A sweep's error on its way to Python.
+    pub fn sweep(e: goma_envs::experiment::sweep::SweepError) -> Self {
+        Self::Sweep(e)
     }
 }
 
 impl From<PyGomaError> for PyErr {
     fn from(e: PyGomaError) -> PyErr {
-        exception(&e.0, e.0.to_string())
+        match e {
+            PyGomaError::Work(e) => exception(&e, e.to_string()),
+            PyGomaError::Sweep(e) => sweep_exception(&e, e.to_string()),
+        }
+    }
+}
+
+/// The exception of a sweep's error `e`, carrying `message`: the domains' work inside it as
+/// [`exception`] maps it.
+fn sweep_exception(e: &goma_envs::experiment::sweep::SweepError, message: String) -> PyErr {
+    use goma_envs::experiment::sweep::SweepError as Sweep;
+    match e {
+        Sweep::Run(work) => exception(work, message),
+        Sweep::Grid(_) => SettingsError::new_err(message),
+        _ => SweepError::new_err(message),
     }
 }
 
 /// The exception of `e`'s kind carrying `message`.
 fn exception(e: &Error, message: String) -> PyErr {
     match e {
-        Error::Household(_) => EpisodeError::new_err(message),
-        Error::Level(_) | Error::Kitchen(_) => LevelError::new_err(message),
+        Error::Household(_) | Error::Picture(PictureKind::Household(_)) => EpisodeError::new_err(message),
         Error::Settings(_)
         | Error::UnknownName(_)
-        | Error::NotAnAssistant { .. }
-        | Error::Batch(BatchError::UnknownMethod(_))
-        | Error::Sweep(goma_envs::experiment::sweep::SweepError::Grid(_)) => SettingsError::new_err(message),
+        | Error::NotAnAssistant(_)
+        | Error::Kitchen(KitchenError::NotAnAssistant(_))
+        | Error::Batch(BatchError::UnknownMethod(_)) => SettingsError::new_err(message),
+        Error::Level(_) | Error::Kitchen(_) | Error::Picture(PictureKind::Kitchen(_)) => LevelError::new_err(message),
         Error::Action(_) => ActionError::new_err(message),
         Error::Message(_) => MessageError::new_err(message),
         Error::Picture(_) => PictureError::new_err(message),
-        Error::Sweep(_) => SweepError::new_err(message),
         Error::Batch(BatchError::Episode { source, .. }) => exception(source, message),
         Error::Batch(BatchError::NoMethods) => SettingsError::new_err("methods: give at least one method"),
         Error::Batch(BatchError::Interrupted) => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),

@@ -33,8 +33,8 @@ fn cell_of(cell: &Bound<'_, PyAny>) -> PyResult<Cell> {
 #[pyo3(signature = (grid, base = None))]
 fn sweep_cells(py: Python<'_>, grid: &Bound<'_, PyAny>, base: Option<PathBuf>) -> PyResult<Py<PyAny>> {
     guarded(|| {
-        let grid = Grid::from_json(&to_json(grid)?).map_err(PyGomaError::from)?;
-        let cells = py.detach(|| grid.cells(base.as_deref())).map_err(PyGomaError::from)?;
+        let grid = Grid::from_json(&to_json(grid)?).map_err(PyGomaError::sweep)?;
+        let cells = py.detach(|| grid.cells(base.as_deref())).map_err(PyGomaError::sweep)?;
         from_json(py, &serde_json::json!(cells))
     })
 }
@@ -54,7 +54,7 @@ fn run_shard(py: Python<'_>, cell: &Bound<'_, PyAny>, episodes: Vec<EpisodeKey>,
             pool.map_err(|e| e.to_string()).map(|p| p.install(|| cell.run(&episodes)))
         })?
         .map_err(|e| crate::errors::GomaError::new_err(format!("cannot start worker threads: {e}")))?
-        .map_err(PyGomaError::from)?;
+        .map_err(PyGomaError::sweep)?;
         Ok(records.iter().map(|r| serde_json::to_string(r).unwrap_or_default()).collect())
     })
 }
@@ -88,7 +88,7 @@ impl Folder {
             .get_mut(index)
             .ok_or_else(|| SettingsError::new_err(format!("cell {index}: the sweep has {n} cells")))?;
         if slot.is_none() {
-            *slot = Some(self.dir.cell(&self.cells[index]).map_err(PyGomaError::from)?);
+            *slot = Some(self.dir.cell(&self.cells[index]).map_err(PyGomaError::sweep)?);
         }
         Ok(slot.as_mut().expect("opened above"))
     }
@@ -103,7 +103,7 @@ impl SweepFolder {
     fn new(out: PathBuf, grid: &Bound<'_, PyAny>, cells: Vec<Bound<'_, PyAny>>, force: bool) -> PyResult<Self> {
         guarded(|| {
             let cells: Vec<Cell> = cells.iter().map(cell_of).collect::<PyResult<_>>()?;
-            let dir = SweepDir::open(&out, &to_json(grid)?, &cells, force).map_err(PyGomaError::from)?;
+            let dir = SweepDir::open(&out, &to_json(grid)?, &cells, force).map_err(PyGomaError::sweep)?;
             let (open, summaries) = (cells.iter().map(|_| None).collect(), vec![None; cells.len()]);
             Ok(Self { state: Shared::new("SweepFolder", Some(Folder { dir, cells, open, summaries })) })
         })
@@ -139,7 +139,7 @@ impl SweepFolder {
                 })
                 .collect::<PyResult<_>>()?;
             let mut state = self.state.write()?;
-            Ok(open(&mut state)?.cell(index)?.append(records).map_err(PyGomaError::from)?)
+            Ok(open(&mut state)?.cell(index)?.append(records).map_err(PyGomaError::sweep)?)
         })
     }
 
@@ -149,7 +149,7 @@ impl SweepFolder {
         guarded(|| {
             let mut guard = self.state.write()?;
             let state = open(&mut guard)?;
-            let summary = state.cell(index)?.finish().map_err(PyGomaError::from)?;
+            let summary = state.cell(index)?.finish().map_err(PyGomaError::sweep)?;
             let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
             state.summaries[index] = Some(summary);
             state.open[index] = None;
@@ -171,7 +171,7 @@ impl SweepFolder {
                 .filter_map(|(c, s)| s.clone().map(|s| (c.clone(), s)))
                 .collect();
             let all = done.len() == state.cells.len();
-            Ok(state.dir.finish(&done, all).map_err(PyGomaError::from)?)
+            Ok(state.dir.finish(&done, all).map_err(PyGomaError::sweep)?)
         })
     }
 

@@ -2,8 +2,9 @@
 
 use std::time::Instant;
 
-use crate::error::{Error, SettingsError};
+use crate::error::Error;
 use crate::experiment::settings::Settings;
+use crate::experiment::settings::SettingsError;
 use crate::household::runner::{benchmark_states, value_benchmark_states};
 use crate::overcooked::{builtin_levels, run_episode_timed, DecisionTimes, OvercookedMethod};
 
@@ -104,10 +105,16 @@ pub(super) fn household(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Resul
 }
 
 /// Household goma-value: the assistant's speech and action (every play-out of its decision) on
-/// the fixed mid-episode states of [`value_benchmark_states`], `reps` times each.
+/// the fixed mid-episode states of [`value_benchmark_states`] (the complementary condition),
+/// `reps` times each.
 fn household_value(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
     plan.each(|particles, threads| {
-        let states = value_benchmark_states(particles)?;
+        let settings = Settings {
+            particles: Some(particles),
+            knowledge: Some(crate::household::agents::Knowledge::Complementary),
+            ..Default::default()
+        };
+        let states = value_benchmark_states(&settings.household()?)?;
         note(&format!("household goma-value bench: {} decision states, {} repetitions each", states.len(), plan.reps));
         let mut times = Vec::new();
         for (world, policy) in &states {

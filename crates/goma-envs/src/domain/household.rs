@@ -3,12 +3,13 @@
 use std::path::Path;
 
 use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
-use crate::error::HouseholdError;
-use crate::error::{Error, UnknownName};
+use crate::error::Error;
 use crate::experiment::eval::{Batch, Control, Provenance, Source};
 use crate::experiment::settings::Settings;
+use crate::household::error::HouseholdError;
 use crate::household::{self, Episode, HouseholdMethod};
 use crate::picture::{self, EpisodePictures};
+use crate::refusal::UnknownName;
 
 pub(super) struct Household;
 
@@ -150,6 +151,6 @@ impl Scenarios for Episodes {
     ) -> Result<EpisodePictures, Error> {
         let methods = methods.iter().map(|m| m.parse()).collect::<Result<Vec<HouseholdMethod>, _>>()?;
         let config = settings.household()?;
-        picture::household::render_episodes(&self.0[index], &methods, run, seed, &config, out)
+        picture::household::render_episodes(&self.0[index], &methods, run, seed, &config, out).map_err(Error::from)
     }
 }

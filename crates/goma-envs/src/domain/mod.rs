@@ -4,10 +4,11 @@
 
 use std::path::Path;
 
-use crate::error::{Error, UnknownName};
+use crate::error::Error;
 use crate::experiment::eval::{Batch, Control, EpisodeRecord, Provenance};
 use crate::experiment::settings::Settings;
 use crate::picture::EpisodePictures;
+use crate::refusal::UnknownName;
 
 pub mod bench;
 mod household;

@@ -3,11 +3,13 @@
 use std::path::Path;
 
 use super::{About, BenchPlan, BenchRow, Domain, EpisodeRun, Scenarios};
-use crate::error::{Error, LevelError, UnknownName};
+use crate::error::Error;
 use crate::experiment::eval::{Batch, Control, Provenance, Source};
 use crate::experiment::settings::Settings;
+use crate::overcooked::error::LevelError;
 use crate::overcooked::{self, Level, OvercookedMethod};
 use crate::picture::{self, EpisodePictures};
+use crate::refusal::UnknownName;
 
 pub(super) struct Overcooked;
 
@@ -119,6 +121,6 @@ impl Scenarios for Levels {
     ) -> Result<EpisodePictures, Error> {
         let methods = methods.iter().map(|m| m.parse()).collect::<Result<Vec<OvercookedMethod>, _>>()?;
         let config = settings.overcooked()?;
-        picture::kitchen::render_episodes(&self.0[index], &methods, run, seed, &config, out)
+        picture::kitchen::render_episodes(&self.0[index], &methods, run, seed, &config, out).map_err(Error::from)
     }
 }

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::experiment::stats::{ci95, mean, wilcoxon_signed_rank_p};
+use crate::refusal::UnknownName;
 
 /// Cost of one assistant utterance in the total cost, in steps (both domains: `L + U`, plus
 /// coldness in Overcooked).
@@ -73,7 +74,7 @@ pub struct Provenance {
 /// `Display` (the method's name) and `FromStr` (by name, an [`UnknownName`] listing every
 /// name otherwise) for a domain's method enum with `ALL` and `name()`.
 ///
-/// [`UnknownName`]: crate::error::UnknownName
+/// [`UnknownName`]: crate::refusal::UnknownName
 macro_rules! method_names {
     ($method:ty, $kind:literal) => {
         impl std::fmt::Display for $method {
@@ -83,13 +84,13 @@ macro_rules! method_names {
         }
 
         impl std::str::FromStr for $method {
-            type Err = crate::error::UnknownName;
+            type Err = $crate::refusal::UnknownName;
             fn from_str(s: &str) -> Result<Self, Self::Err> {
                 Self::ALL
                     .iter()
                     .copied()
                     .find(|m| m.name() == s)
-                    .ok_or_else(|| crate::error::UnknownName::new($kind, s, Self::ALL.iter().map(|m| m.name())))
+                    .ok_or_else(|| $crate::refusal::UnknownName::new($kind, s, Self::ALL.iter().map(|m| m.name())))
             }
         }
     };
@@ -438,12 +439,13 @@ pub fn episodes_jsonl(records: &[EpisodeRecord]) -> String {
     out
 }
 
-/// Why a batch could not be run.
+/// Why a batch could not be run; `E` is what one of its episodes fails with (the domain's
+/// error, [`std::convert::Infallible`] where an episode cannot fail).
 #[derive(Debug, thiserror::Error)]
-pub enum BatchError {
+pub enum BatchError<E: std::error::Error + 'static> {
     /// A method name was not one of the domain's.
     #[error(transparent)]
-    UnknownMethod(#[from] crate::error::UnknownName),
+    UnknownMethod(#[from] UnknownName),
     /// No method was given.
     #[error("give at least one method")]
     NoMethods,
@@ -457,8 +459,20 @@ pub enum BatchError {
         /// The scenario's name.
         scenario: String,
         /// What went wrong.
-        source: Box<crate::error::Error>,
+        source: Box<E>,
     },
+}
+
+impl<E: std::error::Error + 'static> BatchError<E> {
+    /// The same error with an episode's failure turned into `F` by `into`.
+    pub fn map_episode<F: std::error::Error + 'static>(self, into: impl FnOnce(E) -> F) -> BatchError<F> {
+        match self {
+            Self::UnknownMethod(e) => BatchError::UnknownMethod(e),
+            Self::NoMethods => BatchError::NoMethods,
+            Self::Interrupted => BatchError::Interrupted,
+            Self::Episode { scenario, source } => BatchError::Episode { scenario, source: Box::new(into(*source)) },
+        }
+    }
 }
 
 /// The methods a batch reports: `names`, and [`SILENT`] too (first, after `single`) when a
@@ -546,10 +560,10 @@ pub fn run_batch<M, E>(
     runs: u32,
     control: &Control<'_>,
     episode: impl Fn(usize, M, u32) -> Result<EpisodeRecord, E> + Sync,
-) -> Result<Batch, BatchError>
+) -> Result<Batch, BatchError<E>>
 where
-    M: Copy + PartialEq + Send + Sync + std::fmt::Display + std::str::FromStr<Err = crate::error::UnknownName>,
-    E: Into<crate::error::Error>,
+    M: Copy + PartialEq + Send + Sync + std::fmt::Display + std::str::FromStr<Err = UnknownName>,
+    E: std::error::Error + Send + 'static,
 {
     use rayon::prelude::*;
     let names = &with_silent(names);
@@ -572,11 +586,11 @@ where
                 return Ok(None);
             }
             let out = episode(s, m, r)
-                .map_err(|e| BatchError::Episode { scenario: scenarios[s].clone(), source: Box::new(e.into()) })?;
+                .map_err(|e| BatchError::Episode { scenario: scenarios[s].clone(), source: Box::new(e) })?;
             (control.finished)(&out);
             Ok(Some(out))
         })
-        .collect::<Result<_, BatchError>>()?;
+        .collect::<Result<_, BatchError<E>>>()?;
     let mut records: Vec<EpisodeRecord> = ran.into_iter().collect::<Option<_>>().ok_or(BatchError::Interrupted)?;
     let table = summarize(&records, names);
     let bounds = bounds(&records, names);

@@ -9,8 +9,9 @@ use std::fmt;
 use std::path::Path;
 
 use crate::domain::{self, Domain};
-use crate::error::{Error, SettingsError};
+use crate::error::Error;
 use crate::experiment::eval::{Batch, OPTIMAL, REFERENCES, SILENT, TESTED};
+use crate::experiment::settings::SettingsError;
 use crate::experiment::settings::{SettingValue, Settings};
 
 /// One condition of a grid: a domain and the settings that differ from its defaults.

@@ -2,8 +2,31 @@
 //! give them: every field is optional (the library's default when absent) and checked when the
 //! domain's configuration is built, with an error naming the setting.
 
-use crate::error::{SettingsError, UnknownName};
+use crate::refusal::UnknownName;
 use crate::{household, overcooked};
+
+/// A setting with a bad value, or one a domain does not take; the message names the setting.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SettingsError {
+    /// No setting of that name.
+    #[error(transparent)]
+    Unknown(#[from] UnknownName),
+    /// A value out of range or of the wrong kind.
+    #[error("{message}")]
+    Value {
+        /// The setting's name.
+        name: String,
+        /// What is wrong, naming the setting.
+        message: String,
+    },
+}
+
+impl SettingsError {
+    /// Setting `name` has a bad value: `message` says what is wrong (and names it).
+    pub fn value(name: &str, message: impl Into<String>) -> Self {
+        Self::Value { name: name.to_string(), message: message.into() }
+    }
+}
 
 /// Optional overrides of GOMA's and the domains' settings.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -24,12 +24,14 @@ use std::sync::{Arc, Mutex};
 use serde::{Deserialize, Serialize};
 
 use crate::domain::{self, Domain, Planned, Scenarios};
-use crate::error::{Error, SettingsError, UnknownName};
+use crate::error::Error;
 use crate::experiment::eval::{batch_episodes, key_of, Control, EpisodeKey, EpisodeRecord};
 use crate::experiment::grid::{grid_methods, Condition};
 use crate::experiment::results::{self, Claimed, Mode, ResultsError};
+use crate::experiment::settings::SettingsError;
 use crate::experiment::settings::{self, SettingValue, Settings, SETTING_NAMES};
 use crate::experiment::table::{self, DomainSummary, GridEntry};
+use crate::refusal::UnknownName;
 
 /// The sweep's own file: the grid, its cells, the version.
 pub const SWEEP: &str = "sweep.json";
@@ -74,10 +76,25 @@ pub enum SweepError {
     /// The results folder.
     #[error(transparent)]
     Results(#[from] ResultsError),
+    /// The domain's work a cell runs through the registry: its scenarios, settings, batch.
+    #[error(transparent)]
+    Run(#[from] Error),
 }
 
-fn grid_error(message: impl Into<String>) -> Error {
-    SweepError::Grid(message.into()).into()
+impl From<SettingsError> for SweepError {
+    fn from(e: SettingsError) -> Self {
+        Self::Run(e.into())
+    }
+}
+
+impl From<UnknownName> for SweepError {
+    fn from(e: UnknownName) -> Self {
+        Self::Run(e.into())
+    }
+}
+
+fn grid_error(message: impl Into<String>) -> SweepError {
+    SweepError::Grid(message.into())
 }
 
 /// One value, or a list of them (an axis).
@@ -175,7 +192,7 @@ type LoadKey = (String, Option<PathBuf>, String);
 /// How many scenario sets [`LOADED`] keeps.
 const KEEP_LOADED: usize = 8;
 
-fn source_hash(scenarios: &dyn Scenarios) -> Result<String, Error> {
+fn source_hash(scenarios: &dyn Scenarios) -> Result<String, SweepError> {
     let p = scenarios.provenance(0, &Settings::default())?;
     Ok(p.source.json()["hash"].as_str().unwrap_or_default().to_string())
 }
@@ -187,7 +204,7 @@ fn scenarios_of(
     domain: &dyn Domain,
     source: Option<&Path>,
     hash: Option<&str>,
-) -> Result<(Arc<dyn Scenarios>, String), Error> {
+) -> Result<(Arc<dyn Scenarios>, String), SweepError> {
     let same = |d: &str, s: Option<&Path>| d == domain.name() && s == source;
     if let Some(want) = hash {
         let cache = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -215,20 +232,20 @@ impl Cell {
     }
 
     /// Its domain and settings.
-    pub fn settings(&self) -> Result<(&'static dyn Domain, Settings), Error> {
+    pub fn settings(&self) -> Result<(&'static dyn Domain, Settings), SweepError> {
         let c = Condition::parse(&self.condition)?;
         Ok((domain::find(&c.domain)?, c.settings()?))
     }
 
     /// Its scenarios and settings, refused when the scenarios here are not the ones it was
     /// planned with.
-    pub fn load(&self) -> Result<Loaded, Error> {
+    pub fn load(&self) -> Result<Loaded, SweepError> {
         let (domain, settings) = self.settings()?;
         let (scenarios, found) = scenarios_of(domain, self.source.as_deref(), Some(&self.hash))?;
         if found != self.hash {
             let place = self.source.as_ref().map_or_else(|| "builtin".to_string(), |p| p.display().to_string());
             let (cell, expected) = (self.name.clone(), self.hash.clone());
-            return Err(SweepError::Scenarios { cell, place, expected, found }.into());
+            return Err(SweepError::Scenarios { cell, place, expected, found });
         }
         Ok(Loaded { domain, settings, scenarios })
     }
@@ -240,19 +257,19 @@ impl Cell {
     }
 
     /// What `goma eval --out` begins the cell's folder with: its plan and provenance.
-    pub fn manifest(&self, loaded: &Loaded) -> Result<serde_json::Value, Error> {
+    pub fn manifest(&self, loaded: &Loaded) -> Result<serde_json::Value, SweepError> {
         let plan = Planned {
             domain: loaded.domain.name(),
             methods: &self.methods,
             runs: self.runs,
             scenarios: &*loaded.scenarios,
         };
-        domain::manifest(&[plan], self.seed, &loaded.settings)
+        Ok(domain::manifest(&[plan], self.seed, &loaded.settings)?)
     }
 
     /// Run `episodes` of the cell (on the current rayon pool), their records in that order;
     /// each must be one of [`Cell::episodes`]. A shard: what runs anywhere.
-    pub fn run(&self, episodes: &[EpisodeKey]) -> Result<Vec<EpisodeRecord>, Error> {
+    pub fn run(&self, episodes: &[EpisodeKey]) -> Result<Vec<EpisodeRecord>, SweepError> {
         use rayon::prelude::*;
         let loaded = self.load()?;
         let names = loaded.scenarios.names();
@@ -266,7 +283,7 @@ impl Cell {
                     .ok_or_else(|| UnknownName::new("scenario", scenario, names.iter().map(String::as_str)))?;
                 if !methods.contains(method) || *run >= self.runs {
                     let what = format!("({scenario}, {method}, run {run}) is not one of its episodes");
-                    return Err(SweepError::Foreign { cell: self.name.clone(), what }.into());
+                    return Err(SweepError::Foreign { cell: self.name.clone(), what });
                 }
                 Ok(loaded.scenarios.run_episode(index, method, *run, self.seed, &loaded.settings)?.record)
             })
@@ -277,7 +294,7 @@ impl Cell {
 impl Grid {
     /// Read a grid from its JSON form (what a TOML or YAML file, or a Python dict, becomes); the
     /// error names an unknown key or a value of the wrong kind.
-    pub fn from_json(doc: &serde_json::Value) -> Result<Grid, Error> {
+    pub fn from_json(doc: &serde_json::Value) -> Result<Grid, SweepError> {
         Grid::deserialize(doc).map_err(|e| grid_error(e.to_string()))
     }
 
@@ -285,7 +302,7 @@ impl Grid {
     /// values), then scenario source, then seed. Relative scenario paths are taken from `base`
     /// (the grid file's folder). Every name and value is checked and every cell's scenarios
     /// loaded, so that a mistake is found before any episode runs.
-    pub fn cells(&self, base: Option<&Path>) -> Result<Vec<Cell>, Error> {
+    pub fn cells(&self, base: Option<&Path>) -> Result<Vec<Cell>, SweepError> {
         let conditions = self.conditions()?;
         let axes = self.axes()?;
         let seeds = self.seeds.as_ref().map_or_else(|| vec![0], OneOrMany::values);
@@ -335,7 +352,7 @@ impl Grid {
         Ok(cells)
     }
 
-    fn conditions(&self) -> Result<Vec<Condition>, Error> {
+    fn conditions(&self) -> Result<Vec<Condition>, SweepError> {
         let texts = self.domains.iter().chain(&self.conditions);
         let conditions: Vec<Condition> = texts
             .map(|t| Condition::parse(t).map_err(|e| grid_error(format!("conditions: {e}"))))
@@ -347,7 +364,7 @@ impl Grid {
     }
 
     /// The setting axes by name, each value checked to be a number, truth value or name.
-    fn axes(&self) -> Result<Vec<(String, Vec<SettingValue>)>, Error> {
+    fn axes(&self) -> Result<Vec<(String, Vec<SettingValue>)>, SweepError> {
         let mut out = Vec::new();
         for (name, values) in &self.settings {
             if !SETTING_NAMES.contains(&name.as_str()) {
@@ -363,7 +380,11 @@ impl Grid {
     }
 
     /// Condition `c` at every point of the axes its domain takes (marked `used`), checked.
-    fn points(c: &Condition, axes: &[(String, Vec<SettingValue>)], used: &mut [bool]) -> Result<Vec<Condition>, Error> {
+    fn points(
+        c: &Condition,
+        axes: &[(String, Vec<SettingValue>)],
+        used: &mut [bool],
+    ) -> Result<Vec<Condition>, SweepError> {
         let mut points = vec![c.clone()];
         for (k, (name, values)) in axes.iter().enumerate() {
             if settings::domain_of(name).is_some_and(|d| d != c.domain) {
@@ -391,7 +412,7 @@ impl Grid {
     }
 
     /// The methods of `d`'s cells, each one of its methods.
-    fn methods_of(&self, d: &dyn Domain) -> Result<Vec<String>, Error> {
+    fn methods_of(&self, d: &dyn Domain) -> Result<Vec<String>, SweepError> {
         let methods = match &self.methods {
             None => grid_methods(d),
             Some(Methods::All(m)) => m.clone(),
@@ -430,7 +451,7 @@ impl Grid {
 }
 
 /// A grid's setting value as the settings take it.
-fn setting_value(name: &str, v: &serde_json::Value) -> Result<SettingValue, Error> {
+fn setting_value(name: &str, v: &serde_json::Value) -> Result<SettingValue, SweepError> {
     match v {
         serde_json::Value::Number(n) => Ok(SettingValue::Number(n.as_f64().unwrap_or(f64::NAN))),
         serde_json::Value::Bool(b) => Ok(SettingValue::Bool(*b)),
@@ -448,7 +469,7 @@ fn folder_name(name: &str) -> String {
     name.chars().map(|ch| if ch.is_ascii_alphanumeric() || "._=+-".contains(ch) { ch } else { '_' }).collect()
 }
 
-fn check_unique(cells: &[Cell]) -> Result<(), Error> {
+fn check_unique(cells: &[Cell]) -> Result<(), SweepError> {
     let mut seen = HashMap::new();
     for c in cells {
         if let Some(first) = seen.insert(c.name.as_str(), c) {
@@ -507,7 +528,7 @@ impl SweepDir {
 
     /// Open `cell`'s results folder: its journal read (and, for a sweep started afresh,
     /// emptied), its manifest checked against the one it began with, and written.
-    pub fn cell(&self, cell: &Cell) -> Result<CellDir, Error> {
+    pub fn cell(&self, cell: &Cell) -> Result<CellDir, SweepError> {
         let loaded = cell.load()?;
         let dir = self.dir.join(&cell.name);
         fs::create_dir_all(&dir).map_err(|source| SweepError::from(ResultsError::Io { path: dir.clone(), source }))?;
@@ -525,7 +546,7 @@ impl SweepDir {
             for r in results::read_journal(&journal).map_err(SweepError::from)? {
                 if !planned.contains(&key_of(&r)) || r.domain != loaded.domain.name() {
                     let what = format!("{}: holds an episode that is not one of the cell's: {r:?}", journal.display());
-                    return Err(SweepError::Foreign { cell: cell.name.clone(), what }.into());
+                    return Err(SweepError::Foreign { cell: cell.name.clone(), what });
                 }
                 done.insert(key_of(&r), r);
             }
@@ -537,7 +558,7 @@ impl SweepDir {
     /// After the cells: `grid.json` and `grid.md` of those complete (`summaries`: each cell
     /// with its `summary.json` document), and `sweep.json` marked complete when `all` are.
     /// Returns the table as aligned text.
-    pub fn finish(&self, summaries: &[(Cell, serde_json::Value)], all: bool) -> Result<String, Error> {
+    pub fn finish(&self, summaries: &[(Cell, serde_json::Value)], all: bool) -> Result<String, SweepError> {
         let labels: Vec<String> = summaries.iter().map(|(c, _)| c.label()).collect();
         let mut read = Vec::new();
         for (c, doc) in summaries {
@@ -551,7 +572,7 @@ impl SweepDir {
         let rows = table::grid_rows(&entries);
         let docs: Vec<(&str, &serde_json::Value)> =
             labels.iter().map(String::as_str).zip(summaries.iter().map(|(_, d)| d)).collect();
-        let err = |e: ResultsError| Error::from(SweepError::from(e));
+        let err = SweepError::from;
         results::write_json(&self.dir.join("grid.json"), &table::grid_json(&docs)).map_err(err)?;
         results::write_atomic(&self.dir.join("grid.md"), table::render_rows(&rows, true).as_bytes()).map_err(err)?;
         if all {
@@ -631,14 +652,14 @@ impl CellDir {
 
     /// Append a shard's `records` to the journal — those not there yet (a retried shard's are);
     /// each must be one of the cell's episodes. Returns how many were new.
-    pub fn append(&mut self, records: Vec<EpisodeRecord>) -> Result<usize, Error> {
+    pub fn append(&mut self, records: Vec<EpisodeRecord>) -> Result<usize, SweepError> {
         let mut new: HashMap<EpisodeKey, EpisodeRecord> = HashMap::new();
         let mut order = Vec::new();
         for r in records {
             let key = key_of(&r);
             if !self.planned.contains(&key) || r.domain != self.loaded.domain.name() {
                 let what = format!("({}, {}, run {}) is not one of its episodes", r.scenario, r.method, r.run);
-                return Err(SweepError::Foreign { cell: self.cell.name.clone(), what }.into());
+                return Err(SweepError::Foreign { cell: self.cell.name.clone(), what });
             }
             if !self.done.contains_key(&key) && !new.contains_key(&key) {
                 order.push(key.clone());
@@ -653,12 +674,12 @@ impl CellDir {
 
     /// Once every episode is in: the folder `goma eval --out` writes for the cell (records in
     /// order, the summary), and its `summary.json` document returned. A complete folder is read.
-    pub fn finish(&mut self) -> Result<serde_json::Value, Error> {
+    pub fn finish(&mut self) -> Result<serde_json::Value, SweepError> {
         let path = self.dir.join(results::SUMMARY);
         if !self.complete {
             if let Some(missing) = self.pending().first() {
                 let what = format!("cannot finish with ({}, {}, run {}) missing", missing.0, missing.1, missing.2);
-                return Err(SweepError::Foreign { cell: self.cell.name.clone(), what }.into());
+                return Err(SweepError::Foreign { cell: self.cell.name.clone(), what });
             }
             let control = Control { done: Some(&self.done), ..Control::NONE };
             let l = &self.loaded;
@@ -680,7 +701,7 @@ impl CellDir {
 mod tests {
     use super::*;
 
-    fn grid(doc: &serde_json::Value) -> Result<Vec<Cell>, Error> {
+    fn grid(doc: &serde_json::Value) -> Result<Vec<Cell>, SweepError> {
         Grid::from_json(doc)?.cells(None)
     }
 

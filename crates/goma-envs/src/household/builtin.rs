@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::episode::{episode_from_parts, parse_graph_json, Episode};
-use crate::error::HouseholdError;
+use crate::household::error::HouseholdError;
 
 const APARTMENTS: [(&str, &str); 5] = [
     ("apt_0.json", include_str!("../../data/household/apartments/apt_0.json")),

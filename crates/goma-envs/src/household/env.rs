@@ -28,6 +28,7 @@ use super::layout::{hidden, Layout};
 use super::message::{Message, MessageVocabulary};
 use super::runner::HouseholdMethod;
 use super::speaker::{Scene, Speaker, Speech, UtteranceScore};
+use crate::refusal::NotAnAssistant;
 use goma_core::goal::GoalPosterior;
 
 /// Codes per node in a view.
@@ -169,7 +170,7 @@ impl World {
     /// Do action index `actions[seat]` for each seat, the human first; returns each seat's
     /// failure message (`None`: it did it, or did nothing). Out-of-range indices are errors of
     /// the caller, reported as `Err` with nothing done.
-    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::error::ActionError> {
+    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::refusal::ActionError> {
         let count = self.actions().len();
         if let Some((seat, &a)) = actions.iter().enumerate().find(|(_, &a)| a > count) {
             return Err(self.out_of_range(seat, i64::try_from(a).unwrap_or(i64::MAX)));
@@ -178,8 +179,8 @@ impl World {
         Ok(self.step_lines(lines))
     }
 
-    fn out_of_range(&self, seat: usize, action: i64) -> crate::error::ActionError {
-        crate::error::ActionError::OutOfRange { seat, action, count: self.actions().len() + 1, names: String::new() }
+    fn out_of_range(&self, seat: usize, action: i64) -> crate::refusal::ActionError {
+        crate::refusal::ActionError::OutOfRange { seat, action, count: self.actions().len() + 1, names: String::new() }
     }
 
     /// Do each seat's script line (`None`: nothing), the human first; returns each seat's
@@ -198,11 +199,11 @@ impl World {
     }
 
     /// [`World::step`] with the actions as given from outside (one signed index per seat):
-    /// a wrong number of actions or a negative index is an [`ActionError`](crate::error::ActionError)
+    /// a wrong number of actions or a negative index is an [`ActionError`](crate::refusal::ActionError)
     /// and nothing is done.
-    pub fn step_indices(&mut self, actions: &[i64]) -> Result<[Option<String>; 2], crate::error::ActionError> {
+    pub fn step_indices(&mut self, actions: &[i64]) -> Result<[Option<String>; 2], crate::refusal::ActionError> {
         if actions.len() != SEATS.len() {
-            return Err(crate::error::ActionError::SeatCount { expected: SEATS.len(), got: actions.len() });
+            return Err(crate::refusal::ActionError::SeatCount { expected: SEATS.len(), got: actions.len() });
         }
         let mut idx = [0usize; 2];
         for (seat, &a) in actions.iter().enumerate() {
@@ -211,19 +212,19 @@ impl World {
         self.step(idx)
     }
 
-    /// Seat `seat`'s view ([`World::view`]), or an [`ActionError`](crate::error::ActionError)
+    /// Seat `seat`'s view ([`World::view`]), or an [`ActionError`](crate::refusal::ActionError)
     /// for a seat the world does not have.
-    pub fn view_checked(&self, seat: usize) -> Result<Vec<i64>, crate::error::ActionError> {
+    pub fn view_checked(&self, seat: usize) -> Result<Vec<i64>, crate::refusal::ActionError> {
         if seat < SEATS.len() {
             Ok(self.view(seat))
         } else {
-            Err(crate::error::ActionError::NoSeat { seat, world: "world".into(), seats: SEATS.len() })
+            Err(crate::refusal::ActionError::NoSeat { seat, world: "world".into(), seats: SEATS.len() })
         }
     }
 
     /// Symbolic messages parsed against this world's graph; the error names the first one
     /// not understood.
-    pub fn parse_messages(&self, texts: &[String]) -> Result<Vec<Message>, crate::error::MessageError> {
+    pub fn parse_messages(&self, texts: &[String]) -> Result<Vec<Message>, crate::refusal::MessageError> {
         texts.iter().map(|m| Message::parse(m, |id| self.graph.node(id).map(|n| n.class_name.clone()))).collect()
     }
 
@@ -408,9 +409,8 @@ impl AssistantPolicy {
         method: HouseholdMethod,
         config: &HouseholdConfig,
         seed: u64,
-    ) -> Result<AssistantPolicy, crate::error::Error> {
-        let not_an_assistant =
-            |reason: &str| crate::error::Error::NotAnAssistant { method: method.to_string(), reason: reason.into() };
+    ) -> Result<AssistantPolicy, NotAnAssistant> {
+        let not_an_assistant = |reason: &str| NotAnAssistant::new(&method.to_string(), reason);
         let policy =
             Self::of_method(world, method, config, seed).ok_or_else(|| not_an_assistant("has no assistant"))?;
         if policy.speaker.reads_the_human() {

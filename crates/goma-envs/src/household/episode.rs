@@ -11,7 +11,7 @@ use serde::Deserialize;
 use super::geometry::{Placement, SceneBox, Transform};
 use super::goal::{Goal, PlaceRelation, Predicate};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
-use crate::error::HouseholdError;
+use crate::household::error::HouseholdError;
 
 #[derive(Debug, Deserialize)]
 struct RawEpisode {

@@ -37,7 +37,7 @@ impl HouseholdLive {
         run: u32,
         seed: u64,
         config: &HouseholdConfig,
-    ) -> Result<HouseholdLive, crate::error::Error> {
+    ) -> Result<HouseholdLive, crate::refusal::NotAnAssistant> {
         let world = start.clone();
         let seed = episode_seed(&world.episode, run, seed);
         let assistant = if method.is_team() { Some(AssistantPolicy::new(&world, method, config, seed)?) } else { None };

@@ -11,7 +11,7 @@ use super::goal::space::predicate_alphabet;
 use super::goal::{PlaceRelation, Predicate};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::Layout;
-use crate::error::MessageError;
+use crate::refusal::MessageError;
 
 /// A message between the two agents.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

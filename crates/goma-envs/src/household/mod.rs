@@ -10,6 +10,7 @@ mod bitset;
 pub mod builtin;
 pub mod env;
 pub mod episode;
+pub mod error;
 pub mod executor;
 pub mod geometry;
 pub mod goal;
@@ -30,6 +31,7 @@ pub mod speaker;
 
 pub use builtin::builtin_episodes;
 pub use episode::{load_episode, load_episodes, Episode};
+pub use error::HouseholdError;
 pub use executor::{execute, ScriptLine, Verb};
 pub use goal::{Goal, Predicate};
 pub use graph::{NodeId, Relation, SceneGraph};

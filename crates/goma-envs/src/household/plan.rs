@@ -14,8 +14,8 @@ use super::executor::{ScriptLine, Verb};
 use super::geometry::{PlanProjection, Rect};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::message::Message;
-use crate::error::HouseholdError;
 use crate::experiment::step_log::SentMessage;
+use crate::household::error::HouseholdError;
 
 /// What a drawn thing is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -304,7 +304,7 @@ fn goal_belief(assistant: &AssistantPolicy) -> GoalBelief {
 
 /// Fixed mid-episode GOMA states for benchmarks: steps 2, 5 and 8 of the first eight built-in
 /// scenarios (run 0, seed 0, default settings).
-pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::HouseholdError> {
+pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::household::error::HouseholdError> {
     let episodes = super::builtin::builtin_episodes()?;
     let config = HouseholdConfig::default();
     let mut states = Vec::new();
@@ -320,16 +320,12 @@ pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::Househo
 }
 
 /// Fixed mid-episode goma-value states for benchmarks: the world and the assistant just before
-/// it speaks at steps 2, 5 and 8 of the first eight built-in scenarios (run 0, seed 0, the
-/// complementary condition, `particles` particles).
-pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantPolicy)>, crate::error::Error> {
+/// it speaks at steps 2, 5 and 8 of the first eight built-in scenarios (run 0, seed 0, under
+/// `config`).
+pub fn value_benchmark_states(
+    config: &HouseholdConfig,
+) -> Result<Vec<(World, AssistantPolicy)>, crate::household::error::HouseholdError> {
     let episodes = super::builtin::builtin_episodes()?;
-    let settings = crate::experiment::settings::Settings {
-        particles: Some(particles),
-        knowledge: Some(super::agents::Knowledge::Complementary),
-        ..Default::default()
-    };
-    let config = settings.household()?;
     let mut states = Vec::new();
     for ep in episodes.iter().take(8) {
         let mut hook = |world: &World, a: &AssistantPolicy| {
@@ -337,7 +333,7 @@ pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantP
                 states.push((world.clone(), a.clone()));
             }
         };
-        run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, &config, &mut hook);
+        run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, config, &mut hook);
     }
     Ok(states)
 }
@@ -370,7 +366,7 @@ pub fn evaluate(
     seed: u64,
     config: &HouseholdConfig,
     control: &crate::experiment::eval::Control<'_>,
-) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError> {
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError<std::convert::Infallible>> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
     crate::experiment::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
         Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)

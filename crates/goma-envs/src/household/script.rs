@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::executor::{execute, ScriptLine};
 use super::graph::{NodeId, SceneGraph, HUMAN_ID};
-use crate::error::HouseholdError;
+use crate::household::error::HouseholdError;
 
 /// One record per script line.
 #[derive(Debug, Clone, PartialEq, Serialize)]

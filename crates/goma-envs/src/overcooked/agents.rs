@@ -19,7 +19,7 @@
 use goma_core::belief::{Belief, Categorical};
 use goma_core::utterance::{Utterance, UtteranceError, Vocabulary};
 
-use crate::error::MessageError;
+use crate::refusal::MessageError;
 use goma_core::{seeded_rng, Rng};
 use rand::seq::SliceRandom;
 use rand::RngExt;

@@ -8,7 +8,7 @@
 //! the step they are done, the two rooms must time their cooking to each other.
 
 use super::level::Level;
-use crate::error::LevelError;
+use crate::overcooked::error::LevelError;
 
 /// The built-in levels' names, in the order [`builtin_levels`] returns them.
 pub const BUILTIN_LEVELS: [&str; 4] = ["burger", "pasta", "ramen", "steak_fries"];

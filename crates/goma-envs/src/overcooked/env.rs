@@ -23,8 +23,11 @@ use super::level::Level;
 use super::runner::{seat_seed, OvercookedMethod};
 use super::speaker::{Now, Speaker};
 use super::work::{WorkSplit, ASSISTANT};
-use crate::error::{ActionError, Error, KitchenError, MessageError};
 use crate::experiment::step_log::UtteranceScore;
+use crate::overcooked::error::KitchenError;
+use crate::refusal::ActionError;
+use crate::refusal::MessageError;
+use crate::refusal::NotAnAssistant;
 
 /// The actions' names, as error messages list them.
 const ACTION_NAMES: &str = " (up, down, left, right, stay)";
@@ -329,13 +332,13 @@ impl KitchenAssistantPolicy {
         method: OvercookedMethod,
         config: &KitchenConfig,
         episode_seed: u64,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, NotAnAssistant> {
         let drivable = method.insight() == Insight::None && !method.reads_the_human();
         drivable.then(|| Self::with_insight(world, method, config, episode_seed)).flatten().ok_or_else(|| {
-            Error::NotAnAssistant {
-                method: method.to_string(),
-                reason: "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)".into(),
-            }
+            NotAnAssistant::new(
+                &method.to_string(),
+                "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)",
+            )
         })
     }
 

@@ -16,7 +16,7 @@ use super::object::{Item, ItemState, Object};
 use super::recipe::{Ingredient, Process, Recipe};
 use super::rooms::Rooms;
 use super::MAX_STEPS;
-use crate::error::KitchenError;
+use crate::overcooked::error::KitchenError;
 
 /// The most agents a kitchen seats.
 pub const MAX_AGENTS: usize = 8;

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use super::object::Object;
 use super::recipe::{Ingredient, Process, Recipe};
-use crate::error::LevelError;
+use crate::overcooked::error::LevelError;
 
 /// Steps an item needs on a stove when the level has no `[cook_time]` section.
 pub const DEFAULT_COOK_TIME: u16 = 4;

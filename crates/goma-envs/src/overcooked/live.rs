@@ -8,6 +8,7 @@ use serde_json::json;
 
 use super::agents::{KitchenConfig, KitchenMessage};
 use super::env::{KitchenAssistantPolicy, KitchenWorld};
+use super::error::KitchenError;
 use super::kitchen::Action;
 use super::level::{Level, Pos};
 use super::phrase;
@@ -37,7 +38,7 @@ impl KitchenLive {
         run: u32,
         seed: u64,
         config: &KitchenConfig,
-    ) -> Result<KitchenLive, crate::error::Error> {
+    ) -> Result<KitchenLive, KitchenError> {
         let team = method != OvercookedMethod::Single;
         let world = KitchenWorld::new(level, if team { 2 } else { 1 })?;
         let seed = episode_seed(level, run, seed);

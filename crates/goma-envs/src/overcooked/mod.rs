@@ -119,6 +119,7 @@
 pub mod agents;
 pub mod builtin;
 pub mod env;
+pub mod error;
 pub mod goma;
 pub mod joint;
 pub mod kitchen;
@@ -152,7 +153,7 @@ pub use recipe::{Ingredient, Process, Recipe};
 pub use rooms::Rooms;
 pub use runner::{evaluate, run_episode, run_episode_timed, run_episode_watched, DecisionTimes, OvercookedMethod};
 
-pub use crate::error::{KitchenError, LevelError};
+pub use error::{KitchenError, LevelError};
 
 /// Steps after which an episode ends, delivered or not (gym-cooking's limit).
 pub const MAX_STEPS: u16 = 100;

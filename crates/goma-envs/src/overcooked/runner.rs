@@ -49,10 +49,10 @@ use super::level::Level;
 use super::speaker::{HeuristicSpeaker, Silent, Speaker};
 use super::work::{ASSISTANT, HUMAN};
 use super::MAX_STEPS;
-use crate::error::KitchenError;
 pub use crate::experiment::eval::stable_hash;
 use crate::experiment::eval::{EpisodeRecord, UTTERANCE_COST};
 use crate::experiment::step_log::{sent, AgentStep, SentMessage, StepLog};
+use crate::overcooked::error::KitchenError;
 
 /// The methods of the Overcooked experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -417,7 +417,7 @@ pub fn evaluate(
     seed: u64,
     config: &KitchenConfig,
     control: &crate::experiment::eval::Control<'_>,
-) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError> {
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError<KitchenError>> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
     // joint-optimal plays the same plan in every run of a level: searched once.
     let plans: Vec<OnceLock<JointPlan>> = levels.iter().map(|_| OnceLock::new()).collect();

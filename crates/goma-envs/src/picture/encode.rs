@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::frame::{Frame, Rgb};
-use crate::error::PictureError;
+use crate::picture::error::PictureError;
 
 /// A picture file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -24,8 +24,8 @@ use serde::Deserialize;
 use super::encode::{self, Format};
 use super::font::{load_font, FAMILY as FONT};
 use super::frame::Frame;
-use crate::error::PictureError;
 use crate::experiment::eval::TESTED;
+use crate::picture::error::PictureError;
 use crate::study::ratings::{RatingSummary, ITEMS, SCALE, TITLES};
 
 /// `summary.json` as `goma eval --out` writes it (only the fields the figure needs).

@@ -13,9 +13,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::frame::Frame;
-use crate::error::HouseholdError;
 use crate::experiment::step_log::SentMessage;
 use crate::household::env::World;
+use crate::household::error::HouseholdError;
 use crate::household::geometry::{PlanProjection, Rect};
 use crate::household::graph::NodeId;
 use crate::household::plan::{text_picture, Deed, FloorPlan, PlanItem, PlanKind, Trace};

@@ -6,7 +6,31 @@ use std::sync::OnceLock;
 
 use plotters::style::FontStyle;
 
-use crate::error::FontError;
+/// No usable font for a picture's text; cloneable, as the font is
+/// looked up once a process.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FontError {
+    /// No font at any usual path and no `GOMA_FONT`.
+    #[error(
+        "no font for the figure's text: install DejaVu Sans (apt-get install fonts-dejavu-core) \
+         or set GOMA_FONT to a .ttf file"
+    )]
+    Missing,
+    /// The font file cannot be read.
+    #[error("GOMA_FONT {}: cannot read: {msg}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error, as text.
+        msg: String,
+    },
+    /// The file is not a TrueType font.
+    #[error("{}: not a TrueType font", path.display())]
+    NotTrueType {
+        /// The file.
+        path: PathBuf,
+    },
+}
 
 /// The family name text styles use once [`load_font`] succeeded, e.g. `(FAMILY, 18)`.
 pub const FAMILY: &str = "sans-serif";

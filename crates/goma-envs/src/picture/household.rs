@@ -14,11 +14,11 @@ use super::encode::{self, Format};
 use super::floor_plan::{self, Panel, Text};
 use super::frame::Frame;
 use super::EpisodePictures;
-use crate::error::{Error, PictureError};
 use crate::experiment::eval::EpisodeRecord;
 use crate::household::agents::HouseholdConfig;
 use crate::household::plan::{FloorPlan, Trace};
 use crate::household::{self, Episode, HouseholdMethod};
+use crate::picture::error::PictureError;
 
 /// Width in pixels of one method's plan.
 pub const PANEL_WIDTH: u32 = 720;
@@ -64,13 +64,13 @@ pub fn render_episodes(
     seed: u64,
     config: &HouseholdConfig,
     out: &Path,
-) -> Result<EpisodePictures, Error> {
+) -> Result<EpisodePictures, PictureError> {
     let format = Format::of(out, &[Format::Svg, Format::Png])?;
     if methods.is_empty() {
-        return Err(PictureError::NoMethod.into());
+        return Err(PictureError::NoMethod);
     }
     let plan = FloorPlan::of(&episode.graph, &episode.name)?;
-    super::font::load_font().map_err(PictureError::from)?;
+    super::font::load_font()?;
     let traced: Vec<TracedEpisode> =
         methods.iter().map(|&m| trace_episode(episode, &plan, m, run, seed, config)).collect();
     let panels: Vec<Panel<'_>> =

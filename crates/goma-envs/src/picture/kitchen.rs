@@ -13,12 +13,12 @@ use std::path::Path;
 use super::encode::{self, Format};
 use super::frame::{Frame, Rgb};
 use super::EpisodePictures;
-use crate::error::{Error, PictureError};
 use crate::overcooked::agents::KitchenConfig;
 use crate::overcooked::env::KitchenWorld;
 use crate::overcooked::render::{self, SEAT_COLOURS};
 use crate::overcooked::runner::KitchenStepLog;
 use crate::overcooked::{self, Level, OvercookedMethod, MAX_STEPS};
+use crate::picture::error::PictureError;
 
 /// Height of the strip under the kitchen, in pixels.
 pub const STRIP_PX: usize = 14;
@@ -37,10 +37,10 @@ pub fn render_episodes(
     seed: u64,
     config: &KitchenConfig,
     out: &Path,
-) -> Result<EpisodePictures, Error> {
+) -> Result<EpisodePictures, PictureError> {
     let format = Format::of(out, &[Format::Gif, Format::Png])?;
     if methods.is_empty() {
-        return Err(PictureError::NoMethod.into());
+        return Err(PictureError::NoMethod);
     }
     let mut played = Vec::new();
     for &method in methods {
@@ -94,7 +94,13 @@ fn side_by_side(played: &[Played]) -> (Vec<Frame>, Vec<String>) {
 }
 
 /// One method's frames (the start, then one a step), their notes and its record.
-fn play(level: &Level, method: OvercookedMethod, run: u32, seed: u64, config: &KitchenConfig) -> Result<Played, Error> {
+fn play(
+    level: &Level,
+    method: OvercookedMethod,
+    run: u32,
+    seed: u64,
+    config: &KitchenConfig,
+) -> Result<Played, PictureError> {
     let (mut frames, mut notes) = (Vec::new(), Vec::new());
     let mut watch = |world: &KitchenWorld, step: Option<&KitchenStepLog>| {
         frames.push(with_strip(&render::render(world.kitchen()), world.t(), step));

@@ -17,6 +17,7 @@
 //! Every error is a [`PictureError`] (or, for the episode played, the domain's own).
 
 pub mod encode;
+pub mod error;
 pub mod fig3;
 pub mod floor_plan;
 pub mod font;
@@ -30,8 +31,9 @@ pub use encode::Format;
 pub use font::load_font;
 pub use frame::{Frame, Rgb};
 
-pub use crate::error::{FontError, PictureError};
 use crate::experiment::eval::EpisodeRecord;
+pub use error::PictureError;
+pub use font::FontError;
 
 /// What drawing an episode wrote.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,9 +13,30 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::RatingError;
 use crate::experiment::eval::EpisodeRecord;
 use crate::experiment::stats::{ci95, mean};
+
+/// A rating of the human study that is not one: an item off the 7-point Likert scale, or a line
+/// of a ratings CSV that cannot be read .
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RatingError {
+    /// An item's score outside 1..=7.
+    #[error("rating item `{item}`: {value} is not on the 7-point scale (1 to 7)")]
+    Scale {
+        /// The item, one of [`crate::study::ratings::ITEMS`].
+        item: String,
+        /// The score given.
+        value: i64,
+    },
+    /// A line of a ratings CSV that cannot be read.
+    #[error("ratings CSV line {line}: {msg}")]
+    Csv {
+        /// 1-based line number (where the record starts).
+        line: usize,
+        /// What is wrong, naming the field.
+        msg: String,
+    },
+}
 
 /// The four Likert items, in the order of the CSV columns and of the figure's panels.
 pub const ITEMS: [&str; 4] = ["helpful", "understands", "useful", "too_much"];
