@@ -42,7 +42,7 @@ pub use belief::{Belief, Categorical};
 pub use goal::{GoalId, GoalPosterior};
 pub use mind::{
     decide_by_playouts, Agent, BoltzmannActions, ConfigError, Decision, GoalCheckpoint, GoalLikelihood, GomaConfig,
-    GomaDomain, Mind, Planned, PlayoutConfig, PlayoutDecision, Sample, Scored, TeamCost, ValueDecision,
+    GomaDomain, Mind, PlayoutConfig, PlayoutDecision, Sample, Scored,
 };
 pub use policy::{kl, Policy};
 pub use seed::{copy_rng, derive_seed, seeded_rng, Rng};

@@ -17,9 +17,7 @@ use crate::seed::{derive_seed, seeded_rng, Rng};
 use crate::utterance::Utterance;
 
 pub mod playout;
-mod value;
 pub use playout::{decide_by_playouts, PlayoutConfig, PlayoutDecision, Sample};
-pub use value::{Planned, TeamCost, ValueDecision};
 
 /// Whose plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]

@@ -266,7 +266,7 @@ impl HouseholdHuman {
         let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
         let w = world.world()?;
-        let ep_seed = household::runner::episode_seed(&w.episode, run, seed);
+        let ep_seed = goma_envs::experiment::eval::episode_seed(&w.episode.name, run, seed);
         let policy = if asks_for_help {
             household::env::HumanPolicy::with_assistant(&w, &config, ep_seed)
         } else {
@@ -326,7 +326,7 @@ impl HouseholdAssistant {
         let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.household().map_err(PyGomaError::from)?;
         let w = world.world()?;
-        let ep_seed = household::runner::episode_seed(&w.episode, run, seed);
+        let ep_seed = goma_envs::experiment::eval::episode_seed(&w.episode.name, run, seed);
         let policy = household::env::AssistantPolicy::new(&w, m, &config, ep_seed).map_err(PyGomaError::from)?;
         Ok(Self {
             policy: Shared::new("HouseholdAssistant", policy),

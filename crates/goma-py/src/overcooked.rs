@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use goma_envs::experiment::eval::episode_seed;
 use goma_envs::overcooked::env::{KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
-use goma_envs::overcooked::runner::episode_seed;
 use goma_envs::overcooked::{self, Level, OvercookedMethod};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -229,7 +229,7 @@ impl OvercookedHuman {
         let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = kitchen.world()?;
-        let episode = episode_seed(world.level(), run, seed);
+        let episode = episode_seed(world.level().name(), run, seed);
         let policy = KitchenHumanPolicy::new(&world, seat, &config, episode).map_err(PyGomaError::from)?;
         Ok(Self { policy: Shared::new("OvercookedHuman", policy), made_for: kitchen.made_for.clone() })
     }
@@ -279,7 +279,7 @@ impl OvercookedAssistant {
         let (run, seed) = run_and_seed(run, seed)?;
         let config = self::settings(settings)?.overcooked().map_err(PyGomaError::from)?;
         let world = kitchen.world()?;
-        let episode = episode_seed(world.level(), run, seed);
+        let episode = episode_seed(world.level().name(), run, seed);
         let policy = KitchenAssistantPolicy::new(&world, method, &config, episode).map_err(PyGomaError::from)?;
         Ok(Self { policy: Shared::new("OvercookedAssistant", policy), made_for: kitchen.made_for.clone(), method })
     }

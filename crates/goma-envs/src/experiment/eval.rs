@@ -17,6 +17,13 @@ pub fn stable_hash(name: &str) -> u64 {
     fnv1a(FNV_OFFSET, name.as_bytes())
 }
 
+/// The seed of run `run` of the scenario named `scenario` from base seed `seed`, in both
+/// domains: it follows the scenario's name, not its place in a list, so every method meets the
+/// same human for the same scenario and run; the human and the assistant both draw from it.
+pub fn episode_seed(scenario: &str, run: u32, seed: u64) -> u64 {
+    goma_core::derive_seed(seed, &[stable_hash(scenario), u64::from(run)])
+}
+
 /// The 64-bit FNV-1a offset basis: the hash of no bytes.
 pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 

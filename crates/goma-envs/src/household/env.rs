@@ -787,7 +787,7 @@ mod tests {
         let config = HouseholdConfig::default();
         for ep in builtin_episodes().unwrap().into_iter().take(5) {
             let (record, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 0, &config);
-            let seed = super::super::runner::episode_seed(&ep, 0, 0);
+            let seed = crate::experiment::eval::episode_seed(&ep.name, 0, 0);
             let mut world = World::new(ep.clone());
             let mut human = HumanPolicy::new(&world, &config, seed);
             while !world.is_done() {
@@ -807,7 +807,7 @@ mod tests {
         {
             for ep in builtin_episodes().unwrap().into_iter().take(3) {
                 let (record, _) = run_episode(&ep, 0, method, 1, 0, &config);
-                let seed = super::super::runner::episode_seed(&ep, 1, 0);
+                let seed = crate::experiment::eval::episode_seed(&ep.name, 1, 0);
                 let mut world = World::new(ep.clone());
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();
@@ -913,7 +913,7 @@ mod tests {
         let (mut own_parts, mut their_parts) = (0, 0);
         for ep in builtin_episodes().unwrap() {
             for run in 0..2 {
-                let seed = super::super::runner::episode_seed(&ep, run, 0);
+                let seed = crate::experiment::eval::episode_seed(&ep.name, run, 0);
                 let world = World::new(ep.clone());
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let a = AssistantPolicy::new(&world, HouseholdMethod::NoComm, &config, seed).unwrap();
@@ -1012,7 +1012,7 @@ mod tests {
         for method in
             [HouseholdMethod::Goma, HouseholdMethod::NoComm, HouseholdMethod::GoalAgnostic, HouseholdMethod::Coela]
         {
-            let seed = super::super::runner::episode_seed(&ep, 0, 0);
+            let seed = crate::experiment::eval::episode_seed(&ep.name, 0, 0);
             let mut world = World::new(ep.clone());
             let mut human = HumanPolicy::with_assistant(&world, &config, seed);
             let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();

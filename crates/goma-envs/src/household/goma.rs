@@ -8,7 +8,7 @@
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
-use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Planned, Rng, TeamCost, Utterance, Vocabulary};
+use goma_core::{Agent, Belief, Categorical, GoalId, GomaDomain, Rng, Utterance, Vocabulary};
 
 use super::agents::{guess_off_targets, tasks_with_need};
 use super::belief::observe_into;
@@ -198,23 +198,6 @@ impl HouseholdView<'_> {
         let cost = if cost.is_finite() { cost } else { 0.0 };
         self.memo.costs.lock().expect("plan memo").insert(key, cost);
         cost
-    }
-}
-
-/// GOMA-value's team cost in the household: the two agents act at once, one macro action each a
-/// step, and the episode ends when the goal holds, so the team's remaining steps are predicted
-/// as the *later* of the two agents' plan costs ([`HouseholdView::plan_cost`]): the human's on
-/// its belief and determinisation, the assistant's on its own, each toward the work it does now
-/// (the human its own part, the assistant the request; then the rest). `world` is not read: the
-/// planner's own model already prices a location an agent only guesses ([`GUESS_COST`] more
-/// than one it knows), and that is the only model of a guess the agents plan with.
-///
-/// [`GUESS_COST`]: super::planner::GUESS_COST
-impl TeamCost for HouseholdView<'_> {
-    fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, _world: &[usize], goal: GoalId) -> f64 {
-        let h = self.plan_cost(Agent::Human, human.belief, human.sample, goal);
-        let r = self.plan_cost(Agent::Robot, robot.belief, robot.sample, goal);
-        h.max(r)
     }
 }
 

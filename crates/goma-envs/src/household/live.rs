@@ -9,8 +9,8 @@ use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
 use super::phrase;
-use super::runner::{episode_seed, HouseholdMethod, MAX_STEPS};
-use crate::experiment::eval::EpisodeRecord;
+use super::runner::{team_step, HouseholdMethod, HumanSeat, MAX_STEPS};
+use crate::experiment::eval::{episode_seed, EpisodeRecord};
 use crate::study::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// A household trial in progress.
@@ -39,7 +39,7 @@ impl HouseholdLive {
         config: &HouseholdConfig,
     ) -> Result<HouseholdLive, crate::refusal::NotAnAssistant> {
         let world = start.clone();
-        let seed = episode_seed(&world.episode, run, seed);
+        let seed = episode_seed(&world.episode.name, run, seed);
         let assistant = if method.is_team() { Some(AssistantPolicy::new(&world, method, config, seed)?) } else { None };
         Ok(HouseholdLive { world, method, run, seed, assistant, utterances: 0, asked: Vec::new(), last_error: None })
     }
@@ -127,23 +127,15 @@ impl Live for HouseholdLive {
         let index = self.action_index(action)?;
         let heard = self.messages(heard)?;
         let h = index.checked_sub(1).map(|i| self.world.actions()[i].clone());
-        let (a, says) = match self.assistant.as_mut() {
-            Some(p) => {
-                p.listen(&self.world, &heard);
-                p.perceive(&self.world);
-                p.respond_line(&self.world, h.as_ref(), None)
-            }
-            None => (None, Vec::new()),
-        };
         let t = self.world.t;
+        let step = team_step(&mut self.world, HumanSeat::Person(h), self.assistant.as_mut(), &heard, &mut |_, _| {});
         let text =
             |l: &Option<ScriptLine>| l.as_ref().map_or_else(|| "wait".to_string(), |l| describe(&self.world.graph, l));
+        let [h, a] = &step.lines;
         let (human_action, assistant_action) =
-            (text(&h), if self.assistant.is_some() { text(&a) } else { String::new() });
-        let [human_error, assistant_error] = self.world.step_lines([h, a]);
-        if let Some(p) = self.assistant.as_mut() {
-            p.take_outcomes(&self.world);
-        }
+            (text(h), if self.assistant.is_some() { text(a) } else { String::new() });
+        let [human_error, assistant_error] = step.errors;
+        let says = step.assistant_says;
         self.utterances += says.len() as u32;
         self.asked = says
             .iter()

@@ -36,6 +36,7 @@ use super::assistant::Helper;
 use super::env::{AssistantPolicy, HumanPolicy, World};
 use super::goal::{goal_satisfied, Goal};
 use super::layout::{relocate, Layout};
+use super::runner::{team_step, HumanSeat};
 use super::speaker::{utterance_speech, Scene, Speech};
 use crate::experiment::eval::UTTERANCE_COST;
 use crate::experiment::step_log::UtteranceScore;
@@ -162,14 +163,8 @@ impl Start<'_> {
         let mut steps = 1;
         let limit = super::runner::MAX_STEPS;
         while !goal_satisfied(&goal, &world.graph) && world.t < limit && steps < horizon {
-            let step = super::runner::team_step(
-                &mut world,
-                &mut human,
-                Some(&mut assistant),
-                &to_human,
-                &to_assistant,
-                &mut |_, _| {},
-            );
+            let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+            let step = team_step(&mut world, seat, Some(&mut assistant), &to_assistant, &mut |_, _| {});
             to_human = step.assistant_says;
             to_assistant = step.human_says;
             steps += 1;

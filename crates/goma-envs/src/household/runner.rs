@@ -5,20 +5,20 @@
 
 use std::collections::BTreeMap;
 
-use goma_core::derive_seed;
 use serde::Serialize;
 
 use super::agents::HouseholdConfig;
 use super::assistant::{DecisionSnapshot, Helper};
 use super::env::{AssistantPolicy, GoalProbability, HumanPolicy, MindReport, World};
 use super::episode::Episode;
+use super::executor::ScriptLine;
 use super::goal::goal_classes;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::layout::Layout;
 use super::message::Message;
 use super::plan::SEAT_IDS;
 use super::speaker::{self, Speaker};
-use crate::experiment::eval::EpisodeRecord;
+use crate::experiment::eval::{episode_seed, EpisodeRecord};
 use crate::experiment::step_log::{sent, AgentStep, StepLog};
 
 /// Step limit of a household episode.
@@ -175,7 +175,7 @@ fn play(
     watch: &mut StepWatcher<'_>,
 ) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
     let mut world = World::new(episode.clone());
-    let ep_seed = episode_seed(episode, run, seed);
+    let ep_seed = episode_seed(&episode.name, run, seed);
     let mut human = if method.is_team() {
         HumanPolicy::with_assistant(&world, config, ep_seed)
     } else {
@@ -188,7 +188,8 @@ fn play(
     watch(&world, None);
     while !world.is_done() {
         let t = world.t;
-        let step = team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, hook);
+        let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+        let step = team_step(&mut world, seat, assistant.as_mut(), &to_assistant, hook);
         utterances += step.assistant_says.len() as u32;
         log.push(step_log(t, &world, step.errors, &step.human_says, &step.assistant_says, assistant.as_ref()));
         watch(&world, log.last());
@@ -198,8 +199,10 @@ fn play(
     (record(&world, method, run, ep_seed, utterances), log)
 }
 
-/// What one team step did: each seat's failure message and what each agent said.
+/// What one team step did: each seat's line, its failure message and what each agent said.
 pub(crate) struct TeamStep {
+    /// Each seat's line (`None`: nothing).
+    pub lines: [Option<ScriptLine>; 2],
     /// Each seat's failure message (`None`: it did it, or did nothing).
     pub errors: [Option<String>; 2],
     /// The human's messages (they reach the assistant at the next step).
@@ -208,31 +211,50 @@ pub(crate) struct TeamStep {
     pub assistant_says: Vec<Message>,
 }
 
+/// Who is in the human's seat for a step.
+pub(crate) enum HumanSeat<'h> {
+    /// The simulated human, taking in `heard` (the assistant's messages of the last step); a
+    /// speaker that reads the human is shown it.
+    Simulated {
+        /// Its policy.
+        human: &'h mut HumanPolicy,
+        /// What it hears.
+        heard: &'h [Message],
+    },
+    /// A person, who chose `line` and whose chat is the assistant's `to_assistant`.
+    Person(Option<ScriptLine>),
+}
+
 /// One step of the team in the household's order, the one every loop over the step API
-/// takes (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, perceives
-/// and chooses; the assistant takes in `to_assistant`, perceives, is shown to `hook`, speaks
-/// and chooses (seeing the human's choice); the world does both, the human first; the
-/// assistant takes in the outcomes.
+/// takes (the batch runner, GOMA-value's play-outs, a person's trial): the human's seat
+/// chooses; the assistant takes in `to_assistant`, perceives, is shown to `hook`, speaks and
+/// chooses (seeing the human's choice); the world does both, the human first; the assistant
+/// takes in the outcomes.
 pub(crate) fn team_step(
     world: &mut World,
-    human: &mut HumanPolicy,
+    seat: HumanSeat<'_>,
     assistant: Option<&mut AssistantPolicy>,
-    to_human: &[Message],
     to_assistant: &[Message],
     hook: &mut AssistantHook<'_>,
 ) -> TeamStep {
-    let (h, human_says) = human.step_line(world, to_human);
+    let (h, human_says, mind) = match seat {
+        HumanSeat::Simulated { human, heard } => {
+            let (line, says) = human.step_line(world, heard);
+            (line, says, Some(&*human))
+        }
+        HumanSeat::Person(line) => (line, Vec::new(), None),
+    };
     let Some(p) = assistant else {
-        let errors = world.step_lines([h, None]);
-        return TeamStep { errors, human_says, assistant_says: Vec::new() };
+        let errors = world.step_lines([h.clone(), None]);
+        return TeamStep { lines: [h, None], errors, human_says, assistant_says: Vec::new() };
     };
     p.listen(world, to_assistant);
     p.perceive(world);
     hook(world, p);
-    let (a, assistant_says) = p.respond_line(world, h.as_ref(), Some(human.human()));
-    let errors = world.step_lines([h, a]);
+    let (a, assistant_says) = p.respond_line(world, h.as_ref(), mind.map(HumanPolicy::human));
+    let errors = world.step_lines([h.clone(), a.clone()]);
     p.take_outcomes(world);
-    TeamStep { errors, human_says, assistant_says }
+    TeamStep { lines: [h, a], errors, human_says, assistant_says }
 }
 
 /// The record of `world`'s episode as it stands, played by `method` in run `run` with the
@@ -336,12 +358,6 @@ pub fn value_benchmark_states(
         run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, config, &mut hook);
     }
     Ok(states)
-}
-
-/// The seed of run `run` of `episode` from base seed `seed` (it follows the episode's name, not
-/// its place in a list); the human and the assistant both draw from it.
-pub fn episode_seed(episode: &Episode, run: u32, seed: u64) -> u64 {
-    derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)])
 }
 
 /// The layout the agents of `episode` plan on: its start graph's rooms and furniture, and the

@@ -303,11 +303,6 @@ impl ProgressBelief {
     /// One step: own items from the kitchen (its room), the other's by the prior and what the
     /// pass-through counters show; the sample advances with the prior and is redrawn where ruled out.
     pub fn update(&mut self, plan: &WorkSplit, kitchen: &Kitchen, rng: &mut Rng) {
-        self.update_walking(plan, kitchen, &mut Walk::Drawn(rng));
-    }
-
-    /// [`ProgressBelief::update`] with the sample moved by `walk`.
-    pub(crate) fn update_walking(&mut self, plan: &WorkSplit, kitchen: &Kitchen, walk: &mut Walk<'_>) {
         let truth: Vec<usize> = plan.stages(kitchen).into_iter().map(|s| s as usize).collect();
         let before = self.sample.clone();
         let other = if self.seat == HUMAN { ASSISTANT } else { HUMAN };
@@ -318,11 +313,12 @@ impl ProgressBelief {
                 self.sample[j] = truth[j];
                 continue;
             }
-            // The sample walks along the same chain, redrawn where the belief rules it out.
-            self.sample[j] = walk.step(plan, j, self.sample[j], sample_hands);
+            // The sample walks along the same chain (each stage left with the prior's probability,
+            // one draw), redrawn from the belief where it rules the sample out.
+            self.sample[j] = plan.walk_sample(j, self.sample[j], sample_hands, rng);
             let f = self.belief.factor(j);
             if f.prob(self.sample[j]) <= 1e-9 {
-                self.sample[j] = walk.redraw(j, f);
+                self.sample[j] = f.sample(rng);
             }
         }
         if plan.items_of(other).any(|j| before[j] != self.sample[j]) {
@@ -378,48 +374,6 @@ impl ProgressBelief {
         }
         let stages = self.planner.timing_stages(plan, self.seat, &self.belief, &self.sample, self.h_max);
         self.planner.picture(kitchen, plan, self.seat, &stages, self.waited)
-    }
-}
-
-/// How a committed sample of the other room moves along the prior progress chain each step.
-pub(crate) enum Walk<'a> {
-    /// As the agents do: each stage is left with the prior's probability (one draw), and a
-    /// sample the belief rules out is redrawn from it.
-    Drawn(&'a mut Rng),
-    /// The prior's nominal trajectory, for predictions without draws ([`super::rollout::play_out`]):
-    /// each step adds the probability of leaving the current stage to the item's progress in it
-    /// (`progress[j]`), and the stage is left once that reaches 1 (after its expected duration);
-    /// a sample the belief rules out becomes the belief's most likely stage.
-    Nominal(&'a mut [f64]),
-}
-
-impl Walk<'_> {
-    fn step(&mut self, plan: &WorkSplit, j: usize, stage: usize, hands: f64) -> usize {
-        match self {
-            Walk::Drawn(rng) => plan.walk_sample(j, stage, hands, rng),
-            Walk::Nominal(progress) => {
-                let Some(p) = progress.get_mut(j) else { return stage };
-                *p += plan.leave(j, stage, hands);
-                if stage < 4 && *p >= 1.0 - 1e-9 {
-                    *p = 0.0;
-                    plan.next_stage(j, stage)
-                } else {
-                    stage
-                }
-            }
-        }
-    }
-
-    fn redraw(&mut self, j: usize, belief: &Categorical) -> usize {
-        match self {
-            Walk::Drawn(rng) => belief.sample(rng),
-            Walk::Nominal(progress) => {
-                if let Some(p) = progress.get_mut(j) {
-                    *p = 0.0;
-                }
-                belief.argmax()
-            }
-        }
     }
 }
 

@@ -225,7 +225,7 @@ pub struct KitchenHumanPolicy {
 
 impl KitchenHumanPolicy {
     /// The human on `seat` of `world` (at its start), seeded as that seat of the episode with
-    /// seed `episode_seed` ([`super::runner::episode_seed`]).
+    /// seed `episode_seed` ([`crate::experiment::eval::episode_seed`]).
     pub fn new(
         world: &KitchenWorld,
         seat: usize,
@@ -492,7 +492,8 @@ pub struct AssistantMind {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::overcooked::runner::{episode_seed, run_episode};
+    use crate::experiment::eval::episode_seed;
+    use crate::overcooked::runner::run_episode;
     use crate::overcooked::work::HUMAN;
     use crate::overcooked::{builtin_level, builtin_levels};
 
@@ -500,7 +501,7 @@ mod tests {
     /// symbolic messages, the policies created from the world.
     fn python_loop(level: &Level, method: OvercookedMethod, run: u32) -> (u16, u32, u32, Vec<Vec<String>>) {
         let config = KitchenConfig::default();
-        let seed = episode_seed(level, run, 0);
+        let seed = episode_seed(level.name(), run, 0);
         let team = method != OvercookedMethod::Single;
         let mut world = KitchenWorld::new(level, if team { 2 } else { 1 }).unwrap();
         let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap().with_insight(method.insight());
@@ -638,7 +639,7 @@ mod tests {
         let config = KitchenConfig::default();
         let level = builtin_level("burger").unwrap();
         for method in [OvercookedMethod::Goma, OvercookedMethod::GomaValue, OvercookedMethod::HeurComm] {
-            let seed = episode_seed(&level, 0, 0);
+            let seed = episode_seed(level.name(), 0, 0);
             let mut world = KitchenWorld::new(&level, 2).unwrap();
             let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap();
             let mut assistant = KitchenAssistantPolicy::new(&world, method, &config, seed).unwrap();

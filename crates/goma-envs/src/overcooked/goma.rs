@@ -22,17 +22,15 @@ use std::sync::Mutex;
 
 use goma_core::belief::Belief;
 use goma_core::goal::{GoalId, GoalPosterior};
-use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind, Planned, TeamCost};
+use goma_core::mind::{Agent, GomaConfig, GomaDomain, Mind};
 use goma_core::utterance::Utterance;
 use goma_core::{derive_seed, seeded_rng, Rng};
 
-use super::agents::{observe_progress, start_belief, KitchenConfig, KitchenMessage, Planner, ProgressBelief};
+use super::agents::{observe_progress, start_belief, KitchenConfig, KitchenMessage, Planner};
 use super::kitchen::{Action, Kitchen};
 use super::planner::{self, Ctx};
-use super::rollout::{fill_plate, imagine_room, picture_after, play_out};
+use super::rollout::{fill_plate, imagine_room};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
-#[cfg(test)]
-use crate::experiment::eval::UTTERANCE_COST;
 use crate::experiment::step_log::{symbolic_scores, UtteranceScore};
 
 /// Costs-to-go of the five actions.
@@ -57,8 +55,6 @@ pub struct KitchenDomain<'a> {
     pub h_max: f64,
     /// The human's costs-to-go by the stages it times against (they depend on nothing else).
     human_memo: Mutex<HashMap<Vec<usize>, ActionValues>>,
-    /// Team costs by their inputs (see [`TeamCost`] for [`KitchenDomain`]).
-    team_memo: Mutex<HashMap<Vec<u64>, f64>>,
 }
 
 impl<'a> KitchenDomain<'a> {
@@ -73,7 +69,6 @@ impl<'a> KitchenDomain<'a> {
             planner: Planner::default(),
             h_max: GomaConfig::default().h_max,
             human_memo: Mutex::new(HashMap::new()),
-            team_memo: Mutex::new(HashMap::new()),
         }
     }
 
@@ -133,57 +128,6 @@ impl GomaDomain for KitchenDomain<'_> {
 
     fn observe_human(&self, particle: &mut Belief, state: &[usize], _rng: &mut Rng) {
         observe_progress(self.plan, HUMAN, particle, state);
-    }
-}
-
-/// The team's remaining cost as the shared planner predicts it — GOMA-value's estimator
-/// ([`Mind::decide_by_value`]).
-///
-/// The kitchen taken as true is the assistant's picture ([`picture_after`]): its own room as it
-/// is, the human's rebuilt from `world` (the assistant's determinisation, with a request's
-/// answer in it). On it the rest of the episode is played out ([`play_out`]) with both agents
-/// on the configured planner, each timing its hot items on its own picture: the human from
-/// `human` (a particle of its belief, with a share merged in, and its determinisation; its
-/// preference order and plates passed unknown: index order, none), the assistant from `robot`
-/// (with a request's answer merged in). After each step each agent sees its own room and
-/// updates its belief of the other by the prior progress model ([`ProgressBelief::update`]),
-/// as the simulated agents do; nobody speaks, dawdles or errs. The cost is the paper's, in the
-/// units episodes are scored in: the steps until every dish is delivered plus the delivered
-/// dishes' coldness (without utterances); infinite — no prediction — when the planner cannot
-/// finish the imagined kitchen by the step limit (an artefact of a picture, e.g. an item
-/// pictured assembled out of sight; GOMA-value then counts that particle as saving nothing). The utterance is
-/// taken as heard from the first predicted step (in an episode it arrives one step later).
-/// Deterministic (a `prior` agent's committed sample follows the prior's nominal trajectory,
-/// not draws: with draws, the saving of an utterance was one noisy sample, and the best of
-/// several noisy savings was said far too often); predictions are memoised on their inputs.
-impl TeamCost for KitchenDomain<'_> {
-    fn team_cost(&self, human: Planned<'_>, robot: Planned<'_>, world: &[usize], _goal: GoalId) -> f64 {
-        let bits =
-            |b: &Belief| b.factors().iter().flat_map(|f| f.probs().iter().map(|p| p.to_bits())).collect::<Vec<_>>();
-        let as_u64 = |v: &[usize]| v.iter().map(|&x| x as u64).collect::<Vec<_>>();
-        let key = [bits(human.belief), as_u64(human.sample), bits(robot.belief), as_u64(robot.sample), as_u64(world)]
-            .join(&u64::MAX);
-        if let Some(c) = self.team_memo.lock().ok().and_then(|m| m.get(&key).copied()) {
-            return c;
-        }
-        let truth = picture_after(self.kitchen, self.plan, ASSISTANT, world, self.robot_waited);
-        let mind = |seat: usize, p: Planned<'_>, waited: u16| ProgressBelief {
-            seat,
-            belief: p.belief.clone(),
-            sample: p.sample.to_vec(),
-            sees_all: false,
-            waited,
-            planner: self.planner,
-            h_max: self.h_max,
-        };
-        let minds = [mind(HUMAN, human, 0), mind(ASSISTANT, robot, self.robot_waited)];
-        let mut plates = [0; 2];
-        plates[ASSISTANT] = self.robot_ctx.plates_sent;
-        let cost = play_out(&truth, self.plan, minds, plates).unwrap_or(f64::INFINITY);
-        if let Ok(mut m) = self.team_memo.lock() {
-            m.insert(key, cost);
-        }
-        cost
     }
 }
 
@@ -277,69 +221,5 @@ impl GomaAssistant {
         let message = KitchenMessage::from_utterance(&utterance);
         self.said = utterance;
         message
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::overcooked::builtin_level;
-    use crate::overcooked::level::CellKind;
-    use crate::overcooked::object::{Item, ItemState, Object};
-    use crate::overcooked::work::Stage;
-    use goma_core::belief::Categorical;
-    use goma_core::utterance::Utterance;
-
-    /// GOMA-value's decision in the burger kitchen at its start, except for the human's patty:
-    /// in its hand (fresh) or already cooking. The assistant knows every stage; every particle
-    /// of the human knows its own items and nothing of the assistant's, and guesses (its
-    /// sample) that they are assembled, far ahead of the truth (fresh).
-    fn value_decision(planner: Planner, patty_cooking: bool) -> (Utterance, WorkSplit) {
-        let mut k = Kitchen::new(&builtin_level("burger").unwrap(), 2).unwrap();
-        let plan = WorkSplit::new(&k);
-        let template = k.clone();
-        let patty = plan.items.iter().position(|it| it.name == "patty").unwrap();
-        let fresh = k.set_object(plan.items[patty].source, None).unwrap();
-        if patty_cooking {
-            let room = k.room_of_agent(HUMAN);
-            let stoves = k.layout().cells_of_kind(CellKind::Stove);
-            let stove = stoves.iter().copied().find(|&p| k.rooms().in_room(p, room)).unwrap();
-            let ingredient = fresh.unwrap().items()[0].ingredient;
-            k.set_object(stove, Some(Object::single(Item { ingredient, state: ItemState::Cooking { left: 3 } })))
-                .unwrap();
-        } else {
-            k.set_holding(HUMAN, fresh).unwrap();
-        }
-        let truth: Vec<usize> = plan.stages(&k).into_iter().map(|s| s as usize).collect();
-        let robot = Belief::new(truth.iter().map(|&s| Categorical::delta(5, s)).collect());
-        let mut human = robot.clone();
-        let mut guess = vec![0.0; 5];
-        guess[Stage::Assembled as usize] = 0.9;
-        guess[Stage::Ready as usize] = 0.1;
-        for j in plan.items_of(ASSISTANT) {
-            human.set_factor(j, Categorical::from_weights(guess.clone()).unwrap());
-        }
-        let mind = Mind::new(GoalPosterior::uniform(1), vec![human; 10], GomaConfig::default(), 5);
-        let mut domain = KitchenDomain::new(&plan, &k, &template, Ctx::default());
-        domain.planner = planner;
-        let d = mind.decide_by_value(&domain, &robot, &truth, UTTERANCE_COST, 11);
-        (d.utterance, plan)
-    }
-
-    #[test]
-    fn goma_value_speaks_where_a_share_shortens_the_teams_plan_and_is_silent_where_none_does() {
-        // About to cook the patty while the assistant's potato is still fresh: told so, the
-        // human (timing against its guess, `prior`) waits instead of letting the patty cool.
-        match value_decision(Planner::Prior, false) {
-            (Utterance::Share { factor, .. }, plan) => assert_eq!(plan.items[factor].name, "potato"),
-            (other, _) => panic!("expected a share of the potato, got {other:?}"),
-        }
-        // The same wrong guess once the patty is on the stove: no decision of the human's
-        // depends on it any more, so no message saves anything.
-        assert_eq!(value_decision(Planner::Prior, true).0, Utterance::None);
-        // An eager human forgets a share at its next step (the prior spreads it past h_max):
-        // one step of waiting saves one unit of coldness, no more than the message costs.
-        assert_eq!(value_decision(Planner::Eager, false).0, Utterance::None);
-        assert_eq!(value_decision(Planner::Eager, true).0, Utterance::None);
     }
 }

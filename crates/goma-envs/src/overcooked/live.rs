@@ -12,10 +12,10 @@ use super::error::KitchenError;
 use super::kitchen::Action;
 use super::level::{Level, Pos};
 use super::phrase;
-use super::runner::{episode_seed, OvercookedMethod};
+use super::runner::{team_step, HumanSeat, OvercookedMethod};
 use super::work::HUMAN;
 use super::MAX_STEPS;
-use crate::experiment::eval::EpisodeRecord;
+use crate::experiment::eval::{episode_seed, EpisodeRecord};
 use crate::study::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// An Overcooked trial in progress.
@@ -41,7 +41,7 @@ impl KitchenLive {
     ) -> Result<KitchenLive, KitchenError> {
         let team = method != OvercookedMethod::Single;
         let world = KitchenWorld::new(level, if team { 2 } else { 1 })?;
-        let seed = episode_seed(level, run, seed);
+        let seed = episode_seed(level.name(), run, seed);
         let assistant = if team { Some(KitchenAssistantPolicy::new(&world, method, config, seed)?) } else { None };
         Ok(KitchenLive { world, method, run, seed, assistant, utterances: 0 })
     }
@@ -157,15 +157,10 @@ impl Live for KitchenLive {
         let heard: Vec<KitchenMessage> =
             self.world.parse_messages(heard).map_err(|e| LiveError::Message(e.to_string()))?;
         let t = self.t();
-        let mut actions = vec![h];
-        let mut says = Vec::new();
-        if let Some(a) = self.assistant.as_mut() {
-            let (act, said) = a.step(&self.world, &heard);
-            actions.push(act);
-            says = said;
-        }
         // Every move is legal in the kitchen (into a wall or an agent it stays put).
-        self.world.step(&actions).map_err(|e| LiveError::Message(e.to_string()))?;
+        let step = team_step(&mut self.world, HumanSeat::Person(h), self.assistant.as_mut(), &heard, None)
+            .map_err(|e| LiveError::Message(e.to_string()))?;
+        let (actions, says) = (step.actions, step.assistant_says);
         self.utterances += says.len() as u32;
         let assistant_says = says
             .iter()

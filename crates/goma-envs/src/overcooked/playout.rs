@@ -34,6 +34,7 @@ use rand::seq::SliceRandom;
 use super::agents::{KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
 use super::env::{KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::rollout::picture;
+use super::runner::{team_step, HumanSeat};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
 use crate::experiment::eval::UTTERANCE_COST;
 
@@ -135,9 +136,8 @@ impl Start<'_> {
         let mut to_assistant = Vec::new();
         let mut steps = 1;
         while !world.is_done() && steps < horizon {
-            let Ok(step) =
-                super::runner::team_step(&mut world, &mut human, Some(&mut assistant), &to_human, &to_assistant, None)
-            else {
+            let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+            let Ok(step) = team_step(&mut world, seat, Some(&mut assistant), &to_assistant, None) else {
                 return f64::NAN;
             };
             to_human = step.assistant_says;

@@ -22,7 +22,7 @@
 //! wrong picture of the other room (what messages fix) shows up as coldness (started too
 //! early) or as lost steps (started too late).
 
-use super::agents::{plates_passed, ProgressBelief, Walk};
+use super::agents::plates_passed;
 use super::kitchen::{Action, Kitchen};
 use super::level::{CellKind, Pos};
 use super::object::{Item, ItemState, Object};
@@ -291,40 +291,4 @@ pub(crate) fn rollout(
         let steps = k.step_count() - start;
         Rollout { steps, cost: f64::from(steps) + f64::from(k.coldness()) }
     })
-}
-
-/// Play `world` to its end with both agents on the *gated* planner, each timing its hot items on
-/// its own picture of the kitchen: `minds[s]` is seat `s`'s belief of the other room, updated
-/// after every step from what that seat sees and the prior progress model
-/// ([`ProgressBelief::update`]; its committed sample follows the prior's nominal trajectory,
-/// [`Walk::Nominal`], so the prediction draws nothing), with no messages. `plates` are the
-/// plates each seat passed so far. Returns the paper's cost of the rest of the episode without
-/// utterances: the steps until every dish is delivered plus the delivered dishes' coldness;
-/// `None` when a dish is still missing at the step limit [`super::MAX_STEPS`] (an imagined kitchen
-/// the planner cannot finish, e.g. an item pictured as assembled out of sight that is not).
-pub(crate) fn play_out(
-    world: &Kitchen,
-    plan: &WorkSplit,
-    mut minds: [ProgressBelief; 2],
-    mut plates: [usize; 2],
-) -> Option<f64> {
-    let mut k = world.clone();
-    let start = k.step_count();
-    let mut progress = [vec![0.0; plan.items.len()], vec![0.0; plan.items.len()]];
-    let mut events = Vec::new();
-    while !k.is_done() {
-        let actions: Vec<Action> = minds
-            .iter()
-            .map(|m| m.best_action(plan, &k, plates[m.seat.min(1)], &[], bumped(&events, m.seat)))
-            .collect();
-        let out = k.step(&actions);
-        events.clone_from(&out.events);
-        for (m, p) in minds.iter_mut().zip(progress.iter_mut()) {
-            let seat = m.seat.min(1);
-            plates[seat] += plates_passed(&k, &out.events, seat);
-            m.note_action(actions[seat]);
-            m.update_walking(plan, &k, &mut Walk::Nominal(p));
-        }
-    }
-    k.all_delivered().then(|| f64::from(k.step_count() - start) + f64::from(k.coldness()))
 }

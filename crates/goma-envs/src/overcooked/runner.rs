@@ -50,7 +50,7 @@ use super::speaker::{HeuristicSpeaker, Silent, Speaker};
 use super::work::{ASSISTANT, HUMAN};
 use super::MAX_STEPS;
 pub use crate::experiment::eval::stable_hash;
-use crate::experiment::eval::{EpisodeRecord, UTTERANCE_COST};
+use crate::experiment::eval::{episode_seed, EpisodeRecord, UTTERANCE_COST};
 use crate::experiment::step_log::{sent, AgentStep, SentMessage, StepLog};
 use crate::overcooked::error::KitchenError;
 
@@ -174,12 +174,6 @@ pub struct KitchenState {
     pub coldness: u32,
 }
 
-/// The seed of episode `run` of `level` from base seed `seed` (it follows the level's name, not
-/// its place in a list).
-pub fn episode_seed(level: &Level, run: u32, seed: u64) -> u64 {
-    derive_seed(seed, &[stable_hash(level.name()), u64::from(run)])
-}
-
 /// The seed of the agent on `seat` in an episode with seed `episode`.
 pub(crate) fn seat_seed(episode: u64, seat: usize) -> u64 {
     derive_seed(episode, &[seat as u64 + 1])
@@ -246,7 +240,7 @@ fn play(
     mut times: Option<&mut DecisionTimes>,
     watch: &mut StepWatcher<'_>,
 ) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
-    let ep_seed = episode_seed(level, run, seed);
+    let ep_seed = episode_seed(level.name(), run, seed);
     if method == OvercookedMethod::JointOptimal {
         let plan = joint::plan(&Kitchen::new(level, 2)?, joint::BUDGET);
         return play_plan(level, run, ep_seed, &plan, watch);
@@ -261,8 +255,8 @@ fn play(
     watch(&world, None);
     while !world.is_done() {
         let t = world.t();
-        let step =
-            team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, times.as_deref_mut())?;
+        let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+        let step = team_step(&mut world, seat, assistant.as_mut(), &to_assistant, times.as_deref_mut())?;
         let messages = sent(world.symbolic(&step.human_says), world.symbolic(&step.assistant_says));
         utterances += step.assistant_says.len() as u32;
         let logged = step_log(&world, t, &step.actions, messages, assistant.as_ref());
@@ -311,29 +305,47 @@ pub(crate) struct TeamStep {
     pub assistant_says: Vec<KitchenMessage>,
 }
 
+/// Who is in the human's seat for a step.
+pub(crate) enum HumanSeat<'h> {
+    /// The simulated human, taking in `heard` (the assistant's messages of the last step); a
+    /// speaker that reads the human is shown it.
+    Simulated {
+        /// Its policy.
+        human: &'h mut KitchenHumanPolicy,
+        /// What it hears.
+        heard: &'h [KitchenMessage],
+    },
+    /// A person, who chose this action and whose chat is the assistant's `to_assistant`.
+    Person(Action),
+}
+
 /// One step of the team in the kitchen's order, the one every loop over the step API takes
-/// (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, looks and
-/// chooses; the assistant takes in `to_assistant`, looks, speaks (a speaker that reads the
-/// simulated human is shown it) and chooses; the kitchen steps both. Decision times go into
-/// `times` when given.
+/// (the batch runner, GOMA-value's play-outs, a person's trial): the human's seat chooses; the
+/// assistant takes in `to_assistant`, looks, speaks (a speaker that reads the simulated human
+/// is shown it) and chooses; the kitchen steps both. Decision times go into `times` when given.
 pub(crate) fn team_step(
     world: &mut KitchenWorld,
-    human: &mut KitchenHumanPolicy,
+    seat: HumanSeat<'_>,
     assistant: Option<&mut KitchenAssistantPolicy>,
-    to_human: &[KitchenMessage],
     to_assistant: &[KitchenMessage],
     mut times: Option<&mut DecisionTimes>,
 ) -> Result<TeamStep, KitchenError> {
-    let clock = std::time::Instant::now();
-    let (h, human_says) = human.step(world, to_human);
-    if let Some(ts) = times.as_deref_mut() {
-        ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
-    }
+    let (h, human_says, mind) = match seat {
+        HumanSeat::Simulated { human, heard } => {
+            let clock = std::time::Instant::now();
+            let (h, says) = human.step(world, heard);
+            if let Some(ts) = times.as_deref_mut() {
+                ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+            }
+            (h, says, Some(&*human))
+        }
+        HumanSeat::Person(h) => (h, Vec::new(), None),
+    };
     let mut actions = vec![h];
     let mut assistant_says = Vec::new();
     if let Some(a) = assistant {
         let clock = std::time::Instant::now();
-        let (act, says) = a.step_reading(world, to_assistant, Some(human.human()));
+        let (act, says) = a.step_reading(world, to_assistant, mind.map(KitchenHumanPolicy::human));
         actions.push(act);
         assistant_says = says;
         if let Some(ts) = times {
@@ -427,6 +439,6 @@ pub fn evaluate(
         }
         let kitchen = Kitchen::new(&levels[s], 2)?;
         let plan = plans[s].get_or_init(|| joint::plan(&kitchen, joint::BUDGET));
-        play_plan(&levels[s], r, episode_seed(&levels[s], r, seed), plan, &mut |_, _| {}).map(|(rec, _)| rec)
+        play_plan(&levels[s], r, episode_seed(levels[s].name(), r, seed), plan, &mut |_, _| {}).map(|(rec, _)| rec)
     })
 }
