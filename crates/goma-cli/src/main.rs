@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
-use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
+use goma_envs::domain::{self, BenchPlan, Domain, Planned, Scenarios};
 use goma_envs::experiment::eval::{self, Batch, BatchError, Control, EpisodeRecord};
 use goma_envs::experiment::grid::{Condition, GridPlan};
 use goma_envs::experiment::results::{self, Mode, ResultsDir};
@@ -563,9 +563,9 @@ fn eval(args: &EvalArgs) -> Result<()> {
     };
     let results = args.out.as_deref().map(|d| ResultsDir::open(d, mode).context("--out")).transpose()?;
     let pool = args.batch.pool()?;
-    let plans = domains.iter().map(|&d| Planned::of(d, args)).collect::<Result<Vec<_>>>()?;
+    let plans = domains.iter().map(|&d| planned(d, args)).collect::<Result<Vec<_>>>()?;
     if let Some(r) = &results {
-        r.begin(&manifest(&plans, args.batch.seed, &settings)?)?;
+        r.begin(&domain::manifest(&plans, args.batch.seed, &settings)?)?;
         if r.resumed() > 0 {
             eprintln!("{}: resuming, {} episode(s) already done", r.dir().display(), r.resumed());
         }
@@ -587,38 +587,15 @@ fn eval(args: &EvalArgs) -> Result<()> {
     Ok(())
 }
 
-/// One domain of `goma eval`, loaded before any episode runs.
-struct Planned {
-    domain: &'static dyn Domain,
-    methods: Vec<String>,
-    scenarios: Box<dyn Scenarios>,
-    runs: u32,
-}
-
-impl Planned {
-    fn of(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
-        let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
-        let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
-        for w in scenarios.warnings(&methods) {
-            eprintln!("warning: {w}");
-        }
-        let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
-        Ok(Planned { domain, methods, scenarios, runs })
+/// One domain of `goma eval` as `args` ask for it, loaded before any episode runs.
+fn planned(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
+    let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
+    let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
+    for w in scenarios.warnings(&methods) {
+        eprintln!("warning: {w}");
     }
-}
-
-/// What a results folder's run is started with (and resumed only with).
-fn manifest(plans: &[Planned], seed: u64, settings: &Settings) -> Result<serde_json::Value> {
-    let planned: Vec<domain::Planned<'_>> = plans
-        .iter()
-        .map(|p| domain::Planned {
-            domain: p.domain.name(),
-            methods: &p.methods,
-            runs: p.runs,
-            scenarios: &*p.scenarios,
-        })
-        .collect();
-    Ok(domain::manifest(&planned, seed, settings)?)
+    let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
+    Ok(Planned { domain, methods, scenarios: scenarios.into(), runs })
 }
 
 /// Run one planned domain with a progress bar: each finished episode goes to the results

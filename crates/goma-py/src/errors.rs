@@ -80,6 +80,12 @@ fn sweep_exception(e: &goma_envs::experiment::sweep::SweepError, message: String
     }
 }
 
+/// The exception of `e`'s kind, for an error kept to be raised again (the one mapping, by
+/// reference).
+pub fn exception_of(e: &Error) -> PyErr {
+    exception(e, e.to_string())
+}
+
 /// The exception of `e`'s kind carrying `message`.
 fn exception(e: &Error, message: String) -> PyErr {
     match e {
@@ -111,6 +117,11 @@ pub fn internal_error(panic: &(dyn std::any::Any + Send)) -> PyErr {
         .map(ToString::to_string)
         .or_else(|| panic.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".to_string());
+    bug(&what)
+}
+
+/// The `GomaError` of a bug in goma, saying `what` went wrong.
+pub fn bug(what: &str) -> PyErr {
     GomaError::new_err(format!("internal error in goma (please report it): {what}"))
 }
 

@@ -48,9 +48,9 @@ struct WorldState {
     replayed: Replayed,
     /// Each seat's action mask of the step it was computed at.
     masks: [Option<(u32, Vec<u8>)>; 2],
-    /// The floor plan and the trace so far, for pictures (an error message when the episode
-    /// has no geometry).
-    watcher: Result<Watcher, String>,
+    /// The floor plan and the trace so far, for pictures (the error, raised at each picture
+    /// asked for, when the episode has no geometry).
+    watcher: Result<Watcher, goma_envs::Error>,
 }
 
 #[pymethods]
@@ -64,7 +64,7 @@ impl HouseholdWorld {
         let goal = world.episode.goal.iter().map(ToString::to_string).collect::<Vec<_>>().join(" ");
         let sizes = format!("{} {}", world.nodes().len(), world.actions().len());
         let made_for = MadeFor::new(&world.episode.name, &[goal, sizes]);
-        let watcher = Watcher::new(&world).map_err(|e| e.to_string());
+        let watcher = Watcher::new(&world).map_err(goma_envs::Error::from);
         let replayed = Replayed::new((scenario, path));
         let state = WorldState { world: Arc::new(world), replayed, masks: [None, None], watcher };
         Ok(Self { made_for, state: Shared::new("HouseholdWorld", state) })
@@ -239,7 +239,7 @@ impl WorldState {
     }
 
     fn watcher(&self) -> PyResult<&Watcher> {
-        self.watcher.as_ref().map_err(|e| crate::errors::EpisodeError::new_err(e.clone()))
+        self.watcher.as_ref().map_err(crate::errors::exception_of)
     }
 }
 

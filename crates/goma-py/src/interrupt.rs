@@ -28,7 +28,7 @@ pub fn interruptible<T: Send>(py: Python<'_>, stop: &AtomicBool, work: impl FnOn
                 }
             }
         }
-        let out = handle.join().map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("the worker thread panicked"))?;
+        let out = handle.join().map_err(|panic| crate::errors::internal_error(&*panic))?;
         raised.map_or(Ok(out), Err)
     })
 }
@@ -56,9 +56,7 @@ pub fn abandonable<T: Send + 'static>(py: Python<'_>, work: impl FnOnce() -> T +
             Ok(Err(panic)) => return Err(crate::errors::internal_error(&*panic)),
             Err(RecvTimeoutError::Timeout) => py.check_signals()?,
             Err(RecvTimeoutError::Disconnected) => {
-                return Err(crate::errors::GomaError::new_err(
-                    "internal error in goma: a worker thread ended with no result",
-                ));
+                return Err(crate::errors::bug("a worker thread ended with no result"));
             }
         }
     }

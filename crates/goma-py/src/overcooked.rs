@@ -318,7 +318,7 @@ impl OvercookedAssistant {
     /// `particles`.
     fn mind(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let doc = serde_json::to_value(self.policy.read()?.mind())
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+            .map_err(|e| crate::errors::bug(&format!("the mind as data: {e}")))?;
         from_json(py, &doc)
     }
 }

@@ -9,6 +9,7 @@ use anyhow::{bail, Context, Result};
 use rusqlite::{params, Connection, OptionalExtension, Transaction};
 
 use super::design::TrialPlan;
+use goma_envs::study::ratings::Scores;
 
 /// The schema, one migration per version (version `k + 1` is `MIGRATIONS[k]`).
 const MIGRATIONS: &[&str] = &[r"
@@ -164,6 +165,25 @@ pub struct Step {
     pub assistant_action: String,
 }
 
+/// Who sent a chat message (the `sender` column: `participant` or `assistant`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sender {
+    /// The person in the human's seat.
+    Participant,
+    /// The assistant.
+    Assistant,
+}
+
+impl rusqlite::types::FromSql for Sender {
+    fn column_result(value: rusqlite::types::ValueRef<'_>) -> rusqlite::types::FromSqlResult<Self> {
+        match value.as_str()? {
+            "participant" => Ok(Sender::Participant),
+            "assistant" => Ok(Sender::Assistant),
+            _ => Err(rusqlite::types::FromSqlError::InvalidType),
+        }
+    }
+}
+
 /// A chat message.
 #[derive(Debug, Clone)]
 pub struct Message {
@@ -171,28 +191,14 @@ pub struct Message {
     pub id: i64,
     /// The step it was sent at.
     pub t: u32,
-    /// `participant` or `assistant`.
-    pub sender: String,
+    /// Who sent it.
+    pub sender: Sender,
     /// As typed or shown.
     pub text: String,
     /// Its symbolic messages.
     pub symbolic: Vec<String>,
     /// The step at which the assistant heard it (participant messages; `None`: pending).
     pub heard_at: Option<u32>,
-}
-
-/// The four ratings of a trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Ratings {
-    /// The assistant is helpful.
-    pub helpful: u8,
-    /// The assistant understands my goal.
-    pub understands: u8,
-    /// The assistant's communication is useful.
-    pub useful: u8,
-    /// The assistant communicates more than necessary.
-    pub too_much: u8,
 }
 
 /// A step to store: what happened, what the participant was shown, and the messages.
@@ -423,7 +429,7 @@ impl Db {
     }
 
     /// Store the ratings of trial `trial`; `false` when it was rated already (nothing changed).
-    pub fn rate(&mut self, trial: i64, r: Ratings) -> Result<bool> {
+    pub fn rate(&mut self, trial: i64, r: Scores) -> Result<bool> {
         let tx = self.conn.transaction()?;
         let at = now(&tx)?;
         let added = tx.execute(
@@ -435,13 +441,13 @@ impl Db {
     }
 
     /// The ratings of every rated trial, by trial row id.
-    pub fn ratings(&self) -> Result<Vec<(i64, Ratings)>> {
+    pub fn ratings(&self) -> Result<Vec<(i64, Scores)>> {
         let mut q =
             self.conn.prepare("SELECT trial, helpful, understands, useful, too_much FROM ratings ORDER BY trial")?;
         let rows = q.query_map([], |r| {
             Ok((
                 r.get(0)?,
-                Ratings { helpful: r.get(1)?, understands: r.get(2)?, useful: r.get(3)?, too_much: r.get(4)? },
+                Scores { helpful: r.get(1)?, understands: r.get(2)?, useful: r.get(3)?, too_much: r.get(4)? },
             ))
         })?;
         Ok(rows.collect::<rusqlite::Result<_>>()?)
@@ -531,9 +537,9 @@ mod tests {
             let heard: Vec<i64> = db.messages(trial).expect("messages").iter().map(|m| m.id).collect();
             let new = NewStep { step: &step, action: "up", view: "{}", ms: 1.0, heard: &heard, record: Some("{}") };
             db.add_step(trial, &new).expect("a step");
-            let r = Ratings { helpful: 7, understands: 6, useful: 5, too_much: 1 };
+            let r = Scores { helpful: 7, understands: 6, useful: 5, too_much: 1 };
             assert!(db.rate(trial, r).expect("rated"));
-            assert!(!db.rate(trial, Ratings { helpful: 1, ..r }).expect("refused"));
+            assert!(!db.rate(trial, Scores { helpful: 1, ..r }).expect("refused"));
         }
         let db = Db::open(&path).expect("reopened");
         let p = db.participant("t0").expect("read").expect("there");

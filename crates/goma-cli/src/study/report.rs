@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use goma_envs::experiment::eval::{self, EpisodeRecord};
-use goma_envs::study::ratings::{self, Rating};
+use goma_envs::study::ratings::{self, Rating, Scores};
 use serde_json::json;
 
 use super::db::Db;
@@ -29,7 +29,7 @@ pub struct Export {
 pub struct Stored {
     trials: Vec<super::db::Trial>,
     numbers: BTreeMap<i64, u32>,
-    rated: BTreeMap<i64, super::db::Ratings>,
+    rated: BTreeMap<i64, Scores>,
 }
 
 impl Stored {
@@ -37,7 +37,7 @@ impl Stored {
     pub fn read(db: &Db) -> Result<Stored> {
         let trials = db.trials(None)?;
         let numbers: BTreeMap<i64, u32> = db.participants()?.iter().map(|p| (p.id, p.number)).collect();
-        let rated: BTreeMap<i64, super::db::Ratings> = db.ratings()?.into_iter().collect();
+        let rated: BTreeMap<i64, Scores> = db.ratings()?.into_iter().collect();
         Ok(Stored { trials, numbers, rated })
     }
 }

@@ -15,12 +15,14 @@ use axum::{Json, Router};
 use serde::Deserialize;
 use serde_json::json;
 
-use super::db::{self, Db, Participant, Ratings, Trial};
+use super::db::{self, Db, Participant, Sender, Trial};
 use super::design::Design;
 use super::origin::Origins;
 use super::session::{self, Playing, Sessions};
+use super::translator::Language;
 use super::{pages, random_hex, report};
 use goma_envs::study::live::MAX_TEXT;
+use goma_envs::study::ratings::Scores;
 
 /// The most chat messages that may wait for the participant's next step.
 pub const MAX_PENDING: usize = 5;
@@ -360,8 +362,8 @@ async fn step(
 /// The step `request` asks for, when it is the trial's next and its action is offered now
 /// (nothing is stored otherwise).
 fn take_step(app: &App, trial: &Trial, playing: &mut Playing, request: &StepBody) -> Answer<session::Played> {
-    let t = playing.t();
-    let why = if playing.is_done() {
+    let t = playing.live().t();
+    let why = if playing.live().is_done() {
         Some("the trial is over".to_string())
     } else if request.t < t {
         Some("that step was taken already".to_string())
@@ -378,11 +380,9 @@ fn take_step(app: &App, trial: &Trial, playing: &mut Playing, request: &StepBody
         let why = format!("action {shown:?} is not offered now (choose one of the view's actions)");
         return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, why));
     }
-    session::play(&app.db, trial, playing, &request.action).map_err(|e| {
-        match e.downcast_ref::<goma_envs::study::live::LiveError>() {
-            Some(bad) => Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()),
-            None => e.into(),
-        }
+    session::play(&app.db, trial, playing, &request.action).map_err(|e| match e {
+        session::PlayError::Refused(bad) => Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()),
+        session::PlayError::Failed(e) => e.into(),
     })
 }
 
@@ -392,8 +392,12 @@ fn reword(app: &App, trial: &Trial, played: &session::Played) {
     if !app.translator.has_model() {
         return;
     }
+    let language = match Language::of(&trial.plan.domain) {
+        Ok(language) => language,
+        Err(e) => return eprintln!("warning: the template's sentences stay: {e:#}"),
+    };
     for (said, id) in played.step.assistant_says.iter().zip(&played.said) {
-        let text = app.translator.say(&trial.plan.domain, &said.symbolic, &said.text);
+        let text = app.translator.say(language, &said.symbolic, &said.text);
         if text != said.text {
             if let Err(e) = db::lock(&app.db).reword(*id, &text) {
                 eprintln!("warning: the model's sentence for message {id} was not stored ({e:#})");
@@ -419,22 +423,23 @@ async fn chat(
         let p = poster(&app, &token, &headers)?;
         let text = chat_text(body::<ChatBody>(json)?.text)?;
         let trial = playable(&app, &p, &id)?;
-        let by_templates =
-            with_trial(&app, &trial, |playing| may_chat(&app, &trial, playing).map(|()| playing.understand(&text)))??;
+        let by_templates = with_trial(&app, &trial, |playing| {
+            may_chat(&app, &trial, playing).map(|()| playing.live().understand(&text))
+        })??;
         let understood = match by_templates {
             Ok(symbolic) => symbolic,
             Err(not_understood) if !app.translator.has_model() => {
                 return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, not_understood.0));
             }
             Err(not_understood) => {
-                let lines = app.translator.ask_symbolic(&trial.plan.domain, &text);
+                let lines = app.translator.ask_symbolic(Language::of(&trial.plan.domain)?, &text);
                 let checked = with_trial(&app, &trial, |playing| super::translator::accepted(playing.live(), lines))?;
                 checked.ok_or_else(|| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, not_understood.0))?
             }
         };
         let state = with_trial(&app, &trial, |playing| {
             may_chat(&app, &trial, playing)?;
-            db::lock(&app.db).add_chat(trial.id, playing.t(), &text, &understood)?;
+            db::lock(&app.db).add_chat(trial.id, playing.live().t(), &text, &understood)?;
             state_of(&app, &trial, playing)
         })??;
         Ok(Json(json!({"understood": understood, "state": state})))
@@ -459,11 +464,11 @@ fn chat_text(text: String) -> Answer<String> {
 /// The participant may chat in `playing` now: it has an assistant, is not over, and fewer than
 /// [`MAX_PENDING`] messages wait.
 fn may_chat(app: &App, trial: &Trial, playing: &Playing) -> Answer<()> {
-    if playing.is_done() || !playing.has_chat() {
+    if playing.live().is_done() || !playing.live().has_chat() {
         return Err(Failure::new(StatusCode::CONFLICT, "no chat now (the trial is over, or has no assistant)"));
     }
     let messages = db::lock(&app.db).messages(trial.id)?;
-    if messages.iter().filter(|m| m.sender == "participant" && m.heard_at.is_none()).count() >= MAX_PENDING {
+    if messages.iter().filter(|m| m.sender == Sender::Participant && m.heard_at.is_none()).count() >= MAX_PENDING {
         let why = format!("at most {MAX_PENDING} messages wait for your next move");
         return Err(Failure::new(StatusCode::TOO_MANY_REQUESTS, why));
     }
@@ -478,11 +483,9 @@ async fn rate(
 ) -> Answer<StatusCode> {
     blocking(move || {
         let p = poster(&app, &token, &headers)?;
-        let ratings: Ratings = body(json)?;
-        let items = [ratings.helpful, ratings.understands, ratings.useful, ratings.too_much];
-        if items.iter().any(|v| !(1..=7).contains(v)) {
-            return Err(Failure::new(StatusCode::UNPROCESSABLE_ENTITY, "each rating is an integer from 1 to 7"));
-        }
+        let ratings = body::<Scores>(json)?
+            .checked()
+            .map_err(|bad| Failure::new(StatusCode::UNPROCESSABLE_ENTITY, bad.to_string()))?;
         let (trial, _) = find_trial(&app, &p, &id)?;
         if trial.record.is_none() {
             return Err(Failure::new(StatusCode::CONFLICT, "the trial is not over yet"));

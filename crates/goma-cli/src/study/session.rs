@@ -11,10 +11,10 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Context, Result};
-use goma_envs::study::live::Live;
+use goma_envs::study::live::{Live, LiveError};
 use serde_json::json;
 
-use super::db::{self, Db, Message, NewStep, Trial};
+use super::db::{self, Db, Message, NewStep, Sender, Trial};
 use super::design::Design;
 
 /// How long a trial nobody asks for stays in memory (then it is replayed when asked again).
@@ -45,14 +45,6 @@ impl Playing {
             all.iter()
                 .any(|a| a.as_str().or_else(|| a.get("action").and_then(serde_json::Value::as_str)) == Some(action))
         })
-    }
-}
-
-impl std::ops::Deref for Playing {
-    type Target = dyn Live;
-
-    fn deref(&self) -> &(dyn Live + 'static) {
-        self.live.as_ref()
     }
 }
 
@@ -200,7 +192,7 @@ fn replay(design: &Design, db: &Mutex<Db>, trial: &Trial) -> Result<Playing> {
 fn heard_at(messages: &[Message], t: u32) -> Vec<String> {
     messages
         .iter()
-        .filter(|m| m.sender == "participant" && m.heard_at == Some(t))
+        .filter(|m| m.sender == Sender::Participant && m.heard_at == Some(t))
         .flat_map(|m| m.symbolic.clone())
         .collect()
 }
@@ -213,24 +205,41 @@ pub struct Played {
     pub said: Vec<i64>,
 }
 
+/// Why a step was not taken and stored.
+#[derive(Debug)]
+pub enum PlayError {
+    /// The trial refused the step (an action or a message it does not take): the participant's
+    /// to mend, nothing was stored.
+    Refused(LiveError),
+    /// The server failed: the file, or the record.
+    Failed(anyhow::Error),
+}
+
+impl From<anyhow::Error> for PlayError {
+    fn from(e: anyhow::Error) -> Self {
+        PlayError::Failed(e)
+    }
+}
+
 /// Take the participant's `action` in `playing` (trial `trial`), the pending messages heard, and
 /// store the step, the assistant's messages in the templates' words; the record too when it
 /// ends the trial. On a failed write the caller must drop the trial from memory.
-pub fn play(db: &Mutex<Db>, trial: &Trial, playing: &mut Playing, action: &str) -> Result<Played> {
+pub fn play(db: &Mutex<Db>, trial: &Trial, playing: &mut Playing, action: &str) -> Result<Played, PlayError> {
     let pending: Vec<Message> = db::lock(db)
         .messages(trial.id)?
         .into_iter()
-        .filter(|m| m.sender == "participant" && m.heard_at.is_none())
+        .filter(|m| m.sender == Sender::Participant && m.heard_at.is_none())
         .collect();
     let heard: Vec<String> = pending.iter().flat_map(|m| m.symbolic.clone()).collect();
     let view = playing.view.to_string();
     let live = playing.live.as_mut();
     let clock = Instant::now();
-    let step = live.step(action, &heard)?;
+    let step = live.step(action, &heard).map_err(PlayError::Refused)?;
     let ms = clock.elapsed().as_secs_f64() * 1e3;
     #[cfg(test)]
     tests::maybe_panic(&trial.public_id);
-    let record = live.is_done().then(|| serde_json::to_string(&live.record())).transpose()?;
+    let record =
+        live.is_done().then(|| serde_json::to_string(&live.record())).transpose().map_err(anyhow::Error::from)?;
     let ids: Vec<i64> = pending.iter().map(|m| m.id).collect();
     let new = NewStep { step: &step, action, view: &view, ms, heard: &ids, record: record.as_deref() };
     let said = db::lock(db).add_step(trial.id, &new)?;
@@ -243,12 +252,12 @@ pub fn state(trial: &Trial, playing: &Playing, messages: &[Message]) -> serde_js
     let live = playing.live();
     let chat: Vec<serde_json::Value> = messages
         .iter()
-        .filter(|m| m.sender == "assistant" || m.heard_at.is_some())
-        .map(|m| json!({"from": if m.sender == "assistant" { "assistant" } else { "you" }, "text": m.text, "t": m.t}))
+        .filter(|m| m.sender == Sender::Assistant || m.heard_at.is_some())
+        .map(|m| json!({"from": if m.sender == Sender::Assistant { "assistant" } else { "you" }, "text": m.text, "t": m.t}))
         .collect();
     let pending: Vec<&str> = messages
         .iter()
-        .filter(|m| m.sender == "participant" && m.heard_at.is_none())
+        .filter(|m| m.sender == Sender::Participant && m.heard_at.is_none())
         .map(|m| m.text.as_str())
         .collect();
     json!({

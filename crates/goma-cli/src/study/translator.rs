@@ -84,11 +84,11 @@ impl Translator {
 
     /// The assistant's message as the participant reads it: the model's sentence, or the
     /// template's (`template`) when there is no model or it fails.
-    pub fn say(&self, domain: &str, symbolic: &str, template: &str) -> String {
+    pub fn say(&self, language: Language, symbolic: &str, template: &str) -> String {
         match self {
             Translator::Templates => template.to_string(),
             Translator::Model(m) => {
-                let asked = m.ask(&prompt(domain, Direction::ToText), symbolic);
+                let asked = m.ask(&prompt(language, Direction::ToText), symbolic);
                 match asked {
                     Ok(text) if !text.is_empty() && text.len() <= goma_envs::study::live::MAX_TEXT => text,
                     Ok(_) => template.to_string(),
@@ -106,11 +106,11 @@ impl Translator {
         matches!(self, Translator::Model(_))
     }
 
-    /// The model's symbolic lines for a participant's `text` in `domain` (none without a model,
+    /// The model's symbolic lines for a participant's `text` in `language` (none without a model,
     /// or when it fails); [`accepted`] checks them against the trial.
-    pub fn ask_symbolic(&self, domain: &str, text: &str) -> Vec<String> {
+    pub fn ask_symbolic(&self, language: Language, text: &str) -> Vec<String> {
         let Translator::Model(m) = self else { return Vec::new() };
-        match m.ask(&prompt(domain, Direction::FromText), text) {
+        match m.ask(&prompt(language, Direction::FromText), text) {
             Ok(answer) => answer
                 .lines()
                 .map(|l| l.trim().trim_matches('`').to_string())
@@ -166,13 +166,33 @@ enum Direction {
     FromText,
 }
 
+/// The language of a domain's symbolic messages: the translator has a prompt for each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Language {
+    /// The household's messages (objects with ids, places, requests of several predicates).
+    Household,
+    /// The Overcooked kitchen's (items and their stages).
+    Overcooked,
+}
+
+impl Language {
+    /// The language of the domain named `domain` (as a trial's plan names it).
+    pub fn of(domain: &str) -> anyhow::Result<Language> {
+        match domain {
+            "household" => Ok(Language::Household),
+            "overcooked" => Ok(Language::Overcooked),
+            other => anyhow::bail!("the translator has no prompt for domain `{other}`"),
+        }
+    }
+}
+
 /// A system prompt and its few-shot pairs.
 struct Prompt {
     system: &'static str,
     shots: &'static [(&'static str, &'static str)],
 }
 
-fn prompt(domain: &str, direction: Direction) -> Prompt {
+fn prompt(language: Language, direction: Direction) -> Prompt {
     const KITCHEN: &str = "You translate between a cooking assistant's symbolic messages and short English sentences. \
         Symbolic messages are `share_info <item>_<stage>` (stages: fresh, held, cooking, ready, assembled) and \
         `ask_info <item>`. Answer with the translation only; for English to symbolic, one message a line, or `none`.";
@@ -181,14 +201,19 @@ fn prompt(domain: &str, direction: Direction) -> Prompt {
         are `request_help <on|inside>_<class>_<target id>:<count> ...`, `ask_info <class>_<id>`, \
         `share_info <on|inside>_<class>_<id>_<place id>` and `dont_know <class>_<id>`. Answer with the translation \
         only; for English to symbolic, one message a line, or `none`.";
-    let system = if domain == "household" { HOUSE } else { KITCHEN };
-    let shots: &'static [(&str, &str)] = match (domain == "household", direction) {
-        (false, Direction::ToText) => &[("share_info potato_cooking", "My potato is cooking.")],
-        (false, Direction::FromText) => {
+    let system = match language {
+        Language::Household => HOUSE,
+        Language::Overcooked => KITCHEN,
+    };
+    let shots: &'static [(&str, &str)] = match (language, direction) {
+        (Language::Overcooked, Direction::ToText) => &[("share_info potato_cooking", "My potato is cooking.")],
+        (Language::Overcooked, Direction::FromText) => {
             &[("My patty is on the stove now.", "share_info patty_cooking"), ("Hello!", "none")]
         }
-        (true, Direction::ToText) => &[("share_info inside_plate_459_306", "The plate (459) is in the fridge (306).")],
-        (true, Direction::FromText) => {
+        (Language::Household, Direction::ToText) => {
+            &[("share_info inside_plate_459_306", "The plate (459) is in the fridge (306).")]
+        }
+        (Language::Household, Direction::FromText) => {
             &[("The plate 459 is in the fridge 306.", "share_info inside_plate_459_306"), ("Hello!", "none")]
         }
     };

@@ -25,8 +25,8 @@ pub struct About {
     pub name: &'static str,
     /// Every method, in report order (references included).
     pub methods: Vec<&'static str>,
-    /// The methods an evaluation runs when none are named (references left out), comma-separated.
-    pub default_methods: &'static str,
+    /// The methods an evaluation runs when none are named (references left out).
+    pub default_methods: &'static [&'static str],
     /// Runs per scenario when none are given.
     pub default_runs: u32,
     /// The command-line flag (without `--`) that names this domain's scenario files.
@@ -49,7 +49,7 @@ pub trait Domain: Sync {
     }
     /// The methods an evaluation runs when none are named.
     fn default_methods(&self) -> Vec<String> {
-        self.about().default_methods.split(',').map(str::to_string).collect()
+        self.about().default_methods.iter().map(|m| (*m).to_string()).collect()
     }
     /// Runs per scenario when none are given.
     fn default_runs(&self) -> u32 {
@@ -135,29 +135,29 @@ pub fn find(name: &str) -> Result<&'static dyn Domain, UnknownName> {
         .ok_or_else(|| UnknownName::new("domain", name, registry().map(Domain::name)))
 }
 
-/// One domain of a batch run: its methods, runs and loaded scenarios.
-#[derive(Clone, Copy)]
-pub struct Planned<'a> {
-    /// The domain's name.
-    pub domain: &'a str,
+/// One domain of a batch run, loaded before any episode runs: its methods, runs and scenarios.
+#[derive(Clone)]
+pub struct Planned {
+    /// The domain.
+    pub domain: &'static dyn Domain,
     /// The methods asked for.
-    pub methods: &'a [String],
+    pub methods: Vec<String>,
     /// Runs per scenario.
     pub runs: u32,
-    /// The scenarios.
-    pub scenarios: &'a dyn Scenarios,
+    /// The scenarios (shared: a sweep's cells of one source load them once).
+    pub scenarios: std::sync::Arc<dyn Scenarios>,
 }
 
 /// What a results folder's run is started with (and resumed only with): `"plan"`, per domain
 /// its methods, runs and scenarios, beside the provenance of `seed` and `settings`
 /// ([`crate::experiment::eval::provenance_of`]). `goma eval --out` and every cell of a sweep begin with it.
-pub fn manifest(plans: &[Planned<'_>], seed: u64, settings: &Settings) -> Result<serde_json::Value, Error> {
+pub fn manifest(plans: &[Planned], seed: u64, settings: &Settings) -> Result<serde_json::Value, Error> {
     let mut provenance = Vec::new();
     let mut plan = serde_json::Map::new();
     for p in plans {
-        provenance.push((p.domain, p.scenarios.provenance(seed, settings)?));
+        provenance.push((p.domain.name(), p.scenarios.provenance(seed, settings)?));
         let entry = serde_json::json!({ "methods": p.methods, "runs": p.runs, "scenarios": p.scenarios.names() });
-        plan.insert(p.domain.to_string(), entry);
+        plan.insert(p.domain.name().to_string(), entry);
     }
     let mut doc = crate::experiment::eval::provenance_of(provenance.iter().map(|(d, p)| (*d, p)));
     doc["plan"] = serde_json::Value::Object(plan);

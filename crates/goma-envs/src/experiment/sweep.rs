@@ -259,10 +259,10 @@ impl Cell {
     /// What `goma eval --out` begins the cell's folder with: its plan and provenance.
     pub fn manifest(&self, loaded: &Loaded) -> Result<serde_json::Value, SweepError> {
         let plan = Planned {
-            domain: loaded.domain.name(),
-            methods: &self.methods,
+            domain: loaded.domain,
+            methods: self.methods.clone(),
             runs: self.runs,
-            scenarios: &*loaded.scenarios,
+            scenarios: loaded.scenarios.clone(),
         };
         Ok(domain::manifest(&[plan], self.seed, &loaded.settings)?)
     }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::episode::{episode_from_parts, parse_graph_json, Episode};
+use super::episode::{build_episode, parse_graph_json, Episode, RawEpisode};
 use crate::household::error::HouseholdError;
 
 const APARTMENTS: [(&str, &str); 5] = [
@@ -67,7 +67,15 @@ pub fn builtin_episodes() -> Result<Vec<Episode>, HouseholdError> {
             })?;
         let graph = parse_graph_json(graph_text, path)?;
         let name = format!("builtin{i:02}_{}_apt{}", s.task_name, s.env_id);
-        out.push(episode_from_parts(graph, path, name, s.task_id, s.task_name, s.env_id, s.init_rooms, s.task_goal)?);
+        let raw = RawEpisode {
+            task_id: Some(s.task_id),
+            task_name: s.task_name,
+            env_id: s.env_id,
+            init_rooms: s.init_rooms,
+            task_goal: s.task_goal,
+            init_graph: graph,
+        };
+        out.push(build_episode(raw, path, name)?);
     }
     Ok(out)
 }

@@ -13,15 +13,23 @@ use super::goal::{Goal, PlaceRelation, Predicate};
 use super::graph::{Node, NodeId, Relation, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use crate::household::error::HouseholdError;
 
+/// An episode as stored in Watch-And-Help JSON (the built-in scenarios build one from their
+/// apartment's graph and their own fields).
 #[derive(Debug, Deserialize)]
-struct RawEpisode {
+pub(crate) struct RawEpisode {
+    /// WAH's task id (`-1` when absent).
     #[serde(default)]
-    task_id: Option<i64>,
-    task_name: String,
-    env_id: i64,
-    init_rooms: Vec<String>,
-    task_goal: BTreeMap<String, BTreeMap<String, u32>>,
-    init_graph: RawGraph,
+    pub task_id: Option<i64>,
+    /// WAH's task name, e.g. `setup_table`.
+    pub task_name: String,
+    /// The apartment's id.
+    pub env_id: i64,
+    /// The rooms the human and the assistant start in.
+    pub init_rooms: Vec<String>,
+    /// The goal by agent (`"0"`: the human's), predicate keys to counts.
+    pub task_goal: BTreeMap<String, BTreeMap<String, u32>>,
+    /// The start graph.
+    pub init_graph: RawGraph,
 }
 
 /// A scene graph as stored in VirtualHome JSON.
@@ -165,26 +173,9 @@ pub(crate) fn parse_graph_json(text: &str, path: &Path) -> Result<RawGraph, Hous
     parse_json(text, path)
 }
 
-/// Build an episode from a graph and the episode fields (used by the built-in scenarios).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn episode_from_parts(
-    graph: RawGraph,
-    path: &Path,
-    name: String,
-    task_id: i64,
-    task_name: String,
-    env_id: i64,
-    init_rooms: Vec<String>,
-    task_goal: BTreeMap<String, BTreeMap<String, u32>>,
-) -> Result<Episode, HouseholdError> {
-    build_episode(
-        RawEpisode { task_id: Some(task_id), task_name, env_id, init_rooms, task_goal, init_graph: graph },
-        path,
-        name,
-    )
-}
-
-fn build_episode(raw: RawEpisode, path: &Path, name: String) -> Result<Episode, HouseholdError> {
+/// The episode `raw` (from `path`, named `name`), checked: two start rooms, a goal for the
+/// human, every predicate satisfiable.
+pub(crate) fn build_episode(raw: RawEpisode, path: &Path, name: String) -> Result<Episode, HouseholdError> {
     if raw.init_rooms.len() != 2 {
         return Err(field(path, "init_rooms", format!("expected 2 room names, found {}", raw.init_rooms.len())));
     }

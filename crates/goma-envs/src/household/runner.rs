@@ -371,7 +371,7 @@ pub fn episode_layout(episode: &Episode) -> Layout {
 }
 
 /// The methods an evaluation runs when none are named (the household references are left out).
-pub const DEFAULT_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
+pub const DEFAULT_METHODS: &[&str] = &["single", "no-comm", "goal-agnostic", "coela", "goma"];
 
 /// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
 /// pool — what `goma eval household` runs, under `control` ([`crate::experiment::eval::Control`]).

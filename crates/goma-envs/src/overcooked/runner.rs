@@ -418,7 +418,7 @@ pub(crate) fn record(
 }
 
 /// The methods an evaluation runs when none are named (the Overcooked references are left out).
-pub const DEFAULT_METHODS: &str = "single,no-comm,heur-comm,goma";
+pub const DEFAULT_METHODS: &[&str] = &["single", "no-comm", "heur-comm", "goma"];
 
 /// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
 /// pool — what `goma eval overcooked` runs, under `control` ([`crate::experiment::eval::Control`]).

@@ -58,6 +58,37 @@ pub const SCALE: (u8, u8) = (1, 7);
 /// The header line of [`ratings_csv`].
 pub const HEADER: &str = "participant,trial,domain,scenario,method,run,helpful,understands,useful,too_much";
 
+/// One trial's four scores, one per item of [`ITEMS`], as a participant gives them (the study
+/// server reads them as this JSON object).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scores {
+    /// "The assistant is helpful." (1..=7)
+    pub helpful: u8,
+    /// "The assistant understands my goal." (1..=7)
+    pub understands: u8,
+    /// "The assistant's communication is useful." (1..=7)
+    pub useful: u8,
+    /// "The assistant communicates more than necessary." (1..=7)
+    pub too_much: u8,
+}
+
+impl Scores {
+    /// The scores of [`ITEMS`], in order.
+    pub fn items(self) -> [u8; 4] {
+        [self.helpful, self.understands, self.useful, self.too_much]
+    }
+
+    /// These scores when every one is on the 7-point scale; an error names the first item that
+    /// is not.
+    pub fn checked(self) -> Result<Self, RatingError> {
+        for (item, score) in ITEMS.iter().zip(self.items()) {
+            check_score(item, i64::from(score))?;
+        }
+        Ok(self)
+    }
+}
+
 /// One participant's rating of the assistant after one trial.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Rating {
@@ -106,15 +137,17 @@ impl Rating {
 
     /// The scores of [`ITEMS`], in order.
     pub fn scores(&self) -> [u8; 4] {
-        [self.helpful, self.understands, self.useful, self.too_much]
+        self.items().items()
+    }
+
+    /// The four scores.
+    pub fn items(&self) -> Scores {
+        Scores { helpful: self.helpful, understands: self.understands, useful: self.useful, too_much: self.too_much }
     }
 
     /// Every score on the 7-point scale; an error names the first item that is not.
     pub fn validate(&self) -> Result<(), RatingError> {
-        for (item, score) in ITEMS.iter().zip(self.scores()) {
-            check_score(item, i64::from(score))?;
-        }
-        Ok(())
+        self.items().checked().map(|_| ())
     }
 }
 
