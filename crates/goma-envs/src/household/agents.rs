@@ -9,7 +9,7 @@ use super::executor::{ScriptLine, Verb};
 use super::goal::{Goal, Predicate};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{observe, Layout, Observation, PlaceKind, CHARACTERS};
-use super::message::Message;
+use super::message::{share_message, Message};
 use super::planner::{plan, Plan, PlanInput, Task};
 
 /// Who knows where which objects are at the start.
@@ -293,22 +293,6 @@ pub fn guess_off_targets(
         }
     }
     best.unwrap_or(guess)
-}
-
-/// `share_info` for an object at location value `value` (None for "in someone's hands").
-pub fn share_message(layout: &Layout, graph: &SceneGraph, object: NodeId, value: usize) -> Option<Message> {
-    let place = layout.places.get(value)?;
-    let relation = match place.kind {
-        PlaceKind::Surface => super::goal::PlaceRelation::On,
-        _ => super::goal::PlaceRelation::Inside,
-    };
-    Some(Message::ShareInfo {
-        class: graph.node(object).map(|n| n.class_name.clone()).unwrap_or_default(),
-        object,
-        relation,
-        place_class: place.class.clone(),
-        place: place.id,
-    })
 }
 
 /// Take in a message's location content.

@@ -634,7 +634,7 @@ impl AssistantPolicy {
     }
 
     /// Speak and choose an action now, not seeing the human's (a benchmark of one decision,
-    /// after [`AssistantPolicy::perceive`]).
+    /// after `AssistantPolicy::perceive`).
     pub fn speak_and_act(&mut self, world: &World) -> (Option<ScriptLine>, Vec<Message>) {
         self.respond_line(world, None, None)
     }
@@ -654,7 +654,7 @@ impl AssistantPolicy {
             let answer = layout
                 .object_of_node(object)
                 .filter(|&i| belief.knows(i, self.config.h_max))
-                .and_then(|i| super::agents::share_message(layout, graph, object, belief.belief.factor(i).argmax()))
+                .and_then(|i| super::message::share_message(layout, graph, object, belief.belief.factor(i).argmax()))
                 .unwrap_or(Message::DontKnow { class, object });
             if !out.contains(&answer) {
                 out.push(answer);

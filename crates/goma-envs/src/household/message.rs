@@ -6,11 +6,10 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::agents::share_message;
 use super::goal::space::predicate_alphabet;
 use super::goal::{PlaceRelation, Predicate};
 use super::graph::{NodeId, SceneGraph};
-use super::layout::Layout;
+use super::layout::{Layout, PlaceKind};
 use crate::refusal::MessageError;
 
 /// A message between the two agents.
@@ -264,6 +263,22 @@ impl fmt::Display for Message {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.symbolic())
     }
+}
+
+/// `share_info` for an object at location value `value` (None for "in someone's hands").
+pub fn share_message(layout: &Layout, graph: &SceneGraph, object: NodeId, value: usize) -> Option<Message> {
+    let place = layout.places.get(value)?;
+    let relation = match place.kind {
+        PlaceKind::Surface => PlaceRelation::On,
+        _ => PlaceRelation::Inside,
+    };
+    Some(Message::ShareInfo {
+        class: graph.node(object).map(|n| n.class_name.clone()).unwrap_or_default(),
+        object,
+        relation,
+        place_class: place.class.clone(),
+        place: place.id,
+    })
 }
 
 #[cfg(test)]

@@ -14,9 +14,10 @@
 //!
 //! [`Helper::told_what_the_human_knows_of_its_part`]: super::assistant::Helper::told_what_the_human_knows_of_its_part
 
-use super::agents::{share_message, SimHuman};
+use super::agents::SimHuman;
 use super::graph::SceneGraph;
 use super::layout::{Layout, PlaceKind};
+use super::message::share_message;
 use super::message::Message;
 use goma_core::Belief;
 

@@ -291,7 +291,7 @@ fn share_one(h: &Heard<'_>, candidates: &[NodeId], place: &Mention) -> Option<Me
         .find(|&p| holds(p, object))
         .or_else(|| rooms.iter().find_map(|&r| places.iter().copied().find(|&p| r.is_some() && graph.room_of(p) == r)))
         .or_else(|| places.first().copied())?;
-    super::agents::share_message(&layout, graph, object, layout.place_of_node(at)?)
+    super::message::share_message(&layout, graph, object, layout.place_of_node(at)?)
 }
 
 /// Whether the person sees `object` now.

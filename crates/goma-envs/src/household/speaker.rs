@@ -10,11 +10,12 @@ use std::fmt;
 use goma_core::{derive_seed, seeded_rng, Rng, Utterance};
 use rand::RngExt;
 
-use super::agents::{share_message, SimHuman};
+use super::agents::SimHuman;
 use super::assistant::Helper;
 use super::executor::{ScriptLine, Verb};
 use super::graph::{NodeId, SceneGraph};
 use super::layout::{visible_objects, Layout, Observation};
+use super::message::share_message;
 use super::message::Message;
 use super::oracle::oracle_share;
 
