@@ -12,6 +12,8 @@ use anyhow::{bail, Context, Result};
 use crate::stop::Signals;
 
 /// Arguments of `goma sweep`.
+// The field docs are `--help`'s text, where `[settings]` names a TOML table, not a Rust item.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(clap::Args)]
 pub struct SweepArgs {
     /// The grid: a .toml, .yaml/.yml or .json file of axes (conditions, methods, runs, seeds,

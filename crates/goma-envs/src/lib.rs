@@ -7,6 +7,8 @@
 //! ([`picture`]: the paper's Fig. 3 from results, Overcooked episodes as GIF/PNG); and the human
 //! study's Likert ratings of the assistants ([`study::ratings`]).
 
+#![warn(missing_docs)]
+
 pub mod domain;
 pub mod error;
 pub mod experiment;

@@ -156,7 +156,7 @@ pub enum Scoring {
     /// Algorithm 1: `KL − C` ([`Mind::decide`]), the `goma` method.
     Kl,
     /// The team cost an utterance saves when the episode is played out with and without it,
-    /// said only when its lower confidence bound pays [`UTTERANCE_COST`]
+    /// said only when its lower confidence bound pays [`UTTERANCE_COST`](crate::experiment::eval::UTTERANCE_COST)
     /// ([`super::playout`]), the `goma-value` method.
     Value,
 }
