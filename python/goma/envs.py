@@ -343,6 +343,8 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        """``agent``'s observation space (the same object every call): the kitchen's one-hot grid,
+        with ``messages=True`` a ``Dict`` of it and the utterances ``heard``."""
         grid = spaces.Box(low=0, high=1, shape=self._shape, dtype=np.uint8)
         if not self.messages:
             return grid
@@ -350,6 +352,8 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        """``agent``'s action space (the same object every call): the five moves, with
+        ``messages=True`` a ``Tuple`` of a move and the utterances said."""
         if not self.messages:
             return spaces.Discrete(5)
         return spaces.Tuple((spaces.Discrete(5), self._utterance_space()))
@@ -414,7 +418,7 @@ class OvercookedEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         return None
 
     def close(self) -> None:
-        pass
+        """Nothing to release: the native world holds no file or window."""
 
 
 class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
@@ -443,6 +447,9 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Dict:
+        """``agent``'s observation space (the same object every call): a ``Dict`` of the
+        ``observation`` rows and the ``action_mask``, with ``messages=True`` also the mask of
+        what may be said and the utterances ``heard``."""
         moves = spaces.Box(low=0, high=1, shape=(self._actions,), dtype=np.int8)
         parts: Dict[str, spaces.Space] = {  # type: ignore[type-arg]
             "observation": spaces.Box(low=0, high=max(self._rows, 2), shape=(self._rows, 4), dtype=np.int64),
@@ -456,6 +463,8 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Space:  # type: ignore[type-arg]
+        """``agent``'s action space (the same object every call): an action index (0 does
+        nothing), with ``messages=True`` a ``Tuple`` of it and the utterances said."""
         if not self.messages:
             return spaces.Discrete(self._actions)
         return spaces.Tuple((spaces.Discrete(self._actions), self._utterance_space()))
@@ -538,7 +547,7 @@ class HouseholdEnv(_Seeded, ParallelEnv):  # type: ignore[misc]
         return None
 
     def close(self) -> None:
-        pass
+        """Nothing to release: the native world holds no file or window."""
 
 
 class HouseholdHumanPolicy(_Policy):

@@ -82,6 +82,8 @@ class TemplateTranslator:
     "My potato is cooking.", ``ask_info tomato`` ⇄ "How far is your tomato?"."""
 
     def to_text(self, message: str, context: Context) -> str:
+        """The template sentence of one symbolic message; a ``ValueError`` for one it does not
+        know."""
         kind, _, arg = message.partition(" ")
         if kind == "share_info":
             item, _, stage = arg.rpartition("_")
@@ -92,6 +94,7 @@ class TemplateTranslator:
         raise ValueError(f"not a symbolic message: {message!r}")
 
     def from_text(self, text: str, context: Context) -> List[str]:
+        """The symbolic messages of the template sentences in ``text`` (none for other text)."""
         out: List[str] = []
         for sentence in re.split(r"(?<=[.?!])\s+", text.strip()):
             m = re.fullmatch(r"How far is your (\S+)\?", sentence)
@@ -121,6 +124,8 @@ class HouseholdTemplateTranslator:
         return f"{self.classes.get(int(node), 'node')}({node})"
 
     def to_text(self, message: str, context: Context) -> str:
+        """The template sentence of one household message, objects as ``class(id)``; a
+        ``ValueError`` for one it does not know."""
         kind, _, arg = message.partition(" ")
         if kind == "request_help":
             parts = []
@@ -141,6 +146,7 @@ class HouseholdTemplateTranslator:
         raise ValueError(f"not a household message: {message!r}")
 
     def from_text(self, text: str, context: Context) -> List[str]:
+        """The symbolic message of one template sentence (none for other text)."""
         t = text.strip()
         m = re.fullmatch(r"Help me with (.+)\.", t)
         if m:
@@ -198,6 +204,8 @@ class Translated:
         return out
 
     def step(self, state: Any, heard: Sequence[str] = (), *more: Any) -> Tuple[int, List[str]]:
+        """The agent's step on ``state`` having heard the texts ``heard``: its action and what it
+        says, as text; a ``CallbackError`` names the translator's call that failed."""
         symbolic = self.hear(heard)
         try:
             action, says = self.agent.step(state, symbolic, *more)
@@ -277,9 +285,11 @@ class OpenAIChatTranslator:
         return content.strip()
 
     def to_text(self, message: str, context: Context) -> str:
+        """The model's sentence for one symbolic message."""
         return self._ask(context, self.TO_TEXT, message)
 
     def from_text(self, text: str, context: Context) -> List[str]:
+        """The model's symbolic messages for ``text``, one a line of its answer (``none``: none)."""
         answer = self._ask(context, self.FROM_TEXT, text)
         lines = [line.strip().strip("`") for line in answer.splitlines() if line.strip()]
         return [line for line in lines if line.lower() != "none"]

@@ -1,5 +1,6 @@
-//! The household with a person in the human's seat ([`crate::study::live::Live`]): the runner's loop
-//! (`runner::play`) with the person's action and chat where the simulated human's were.
+//! The household with a person in the human's seat ([`crate::study::live::Live`]): each step is
+//! the runner's team step (`runner::team_step`, the human's seat a `HumanSeat::Person`) with the
+//! person's action and chat where the simulated human's were.
 
 use serde_json::json;
 

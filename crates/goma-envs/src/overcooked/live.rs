@@ -1,5 +1,6 @@
-//! Overcooked with a person in the human's seat (seat 0, [`crate::study::live::Live`]): the runner's
-//! loop (`runner::play`) with the person's move and chat where the simulated cook's were. The
+//! Overcooked with a person in the human's seat (seat 0, [`crate::study::live::Live`]): each step
+//! is the runner's team step (`runner::team_step`, the human's seat a `HumanSeat::Person`) with
+//! the person's move and chat where the simulated cook's were. The
 //! person sees only the room it stands in: the other room's cells are `?`.
 
 use std::str::FromStr;

@@ -1,6 +1,6 @@
 //! A trial played by a person in the human's seat, one step per action the person chooses:
 //! what the human study's server drives. Each domain's [`Live`] is a loop of its step API (the
-//! same world, assistant policy and step order as the episode runner; the simulated human's
+//! same world, assistant policy and team step as the episode runner; the simulated human's
 //! place is taken by the person's actions and chat), so a trial's record is an
 //! [`EpisodeRecord`] like any other, and replaying its stored steps rebuilds it exactly.
 //!
