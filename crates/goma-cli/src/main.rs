@@ -8,14 +8,14 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
-use goma_envs::domain::{self, BenchPlan, Domain, Scenarios};
-use goma_envs::eval::{self, Batch, BatchError, Control, EpisodeRecord};
-use goma_envs::grid::{Condition, GridPlan};
+use goma_envs::domain::{self, BenchPlan, Domain, Planned, Scenarios};
+use goma_envs::experiment::eval::{self, Batch, BatchError, Control, EpisodeRecord};
+use goma_envs::experiment::grid::{Condition, GridPlan};
+use goma_envs::experiment::results::{self, Mode, ResultsDir};
+use goma_envs::experiment::settings::{self, Settings};
+use goma_envs::experiment::table;
 use goma_envs::household::load_episode;
 use goma_envs::household::script::{load_script, run_script};
-use goma_envs::results::{self, Mode, ResultsDir};
-use goma_envs::settings::{self, Settings};
-use goma_envs::table;
 
 /// Print a line on stdout. A reader that closed it (`goma eval | head`) is no error: the run
 /// goes on (its files are still written) and only the printing stops.
@@ -533,7 +533,7 @@ fn play_episode(scenarios: &dyn Scenarios, index: usize, play: &EpisodeArgs, daw
 /// alone, it would ignore them silently.
 fn only_for(domain: &str, settings: &Settings) -> Result<()> {
     if let Some(name) = settings.foreign(domain).first() {
-        let owner = goma_envs::settings::domain_of(name).unwrap_or("other domain");
+        let owner = goma_envs::experiment::settings::domain_of(name).unwrap_or("other domain");
         bail!("--{} applies to the {owner} domain only, not to {domain}", name.replace('_', "-"));
     }
     Ok(())
@@ -567,9 +567,9 @@ fn eval(args: &EvalArgs) -> Result<()> {
     };
     let results = args.out.as_deref().map(|d| ResultsDir::open(d, mode).context("--out")).transpose()?;
     let pool = args.batch.pool()?;
-    let plans = domains.iter().map(|&d| Planned::of(d, args)).collect::<Result<Vec<_>>>()?;
+    let plans = domains.iter().map(|&d| planned(d, args)).collect::<Result<Vec<_>>>()?;
     if let Some(r) = &results {
-        r.begin(&manifest(&plans, args.batch.seed, &settings)?)?;
+        r.begin(&domain::manifest(&plans, args.batch.seed, &settings)?)?;
         if r.resumed() > 0 {
             eprintln!("{}: resuming, {} episode(s) already done", r.dir().display(), r.resumed());
         }
@@ -591,38 +591,15 @@ fn eval(args: &EvalArgs) -> Result<()> {
     Ok(())
 }
 
-/// One domain of `goma eval`, loaded before any episode runs.
-struct Planned {
-    domain: &'static dyn Domain,
-    methods: Vec<String>,
-    scenarios: Box<dyn Scenarios>,
-    runs: u32,
-}
-
-impl Planned {
-    fn of(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
-        let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
-        let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
-        for w in scenarios.warnings(&methods) {
-            eprintln!("warning: {w}");
-        }
-        let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
-        Ok(Planned { domain, methods, scenarios, runs })
+/// One domain of `goma eval` as `args` ask for it, loaded before any episode runs.
+fn planned(domain: &'static dyn Domain, args: &EvalArgs) -> Result<Planned> {
+    let methods = args.methods.clone().unwrap_or_else(|| domain.default_methods());
+    let scenarios = domain.scenarios(args.batch.source(domain.name()), None)?;
+    for w in scenarios.warnings(&methods) {
+        eprintln!("warning: {w}");
     }
-}
-
-/// What a results folder's run is started with (and resumed only with).
-fn manifest(plans: &[Planned], seed: u64, settings: &Settings) -> Result<serde_json::Value> {
-    let planned: Vec<domain::Planned<'_>> = plans
-        .iter()
-        .map(|p| domain::Planned {
-            domain: p.domain.name(),
-            methods: &p.methods,
-            runs: p.runs,
-            scenarios: &*p.scenarios,
-        })
-        .collect();
-    Ok(domain::manifest(&planned, seed, settings)?)
+    let runs = args.batch.runs.unwrap_or_else(|| domain.default_runs());
+    Ok(Planned { domain, methods, scenarios: scenarios.into(), runs })
 }
 
 /// Run one planned domain with a progress bar: each finished episode goes to the results
@@ -762,7 +739,7 @@ fn print_table(batch: &Batch, order: &[String]) {
 }
 
 /// One line per reference: its gain over no-comm (the bound) and that gain's p-value.
-fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bound>) {
+fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::experiment::eval::Bound>) {
     for (reference, b) in bounds {
         out!(
             "bound: {reference} gains {:.2} cost over {} (p = {}); \"of {reference}\" is the share of it each method gets",
@@ -773,7 +750,7 @@ fn print_bounds(bounds: &std::collections::BTreeMap<String, goma_envs::eval::Bou
     }
 }
 
-fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::eval::PairedTest>) {
+fn print_tests(tests: &std::collections::BTreeMap<String, goma_envs::experiment::eval::PairedTest>) {
     if tests.is_empty() {
         return;
     }
@@ -798,7 +775,7 @@ fn write_outputs(dir: &Path, batches: &[Batch]) -> Result<()> {
 
 fn grid(args: &GridArgs) -> Result<()> {
     let conditions = if args.conditions.is_empty() {
-        goma_envs::grid::paper_grid()
+        goma_envs::experiment::grid::paper_grid()
     } else {
         args.conditions.iter().map(|c| Condition::parse(c).context("--condition")).collect::<Result<_>>()?
     };
@@ -817,7 +794,7 @@ fn grid(args: &GridArgs) -> Result<()> {
     let start = Instant::now();
     let mut done = Vec::new();
     let result = pool.install(|| {
-        goma_envs::grid::run_grid(&conditions, &plan, &mut |c, b| {
+        goma_envs::experiment::grid::run_grid(&conditions, &plan, &mut |c, b| {
             bar.inc(1);
             bar.set_message(c.to_string());
             bar.suspend(|| warn_single_failed(b));
@@ -833,7 +810,7 @@ fn grid(args: &GridArgs) -> Result<()> {
     result.map(|_| ()).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-/// The grid table (`goma_envs::table::grid_rows`), aligned or as Markdown.
+/// The grid table (`goma_envs::experiment::table::grid_rows`), aligned or as Markdown.
 fn print_grid(done: &[(Condition, Batch)], markdown: bool) {
     let labels: Vec<(String, Vec<String>, table::DomainSummary)> =
         done.iter().map(|(c, b)| (c.to_string(), table::order_of(b), table::DomainSummary::of(b))).collect();

@@ -28,6 +28,7 @@ use super::layout::{hidden, Layout};
 use super::message::{Message, MessageVocabulary};
 use super::runner::HouseholdMethod;
 use super::speaker::{Scene, Speaker, Speech, UtteranceScore};
+use crate::refusal::NotAnAssistant;
 use goma_core::goal::GoalPosterior;
 
 /// Codes per node in a view.
@@ -169,7 +170,7 @@ impl World {
     /// Do action index `actions[seat]` for each seat, the human first; returns each seat's
     /// failure message (`None`: it did it, or did nothing). Out-of-range indices are errors of
     /// the caller, reported as `Err` with nothing done.
-    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::error::ActionError> {
+    pub fn step(&mut self, actions: [usize; 2]) -> Result<[Option<String>; 2], crate::refusal::ActionError> {
         let count = self.actions().len();
         if let Some((seat, &a)) = actions.iter().enumerate().find(|(_, &a)| a > count) {
             return Err(self.out_of_range(seat, i64::try_from(a).unwrap_or(i64::MAX)));
@@ -178,8 +179,8 @@ impl World {
         Ok(self.step_lines(lines))
     }
 
-    fn out_of_range(&self, seat: usize, action: i64) -> crate::error::ActionError {
-        crate::error::ActionError::OutOfRange { seat, action, count: self.actions().len() + 1, names: String::new() }
+    fn out_of_range(&self, seat: usize, action: i64) -> crate::refusal::ActionError {
+        crate::refusal::ActionError::OutOfRange { seat, action, count: self.actions().len() + 1, names: String::new() }
     }
 
     /// Do each seat's script line (`None`: nothing), the human first; returns each seat's
@@ -198,11 +199,11 @@ impl World {
     }
 
     /// [`World::step`] with the actions as given from outside (one signed index per seat):
-    /// a wrong number of actions or a negative index is an [`ActionError`](crate::error::ActionError)
+    /// a wrong number of actions or a negative index is an [`ActionError`](crate::refusal::ActionError)
     /// and nothing is done.
-    pub fn step_indices(&mut self, actions: &[i64]) -> Result<[Option<String>; 2], crate::error::ActionError> {
+    pub fn step_indices(&mut self, actions: &[i64]) -> Result<[Option<String>; 2], crate::refusal::ActionError> {
         if actions.len() != SEATS.len() {
-            return Err(crate::error::ActionError::SeatCount { expected: SEATS.len(), got: actions.len() });
+            return Err(crate::refusal::ActionError::SeatCount { expected: SEATS.len(), got: actions.len() });
         }
         let mut idx = [0usize; 2];
         for (seat, &a) in actions.iter().enumerate() {
@@ -211,19 +212,19 @@ impl World {
         self.step(idx)
     }
 
-    /// Seat `seat`'s view ([`World::view`]), or an [`ActionError`](crate::error::ActionError)
+    /// Seat `seat`'s view ([`World::view`]), or an [`ActionError`](crate::refusal::ActionError)
     /// for a seat the world does not have.
-    pub fn view_checked(&self, seat: usize) -> Result<Vec<i64>, crate::error::ActionError> {
+    pub fn view_checked(&self, seat: usize) -> Result<Vec<i64>, crate::refusal::ActionError> {
         if seat < SEATS.len() {
             Ok(self.view(seat))
         } else {
-            Err(crate::error::ActionError::NoSeat { seat, world: "world".into(), seats: SEATS.len() })
+            Err(crate::refusal::ActionError::NoSeat { seat, world: "world".into(), seats: SEATS.len() })
         }
     }
 
     /// Symbolic messages parsed against this world's graph; the error names the first one
     /// not understood.
-    pub fn parse_messages(&self, texts: &[String]) -> Result<Vec<Message>, crate::error::MessageError> {
+    pub fn parse_messages(&self, texts: &[String]) -> Result<Vec<Message>, crate::refusal::MessageError> {
         texts.iter().map(|m| Message::parse(m, |id| self.graph.node(id).map(|n| n.class_name.clone()))).collect()
     }
 
@@ -408,9 +409,8 @@ impl AssistantPolicy {
         method: HouseholdMethod,
         config: &HouseholdConfig,
         seed: u64,
-    ) -> Result<AssistantPolicy, crate::error::Error> {
-        let not_an_assistant =
-            |reason: &str| crate::error::Error::NotAnAssistant { method: method.to_string(), reason: reason.into() };
+    ) -> Result<AssistantPolicy, NotAnAssistant> {
+        let not_an_assistant = |reason: &str| NotAnAssistant::new(&method.to_string(), reason);
         let policy =
             Self::of_method(world, method, config, seed).ok_or_else(|| not_an_assistant("has no assistant"))?;
         if policy.speaker.reads_the_human() {
@@ -634,7 +634,7 @@ impl AssistantPolicy {
     }
 
     /// Speak and choose an action now, not seeing the human's (a benchmark of one decision,
-    /// after [`AssistantPolicy::perceive`]).
+    /// after `AssistantPolicy::perceive`).
     pub fn speak_and_act(&mut self, world: &World) -> (Option<ScriptLine>, Vec<Message>) {
         self.respond_line(world, None, None)
     }
@@ -654,7 +654,7 @@ impl AssistantPolicy {
             let answer = layout
                 .object_of_node(object)
                 .filter(|&i| belief.knows(i, self.config.h_max))
-                .and_then(|i| super::agents::share_message(layout, graph, object, belief.belief.factor(i).argmax()))
+                .and_then(|i| super::message::share_message(layout, graph, object, belief.belief.factor(i).argmax()))
                 .unwrap_or(Message::DontKnow { class, object });
             if !out.contains(&answer) {
                 out.push(answer);
@@ -787,7 +787,7 @@ mod tests {
         let config = HouseholdConfig::default();
         for ep in builtin_episodes().unwrap().into_iter().take(5) {
             let (record, _) = run_episode(&ep, 0, HouseholdMethod::Single, 0, 0, &config);
-            let seed = super::super::runner::episode_seed(&ep, 0, 0);
+            let seed = crate::experiment::eval::episode_seed(&ep.name, 0, 0);
             let mut world = World::new(ep.clone());
             let mut human = HumanPolicy::new(&world, &config, seed);
             while !world.is_done() {
@@ -807,7 +807,7 @@ mod tests {
         {
             for ep in builtin_episodes().unwrap().into_iter().take(3) {
                 let (record, _) = run_episode(&ep, 0, method, 1, 0, &config);
-                let seed = super::super::runner::episode_seed(&ep, 1, 0);
+                let seed = crate::experiment::eval::episode_seed(&ep.name, 1, 0);
                 let mut world = World::new(ep.clone());
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();
@@ -913,7 +913,7 @@ mod tests {
         let (mut own_parts, mut their_parts) = (0, 0);
         for ep in builtin_episodes().unwrap() {
             for run in 0..2 {
-                let seed = super::super::runner::episode_seed(&ep, run, 0);
+                let seed = crate::experiment::eval::episode_seed(&ep.name, run, 0);
                 let world = World::new(ep.clone());
                 let mut human = HumanPolicy::with_assistant(&world, &config, seed);
                 let a = AssistantPolicy::new(&world, HouseholdMethod::NoComm, &config, seed).unwrap();
@@ -1012,7 +1012,7 @@ mod tests {
         for method in
             [HouseholdMethod::Goma, HouseholdMethod::NoComm, HouseholdMethod::GoalAgnostic, HouseholdMethod::Coela]
         {
-            let seed = super::super::runner::episode_seed(&ep, 0, 0);
+            let seed = crate::experiment::eval::episode_seed(&ep.name, 0, 0);
             let mut world = World::new(ep.clone());
             let mut human = HumanPolicy::with_assistant(&world, &config, seed);
             let mut assistant = AssistantPolicy::new(&world, method, &config, seed).unwrap();

@@ -26,8 +26,8 @@ use super::env::World;
 use super::graph::{Node, NodeId, Relation, SceneGraph, HUMAN_ID};
 use super::message::Message;
 use super::phrase_names::names_of;
-use crate::live::{NotUnderstood, MAX_TEXT};
-use crate::phrase::{self as words, Text};
+use crate::study::live::{NotUnderstood, MAX_TEXT};
+use crate::study::phrase::{self as words, Text};
 
 /// Objects one *where* question may name by class alone.
 pub const MAX_ASKED: usize = 4;
@@ -291,7 +291,7 @@ fn share_one(h: &Heard<'_>, candidates: &[NodeId], place: &Mention) -> Option<Me
         .find(|&p| holds(p, object))
         .or_else(|| rooms.iter().find_map(|&r| places.iter().copied().find(|&p| r.is_some() && graph.room_of(p) == r)))
         .or_else(|| places.first().copied())?;
-    super::agents::share_message(&layout, graph, object, layout.place_of_node(at)?)
+    super::message::share_message(&layout, graph, object, layout.place_of_node(at)?)
 }
 
 /// Whether the person sees `object` now.

@@ -14,7 +14,7 @@
 //!
 //! **A play-out** from a sample: at this step the human chooses on its own and the assistant
 //! acts after saying the candidate (or nothing); the message reaches the human at the next step,
-//! as the environment delivers it; then the team steps ([`super::runner::team_step`]) until the
+//! as the environment delivers it; then the team steps (`runner::team_step`) until the
 //! sampled goal holds, the step limit, or the horizon. Its cost is the steps taken. Both
 //! branches of a comparison run on one sample with the same seeds (common random numbers).
 //!
@@ -36,9 +36,10 @@ use super::assistant::Helper;
 use super::env::{AssistantPolicy, HumanPolicy, World};
 use super::goal::{goal_satisfied, Goal};
 use super::layout::{relocate, Layout};
+use super::runner::{team_step, HumanSeat};
 use super::speaker::{utterance_speech, Scene, Speech};
-use crate::eval::UTTERANCE_COST;
-use crate::step_log::UtteranceScore;
+use crate::experiment::eval::UTTERANCE_COST;
+use crate::experiment::step_log::UtteranceScore;
 
 /// A goal hypothesis counts as likely for the cheap bound above this posterior probability.
 pub const NEEDED: f64 = 0.01;
@@ -60,7 +61,10 @@ pub(crate) fn decide(scene: &Scene<'_>, helper: &Helper, world: &World) -> (Spee
         };
         scored.push(goma_core::Scored { utterance: u.clone(), reward: reward - UTTERANCE_COST });
     }
-    let scores = crate::step_log::symbolic_scores(&scored, &super::goma::HouseholdVocabulary { layout: scene.layout });
+    let scores = crate::experiment::step_log::symbolic_scores(
+        &scored,
+        &super::goma::HouseholdVocabulary { layout: scene.layout },
+    );
     let said = d.chosen.map_or(Utterance::None, |k| candidates[k].clone());
     (utterance_speech(scene.layout, scene.graph, said), scores)
 }
@@ -159,14 +163,8 @@ impl Start<'_> {
         let mut steps = 1;
         let limit = super::runner::MAX_STEPS;
         while !goal_satisfied(&goal, &world.graph) && world.t < limit && steps < horizon {
-            let step = super::runner::team_step(
-                &mut world,
-                &mut human,
-                Some(&mut assistant),
-                &to_human,
-                &to_assistant,
-                &mut |_, _| {},
-            );
+            let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+            let step = team_step(&mut world, seat, Some(&mut assistant), &to_assistant, &mut |_, _| {});
             to_human = step.assistant_says;
             to_assistant = step.human_says;
             steps += 1;

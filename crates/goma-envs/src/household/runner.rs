@@ -5,26 +5,26 @@
 
 use std::collections::BTreeMap;
 
-use goma_core::derive_seed;
 use serde::Serialize;
 
 use super::agents::HouseholdConfig;
 use super::assistant::{DecisionSnapshot, Helper};
 use super::env::{AssistantPolicy, GoalProbability, HumanPolicy, MindReport, World};
 use super::episode::Episode;
+use super::executor::ScriptLine;
 use super::goal::goal_classes;
 use super::graph::{NodeId, SceneGraph, ASSISTANT_ID, HUMAN_ID};
 use super::layout::Layout;
 use super::message::Message;
 use super::plan::SEAT_IDS;
 use super::speaker::{self, Speaker};
-use crate::eval::EpisodeRecord;
-use crate::step_log::{sent, AgentStep, StepLog};
+use crate::experiment::eval::{episode_seed, EpisodeRecord};
+use crate::experiment::step_log::{sent, AgentStep, StepLog};
 
 /// Step limit of a household episode.
 pub const MAX_STEPS: u32 = 100;
 
-pub use crate::eval::{stable_hash, UTTERANCE_COST};
+pub use crate::experiment::eval::{stable_hash, UTTERANCE_COST};
 
 /// The methods of the household domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -87,9 +87,9 @@ impl HouseholdMethod {
     }
 }
 
-crate::eval::method_names!(HouseholdMethod, "household method");
+crate::experiment::eval::method_names!(HouseholdMethod, "household method");
 
-/// One step of a household episode (see [`crate::step_log`] for the shape both domains share).
+/// One step of a household episode (see [`crate::experiment::step_log`] for the shape both domains share).
 pub type HouseholdStepLog = StepLog<GoalBelief, HouseholdState>;
 
 /// The household `belief` of a step: the assistant's belief about the human's goal.
@@ -175,7 +175,7 @@ fn play(
     watch: &mut StepWatcher<'_>,
 ) -> (EpisodeRecord, Vec<HouseholdStepLog>) {
     let mut world = World::new(episode.clone());
-    let ep_seed = episode_seed(episode, run, seed);
+    let ep_seed = episode_seed(&episode.name, run, seed);
     let mut human = if method.is_team() {
         HumanPolicy::with_assistant(&world, config, ep_seed)
     } else {
@@ -188,7 +188,8 @@ fn play(
     watch(&world, None);
     while !world.is_done() {
         let t = world.t;
-        let step = team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, hook);
+        let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+        let step = team_step(&mut world, seat, assistant.as_mut(), &to_assistant, hook);
         utterances += step.assistant_says.len() as u32;
         log.push(step_log(t, &world, step.errors, &step.human_says, &step.assistant_says, assistant.as_ref()));
         watch(&world, log.last());
@@ -198,8 +199,10 @@ fn play(
     (record(&world, method, run, ep_seed, utterances), log)
 }
 
-/// What one team step did: each seat's failure message and what each agent said.
+/// What one team step did: each seat's line, its failure message and what each agent said.
 pub(crate) struct TeamStep {
+    /// Each seat's line (`None`: nothing).
+    pub lines: [Option<ScriptLine>; 2],
     /// Each seat's failure message (`None`: it did it, or did nothing).
     pub errors: [Option<String>; 2],
     /// The human's messages (they reach the assistant at the next step).
@@ -208,31 +211,50 @@ pub(crate) struct TeamStep {
     pub assistant_says: Vec<Message>,
 }
 
+/// Who is in the human's seat for a step.
+pub(crate) enum HumanSeat<'h> {
+    /// The simulated human, taking in `heard` (the assistant's messages of the last step); a
+    /// speaker that reads the human is shown it.
+    Simulated {
+        /// Its policy.
+        human: &'h mut HumanPolicy,
+        /// What it hears.
+        heard: &'h [Message],
+    },
+    /// A person, who chose `line` and whose chat is the assistant's `to_assistant`.
+    Person(Option<ScriptLine>),
+}
+
 /// One step of the team in the household's order, the one every loop over the step API
-/// takes (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, perceives
-/// and chooses; the assistant takes in `to_assistant`, perceives, is shown to `hook`, speaks
-/// and chooses (seeing the human's choice); the world does both, the human first; the
-/// assistant takes in the outcomes.
+/// takes (the batch runner, GOMA-value's play-outs, a person's trial): the human's seat
+/// chooses; the assistant takes in `to_assistant`, perceives, is shown to `hook`, speaks and
+/// chooses (seeing the human's choice); the world does both, the human first; the assistant
+/// takes in the outcomes.
 pub(crate) fn team_step(
     world: &mut World,
-    human: &mut HumanPolicy,
+    seat: HumanSeat<'_>,
     assistant: Option<&mut AssistantPolicy>,
-    to_human: &[Message],
     to_assistant: &[Message],
     hook: &mut AssistantHook<'_>,
 ) -> TeamStep {
-    let (h, human_says) = human.step_line(world, to_human);
+    let (h, human_says, mind) = match seat {
+        HumanSeat::Simulated { human, heard } => {
+            let (line, says) = human.step_line(world, heard);
+            (line, says, Some(&*human))
+        }
+        HumanSeat::Person(line) => (line, Vec::new(), None),
+    };
     let Some(p) = assistant else {
-        let errors = world.step_lines([h, None]);
-        return TeamStep { errors, human_says, assistant_says: Vec::new() };
+        let errors = world.step_lines([h.clone(), None]);
+        return TeamStep { lines: [h, None], errors, human_says, assistant_says: Vec::new() };
     };
     p.listen(world, to_assistant);
     p.perceive(world);
     hook(world, p);
-    let (a, assistant_says) = p.respond_line(world, h.as_ref(), Some(human.human()));
-    let errors = world.step_lines([h, a]);
+    let (a, assistant_says) = p.respond_line(world, h.as_ref(), mind.map(HumanPolicy::human));
+    let errors = world.step_lines([h.clone(), a.clone()]);
     p.take_outcomes(world);
-    TeamStep { errors, human_says, assistant_says }
+    TeamStep { lines: [h, a], errors, human_says, assistant_says }
 }
 
 /// The record of `world`'s episode as it stands, played by `method` in run `run` with the
@@ -304,7 +326,7 @@ fn goal_belief(assistant: &AssistantPolicy) -> GoalBelief {
 
 /// Fixed mid-episode GOMA states for benchmarks: steps 2, 5 and 8 of the first eight built-in
 /// scenarios (run 0, seed 0, default settings).
-pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::HouseholdError> {
+pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::household::error::HouseholdError> {
     let episodes = super::builtin::builtin_episodes()?;
     let config = HouseholdConfig::default();
     let mut states = Vec::new();
@@ -320,16 +342,12 @@ pub fn benchmark_states() -> Result<Vec<DecisionSnapshot>, crate::error::Househo
 }
 
 /// Fixed mid-episode goma-value states for benchmarks: the world and the assistant just before
-/// it speaks at steps 2, 5 and 8 of the first eight built-in scenarios (run 0, seed 0, the
-/// complementary condition, `particles` particles).
-pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantPolicy)>, crate::error::Error> {
+/// it speaks at steps 2, 5 and 8 of the first eight built-in scenarios (run 0, seed 0, under
+/// `config`).
+pub fn value_benchmark_states(
+    config: &HouseholdConfig,
+) -> Result<Vec<(World, AssistantPolicy)>, crate::household::error::HouseholdError> {
     let episodes = super::builtin::builtin_episodes()?;
-    let settings = crate::settings::Settings {
-        particles: Some(particles),
-        knowledge: Some(super::agents::Knowledge::Complementary),
-        ..Default::default()
-    };
-    let config = settings.household()?;
     let mut states = Vec::new();
     for ep in episodes.iter().take(8) {
         let mut hook = |world: &World, a: &AssistantPolicy| {
@@ -337,15 +355,9 @@ pub fn value_benchmark_states(particles: usize) -> Result<Vec<(World, AssistantP
                 states.push((world.clone(), a.clone()));
             }
         };
-        run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, &config, &mut hook);
+        run_episode_with(ep, HouseholdMethod::GomaValue, 0, 0, config, &mut hook);
     }
     Ok(states)
-}
-
-/// The seed of run `run` of `episode` from base seed `seed` (it follows the episode's name, not
-/// its place in a list); the human and the assistant both draw from it.
-pub fn episode_seed(episode: &Episode, run: u32, seed: u64) -> u64 {
-    derive_seed(seed, &[stable_hash(&episode.name), u64::from(run)])
 }
 
 /// The layout the agents of `episode` plan on: its start graph's rooms and furniture, and the
@@ -359,20 +371,20 @@ pub fn episode_layout(episode: &Episode) -> Layout {
 }
 
 /// The methods an evaluation runs when none are named (the household references are left out).
-pub const DEFAULT_METHODS: &str = "single,no-comm,goal-agnostic,coela,goma";
+pub const DEFAULT_METHODS: &[&str] = &["single", "no-comm", "goal-agnostic", "coela", "goma"];
 
 /// Evaluate `methods` (their CLI names) on `episodes`, `runs` runs each, on the current rayon
-/// pool — what `goma eval household` runs, under `control` ([`crate::eval::Control`]).
+/// pool — what `goma eval household` runs, under `control` ([`crate::experiment::eval::Control`]).
 pub fn evaluate(
     episodes: &[Episode],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &HouseholdConfig,
-    control: &crate::eval::Control<'_>,
-) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    control: &crate::experiment::eval::Control<'_>,
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError<std::convert::Infallible>> {
     let names: Vec<String> = episodes.iter().map(|e| e.name.clone()).collect();
-    crate::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
+    crate::experiment::eval::run_batch("household", &names, methods, runs, control, |s, m, r| {
         Ok::<_, std::convert::Infallible>(run_episode(&episodes[s], s, m, r, seed, config).0)
     })
 }

@@ -24,8 +24,11 @@ use super::level::Level;
 use super::runner::{seat_seed, OvercookedMethod};
 use super::speaker::{Now, Speaker};
 use super::work::{WorkSplit, ASSISTANT};
-use crate::error::{ActionError, Error, KitchenError, MessageError};
-use crate::step_log::UtteranceScore;
+use crate::experiment::step_log::UtteranceScore;
+use crate::overcooked::error::KitchenError;
+use crate::refusal::ActionError;
+use crate::refusal::MessageError;
+use crate::refusal::NotAnAssistant;
 
 /// The actions' names, as error messages list them.
 const ACTION_NAMES: &str = " (up, down, left, right, stay)";
@@ -223,7 +226,7 @@ pub struct KitchenHumanPolicy {
 
 impl KitchenHumanPolicy {
     /// The human on `seat` of `world` (at its start), seeded as that seat of the episode with
-    /// seed `episode_seed` ([`super::runner::episode_seed`]).
+    /// seed `episode_seed` ([`crate::experiment::eval::episode_seed`]).
     pub fn new(
         world: &KitchenWorld,
         seat: usize,
@@ -333,13 +336,13 @@ impl KitchenAssistantPolicy {
         method: OvercookedMethod,
         config: &KitchenConfig,
         episode_seed: u64,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, NotAnAssistant> {
         let drivable = method.insight() == Insight::None && !method.reads_the_human();
         drivable.then(|| Self::with_insight(world, method, config, episode_seed)).flatten().ok_or_else(|| {
-            Error::NotAnAssistant {
-                method: method.to_string(),
-                reason: "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)".into(),
-            }
+            NotAnAssistant::new(
+                &method.to_string(),
+                "is not an assistant one can drive (expected goma, goma-value, no-comm or heur-comm)",
+            )
         })
     }
 
@@ -510,7 +513,8 @@ pub struct AssistantMind {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::overcooked::runner::{episode_seed, run_episode};
+    use crate::experiment::eval::episode_seed;
+    use crate::overcooked::runner::run_episode;
     use crate::overcooked::work::HUMAN;
     use crate::overcooked::{builtin_level, builtin_levels};
 
@@ -518,7 +522,7 @@ mod tests {
     /// symbolic messages, the policies created from the world.
     fn python_loop(level: &Level, method: OvercookedMethod, run: u32) -> (u16, u32, u32, Vec<Vec<String>>) {
         let config = KitchenConfig::default();
-        let seed = episode_seed(level, run, 0);
+        let seed = episode_seed(level.name(), run, 0);
         let team = method != OvercookedMethod::Single;
         let mut world = KitchenWorld::new(level, if team { 2 } else { 1 }).unwrap();
         let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap().with_insight(method.insight());
@@ -656,7 +660,7 @@ mod tests {
         let config = KitchenConfig::default();
         let level = builtin_level("burger").unwrap();
         for method in [OvercookedMethod::Goma, OvercookedMethod::GomaValue, OvercookedMethod::HeurComm] {
-            let seed = episode_seed(&level, 0, 0);
+            let seed = episode_seed(level.name(), 0, 0);
             let mut world = KitchenWorld::new(&level, 2).unwrap();
             let mut human = KitchenHumanPolicy::new(&world, HUMAN, &config, seed).unwrap();
             let mut assistant = KitchenAssistantPolicy::new(&world, method, &config, seed).unwrap();

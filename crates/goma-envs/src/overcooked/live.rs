@@ -1,5 +1,6 @@
-//! Overcooked with a person in the human's seat (seat 0, [`crate::live::Live`]): the runner's
-//! loop (`runner::play`) with the person's move and chat where the simulated cook's were. The
+//! Overcooked with a person in the human's seat (seat 0, [`crate::study::live::Live`]): each step
+//! is the runner's team step (`runner::team_step`, the human's seat a `HumanSeat::Person`) with
+//! the person's move and chat where the simulated cook's were. The
 //! person sees only the room it stands in: the other room's cells are `?`.
 
 use std::str::FromStr;
@@ -8,14 +9,15 @@ use serde_json::json;
 
 use super::agents::{KitchenConfig, KitchenMessage};
 use super::env::{KitchenAssistantPolicy, KitchenWorld};
+use super::error::KitchenError;
 use super::kitchen::Action;
 use super::level::{Level, Pos};
 use super::phrase;
-use super::runner::{episode_seed, OvercookedMethod};
+use super::runner::{team_step, HumanSeat, OvercookedMethod};
 use super::work::HUMAN;
 use super::MAX_STEPS;
-use crate::eval::EpisodeRecord;
-use crate::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
+use crate::experiment::eval::{episode_seed, EpisodeRecord};
+use crate::study::live::{Live, LiveError, LiveStep, NotUnderstood, Said};
 
 /// An Overcooked trial in progress.
 pub struct KitchenLive {
@@ -37,10 +39,10 @@ impl KitchenLive {
         run: u32,
         seed: u64,
         config: &KitchenConfig,
-    ) -> Result<KitchenLive, crate::error::Error> {
+    ) -> Result<KitchenLive, KitchenError> {
         let team = method != OvercookedMethod::Single;
         let world = KitchenWorld::new(level, if team { 2 } else { 1 })?;
-        let seed = episode_seed(level, run, seed);
+        let seed = episode_seed(level.name(), run, seed);
         let assistant = if team { Some(KitchenAssistantPolicy::new(&world, method, config, seed)?) } else { None };
         Ok(KitchenLive { world, method, run, seed, assistant, utterances: 0 })
     }
@@ -156,15 +158,10 @@ impl Live for KitchenLive {
         let heard: Vec<KitchenMessage> =
             self.world.parse_messages(heard).map_err(|e| LiveError::Message(e.to_string()))?;
         let t = self.t();
-        let mut actions = vec![h];
-        let mut says = Vec::new();
-        if let Some(a) = self.assistant.as_mut() {
-            let (act, said) = a.step(&self.world, &heard);
-            actions.push(act);
-            says = said;
-        }
         // Every move is legal in the kitchen (into a wall or an agent it stays put).
-        self.world.step(&actions).map_err(|e| LiveError::Message(e.to_string()))?;
+        let step = team_step(&mut self.world, HumanSeat::Person(h), self.assistant.as_mut(), &heard, None)
+            .map_err(|e| LiveError::Message(e.to_string()))?;
+        let (actions, says) = (step.actions, step.assistant_says);
         self.utterances += says.len() as u32;
         let assistant_says = says
             .iter()

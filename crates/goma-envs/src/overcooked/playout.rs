@@ -14,7 +14,7 @@
 //!
 //! **A play-out**: at this step both act on what they hold (the human without a new look: the
 //! particle has taken this step in); the candidate reaches the human at the next step, as the
-//! environment delivers messages; then the team steps ([`super::runner::team_step`]) until every
+//! environment delivers messages; then the team steps (`runner::team_step`) until every
 //! dish is delivered, the step limit, or the horizon. Its cost is the steps taken plus the
 //! coldness of the dishes delivered. Both branches of a comparison run on one sample with the
 //! same seeds (common random numbers).
@@ -34,8 +34,9 @@ use rand::seq::SliceRandom;
 use super::agents::{KitchenConfig, KitchenMessage, ProgressBelief, SimCook};
 use super::env::{KitchenAssistantPolicy, KitchenHumanPolicy, KitchenWorld};
 use super::rollout::picture;
+use super::runner::{team_step, HumanSeat};
 use super::work::{WorkSplit, ASSISTANT, HUMAN};
-use crate::eval::UTTERANCE_COST;
+use crate::experiment::eval::UTTERANCE_COST;
 
 /// What one decision starts from: the world, the assistant's belief and plates, the plates it
 /// saw the human pass, its mind, the kitchen's settings.
@@ -135,9 +136,8 @@ impl Start<'_> {
         let mut to_assistant = Vec::new();
         let mut steps = 1;
         while !world.is_done() && steps < horizon {
-            let Ok(step) =
-                super::runner::team_step(&mut world, &mut human, Some(&mut assistant), &to_human, &to_assistant, None)
-            else {
+            let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+            let Ok(step) = team_step(&mut world, seat, Some(&mut assistant), &to_assistant, None) else {
                 return f64::NAN;
             };
             to_human = step.assistant_says;

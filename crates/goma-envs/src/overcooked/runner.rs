@@ -49,10 +49,10 @@ use super::level::Level;
 use super::speaker::{HeuristicSpeaker, Silent, Speaker};
 use super::work::{ASSISTANT, HUMAN};
 use super::MAX_STEPS;
-use crate::error::KitchenError;
-pub use crate::eval::stable_hash;
-use crate::eval::{EpisodeRecord, UTTERANCE_COST};
-use crate::step_log::{sent, AgentStep, SentMessage, StepLog};
+pub use crate::experiment::eval::stable_hash;
+use crate::experiment::eval::{episode_seed, EpisodeRecord, UTTERANCE_COST};
+use crate::experiment::step_log::{sent, AgentStep, SentMessage, StepLog};
+use crate::overcooked::error::KitchenError;
 
 /// The methods of the Overcooked experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -152,9 +152,9 @@ impl OvercookedMethod {
     }
 }
 
-crate::eval::method_names!(OvercookedMethod, "overcooked method");
+crate::experiment::eval::method_names!(OvercookedMethod, "overcooked method");
 
-/// One step of an Overcooked episode (see [`crate::step_log`] for the shape both domains share).
+/// One step of an Overcooked episode (see [`crate::experiment::step_log`] for the shape both domains share).
 pub type KitchenStepLog = StepLog<StageBelief, KitchenState>;
 
 /// The Overcooked `belief` of a step: the recipe is known, so what the assistant believes is
@@ -172,12 +172,6 @@ pub struct KitchenState {
     pub stages: BTreeMap<String, &'static str>,
     /// The coldness of the dishes delivered so far.
     pub coldness: u32,
-}
-
-/// The seed of episode `run` of `level` from base seed `seed` (it follows the level's name, not
-/// its place in a list).
-pub fn episode_seed(level: &Level, run: u32, seed: u64) -> u64 {
-    derive_seed(seed, &[stable_hash(level.name()), u64::from(run)])
 }
 
 /// The seed of the agent on `seat` in an episode with seed `episode`.
@@ -246,7 +240,7 @@ fn play(
     mut times: Option<&mut DecisionTimes>,
     watch: &mut StepWatcher<'_>,
 ) -> Result<(EpisodeRecord, Vec<KitchenStepLog>), KitchenError> {
-    let ep_seed = episode_seed(level, run, seed);
+    let ep_seed = episode_seed(level.name(), run, seed);
     if method == OvercookedMethod::JointOptimal {
         let plan = joint::plan(&Kitchen::new(level, 2)?, joint::BUDGET);
         return play_plan(level, run, ep_seed, &plan, watch);
@@ -261,8 +255,8 @@ fn play(
     watch(&world, None);
     while !world.is_done() {
         let t = world.t();
-        let step =
-            team_step(&mut world, &mut human, assistant.as_mut(), &to_human, &to_assistant, times.as_deref_mut())?;
+        let seat = HumanSeat::Simulated { human: &mut human, heard: &to_human };
+        let step = team_step(&mut world, seat, assistant.as_mut(), &to_assistant, times.as_deref_mut())?;
         let messages = sent(world.symbolic(&step.human_says), world.symbolic(&step.assistant_says));
         utterances += step.assistant_says.len() as u32;
         let logged = step_log(&world, t, &step.actions, messages, assistant.as_ref());
@@ -311,29 +305,47 @@ pub(crate) struct TeamStep {
     pub assistant_says: Vec<KitchenMessage>,
 }
 
+/// Who is in the human's seat for a step.
+pub(crate) enum HumanSeat<'h> {
+    /// The simulated human, taking in `heard` (the assistant's messages of the last step); a
+    /// speaker that reads the human is shown it.
+    Simulated {
+        /// Its policy.
+        human: &'h mut KitchenHumanPolicy,
+        /// What it hears.
+        heard: &'h [KitchenMessage],
+    },
+    /// A person, who chose this action and whose chat is the assistant's `to_assistant`.
+    Person(Action),
+}
+
 /// One step of the team in the kitchen's order, the one every loop over the step API takes
-/// (the batch runner, GOMA-value's play-outs): the human takes in `to_human`, looks and
-/// chooses; the assistant takes in `to_assistant`, looks, speaks (a speaker that reads the
-/// simulated human is shown it) and chooses; the kitchen steps both. Decision times go into
-/// `times` when given.
+/// (the batch runner, GOMA-value's play-outs, a person's trial): the human's seat chooses; the
+/// assistant takes in `to_assistant`, looks, speaks (a speaker that reads the simulated human
+/// is shown it) and chooses; the kitchen steps both. Decision times go into `times` when given.
 pub(crate) fn team_step(
     world: &mut KitchenWorld,
-    human: &mut KitchenHumanPolicy,
+    seat: HumanSeat<'_>,
     assistant: Option<&mut KitchenAssistantPolicy>,
-    to_human: &[KitchenMessage],
     to_assistant: &[KitchenMessage],
     mut times: Option<&mut DecisionTimes>,
 ) -> Result<TeamStep, KitchenError> {
-    let clock = std::time::Instant::now();
-    let (h, human_says) = human.step(world, to_human);
-    if let Some(ts) = times.as_deref_mut() {
-        ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
-    }
+    let (h, human_says, mind) = match seat {
+        HumanSeat::Simulated { human, heard } => {
+            let clock = std::time::Instant::now();
+            let (h, says) = human.step(world, heard);
+            if let Some(ts) = times.as_deref_mut() {
+                ts.human_ms.push(clock.elapsed().as_secs_f64() * 1e3);
+            }
+            (h, says, Some(&*human))
+        }
+        HumanSeat::Person(h) => (h, Vec::new(), None),
+    };
     let mut actions = vec![h];
     let mut assistant_says = Vec::new();
     if let Some(a) = assistant {
         let clock = std::time::Instant::now();
-        let (act, says) = a.step_reading(world, to_assistant, Some(human.human()));
+        let (act, says) = a.step_reading(world, to_assistant, mind.map(KitchenHumanPolicy::human));
         actions.push(act);
         assistant_says = says;
         if let Some(ts) = times {
@@ -406,27 +418,27 @@ pub(crate) fn record(
 }
 
 /// The methods an evaluation runs when none are named (the Overcooked references are left out).
-pub const DEFAULT_METHODS: &str = "single,no-comm,heur-comm,goma";
+pub const DEFAULT_METHODS: &[&str] = &["single", "no-comm", "heur-comm", "goma"];
 
 /// Evaluate `methods` (their CLI names) on `levels`, `runs` runs each, on the current rayon
-/// pool — what `goma eval overcooked` runs, under `control` ([`crate::eval::Control`]).
+/// pool — what `goma eval overcooked` runs, under `control` ([`crate::experiment::eval::Control`]).
 pub fn evaluate(
     levels: &[Level],
     methods: &[String],
     runs: u32,
     seed: u64,
     config: &KitchenConfig,
-    control: &crate::eval::Control<'_>,
-) -> Result<crate::eval::Batch, crate::eval::BatchError> {
+    control: &crate::experiment::eval::Control<'_>,
+) -> Result<crate::experiment::eval::Batch, crate::experiment::eval::BatchError<KitchenError>> {
     let names: Vec<String> = levels.iter().map(|l| l.name().to_string()).collect();
     // joint-optimal plays the same plan in every run of a level: searched once.
     let plans: Vec<OnceLock<JointPlan>> = levels.iter().map(|_| OnceLock::new()).collect();
-    crate::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
+    crate::experiment::eval::run_batch("overcooked", &names, methods, runs, control, |s, m, r| {
         if m != OvercookedMethod::JointOptimal {
             return run_episode(&levels[s], m, r, seed, config).map(|(rec, _)| rec);
         }
         let kitchen = Kitchen::new(&levels[s], 2)?;
         let plan = plans[s].get_or_init(|| joint::plan(&kitchen, joint::BUDGET));
-        play_plan(&levels[s], r, episode_seed(&levels[s], r, seed), plan, &mut |_, _| {}).map(|(rec, _)| rec)
+        play_plan(&levels[s], r, episode_seed(levels[s].name(), r, seed), plan, &mut |_, _| {}).map(|(rec, _)| rec)
     })
 }

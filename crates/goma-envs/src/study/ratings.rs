@@ -13,9 +13,30 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::RatingError;
-use crate::eval::EpisodeRecord;
-use crate::stats::{ci95, mean};
+use crate::experiment::eval::EpisodeRecord;
+use crate::experiment::stats::{ci95, mean};
+
+/// A rating of the human study that is not one: an item off the 7-point Likert scale, or a line
+/// of a ratings CSV that cannot be read .
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RatingError {
+    /// An item's score outside 1..=7.
+    #[error("rating item `{item}`: {value} is not on the 7-point scale (1 to 7)")]
+    Scale {
+        /// The item, one of [`crate::study::ratings::ITEMS`].
+        item: String,
+        /// The score given.
+        value: i64,
+    },
+    /// A line of a ratings CSV that cannot be read.
+    #[error("ratings CSV line {line}: {msg}")]
+    Csv {
+        /// 1-based line number (where the record starts).
+        line: usize,
+        /// What is wrong, naming the field.
+        msg: String,
+    },
+}
 
 /// The four Likert items, in the order of the CSV columns and of the figure's panels.
 pub const ITEMS: [&str; 4] = ["helpful", "understands", "useful", "too_much"];
@@ -36,6 +57,37 @@ pub const SCALE: (u8, u8) = (1, 7);
 
 /// The header line of [`ratings_csv`].
 pub const HEADER: &str = "participant,trial,domain,scenario,method,run,helpful,understands,useful,too_much";
+
+/// One trial's four scores, one per item of [`ITEMS`], as a participant gives them (the study
+/// server reads them as this JSON object).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scores {
+    /// "The assistant is helpful." (1..=7)
+    pub helpful: u8,
+    /// "The assistant understands my goal." (1..=7)
+    pub understands: u8,
+    /// "The assistant's communication is useful." (1..=7)
+    pub useful: u8,
+    /// "The assistant communicates more than necessary." (1..=7)
+    pub too_much: u8,
+}
+
+impl Scores {
+    /// The scores of [`ITEMS`], in order.
+    pub fn items(self) -> [u8; 4] {
+        [self.helpful, self.understands, self.useful, self.too_much]
+    }
+
+    /// These scores when every one is on the 7-point scale; an error names the first item that
+    /// is not.
+    pub fn checked(self) -> Result<Self, RatingError> {
+        for (item, score) in ITEMS.iter().zip(self.items()) {
+            check_score(item, i64::from(score))?;
+        }
+        Ok(self)
+    }
+}
 
 /// One participant's rating of the assistant after one trial.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -85,15 +137,17 @@ impl Rating {
 
     /// The scores of [`ITEMS`], in order.
     pub fn scores(&self) -> [u8; 4] {
-        [self.helpful, self.understands, self.useful, self.too_much]
+        self.items().items()
+    }
+
+    /// The four scores.
+    pub fn items(&self) -> Scores {
+        Scores { helpful: self.helpful, understands: self.understands, useful: self.useful, too_much: self.too_much }
     }
 
     /// Every score on the 7-point scale; an error names the first item that is not.
     pub fn validate(&self) -> Result<(), RatingError> {
-        for (item, score) in ITEMS.iter().zip(self.scores()) {
-            check_score(item, i64::from(score))?;
-        }
-        Ok(())
+        self.items().checked().map(|_| ())
     }
 }
 

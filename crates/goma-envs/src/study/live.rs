@@ -1,6 +1,6 @@
 //! A trial played by a person in the human's seat, one step per action the person chooses:
 //! what the human study's server drives. Each domain's [`Live`] is a loop of its step API (the
-//! same world, assistant policy and step order as the episode runner; the simulated human's
+//! same world, assistant policy and team step as the episode runner; the simulated human's
 //! place is taken by the person's actions and chat), so a trial's record is an
 //! [`EpisodeRecord`] like any other, and replaying its stored steps rebuilds it exactly.
 //!
@@ -10,7 +10,7 @@
 
 use serde::Serialize;
 
-use crate::eval::EpisodeRecord;
+use crate::experiment::eval::EpisodeRecord;
 
 /// The longest chat text a trial reads, in bytes (both domains' templates, and the study's
 /// server, which refuses longer ones before reading them).
