@@ -7,7 +7,7 @@ use crate::error::Error;
 use crate::experiment::settings::Settings;
 use crate::experiment::settings::SettingsError;
 use crate::household::runner::{benchmark_states, value_benchmark_states};
-use crate::overcooked::{run_episode_timed, DecisionTimes, OvercookedMethod};
+use crate::overcooked::{run_episode_timed, DecisionTimes, Level, OvercookedMethod};
 
 /// What to measure: every particle count × thread count, `reps` repetitions each.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -153,19 +153,22 @@ fn household_value(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec
 }
 
 /// Overcooked: the simulated human's and the GOMA assistant's decision time per step over GOMA
-/// (or, with `value`, goma-value) episodes of the built-in recipes or the levels of
-/// [`BenchPlan::levels`] (runs `0..reps`). The slowest step is reported beside the p99: where the
+/// (or, with `value`, goma-value) episodes of `levels` (the built-in recipes or those of
+/// [`BenchPlan::levels`]; runs `0..reps`). The slowest step is reported beside the p99: where the
 /// agents share a room, a level's first step searches the team's joint plan
 /// ([`crate::overcooked::joint::together`]), remembered for the later runs.
-pub(super) fn overcooked(plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
+pub(super) fn overcooked(
+    plan: &BenchPlan,
+    levels: &[Level],
+    note: &(dyn Fn(&str) + Sync),
+) -> Result<Vec<BenchRow>, Error> {
     plan.check()?;
-    let levels = super::overcooked::select_levels(plan.levels.as_deref(), None)?;
     note(&format!("overcooked bench: {} levels x {} runs of GOMA episodes", levels.len(), plan.reps));
     plan.each(|particles, threads| {
         let settings = Settings { particles: Some(particles), ..Settings::default() };
         let config = settings.overcooked()?;
         let mut times = DecisionTimes::default();
-        for level in &levels {
+        for level in levels {
             for run in 0..plan.reps as u32 {
                 let method = if plan.value { OvercookedMethod::GomaValue } else { OvercookedMethod::Goma };
                 run_episode_timed(level, method, run, 0, &config, Some(&mut times))?;

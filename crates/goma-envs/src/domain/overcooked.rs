@@ -25,7 +25,7 @@ impl Domain for Overcooked {
     }
 
     fn bench(&self, plan: &BenchPlan, note: &(dyn Fn(&str) + Sync)) -> Result<Vec<BenchRow>, Error> {
-        super::bench::overcooked(plan, note)
+        super::bench::overcooked(plan, &select_levels(plan.levels.as_deref(), None)?, note)
     }
 
     fn scenarios(&self, path: Option<&Path>, name: Option<&str>) -> Result<Box<dyn Scenarios>, Error> {

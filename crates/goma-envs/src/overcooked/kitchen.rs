@@ -252,7 +252,7 @@ pub struct KitchenLayout {
     /// planner asks for them many times a step, and the layout never changes.
     walks: Vec<Vec<Option<u16>>>,
     /// Per cell: floor whose occupant leaves the rest of its room connected
-    /// ([`super::traffic::quiet_cells`]; team play only).
+    /// ([`super::rooms::quiet_cells`]; team play only).
     quiet: Vec<bool>,
 }
 
@@ -270,7 +270,7 @@ impl KitchenLayout {
         }
         let rooms = Rooms::new(&level, agents == 1);
         let by_kind = CellKind::ALL.map(|k| level.cells_of_kind(k));
-        let quiet = if agents > 1 { super::traffic::quiet_cells(&level, &rooms) } else { Vec::new() };
+        let quiet = if agents > 1 { super::rooms::quiet_cells(&level, &rooms) } else { Vec::new() };
         let mut layout = Self { level, agents, rooms, by_kind, walks: Vec::new(), quiet };
         let cells = layout.level.cells().len();
         let walkable = (0..cells).filter(|&i| layout.is_walkable(layout.level.pos_of(i))).count();

@@ -120,3 +120,56 @@ impl Rooms {
         self.rooms_of(pos).len() > 1
     }
 }
+
+/// Per cell of `level` (row-major): whether it is floor that is not a cut vertex of its room,
+/// so that an agent standing there leaves the rest of the room's floor connected.
+pub(crate) fn quiet_cells(level: &Level, rooms: &Rooms) -> Vec<bool> {
+    let cut = cut_vertices(level, rooms);
+    (0..level.cells().len()).map(|i| rooms.is_walkable(level.pos_of(i)) && !cut[i]).collect()
+}
+
+/// The cut vertices of the floor graph (4-neighbourhood), by an iterative depth-first search
+/// with low points.
+fn cut_vertices(level: &Level, rooms: &Rooms) -> Vec<bool> {
+    let n = level.cells().len();
+    let walkable = |i: usize| rooms.is_walkable(level.pos_of(i));
+    let next_to = |i: usize| -> Vec<usize> {
+        level.pos_of(i).neighbours().filter_map(|q| level.index(q)).filter(|&j| walkable(j)).collect()
+    };
+    // Discovery time (0 = not yet seen) and low point of every cell.
+    let (mut found, mut low, mut cut) = (vec![0usize; n], vec![0usize; n], vec![false; n]);
+    let mut time = 0;
+    for root in (0..n).filter(|&i| walkable(i)) {
+        if found[root] != 0 {
+            continue;
+        }
+        time += 1;
+        (found[root], low[root]) = (time, time);
+        let mut children = 0;
+        let mut stack = vec![(root, usize::MAX, next_to(root), 0usize)];
+        while let Some((v, parent, around, k)) = stack.last_mut() {
+            let (v, parent) = (*v, *parent);
+            if let Some(&w) = around.get(*k) {
+                *k += 1;
+                if found[w] == 0 {
+                    time += 1;
+                    (found[w], low[w]) = (time, time);
+                    children += usize::from(v == root);
+                    stack.push((w, v, next_to(w), 0));
+                } else if w != parent {
+                    low[v] = low[v].min(found[w]);
+                }
+                continue;
+            }
+            stack.pop();
+            if let Some(&(u, ..)) = stack.last() {
+                low[u] = low[u].min(low[v]);
+                if u != root && low[v] >= found[u] {
+                    cut[u] = true;
+                }
+            }
+        }
+        cut[root] = children > 1;
+    }
+    cut
+}
