@@ -407,9 +407,9 @@ def test_the_shipped_grid_is_goma_grids_default_with_two_seeds() -> None:
     assert [c["seed"] for c in cells] == [0, 1] * 12
 
 
-def test_the_readme_grid_is_a_grid(tmp_path: Path) -> None:
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
-    block = readme.split("```toml\n# grid.toml\n", 1)[1].split("```", 1)[0]
+def test_the_guides_grid_is_a_grid(tmp_path: Path) -> None:
+    guide = (Path(__file__).parents[2] / "docs" / "guide" / "src" / "sweeps.md").read_text()
+    block = guide.split("```toml\n# grid.toml\n", 1)[1].split("```", 1)[0]
     (tmp_path / "grid.toml").write_text(block)
     doc, base = goma.sweeps.load_grid(tmp_path / "grid.toml")
     cells = _goma.sweep_cells(doc, base)

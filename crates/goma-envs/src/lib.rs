@@ -30,3 +30,13 @@ pub use error::{
     SettingsError, UnknownName,
 };
 pub use eval::{EpisodeRecord, MethodSummary};
+
+/// The Rust blocks of the README and the guide, run as doc tests so that what they show keeps
+/// compiling and working (`tests/python/test_docs.py` checks that every file with one is here).
+#[cfg(doctest)]
+mod docs {
+    #[doc = include_str!("../../../README.md")]
+    struct Readme;
+    #[doc = include_str!("../../../docs/guide/src/embedding.md")]
+    struct Embedding;
+}
