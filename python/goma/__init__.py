@@ -107,7 +107,7 @@ def run_episode(
     folder (``path``), or the domain's first built-in. ``log=True`` adds ``"log"``: the step log
     ``goma overcooked run`` / ``goma household run`` print, one dict a step with the same keys in
     both domains (``t``, ``human``, ``assistant``, ``messages``, ``goal``, ``belief``, ``scores``,
-    ``state``; the README's "Step logs" says what each holds). Ctrl-C raises
+    ``state``; "Step logs" in docs/guide/src/usage.md says what each holds). Ctrl-C raises
     ``KeyboardInterrupt`` within a tenth of a second; the episode itself cannot be stopped
     part-way: it runs on to its end in the background, its record dropped.
     """

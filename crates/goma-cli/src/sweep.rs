@@ -14,8 +14,8 @@ use crate::stop::Signals;
 /// Arguments of `goma sweep`.
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// The grid: a .toml, .yaml/.yml or .json file of axes (conditions, methods, runs, seeds,
-    /// [settings], [scenarios]; see the README's "Sweeps").
+    /// The grid: a .toml, .yaml/.yml or .json file of axes (conditions, methods, runs, seeds, the
+    /// settings and scenarios tables; see the guide, docs/guide/src/sweeps.md).
     grid: PathBuf,
     /// The results folder: one folder per cell as `goma eval --out` writes it, grid.json and
     /// grid.md (`goma plot DIR` draws it). Run the same sweep into it again to resume.

@@ -6,7 +6,7 @@
 //! also set up as a world, the first place where a strange but valid input could trip the code.
 //!
 //! `GOMA_FUZZ_CASES` inputs per target (default 3,000, what the test command runs); the longer
-//! run of the README sets it to 1,000,000.
+//! run of the guide (docs/guide/src/limits.md, Fuzzing) sets it to 1,000,000.
 
 mod common;
 

@@ -3,8 +3,8 @@
 //! It runs episodes and whole evaluations of every domain through goma-envs' [`Domain`] seam
 //! (so the same seed gives the same records as the `goma` CLI), releasing the GIL while they
 //! run, and turns every error into an exception of one hierarchy rooted at `goma.GomaError`
-//! ([`errors`]). The step-by-step classes of each domain are in [`household`] and
-//! [`overcooked`], the pictures (`goma.plot`, `goma.render_episode`) in [`picture`].
+//! (`errors`). The step-by-step classes of each domain are in `household` and `overcooked`,
+//! the pictures (`goma.plot`, `goma.render_episode`) in `picture` (private modules).
 //!
 //! [`Domain`]: goma_envs::domain::Domain
 

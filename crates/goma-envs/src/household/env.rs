@@ -634,7 +634,7 @@ impl AssistantPolicy {
     }
 
     /// Speak and choose an action now, not seeing the human's (a benchmark of one decision,
-    /// after [`AssistantPolicy::perceive`]).
+    /// after `AssistantPolicy::perceive`).
     pub fn speak_and_act(&mut self, world: &World) -> (Option<ScriptLine>, Vec<Message>) {
         self.respond_line(world, None, None)
     }

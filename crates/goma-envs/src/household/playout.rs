@@ -14,7 +14,7 @@
 //!
 //! **A play-out** from a sample: at this step the human chooses on its own and the assistant
 //! acts after saying the candidate (or nothing); the message reaches the human at the next step,
-//! as the environment delivers it; then the team steps ([`super::runner::team_step`]) until the
+//! as the environment delivers it; then the team steps (`runner::team_step`) until the
 //! sampled goal holds, the step limit, or the horizon. Its cost is the steps taken. Both
 //! branches of a comparison run on one sample with the same seeds (common random numbers).
 //!

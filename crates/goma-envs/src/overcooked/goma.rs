@@ -141,7 +141,7 @@ impl GomaDomain for KitchenDomain<'_> {
 ///
 /// The kitchen taken as true is the assistant's picture ([`picture_after`]): its own room as it
 /// is, the human's rebuilt from `world` (the assistant's determinisation, with a request's
-/// answer in it). On it the rest of the episode is played out ([`play_out`]) with both agents
+/// answer in it). On it the rest of the episode is played out (`rollout::play_out`) with both agents
 /// on the configured planner, each timing its hot items on its own picture: the human from
 /// `human` (a particle of its belief, with a share merged in, and its determinisation; its
 /// preference order and plates passed unknown: index order, none), the assistant from `robot`
@@ -212,7 +212,7 @@ pub enum Scoring {
     /// Algorithm 1: `KL − C` ([`Mind::decide`]), the `goma` method.
     Kl,
     /// The team cost an utterance saves when the episode is played out with and without it,
-    /// said only when its lower confidence bound pays [`UTTERANCE_COST`]
+    /// said only when its lower confidence bound pays `UTTERANCE_COST`
     /// ([`super::playout`]), the `goma-value` method.
     Value,
 }

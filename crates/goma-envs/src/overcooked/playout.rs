@@ -14,7 +14,7 @@
 //!
 //! **A play-out**: at this step both act on what they hold (the human without a new look: the
 //! particle has taken this step in); the candidate reaches the human at the next step, as the
-//! environment delivers messages; then the team steps ([`super::runner::team_step`]) until every
+//! environment delivers messages; then the team steps (`runner::team_step`) until every
 //! dish is delivered, the step limit, or the horizon. Its cost is the steps taken plus the
 //! coldness of the dishes delivered. Both branches of a comparison run on one sample with the
 //! same seeds (common random numbers).

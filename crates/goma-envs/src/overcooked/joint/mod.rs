@@ -5,7 +5,7 @@
 //!
 //! What it minimises is the episode's cost without utterances: one per step plus the coldness of
 //! each dish in the step it is delivered (`L + coldness`, the cost of every method, which says
-//! nothing). Its heuristic ([`remaining`]) bounds the steps still needed and counts no coldness,
+//! nothing). Its heuristic (`remaining`) bounds the steps still needed and counts no coldness,
 //! so it is admissible and the search, when it finishes, returns an optimal plan: no team of
 //! the same kitchen — whoever plays its seats, whatever they say — delivers with a lower
 //! `steps + coldness` ([`PlanBound::Exact`]). Where nothing is cooked, as on every shared-room
@@ -184,7 +184,7 @@ fn search(start: &Node, joint: &[Vec<Action>], budget: usize) -> (Vec<Node>, boo
 }
 
 /// The search's heuristic on `kitchen`: a lower bound on the steps until every pending recipe is
-/// delivered ([`remaining`]; `2^20` when they cannot all be).
+/// delivered (`remaining`; `2^20` when they cannot all be).
 pub fn lower_bound(kitchen: &Kitchen) -> u32 {
     remaining::Remaining::new(kitchen.layout()).bound(kitchen)
 }
