@@ -128,9 +128,11 @@ RUN = [p for p in DOCS if runs_something(p)]
 
 
 def test_most_files_with_blocks_run_some() -> None:
-    # Every file with a shell or Python block runs at least one, but the study's (a server).
+    # Every file with a shell or Python block runs at least one, but two: the study's (a server and
+    # its file) and the embedding chapter's (its one shell block is the example the test command
+    # runs itself; its Rust blocks are doc tests).
     idle = [p.name for p in DOCS if not runs_something(p) and any(b.label in ("sh", "python") for b in blocks(p))]
-    assert idle == ["study.md"], idle
+    assert idle == ["embedding.md", "study.md"], idle
 
 
 @pytest.mark.parametrize("doc", RUN, ids=[str(p.relative_to(ROOT)) for p in RUN])
