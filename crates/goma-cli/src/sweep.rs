@@ -12,12 +12,10 @@ use anyhow::{bail, Context, Result};
 use crate::stop::Signals;
 
 /// Arguments of `goma sweep`.
-// The field docs are `--help`'s text, where `[settings]` names a TOML table, not a Rust item.
-#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// The grid: a .toml, .yaml/.yml or .json file of axes (conditions, methods, runs, seeds,
-    /// [settings], [scenarios]; see the README's "Sweeps").
+    /// The grid: a .toml, .yaml/.yml or .json file of axes (conditions, methods, runs, seeds, the
+    /// settings and scenarios tables; see the guide, docs/guide/src/sweeps.md).
     grid: PathBuf,
     /// The results folder: one folder per cell as `goma eval --out` writes it, grid.json and
     /// grid.md (`goma plot DIR` draws it). Run the same sweep into it again to resume.

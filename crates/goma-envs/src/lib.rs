@@ -32,3 +32,13 @@ pub use picture::error::PictureError;
 pub use picture::font::FontError;
 pub use refusal::{ActionError, MessageError, NotAnAssistant, UnknownName};
 pub use study::ratings::RatingError;
+
+/// The Rust blocks of the README and the guide, run as doc tests so that what they show keeps
+/// compiling and working (`tests/python/test_docs.py` checks that every file with one is here).
+#[cfg(doctest)]
+mod docs {
+    #[doc = include_str!("../../../README.md")]
+    struct Readme;
+    #[doc = include_str!("../../../docs/guide/src/embedding.md")]
+    struct Embedding;
+}
