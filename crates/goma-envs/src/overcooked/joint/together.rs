@@ -47,6 +47,11 @@ const TEAM_START: Search = Search { budget: TEAM_BUDGET, searches: super::MAX_SE
 /// The search of a replan mid-episode.
 const TEAM_REPLAN: Search = Search { budget: REPLAN_BUDGET, searches: super::MAX_SEARCHES };
 
+/// The largest level (in cells) a team plans together on: the search's heuristic keeps the walk
+/// from every floor cell to every cell (4 MB at 1,024 cells; a 256 × 256 level would need 17 GB),
+/// and its plans grow with the floor. gym-cooking's levels and ours have 35–49 cells.
+pub const MAX_CELLS: usize = 1024;
+
 /// The most plans remembered before the memory is cleared (it only saves time).
 const REMEMBERED: usize = 4096;
 
@@ -77,9 +82,10 @@ impl std::fmt::Debug for Together {
 
 impl Together {
     /// Whether the agents of `kitchen` plan together: a team sharing its one room (each sees
-    /// the whole kitchen). Agents alone in their rooms play as the paper's.
+    /// the whole kitchen), on a level of at most [`MAX_CELLS`] cells. Agents alone in their
+    /// rooms play as the paper's; on larger levels a team keeps the traffic rules.
     pub fn applies(kitchen: &Kitchen) -> bool {
-        kitchen.num_agents() == 2 && kitchen.rooms().count() == 1
+        kitchen.num_agents() == 2 && kitchen.rooms().count() == 1 && kitchen.level().cells().len() <= MAX_CELLS
     }
 
     /// `seat`'s action now: its half of the joint plan, replanned first when the kitchen is not
